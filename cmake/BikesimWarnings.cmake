@@ -1,0 +1,39 @@
+# bikesim_target_defaults(<target>): warnings (as errors) shared by all project targets.
+function(bikesim_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(BIKESIM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# bikesim_add_library(<name> <layer-dir> SOURCES ... DEPS ...): one static library per layer.
+function(bikesim_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(bikesim::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  bikesim_target_defaults(${name})
+  install(TARGETS ${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# bikesim_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a doctest executable registered case by case.
+function(bikesim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE bikesim_doctest_main ${ARG_DEPS})
+  bikesim_target_defaults(${name})
+  target_compile_definitions(${name} PRIVATE
+    BIKESIM_REFERENCE_DIR="${BIKESIM_REFERENCE_DIR}"
+    BIKESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BIKESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(ARG_LABELS)
+    doctest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    doctest_discover_tests(${name})
+  endif()
+endfunction()

@@ -1,0 +1,73 @@
+#pragma once
+// One iteration of Algorithm 1 of the seed (section 4), as a deterministic, allocation-free call:
+//   1-2: v^- <- v^+, x^- <- x^+            (kept inside)
+//   3:   measurements T_S, delta_pi, v_pi   (StepInput)
+//   4-5: T_delta from eq. 3-4, u = [T_phi, T_delta]
+//   6:   v^+ <- v_pi (the caller passes the speed to use: measured or fixed)
+//   7:   Kalman predict with Ad(v^+), Bd(v^+) and update with z = [psi^-, delta_pi] (eq. 5)
+//   8-9: the steer-rate command delta'^+ (clamped to the configured rate and acceleration limits)
+// plus the explicit integration of the rear contact (x_p, y_p) of the extended state.
+#include "bikesim/core/discretization.hpp"
+#include "bikesim/core/kalman_filter.hpp"
+#include "bikesim/core/kinematics.hpp"
+#include "bikesim/core/state_space.hpp"
+
+namespace bikesim::core {
+
+struct SimulatorConfig {
+  double dt_s = 0.001;                         // loop period, 1 kHz (seed section 3)
+  double upper_assembly_inertia_kgm2 = 0.0413;  // physical upper assembly (rig-facts.md)
+  KalmanNoise noise{};
+  // Ad, Bd are recomputed when |v - v_discretized| > this (0: at every change).
+  double speed_epsilon_mps = 0.0;
+  double max_steer_rate_radps = 300.0 * 3.14159265358979323846 / 180.0;  // firmware clamp (rig-facts.md)
+  double max_steer_accel_radps2 = 2000.0;      // limit of the command's change per cycle
+  int prime_steps = 3000;                      // covariance priming at reset, 3 s at 1 kHz (rig-facts.md)
+};
+
+struct StepInput {
+  double sensor_torque_Nm = 0.0;   // T_S,pi
+  double steer_angle_rad = 0.0;    // delta_pi
+  double speed_mps = 0.0;          // v^+ to use this cycle (v_pi, or a fixed speed)
+  double roll_torque_Nm = 0.0;     // T_phi (perturbation; 0 in the paper)
+  double steer_torque_offset_Nm = 0.0;  // added to T_delta (steer-torque perturbation)
+};
+
+struct StepOutput {
+  Vector5 x;                       // x^+
+  Vector2 u;                       // [T_phi, T_delta] used
+  double speed_mps;                // v^+
+  double steer_rate_command_radps;  // clamped delta'^+
+  bool command_limited;            // the clamp was active
+  RearContact rear_contact;        // x_p, y_p
+};
+
+class SimulatorStep {
+ public:
+  SimulatorStep(const BicycleParameters& p, const SimulatorConfig& cfg);
+
+  // Sets x^+ = x0, v^+ = v0, P = I, primes the covariance, and zeroes the rear contact and command.
+  void reset(const Vector5& x0, double v0_mps);
+
+  const StepOutput& step(const StepInput& in);
+
+  [[nodiscard]] const StepOutput& last() const { return out_; }
+  [[nodiscard]] const StateSpace& model() const { return ss_; }
+  [[nodiscard]] const SimulatorConfig& config() const { return cfg_; }
+  [[nodiscard]] const KalmanFilter& filter() const { return kf_; }
+  [[nodiscard]] const DiscreteSystem& discrete() const { return disc_; }
+
+ private:
+  void ensure_discretized(double v);
+
+  StateSpace ss_;
+  SimulatorConfig cfg_;
+  KalmanFilter kf_;
+  DiscreteSystem disc_{};
+  double v_discretized_ = -1.0;
+  bool discretized_ = false;
+  Matrix5 A_prev_;  // A(v^-)
+  StepOutput out_{};
+};
+
+}  // namespace bikesim::core

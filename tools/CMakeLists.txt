@@ -1,0 +1,7 @@
+# User-facing programs: bikesim (offline model + simulation), bikesimctl (talks to a running daemon),
+# bikesim-rig (CAN rig emulator).
+foreach(tool bikesim bikesimctl bikesim-rig)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()
