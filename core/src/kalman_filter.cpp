@@ -1,0 +1,72 @@
+#include "bikesim/core/kalman_filter.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace bikesim::core {
+
+Matrix5 process_noise(double q, double dt) {
+  // Q = q (0.1 deg)^2 Q0(dt): white-noise acceleration on roll and steer, white-noise rate on yaw (rig-facts.md).
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  const double scale = q * (0.1 * kDeg) * (0.1 * kDeg);
+  const double dt2 = dt * dt / 2.0, dt3 = dt * dt * dt / 3.0;
+  Matrix5 Q0;
+  Q0 << dt, 0, 0, 0, 0,   //
+      0, dt, 0, dt2, 0,   //
+      0, 0, dt, 0, dt2,   //
+      0, dt2, 0, dt3, 0,  //
+      0, 0, dt2, 0, dt3;
+  return scale * Q0;
+}
+
+Matrix2 measurement_noise(double r) {
+  // R = r diag(0.1, 0.008) pi/180, as written in the firmware (not squared; rig-facts.md).
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  return (r * kDeg * Vector2(0.1, 0.008)).asDiagonal();
+}
+
+KalmanFilter::KalmanFilter(const Matrix5& Q, const Matrix2& R, const Vector5& x0, const Matrix5& P0)
+    : Q_(Q), R_(R), x_(x0), P_(P0) {}
+
+Matrix2x5 KalmanFilter::C() {
+  Matrix2x5 C = Matrix2x5::Zero();
+  C(0, kYaw) = 1.0;
+  C(1, kSteer) = 1.0;
+  return C;
+}
+
+void KalmanFilter::reset(const Vector5& x0, const Matrix5& P0) {
+  x_ = x0;
+  P_ = P0;
+  K_.setZero();
+}
+
+void KalmanFilter::propagate_covariance(const Matrix5& Ad) { P_ = Ad * P_ * Ad.transpose() + Q_; }
+
+void KalmanFilter::compute_gain_and_correct_covariance() {
+  const Matrix2x5 C = KalmanFilter::C();
+  const Matrix2 S = C * P_ * C.transpose() + R_;
+  K_ = P_ * C.transpose() * S.inverse();
+  const Matrix5 I_KC = Matrix5::Identity() - K_ * C;
+  // Joseph form keeps P symmetric positive definite in floating point.
+  P_ = I_KC * P_ * I_KC.transpose() + K_ * R_ * K_.transpose();
+}
+
+void KalmanFilter::predict(const Matrix5& Ad, const Matrix5x2& Bd, const Vector2& u) {
+  x_ = Ad * x_ + Bd * u;
+  propagate_covariance(Ad);
+}
+
+void KalmanFilter::update(const Vector2& z) {
+  compute_gain_and_correct_covariance();
+  x_ += K_ * (z - C() * x_);
+}
+
+void KalmanFilter::prime_covariance(const Matrix5& Ad, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    propagate_covariance(Ad);
+    compute_gain_and_correct_covariance();
+  }
+}
+
+}  // namespace bikesim::core
