@@ -6,6 +6,10 @@ add_library(bikesim_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(bikesim_doctest_main PUBLIC doctest::doctest nlohmann_json::nlohmann_json)
 target_include_directories(bikesim_doctest_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
+# Counts heap allocations of the calling thread (tests of "the RT path never allocates").
+add_library(bikesim_allocation_counter STATIC support/allocation_counter.cpp)
+target_include_directories(bikesim_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
 # One folder of tests per layer; each owns its CMakeLists.txt.
 foreach(dir core config hal sim ipc dds can daemon tools vm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

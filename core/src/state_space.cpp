@@ -1,5 +1,6 @@
 #include "bikesim/core/state_space.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 
 namespace bikesim::core {

@@ -1,0 +1,10 @@
+bikesim_add_test(test_core
+  SOURCES
+    test_bicycle_parameters.cpp
+    test_canonical_matrices.cpp
+    test_discretization.cpp
+    test_stability.cpp
+    test_kalman_filter.cpp
+    test_kinematics.cpp
+    test_simulator_step.cpp
+  DEPS bikesim_core bikesim_allocation_counter)
