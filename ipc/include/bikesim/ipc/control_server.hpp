@@ -1,0 +1,83 @@
+#pragma once
+// The control socket server (DESIGN section 8): a non-RT thread with poll(), a Unix stream socket, several clients,
+// one JSON request per line. Validated commands go to the RT loop through the SPSC queue; `status` is answered from
+// the daemon's StatusProvider; `shutdown` is also queued and additionally calls the shutdown callback (to wake the
+// daemon's main thread). The server knows nothing about the loop.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "bikesim/ipc/control_command.hpp"
+#include "bikesim/ipc/control_protocol.hpp"
+#include "bikesim/ipc/result.hpp"
+
+namespace bikesim::ipc {
+
+struct ControlServerOptions {
+  std::string socket_path = "/run/bikesim/control.sock";
+  ControlLimits limits;
+  std::size_t max_line_bytes = kMaxControlLineBytes;
+  std::size_t max_clients = 16;
+  std::string group = "bikesim";  // chgrp the socket to this group when it exists
+  unsigned mode = 0660;
+};
+
+// The most recent peer (SO_PEERCRED), for logs and tests.
+struct PeerCredentials {
+  std::int64_t pid = -1;
+  std::int64_t uid = -1;
+  std::int64_t gid = -1;
+};
+
+class ControlServer {
+ public:
+  // Builds the status object (without "ok"); called on the server thread. E.g. ring_status_json(reader).
+  using StatusProvider = std::function<nlohmann::json()>;
+  // Called on the server thread after a shutdown command was queued.
+  using ShutdownCallback = std::function<void()>;
+
+  ControlServer(ControlServerOptions options, CommandQueue& to_loop, StatusProvider status,
+                ShutdownCallback on_shutdown);
+  ~ControlServer();  // stop()
+  ControlServer(const ControlServer&) = delete;
+  ControlServer& operator=(const ControlServer&) = delete;
+
+  // Binds the socket (removing a stale socket file; refusing if another server answers on it or the path is not a
+  // socket), sets its mode/group and starts the thread.
+  [[nodiscard]] Result<void> start();
+  // Stops the thread, closes every client, removes the socket file. Idempotent.
+  void stop();
+
+  [[nodiscard]] bool running() const noexcept { return thread_.joinable(); }
+  [[nodiscard]] std::uint64_t last_seq() const noexcept { return seq_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t connections_accepted() const noexcept {
+    return connections_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] PeerCredentials last_peer() const noexcept;
+
+  // One request line -> one response line (without '\n'). Runs on the server thread; call it directly only while the
+  // server is not running (tests), because it is the queue's single producer.
+  [[nodiscard]] std::string handle_line(std::string_view line);
+
+ private:
+  void run();
+
+  ControlServerOptions options_;
+  CommandQueue& to_loop_;
+  StatusProvider status_;
+  ShutdownCallback on_shutdown_;
+  int listen_fd_ = -1;
+  int wake_fd_ = -1;  // eventfd: stop() wakes poll()
+  std::uint64_t inode_ = 0;
+  std::thread thread_;
+  std::atomic<std::uint64_t> seq_{0};
+  std::atomic<std::uint64_t> connections_{0};
+  std::atomic<std::int64_t> peer_pid_{-1}, peer_uid_{-1}, peer_gid_{-1};
+};
+
+}  // namespace bikesim::ipc

@@ -1,0 +1,226 @@
+#include "bikesim/ipc/control_protocol.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <initializer_list>
+#include <numbers>
+
+#include "bikesim/core/run_state.hpp"
+
+namespace bikesim::ipc {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+Error invalid(std::string message) { return Error{ErrorCode::kInvalidArgument, std::move(message)}; }
+
+// Every key of `request` other than "cmd" must be in `allowed`.
+Result<void> only_fields(const json& request, std::string_view cmd, std::initializer_list<std::string_view> allowed) {
+  for (const auto& [key, value] : request.items()) {
+    if (key == "cmd") continue;
+    bool ok = false;
+    for (auto a : allowed) ok = ok || key == a;
+    if (!ok) {
+      std::string list;
+      for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      return invalid(fmt::format("unknown field \"{}\" for {} (allowed: {})", key, cmd, list.empty() ? "none" : list));
+    }
+  }
+  return {};
+}
+
+// A required finite number in [lo, hi].
+Result<double> number_in(const json& request, std::string_view cmd, const char* field, double lo, double hi,
+                         bool required = true) {
+  const auto it = request.find(field);
+  if (it == request.end()) {
+    if (!required) return 0.0;
+    return invalid(fmt::format("{} needs \"{}\" (a number in [{}, {}])", cmd, field, lo, hi));
+  }
+  if (!it->is_number()) return invalid(fmt::format("\"{}\" must be a number in [{}, {}]", field, lo, hi));
+  const double v = it->get<double>();
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    return invalid(fmt::format("\"{}\" = {} is out of range [{}, {}]", field, it->dump(), lo, hi));
+  }
+  return v;
+}
+
+}  // namespace
+
+std::string error_response(std::string_view message) {
+  return json{{"ok", false}, {"error", std::string(message)}}.dump();
+}
+
+Result<ControlRequest> parse_control_request(std::string_view line, const ControlLimits& limits) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.size() > kMaxControlLineBytes) {
+    return invalid(fmt::format("request line is {} bytes, the limit is {}", line.size(), kMaxControlLineBytes));
+  }
+  json request = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
+  if (request.is_discarded()) {
+    return invalid("malformed JSON: expected one object per line, e.g. {\"cmd\":\"status\"}");
+  }
+  if (!request.is_object()) return invalid("the request must be a JSON object, e.g. {\"cmd\":\"status\"}");
+  const auto cmd_it = request.find("cmd");
+  if (cmd_it == request.end() || !cmd_it->is_string()) {
+    return invalid("missing string field \"cmd\" (one of: status, set_speed, reset, pause, resume, perturb, "
+                   "clear_fault, shutdown)");
+  }
+  const std::string cmd = cmd_it->get<std::string>();
+  ControlRequest out;
+  ControlCommand& c = out.command;
+
+  auto no_params = [&](CommandKind kind) -> Result<ControlRequest> {
+    if (auto r = only_fields(request, cmd, {}); !r) return r.error();
+    c.kind = kind;
+    return out;
+  };
+
+  if (cmd == "status") {
+    if (auto r = only_fields(request, cmd, {}); !r) return r.error();
+    out.is_status = true;
+    return out;
+  }
+  if (cmd == "pause") return no_params(CommandKind::kPause);
+  if (cmd == "resume") return no_params(CommandKind::kResume);
+  if (cmd == "clear_fault") return no_params(CommandKind::kClearFault);
+  if (cmd == "shutdown") return no_params(CommandKind::kShutdown);
+  if (cmd == "set_speed") {
+    if (auto r = only_fields(request, cmd, {"speed_mps"}); !r) return r.error();
+    auto v = number_in(request, cmd, "speed_mps", limits.min_speed_mps, limits.max_speed_mps);
+    if (!v) return v.error();
+    c.kind = CommandKind::kSetSpeed;
+    c.speed_mps = v.value();
+    return out;
+  }
+  if (cmd == "reset") {
+    if (auto r = only_fields(request, cmd, {"x0_deg"}); !r) return r.error();
+    c.kind = CommandKind::kReset;
+    const auto it = request.find("x0_deg");
+    if (it == request.end()) return out;
+    const char* shape = "\"x0_deg\" must be an array of 4 numbers [phi_deg, delta_deg, phidot_degps, deltadot_degps]";
+    if (!it->is_array() || it->size() != 4) return invalid(shape);
+    static constexpr const char* kNames[4] = {"phi_deg", "delta_deg", "phidot_degps", "deltadot_degps"};
+    for (std::size_t i = 0; i < 4; ++i) {
+      const json& e = (*it)[i];
+      const double limit = i < 2 ? limits.max_reset_angle_deg : limits.max_reset_rate_degps;
+      if (!e.is_number()) return invalid(shape);
+      const double v = e.get<double>();
+      if (!std::isfinite(v) || std::fabs(v) > limit) {
+        return invalid(fmt::format("\"x0_deg\"[{}] ({}) = {} is out of range [{}, {}]", i, kNames[i], e.dump(),
+                                   -limit, limit));
+      }
+      c.x0[i] = v * kDegToRad;
+    }
+    c.has_x0 = true;
+    return out;
+  }
+  if (cmd == "perturb") {
+    if (auto r = only_fields(request, cmd, {"kind", "amplitude_Nm", "duration_s"}); !r) return r.error();
+    const auto kind_it = request.find("kind");
+    if (kind_it == request.end() || !kind_it->is_string() ||
+        (kind_it->get<std::string>() != "roll" && kind_it->get<std::string>() != "steer")) {
+      return invalid("perturb needs \"kind\": \"roll\" (roll-torque pulse) or \"steer\" (steer-torque pulse)");
+    }
+    const bool roll = kind_it->get<std::string>() == "roll";
+    const double max_amp = roll ? limits.max_roll_perturbation_Nm : limits.max_steer_perturbation_Nm;
+    auto amp = number_in(request, cmd, "amplitude_Nm", -max_amp, max_amp);
+    if (!amp) return amp.error();
+    auto dur = number_in(request, cmd, "duration_s", 0.0, limits.max_perturbation_duration_s);
+    if (!dur) return dur.error();
+    if (dur.value() <= 0.0) {
+      return invalid(fmt::format("\"duration_s\" must be > 0 and <= {}", limits.max_perturbation_duration_s));
+    }
+    c.kind = CommandKind::kPerturb;
+    c.perturb_axis = roll ? PerturbAxis::kRoll : PerturbAxis::kSteer;
+    c.amplitude_Nm = amp.value();
+    c.duration_s = dur.value();
+    return out;
+  }
+  return invalid(fmt::format("unknown command \"{}\" (known: status, set_speed, reset, pause, resume, perturb, "
+                             "clear_fault, shutdown)",
+                             cmd));
+}
+
+nlohmann::json command_to_json(const ControlCommand& c) {
+  json j{{"cmd", std::string(to_string(c.kind))}};
+  switch (c.kind) {
+    case CommandKind::kSetSpeed: j["speed_mps"] = c.speed_mps; break;
+    case CommandKind::kReset:
+      if (c.has_x0) j["x0_deg"] = {c.x0[0] / kDegToRad, c.x0[1] / kDegToRad, c.x0[2] / kDegToRad, c.x0[3] / kDegToRad};
+      break;
+    case CommandKind::kPerturb:
+      j["kind"] = c.perturb_axis == PerturbAxis::kRoll ? "roll" : "steer";
+      j["amplitude_Nm"] = c.amplitude_Nm;
+      j["duration_s"] = c.duration_s;
+      break;
+    default: break;
+  }
+  return j;
+}
+
+std::uint64_t latency_sample_count(const core::LoopCounters& counters) {
+  std::uint64_t total = 0;
+  for (auto n : counters.latency_histogram_us) total += n;
+  return total;
+}
+
+double latency_percentile_us(const core::LoopCounters& counters, double q) {
+  const std::uint64_t total = latency_sample_count(counters);
+  if (total == 0) return 0.0;
+  const double target = std::max(1.0, std::ceil(q * static_cast<double>(total)));
+  std::uint64_t cumulative = 0;
+  for (std::size_t b = 0; b < core::kLatencyHistogramBins; ++b) {
+    cumulative += counters.latency_histogram_us[b];
+    if (static_cast<double>(cumulative) >= target) return static_cast<double>(b + 1);
+  }
+  return static_cast<double>(core::kLatencyHistogramBins);
+}
+
+nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters& counters, const StatusContext& ctx) {
+  constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+  json j;
+  const auto state = static_cast<core::RunState>(r.state);
+  j["state"] = ctx.has_sample ? std::string(core::to_string(state)) : std::string("NO DATA");
+  j["state_code"] = r.state;
+  j["cycle"] = r.cycle;
+  j["t_s"] = r.t_s;
+  j["speed_mps"] = r.v_mps;
+  j["roll_deg"] = r.phi_rad * kRadToDeg;
+  j["steer_deg"] = r.delta_rad * kRadToDeg;
+  j["roll_rate_degps"] = r.phidot_radps * kRadToDeg;
+  j["steer_rate_degps"] = r.deltadot_radps * kRadToDeg;
+  j["steer_measured_deg"] = r.delta_meas_rad * kRadToDeg;
+  j["T_delta_Nm"] = r.T_delta_Nm;
+  j["T_sensor_Nm"] = r.T_sensor_Nm;
+  j["fault_code"] = r.fault_code;
+  j["rig_health"] = r.rig_health;
+  j["command_ack"] = r.command_ack;
+  const double uptime_s = counters.start_realtime_ns != 0 && ctx.now_realtime_ns > counters.start_realtime_ns
+                              ? static_cast<double>(ctx.now_realtime_ns - counters.start_realtime_ns) * 1e-9
+                              : 0.0;
+  j["loop"] = {
+      {"cycles", counters.cycles},
+      {"overruns", counters.overruns},
+      {"overrun_events", counters.overrun_events},
+      {"latency_us",
+       {{"p50", latency_percentile_us(counters, 0.50)},
+        {"p99", latency_percentile_us(counters, 0.99)},
+        {"max", static_cast<double>(counters.max_latency_ns) * 1e-3},
+        {"samples", latency_sample_count(counters)}}},
+      {"max_compute_us", static_cast<double>(counters.max_compute_ns) * 1e-3},
+      {"uptime_s", uptime_s},
+      {"period_ns", ctx.period_ns},
+  };
+  j["ring"] = {{"generation", ctx.generation},
+               {"writer_pid", ctx.writer_pid},
+               {"heartbeat_age_ms", static_cast<double>(ctx.heartbeat_age_ns) * 1e-6},
+               {"published", ctx.published}};
+  return j;
+}
+
+}  // namespace bikesim::ipc

@@ -1,0 +1,314 @@
+#include "bikesim/ipc/state_ring_reader.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <thread>
+
+#include "posix_util.hpp"
+
+namespace bikesim::ipc {
+
+std::string_view to_string(ReadStatus s) {
+  switch (s) {
+    case ReadStatus::kOk: return "ok";
+    case ReadStatus::kEmpty: return "empty";
+    case ReadStatus::kLapped: return "lapped";
+    case ReadStatus::kTorn: return "torn";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(WriterLiveness s) {
+  switch (s) {
+    case WriterLiveness::kAlive: return "alive";
+    case WriterLiveness::kClosed: return "closed";
+    case WriterLiveness::kStale: return "stale";
+    case WriterLiveness::kRemoved: return "removed";
+    case WriterLiveness::kRestarted: return "restarted";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr auto kAcquire = std::memory_order_acquire;
+constexpr auto kRelaxed = std::memory_order_relaxed;
+
+std::string hex(std::uint64_t v) {
+  char buf[24];
+  std::snprintf(buf, sizeof(buf), "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+}  // namespace
+
+Result<StateRingReader> StateRingReader::attach(const std::string& path, const RingReaderOptions& options) {
+  const auto deadline = std::chrono::steady_clock::now() + options.wait_for_writer;
+  for (;;) {
+    Error error;
+    const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) {
+      const int err = errno;
+      if (err == ENOENT) {
+        error = {ErrorCode::kMissing, "state ring " + path + " does not exist: is bikesimd running?"};
+      } else if (err == EACCES || err == EPERM) {
+        return Error{ErrorCode::kPermission, detail::errno_message("cannot open state ring", path, err) +
+                                                 " (readers need to be in group bikesim)"};
+      } else if (err == ELOOP) {
+        return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is a symbolic link; refusing to follow it"};
+      } else {
+        return Error{ErrorCode::kIo, detail::errno_message("cannot open state ring", path, err)};
+      }
+    } else {
+      struct stat st {};
+      if (fstat(fd, &st) != 0) {
+        const int err = errno;
+        close(fd);
+        return Error{ErrorCode::kIo, detail::errno_message("cannot stat state ring", path, err)};
+      }
+      const auto file_size = static_cast<std::size_t>(st.st_size);
+      if (!S_ISREG(st.st_mode)) {
+        close(fd);
+        return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"};
+      }
+      if (file_size < kRingHeaderSize) {
+        close(fd);
+        // A writer creates the file empty and sizes it right away: an empty file may be a writer starting.
+        error = {file_size == 0 ? ErrorCode::kNotReady : ErrorCode::kTooSmall,
+                 "state ring " + path + " is " + std::to_string(file_size) + " bytes, smaller than the " +
+                     std::to_string(kRingHeaderSize) + "-byte header" +
+                     (file_size == 0 ? " (the writer may still be creating it)" : " (truncated or not a ring)")};
+      } else {
+        void* map = mmap(nullptr, file_size, PROT_READ, MAP_SHARED, fd, 0);
+        const int err = errno;
+        close(fd);
+        if (map == MAP_FAILED) return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
+        StateRingReader r;
+        r.path_ = path;
+        r.map_ = map;
+        r.map_size_ = file_size;
+        r.header_ = static_cast<const RingHeader*>(map);
+        r.inode_ = st.st_ino;
+        r.device_ = st.st_dev;
+        r.max_heartbeat_age_ = options.max_heartbeat_age;
+        const RingHeader& h = *r.header_;
+        const std::uint64_t magic = h.magic.load(kAcquire);
+        if (magic == 0) {
+          error = {ErrorCode::kNotReady, "state ring " + path + " is not initialized yet (magic is 0)"};
+        } else if (magic != kRingMagic) {
+          return Error{ErrorCode::kBadMagic, "state ring " + path + " has magic " + hex(magic) + ", expected " +
+                                                 hex(kRingMagic) + " (\"BKSIMRNG\"): not a bikesim state ring"};
+        } else {
+          const std::uint64_t major = h.version_major.load(kRelaxed);
+          const std::uint64_t minor = h.version_minor.load(kRelaxed);
+          const std::uint64_t header_size = h.header_size.load(kRelaxed);
+          const std::uint64_t slot_size = h.slot_size.load(kRelaxed);
+          const std::uint64_t slot_count = h.slot_count.load(kRelaxed);
+          const std::uint64_t payload_words = h.payload_words.load(kRelaxed);
+          if (major != kRingVersionMajor) {
+            return Error{ErrorCode::kIncompatibleVersion,
+                         "state ring " + path + " has ABI version " + std::to_string(major) + "." +
+                             std::to_string(minor) + "; this tool reads major version " +
+                             std::to_string(kRingVersionMajor) + " (update bikesimctl or bikesimd)"};
+          }
+          if (header_size < sizeof(RingHeader) || header_size % kRingPageSize != 0 || slot_size < 8 * (1 + payload_words) ||
+              slot_size % 64 != 0 || slot_count < 2 || !std::has_single_bit(slot_count) ||
+              payload_words != core::kCycleRecordWords || slot_count > (std::uint64_t{1} << 30) ||
+              slot_size > (std::uint64_t{1} << 20)) {
+            return Error{ErrorCode::kBadLayout,
+                         "state ring " + path + " has an inconsistent header: header_size " +
+                             std::to_string(header_size) + ", slot_size " + std::to_string(slot_size) +
+                             ", slot_count " + std::to_string(slot_count) + ", payload_words " +
+                             std::to_string(payload_words) + " (expected " + std::to_string(core::kCycleRecordWords) +
+                             ")"};
+          }
+          const std::uint64_t declared = header_size + slot_size * slot_count;
+          if (file_size < declared) {
+            return Error{ErrorCode::kTooSmall, "state ring " + path + " is " + std::to_string(file_size) +
+                                                   " bytes but its header declares " + std::to_string(declared) +
+                                                   " (truncated)"};
+          }
+          if (h.schema_hash.load(kRelaxed) != kSchemaHash) {
+            return Error{ErrorCode::kSchemaMismatch,
+                         "state ring " + path + " has record schema " + hex(h.schema_hash.load(kRelaxed)) +
+                             ", this tool expects " + hex(kSchemaHash) +
+                             " (bikesimd and this tool were built from different CycleRecord definitions)"};
+          }
+          r.slots_ = static_cast<const unsigned char*>(map) + header_size;
+          r.slot_size_ = slot_size;
+          r.slot_count_ = slot_count;
+          r.mask_ = slot_count - 1;
+          r.generation_ = h.generation.load(kRelaxed);
+          if (options.max_heartbeat_age.count() > 0 && !h.writer_closed.load(kRelaxed) &&
+              r.heartbeat_age_ns() > static_cast<std::uint64_t>(options.max_heartbeat_age.count())) {
+            return Error{ErrorCode::kStale,
+                         "state ring " + path + ": heartbeat is " +
+                             std::to_string(r.heartbeat_age_ns() / 1'000'000) + " ms old (writer pid " +
+                             std::to_string(h.writer_pid.load(kRelaxed)) + "): bikesimd is not running or hung"};
+          }
+          if (options.from_oldest) {
+            r.seek_to_oldest();
+          } else {
+            r.seek_to_newest();
+          }
+          return r;
+        }
+      }
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return error;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+StateRingReader::StateRingReader(StateRingReader&& other) noexcept { *this = std::move(other); }
+
+StateRingReader& StateRingReader::operator=(StateRingReader&& other) noexcept {
+  if (this != &other) {
+    release();
+    path_ = std::move(other.path_);
+    map_ = std::exchange(other.map_, nullptr);
+    map_size_ = std::exchange(other.map_size_, 0);
+    header_ = std::exchange(other.header_, nullptr);
+    slots_ = std::exchange(other.slots_, nullptr);
+    slot_count_ = other.slot_count_;
+    slot_size_ = other.slot_size_;
+    mask_ = other.mask_;
+    cursor_ = other.cursor_;
+    accepted_ = other.accepted_;
+    lost_ = other.lost_;
+    torn_ = other.torn_;
+    generation_ = other.generation_;
+    inode_ = other.inode_;
+    device_ = other.device_;
+    max_heartbeat_age_ = other.max_heartbeat_age_;
+    hook_ = other.hook_;
+    hook_context_ = other.hook_context_;
+  }
+  return *this;
+}
+
+StateRingReader::~StateRingReader() { release(); }
+
+void StateRingReader::release() noexcept {
+  if (map_ != nullptr) munmap(const_cast<void*>(map_), map_size_);
+  map_ = nullptr;
+  header_ = nullptr;
+  slots_ = nullptr;
+}
+
+const RingSlot& StateRingReader::slot(std::uint64_t index) const noexcept {
+  return *std::launder(reinterpret_cast<const RingSlot*>(slots_ + (index & mask_) * slot_size_));
+}
+
+std::uint64_t StateRingReader::head() const noexcept { return header_->head.load(kAcquire); }
+std::uint64_t StateRingReader::writer_pid() const noexcept { return header_->writer_pid.load(kRelaxed); }
+std::uint64_t StateRingReader::period_ns() const noexcept { return header_->period_ns.load(kRelaxed); }
+std::uint64_t StateRingReader::version_minor() const noexcept { return header_->version_minor.load(kRelaxed); }
+
+std::uint64_t StateRingReader::heartbeat_age_ns() const noexcept {
+  const std::uint64_t beat = header_->heartbeat_ns.load(kRelaxed);
+  const std::uint64_t now = detail::monotonic_ns();
+  return now > beat ? now - beat : 0;
+}
+
+void StateRingReader::seek_to_newest() noexcept { cursor_ = head(); }
+
+void StateRingReader::seek_to_oldest() noexcept {
+  const std::uint64_t h = head();
+  // Sample h - N is the one the writer overwrites next: start one after it so the first read is not a sure loss.
+  cursor_ = h >= slot_count_ ? h - slot_count_ + 1 : 0;
+}
+
+ReadResult StateRingReader::read_next(core::CycleRecord& out) noexcept {
+  ReadResult result;
+  const std::uint64_t h = header_->head.load(kAcquire);
+  if (cursor_ >= h) {
+    result.status = ReadStatus::kEmpty;
+    return result;
+  }
+  // Samples older than h - N are certainly overwritten (their slots hold newer samples).
+  if (h - cursor_ > slot_count_) {
+    result.lost = h - slot_count_ - cursor_;
+    cursor_ = h - slot_count_;
+    lost_ += result.lost;
+    result.status = ReadStatus::kLapped;
+    return result;
+  }
+  const RingSlot& s = slot(cursor_);
+  const std::uint64_t expected = 2 * cursor_ + 2;
+  const std::uint64_t s1 = s.seq.load(kAcquire);
+  if (s1 != expected) {
+    // s1 > expected: the slot already holds a newer sample (or is being rewritten with one): ours is gone.
+    // s1 < expected cannot happen for a published sample (head is stored after seq); treat it the same way so a
+    // corrupted slot can never stall the reader.
+    result.lost = 1;
+    ++cursor_;
+    ++lost_;
+    result.status = ReadStatus::kLapped;
+    return result;
+  }
+  std::array<std::uint64_t, core::kCycleRecordWords> words;
+  for (std::size_t i = 0; i < core::kCycleRecordWords; ++i) words[i] = s.words[i].load(kRelaxed);
+  if (hook_ != nullptr) hook_(hook_context_);
+  std::atomic_thread_fence(kAcquire);
+  const std::uint64_t s2 = s.seq.load(kRelaxed);
+  if (s2 != s1) {
+    result.lost = 1;
+    ++cursor_;
+    ++lost_;
+    ++torn_;
+    result.status = ReadStatus::kTorn;
+    return result;
+  }
+  out = std::bit_cast<core::CycleRecord>(words);
+  ++cursor_;
+  ++accepted_;
+  result.status = ReadStatus::kOk;
+  return result;
+}
+
+bool StateRingReader::latest(core::CycleRecord& out) const noexcept {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const std::uint64_t h = header_->head.load(kAcquire);
+    if (h == 0) return false;
+    const std::uint64_t k = h - 1;
+    const RingSlot& s = slot(k);
+    const std::uint64_t s1 = s.seq.load(kAcquire);
+    if (s1 != 2 * k + 2) continue;
+    std::array<std::uint64_t, core::kCycleRecordWords> words;
+    for (std::size_t i = 0; i < core::kCycleRecordWords; ++i) words[i] = s.words[i].load(kRelaxed);
+    std::atomic_thread_fence(kAcquire);
+    if (s.seq.load(kRelaxed) != s1) continue;
+    out = std::bit_cast<core::CycleRecord>(words);
+    return true;
+  }
+  return false;
+}
+
+core::LoopCounters StateRingReader::counters() const noexcept {
+  std::array<std::uint64_t, kLoopCounterWords> words;
+  for (std::size_t i = 0; i < kLoopCounterWords; ++i) words[i] = header_->counters[i].load(kRelaxed);
+  core::LoopCounters c;
+  std::memcpy(static_cast<void*>(&c), words.data(), sizeof(c));
+  return c;
+}
+
+WriterLiveness StateRingReader::check() const {
+  struct stat st {};
+  if (lstat(path_.c_str(), &st) != 0) return WriterLiveness::kRemoved;
+  if (st.st_ino != inode_ || st.st_dev != device_) return WriterLiveness::kRestarted;
+  if (header_->writer_closed.load(kAcquire) != 0) return WriterLiveness::kClosed;
+  if (max_heartbeat_age_.count() > 0 && heartbeat_age_ns() > static_cast<std::uint64_t>(max_heartbeat_age_.count())) {
+    return WriterLiveness::kStale;
+  }
+  return WriterLiveness::kAlive;
+}
+
+}  // namespace bikesim::ipc

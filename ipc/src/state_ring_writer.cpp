@@ -1,0 +1,257 @@
+#include "bikesim/ipc/state_ring_writer.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <new>
+
+#include "posix_util.hpp"
+
+namespace bikesim::ipc {
+
+namespace {
+
+constexpr std::size_t kCounterScalarWords = offsetof(core::LoopCounters, latency_histogram_us) / 8;
+static_assert(kCounterScalarWords + core::kLatencyHistogramBins == kLoopCounterWords);
+
+std::uint64_t counter_word(const core::LoopCounters& c, std::size_t i) noexcept {
+  std::uint64_t w;
+  std::memcpy(&w, reinterpret_cast<const unsigned char*>(&c) + 8 * i, 8);
+  return w;
+}
+
+// What is at the path already.
+struct Existing {
+  enum Kind { kStaleRing, kLiveRing, kNotRing, kError } kind = kError;
+  std::uint64_t pid = 0;
+  std::uint64_t generation = 0;
+  Error error{};
+};
+
+Existing inspect_existing(const std::string& path) {
+  Existing e;
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) {  // vanished meanwhile: treat as stale (create retries)
+      e.kind = Existing::kStaleRing;
+      return e;
+    }
+    e.error = {errno == ELOOP ? ErrorCode::kInvalidArgument : ErrorCode::kIo,
+               errno == ELOOP ? "state ring " + path + " is a symbolic link; refusing to follow it"
+                              : detail::errno_message("cannot open existing state ring", path, errno)};
+    return e;
+  }
+  struct stat st {};
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    e.error = {ErrorCode::kInvalidArgument, "state ring path " + path + " exists and is not a regular file"};
+    return e;
+  }
+  if (st.st_size == 0) {  // a writer died between open() and ftruncate()
+    close(fd);
+    e.kind = Existing::kStaleRing;
+    return e;
+  }
+  std::array<std::uint64_t, 16> words{};
+  const ssize_t n = pread(fd, words.data(), sizeof(words), 0);
+  close(fd);
+  const std::uint64_t magic = words[0];
+  if (n != static_cast<ssize_t>(sizeof(words)) || (magic != kRingMagic && magic != 0)) {
+    e.kind = Existing::kNotRing;
+    return e;
+  }
+  e.pid = words[offsetof(RingHeader, writer_pid) / 8];
+  e.generation = words[offsetof(RingHeader, generation) / 8];
+  const std::uint64_t start_ticks = words[offsetof(RingHeader, writer_start_ticks) / 8];
+  // magic == 0: a writer is (or was) still initializing; its pid is already written.
+  e.kind = detail::process_alive(static_cast<pid_t>(e.pid), start_ticks) ? Existing::kLiveRing : Existing::kStaleRing;
+  return e;
+}
+
+}  // namespace
+
+Result<StateRingWriter> StateRingWriter::create(const std::string& path, const RingWriterOptions& options) {
+  const std::size_t n = options.slot_count;
+  if (n < 2 || !std::has_single_bit(n) || n > (std::size_t{1} << 30)) {
+    return Error{ErrorCode::kInvalidArgument,
+                 "state ring slot_count " + std::to_string(n) + " must be a power of two in [2, 2^30]"};
+  }
+  std::uint64_t previous_generation = 0;
+  int fd = -1;
+  for (int attempt = 0; attempt < 3 && fd < 0; ++attempt) {
+    fd = open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, options.mode);
+    if (fd >= 0) break;
+    if (errno != EEXIST) {
+      return Error{errno == EACCES || errno == EPERM ? ErrorCode::kPermission : ErrorCode::kIo,
+                   detail::errno_message("cannot create state ring", path, errno)};
+    }
+    const Existing e = inspect_existing(path);
+    switch (e.kind) {
+      case Existing::kLiveRing:
+        return Error{ErrorCode::kInUse, "state ring " + path + " is in use by a running writer (pid " +
+                                            std::to_string(e.pid) + "); is another bikesimd running?"};
+      case Existing::kNotRing:
+        return Error{ErrorCode::kBadMagic,
+                     "state ring path " + path + " exists and is not a bikesim state ring; remove it by hand"};
+      case Existing::kError:
+        return e.error;
+      case Existing::kStaleRing:
+        previous_generation = std::max(previous_generation, e.generation);
+        spdlog::warn("state ring {}: replacing the file left by a writer that is no longer running (pid {})", path,
+                     e.pid);
+        // Unlink, never truncate: readers that still map the old file keep valid (stale) memory.
+        if (unlink(path.c_str()) != 0 && errno != ENOENT) {
+          return Error{errno == EACCES || errno == EPERM ? ErrorCode::kPermission : ErrorCode::kIo,
+                       detail::errno_message("cannot remove stale state ring", path, errno)};
+        }
+        break;
+    }
+  }
+  if (fd < 0) return Error{ErrorCode::kIo, "cannot create state ring " + path + ": it keeps reappearing"};
+
+  auto fail = [&](ErrorCode code, const std::string& what) -> Error {
+    const int err = errno;
+    close(fd);
+    unlink(path.c_str());
+    return Error{code, detail::errno_message(what, path, err)};
+  };
+  if (fchmod(fd, options.mode) != 0) return fail(ErrorCode::kIo, "cannot chmod state ring");
+  if (const auto gid = detail::group_id(options.group)) {
+    if (fchown(fd, static_cast<uid_t>(-1), *gid) != 0) {
+      spdlog::warn("state ring {}: cannot give it to group {}: {}", path, options.group, std::strerror(errno));
+    }
+  }
+  const std::size_t size = ring_file_size(n);
+  if (ftruncate(fd, static_cast<off_t>(size)) != 0) return fail(ErrorCode::kIo, "cannot size state ring");
+  struct stat st {};
+  if (fstat(fd, &st) != 0) return fail(ErrorCode::kIo, "cannot stat state ring");
+  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+  if (map == MAP_FAILED) return fail(ErrorCode::kIo, "cannot map state ring");
+  close(fd);
+
+  // Touch every page now so the RT loop never takes a first-touch page fault.
+  auto* bytes = static_cast<unsigned char*>(map);
+  for (std::size_t off = 0; off < size; off += kRingPageSize) static_cast<volatile unsigned char*>(bytes)[off] = 0;
+
+  StateRingWriter w;
+  w.path_ = path;
+  w.map_ = map;
+  w.map_size_ = size;
+  w.header_ = new (map) RingHeader;
+  w.slots_ = bytes + kRingHeaderSize;
+  for (std::size_t i = 0; i < n; ++i) new (w.slots_ + i * kSlotSize) RingSlot;
+  w.slot_count_ = n;
+  w.mask_ = n - 1;
+  w.inode_ = st.st_ino;
+  w.device_ = st.st_dev;
+  w.unlink_on_close_ = options.unlink_on_close;
+  w.generation_ = std::max(previous_generation + 1, detail::realtime_ns());
+
+  RingHeader& h = *w.header_;
+  const auto relaxed = std::memory_order_relaxed;
+  const pid_t pid = getpid();
+  h.writer_pid.store(static_cast<std::uint64_t>(pid), relaxed);
+  h.writer_start_ticks.store(detail::process_start_ticks(pid).value_or(0), relaxed);
+  h.header_size.store(kRingHeaderSize, relaxed);
+  h.slot_size.store(kSlotSize, relaxed);
+  h.slot_count.store(n, relaxed);
+  h.payload_words.store(core::kCycleRecordWords, relaxed);
+  h.schema_hash.store(kSchemaHash, relaxed);
+  h.generation.store(w.generation_, relaxed);
+  h.created_realtime_ns.store(detail::realtime_ns(), relaxed);
+  h.period_ns.store(options.period_ns, relaxed);
+  h.head.store(0, relaxed);
+  h.writer_closed.store(0, relaxed);
+  w.heartbeat_now();
+  // Version, then magic, last: a reader that sees the magic (acquire) sees everything above.
+  h.version_minor.store(kRingVersionMinor, std::memory_order_release);
+  h.version_major.store(kRingVersionMajor, std::memory_order_release);
+  h.magic.store(kRingMagic, std::memory_order_release);
+  return w;
+}
+
+StateRingWriter::StateRingWriter(StateRingWriter&& other) noexcept { *this = std::move(other); }
+
+StateRingWriter& StateRingWriter::operator=(StateRingWriter&& other) noexcept {
+  if (this != &other) {
+    release();
+    path_ = std::move(other.path_);
+    map_ = std::exchange(other.map_, nullptr);
+    map_size_ = std::exchange(other.map_size_, 0);
+    header_ = std::exchange(other.header_, nullptr);
+    slots_ = std::exchange(other.slots_, nullptr);
+    slot_count_ = other.slot_count_;
+    mask_ = other.mask_;
+    next_ = other.next_;
+    generation_ = other.generation_;
+    histogram_cursor_ = other.histogram_cursor_;
+    inode_ = other.inode_;
+    device_ = other.device_;
+    unlink_on_close_ = other.unlink_on_close_;
+  }
+  return *this;
+}
+
+StateRingWriter::~StateRingWriter() { release(); }
+
+void StateRingWriter::release() noexcept {
+  if (map_ == nullptr) return;
+  header_->writer_closed.store(1, std::memory_order_release);
+  if (unlink_on_close_) {
+    // Only remove the file if it is still ours (never someone else's new ring).
+    struct stat st {};
+    if (lstat(path_.c_str(), &st) == 0 && st.st_ino == inode_ && st.st_dev == device_) unlink(path_.c_str());
+  }
+  munmap(map_, map_size_);
+  map_ = nullptr;
+  header_ = nullptr;
+  slots_ = nullptr;
+}
+
+void StateRingWriter::publish(const core::CycleRecord& record) noexcept {
+  const std::uint64_t k = next_;
+  auto& s = *std::launder(reinterpret_cast<RingSlot*>(slots_ + (k & mask_) * kSlotSize));
+  s.seq.store(2 * k + 1, std::memory_order_relaxed);
+  std::atomic_thread_fence(std::memory_order_release);
+  const auto words = std::bit_cast<std::array<std::uint64_t, core::kCycleRecordWords>>(record);
+  for (std::size_t i = 0; i < core::kCycleRecordWords; ++i) s.words[i].store(words[i], std::memory_order_relaxed);
+  s.seq.store(2 * k + 2, std::memory_order_release);
+  header_->head.store(k + 1, std::memory_order_release);
+  next_ = k + 1;
+}
+
+void StateRingWriter::update_counters(const core::LoopCounters& counters) noexcept {
+  for (std::size_t i = 0; i < kCounterScalarWords; ++i) {
+    header_->counters[i].store(counter_word(counters, i), std::memory_order_relaxed);
+  }
+  const std::size_t begin = histogram_cursor_;
+  const std::size_t end = std::min(begin + kHistogramChunkBins, core::kLatencyHistogramBins);
+  for (std::size_t b = begin; b < end; ++b) {
+    header_->counters[kCounterScalarWords + b].store(counters.latency_histogram_us[b], std::memory_order_relaxed);
+  }
+  histogram_cursor_ = end == core::kLatencyHistogramBins ? 0 : end;
+}
+
+void StateRingWriter::update_counters_full(const core::LoopCounters& counters) noexcept {
+  for (std::size_t i = 0; i < kLoopCounterWords; ++i) {
+    header_->counters[i].store(counter_word(counters, i), std::memory_order_relaxed);
+  }
+}
+
+void StateRingWriter::heartbeat(std::uint64_t monotonic_ns, std::uint64_t realtime_ns) noexcept {
+  header_->heartbeat_ns.store(monotonic_ns, std::memory_order_relaxed);
+  header_->heartbeat_realtime_ns.store(realtime_ns, std::memory_order_relaxed);
+}
+
+void StateRingWriter::heartbeat_now() noexcept { heartbeat(detail::monotonic_ns(), detail::realtime_ns()); }
+
+}  // namespace bikesim::ipc
