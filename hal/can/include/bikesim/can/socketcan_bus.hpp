@@ -1,0 +1,95 @@
+#pragma once
+// CanBus on a Linux SocketCAN raw socket (vcan0, can0; see tests/vm/README.md for testing on vcan).
+// Set-up calls (open, set_filters, accept_all_ids, set_error_mask, close) are not RT and report failures through
+// error(). send() and receive() are RT-safe: one non-blocking syscall each, no allocation, no locks, no logging.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "bikesim/can/can_bus.hpp"
+#include "bikesim/can/can_error_decoder.hpp"
+
+namespace bikesim::can {
+
+struct SocketCanOptions {
+  // CAN_ERR_* classes delivered as error frames (CAN_RAW_ERR_FILTER); default: all of them (CAN_ERR_MASK).
+  std::uint32_t error_mask = 0x1FFFFFFFu;
+  bool loopback = true;               // CAN_RAW_LOOPBACK: other sockets of this host see our frames (kernel default)
+  bool receive_own_messages = false;  // CAN_RAW_RECV_OWN_MSGS: this socket also receives what it sent
+  int send_buffer_bytes = 0;          // SO_SNDBUF; 0 keeps the kernel default
+  int receive_buffer_bytes = 0;       // SO_RCVBUF; 0 keeps the kernel default
+};
+
+// Counters of this socket beyond the bus conditions of BusErrorCounters.
+struct SocketCanStats {
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_received = 0;           // data frames returned by receive()
+  std::uint64_t send_errors = 0;               // kError results (interface down, invalid frame, ...)
+  std::uint64_t rx_invalid_dlc = 0;            // DLC above 8: dropped
+  std::uint64_t rx_extended_id = 0;            // 29-bit frames: dropped (CANopen here uses 11-bit ids)
+  std::uint64_t rx_malformed = 0;              // short or truncated reads: dropped
+  std::uint64_t rx_without_kernel_timestamp = 0;  // stamped with CLOCK_MONOTONIC at read instead
+};
+
+class SocketCanBus final : public CanBus {
+ public:
+  // The kernel accepts up to CAN_RAW_FILTER_MAX (512); CANopen needs a handful.
+  static constexpr std::size_t kMaxFilters = 64;
+
+  SocketCanBus() = default;
+  ~SocketCanBus() override;
+  SocketCanBus(const SocketCanBus&) = delete;
+  SocketCanBus& operator=(const SocketCanBus&) = delete;
+
+  // Opens a non-blocking CAN_RAW socket bound to `interface` (receiving every id until set_filters()).
+  // False with error() naming the interface and the cause (no PF_CAN in this kernel, no such interface, not a CAN
+  // interface, interface down, ...).
+  [[nodiscard]] bool open(std::string_view interface, const SocketCanOptions& options = {});
+  void close();
+  [[nodiscard]] bool is_open() const { return fd_ >= 0; }
+
+  // Kernel receive filters: only data frames with exactly these 11-bit ids (0..0x7FF) are delivered; error frames
+  // are not affected. An empty list delivers no data frames. False (filters unchanged) on an invalid id or more
+  // than kMaxFilters ids.
+  [[nodiscard]] bool set_filters(std::span<const std::uint32_t> ids);
+  // Delivers every data frame again (the state after open()).
+  [[nodiscard]] bool accept_all_ids();
+  // CAN_RAW_ERR_FILTER: which CAN_ERR_* classes arrive as error frames (0 = none).
+  [[nodiscard]] bool set_error_mask(std::uint32_t mask);
+
+  // RT. kSent; kQueueFull when the kernel's tx queue / socket buffer is full (ENOBUFS, EAGAIN: counted in
+  // errors().tx_queue_full, never waited on); kError for an invalid frame or a failing interface.
+  SendResult send(const CanFrame& frame) override;
+  // RT. The next data frame, stamped with the kernel's receive time (SO_TIMESTAMPNS, converted to
+  // CLOCK_MONOTONIC). Error frames are decoded and counted; invalid frames counted and dropped; at most
+  // kMaxFramesPerReceive frames are consumed per call so an error storm cannot hold the RT loop.
+  bool receive(CanFrame& out) override;
+  [[nodiscard]] const BusErrorCounters& errors() const override { return errors_; }
+
+  static constexpr int kMaxFramesPerReceive = 32;
+
+  [[nodiscard]] const SocketCanStats& stats() const { return stats_; }
+  [[nodiscard]] BusState bus_state() const { return bus_state_; }
+  [[nodiscard]] const ErrorFrameInfo& last_error_frame() const { return last_error_frame_; }
+  [[nodiscard]] const std::string& error() const { return error_; }
+  [[nodiscard]] const std::string& interface_name() const { return interface_; }
+  // For poll()/epoll() by callers that wait for frames outside the RT loop.
+  [[nodiscard]] int fd() const { return fd_; }
+
+ private:
+  bool fail(std::string message);
+  bool set_option(int level, int name, const void* value, unsigned size, const char* what);
+
+  int fd_ = -1;
+  std::string interface_;
+  std::string error_;
+  BusErrorCounters errors_{};
+  SocketCanStats stats_{};
+  BusState bus_state_ = BusState::kErrorActive;
+  ErrorFrameInfo last_error_frame_{};
+  std::uint32_t last_drop_count_ = 0;  // SO_RXQ_OVFL is cumulative per socket
+};
+
+}  // namespace bikesim::can
