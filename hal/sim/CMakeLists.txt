@@ -1,0 +1,15 @@
+# hal/sim: the physical rig as a simulation (no I/O except loading a rider torque script) and VirtualRig.
+bikesim_add_library(bikesim_sim
+  SOURCES
+    src/config_validation.cpp
+    src/drive_velocity_loop.cpp
+    src/encoders.cpp
+    src/gaussian_noise.cpp
+    src/physical_rig.cpp
+    src/riders.cpp
+    src/rollers.cpp
+    src/steering_assembly.cpp
+    src/torque_script.cpp
+    src/torque_sensor.cpp
+    src/virtual_rig.cpp
+  DEPS bikesim_hal bikesim_core Eigen3::Eigen)

@@ -1,0 +1,50 @@
+#pragma once
+// The servo drive in velocity mode: first-order low-pass on the velocity command, PI on the velocity error (feedback:
+// motor-side rate), torque limit with anti-windup (conditional integration: the integrator holds while the output is
+// saturated in the direction of the error; it is also clamped to the torque limit).
+// Modes: disabled (zero torque, the shaft is free), enabled, quick stop (command 0 without filter and with the full
+// torque limit until |rate| < threshold or the timeout, then disabled), as a CiA 402 drive does on a quick stop.
+// Gains and their derivation from the rig facts: DriveConfig (virtual_rig_config.hpp).
+#include "bikesim/sim/virtual_rig_config.hpp"
+
+namespace bikesim::sim {
+
+class DriveVelocityLoop {
+ public:
+  enum class Mode : std::uint8_t { kDisabled, kEnabled, kQuickStop };
+
+  explicit DriveVelocityLoop(const DriveConfig& cfg);
+
+  // Enables from any mode; the command filter starts at `current_rate_radps` (bumpless), the integrator at 0.
+  void enable(double current_rate_radps);
+  void disable();     // immediately: zero torque
+  void quick_stop();  // brake to zero, then disable (no effect when disabled)
+
+  // Velocity reference [rad/s], clamped to +-max_velocity_radps; used while enabled.
+  void set_command(double rate_radps);
+
+  // One sub-step: torque for the measured motor-side rate; advances filter, integrator and quick-stop timer by h_s.
+  double update(double measured_rate_radps, double h_s);
+
+  [[nodiscard]] Mode mode() const { return mode_; }
+  [[nodiscard]] bool enabled() const { return mode_ == Mode::kEnabled; }
+  [[nodiscard]] double torque_Nm() const { return torque_; }
+  [[nodiscard]] double command_radps() const { return command_; }
+  [[nodiscard]] double filtered_command_radps() const { return filtered_; }
+  [[nodiscard]] bool saturated() const { return saturated_; }
+  [[nodiscard]] const DriveConfig& config() const { return cfg_; }
+
+ private:
+  DriveConfig cfg_;
+  Mode mode_ = Mode::kDisabled;
+  double command_ = 0.0;
+  double filtered_ = 0.0;
+  double integral_Nm_ = 0.0;
+  double torque_ = 0.0;
+  bool saturated_ = false;
+  double quick_stop_elapsed_s_ = 0.0;
+  double alpha_h_ = -1.0;  // h for which alpha_ was computed
+  double alpha_ = 1.0;
+};
+
+}  // namespace bikesim::sim
