@@ -1,0 +1,150 @@
+#pragma once
+// CanRig: the Rig backend on CAN (DESIGN section 6). The daemon is NMT master, SYNC producer and heartbeat
+// producer; the drive (CiA 402) and the sensor node answer each SYNC with their TPDOs.
+// Cycle k: read() drains the frames answered to SYNC k-1; command() scales the rate; end_cycle() sends RPDO1
+// (controlword, target velocity) then SYNC (+ the heartbeat when due). read/command/end_cycle/disable/fault
+// never allocate, block or throw.
+#include <array>
+#include <cstdint>
+
+#include "bikesim/can/bus_load.hpp"
+#include "bikesim/can/can_bus.hpp"
+#include "bikesim/can/can_rig_config.hpp"
+#include "bikesim/can/cia402.hpp"
+#include "bikesim/can/clock.hpp"
+#include "bikesim/can/emcy.hpp"
+#include "bikesim/can/nmt.hpp"
+#include "bikesim/can/pdo.hpp"
+#include "bikesim/can/sdo_blocking.hpp"
+#include "bikesim/can/sdo_client.hpp"
+#include "bikesim/hal/rig.hpp"
+
+namespace bikesim::can {
+
+// Rear-wheel speed from the count: end-fit slope over a fixed window (a fixed-window simplification of the
+// firmware's FOAW, rig-facts.md). Allocation-free.
+class WheelSpeedEstimator {
+ public:
+  static constexpr std::uint32_t kMaxWindow = 1024;
+  explicit WheelSpeedEstimator(std::uint32_t window = 32) : window_(window < 1 ? 1 : (window > kMaxWindow ? kMaxWindow : window)) {}
+  void reset() { n_ = 0; }
+  // One sample per cycle (t in ns). Returns the wheel rate in counts/s (0 until two samples).
+  double add(std::int64_t count, std::uint64_t t_ns);
+  [[nodiscard]] double rate_counts_per_s() const { return rate_; }
+
+ private:
+  std::uint32_t window_;
+  std::array<std::int64_t, kMaxWindow + 1> counts_{};
+  std::array<std::uint64_t, kMaxWindow + 1> times_{};
+  std::uint32_t head_ = 0, n_ = 0;
+  double rate_ = 0.0;
+};
+
+// Counters of what the master saw (for status/diagnostics; monotonic).
+struct CanRigCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t frames_received = 0;
+  std::uint64_t unexpected_frames = 0;   // ids not in use
+  std::uint64_t bad_dlc_frames = 0;      // known id, wrong length or RTR: counted, never used
+  std::uint64_t drive_tpdo1 = 0, drive_tpdo2 = 0, sensor_tpdo1 = 0;
+  std::uint64_t stale_cycles = 0;        // cycles with at least one value missing
+  std::uint64_t emcy_received = 0;
+  std::uint64_t tx_failures = 0;
+  std::uint64_t boot_ups_seen = 0;       // boot-up messages while running (a node rebooted)
+};
+
+class CanRig final : public hal::Rig, private FrameListener {
+ public:
+  // `bus` and `clock` must outlive the rig. The config is validated in start().
+  CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config);
+  ~CanRig() override;
+
+  bool start() override;
+  bool enable() override;
+  void disable() override;
+  void fault() override;
+  hal::RigMeasurement read() override;
+  void command(double steer_rate_radps) override;
+  void end_cycle(std::uint64_t period_ns) override;
+  [[nodiscard]] hal::RigStatus status() const override { return status_; }
+  [[nodiscard]] const char* error() const override { return error_; }
+
+  // Not RT: after disable()/fault(), keeps cycling (RPDO + SYNC) until the drive reports a disabled state or
+  // disable_timeout_ms passes; for exit paths that will not call end_cycle() again. NMT stays operational.
+  bool disable_blocking();
+
+  // Worst-case bus load of one cycle of the frames in use (RPDO1, SYNC, 3 TPDOs, heartbeats' share) at the
+  // configured bitrate and `period_s`.
+  [[nodiscard]] BusLoad bus_load(double period_s = 0.001) const;
+
+  // Diagnostics.
+  [[nodiscard]] const CanRigCounters& counters() const { return counters_; }
+  [[nodiscard]] std::uint16_t statusword() const { return statusword_; }
+  [[nodiscard]] Cia402State drive_state() const { return decode_statusword(statusword_); }
+  [[nodiscard]] std::uint16_t controlword() const { return controlword_; }
+  [[nodiscard]] std::int32_t target_velocity_units() const { return target_units_; }
+  [[nodiscard]] Cia402Mode drive_mode() const { return mode_; }
+  [[nodiscard]] const EmcyMessage& last_emcy() const { return last_emcy_; }
+  [[nodiscard]] const CanRigConfig& config() const { return cfg_; }
+  // Conversions (exposed for tests and tools).
+  [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
+  [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
+  [[nodiscard]] double rad_from_position_counts(std::int64_t counts) const;
+  [[nodiscard]] double torque_Nm_from_units(std::int64_t units) const;
+  [[nodiscard]] double steer_torque_Nm_from_counts(std::int64_t counts) const;
+
+  static PdoMapping drive_rpdo1_mapping();
+  static PdoMapping drive_tpdo1_mapping();
+  static PdoMapping drive_tpdo2_mapping();
+  PdoMapping sensor_tpdo1_mapping() const;
+
+ private:
+  void on_frame(const CanFrame& f, std::uint64_t now_ns) override;  // FrameListener (also used by read())
+  void drain(std::uint64_t now_ns);
+  void enter_fault(const char* what);  // RT-safe: formats into error_
+  void send_cycle_frames(std::uint64_t now_ns);
+  bool run_cycle_blocking();           // one boot-time cycle: drain, send RPDO + SYNC, sleep one period
+  bool fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+  bool sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size);
+  bool sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing);
+  bool configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m);
+  bool wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns);
+  void set_disabling();
+
+  CanBus& bus_;
+  Clock& clock_;
+  CanRigConfig cfg_;
+  SdoClient drive_sdo_;
+  SdoClient sensor_sdo_;
+  HeartbeatProducer hb_producer_;
+  HeartbeatConsumer drive_hb_;
+  HeartbeatConsumer sensor_hb_;
+  PdoMapping rpdo1_, dtpdo1_, dtpdo2_, stpdo1_;
+  WheelSpeedEstimator speed_;
+
+  hal::RigStatus status_ = hal::RigStatus::kDisabled;
+  char error_[256] = "";
+  Cia402Mode mode_ = Cia402Mode::kCyclicSyncVelocity;
+  bool started_ = false;      // start() succeeded: NMT operational, cyclic frames allowed
+  bool running_ = false;      // cyclic fault monitoring active (after start)
+  bool disabling_ = false;    // quick stop then disable voltage in progress
+  std::uint64_t disable_since_ns_ = 0;
+
+  std::uint16_t statusword_ = 0;
+  std::uint16_t controlword_ = cw::kDisableVoltage;
+  std::int32_t target_units_ = 0;
+  std::int64_t position_counts_ = 0, velocity_units_ = 0, torque_units_ = 0;
+  std::int64_t torque_counts_ = 0, wheel_counts_ = 0;
+  bool fresh_d1_ = false, fresh_d2_ = false, fresh_s1_ = false;
+  bool seen_d1_ = false, seen_s1_ = false;
+  std::uint32_t stale_run_ = 0;
+  std::uint32_t pending_health_ = 0;  // latched between read()s (tx overflow, EMCY, bus error)
+  std::uint32_t fault_code_ = 0;
+  EmcyMessage last_emcy_{};
+  BusErrorCounters last_bus_errors_{};
+  std::uint64_t last_sample_ns_ = 0;
+  hal::RigMeasurement last_{};
+  CanRigCounters counters_{};
+};
+
+}  // namespace bikesim::can

@@ -1,0 +1,101 @@
+#pragma once
+// CiA 402 (IEC 61800-7-201) power drive state machine: statusword decoding, controlword commands, and the
+// device-side state machine (used by the emulator, and as the executable spec of the master's expectations).
+#include <cstdint>
+
+namespace bikesim::can {
+
+// Objects of the drive profile used here.
+namespace od402 {
+inline constexpr std::uint16_t kControlword = 0x6040;
+inline constexpr std::uint16_t kStatusword = 0x6041;
+inline constexpr std::uint16_t kQuickStopOptionCode = 0x605A;
+inline constexpr std::uint16_t kModesOfOperation = 0x6060;
+inline constexpr std::uint16_t kModesOfOperationDisplay = 0x6061;
+inline constexpr std::uint16_t kPositionActual = 0x6064;
+inline constexpr std::uint16_t kVelocityActual = 0x606C;
+inline constexpr std::uint16_t kTorqueActual = 0x6077;
+inline constexpr std::uint16_t kTargetVelocity = 0x60FF;
+inline constexpr std::uint16_t kSupportedDriveModes = 0x6502;
+}  // namespace od402
+
+enum class Cia402Mode : std::int8_t { kProfileVelocity = 3, kCyclicSyncVelocity = 9 };
+// 0x6502 bits: bit 2 = pv, bit 8 = csv.
+inline constexpr std::uint32_t kSupportsPv = 1u << 2;
+inline constexpr std::uint32_t kSupportsCsv = 1u << 8;
+
+enum class Cia402State : std::uint8_t {
+  kNotReadyToSwitchOn,
+  kSwitchOnDisabled,
+  kReadyToSwitchOn,
+  kSwitchedOn,
+  kOperationEnabled,
+  kQuickStopActive,
+  kFaultReactionActive,
+  kFault,
+};
+
+Cia402State decode_statusword(std::uint16_t sw);
+const char* cia402_state_name(Cia402State s);
+// "0x0237 = Operation enabled" into buf.
+const char* describe_statusword(std::uint16_t sw, char* buf, unsigned size);
+
+// Controlword commands (CiA 402 table 7.3; bit 7 = fault reset, acted on its rising edge).
+namespace cw {
+inline constexpr std::uint16_t kDisableVoltage = 0x0000;
+inline constexpr std::uint16_t kQuickStop = 0x0002;
+inline constexpr std::uint16_t kShutdown = 0x0006;
+inline constexpr std::uint16_t kSwitchOn = 0x0007;
+inline constexpr std::uint16_t kDisableOperation = 0x0007;
+inline constexpr std::uint16_t kEnableOperation = 0x000F;
+inline constexpr std::uint16_t kFaultReset = 0x0080;
+}  // namespace cw
+
+// Statusword bits.
+namespace sw {
+inline constexpr std::uint16_t kReadyToSwitchOn = 1u << 0;
+inline constexpr std::uint16_t kSwitchedOn = 1u << 1;
+inline constexpr std::uint16_t kOperationEnabled = 1u << 2;
+inline constexpr std::uint16_t kFault = 1u << 3;
+inline constexpr std::uint16_t kVoltageEnabled = 1u << 4;
+inline constexpr std::uint16_t kQuickStop = 1u << 5;  // 0 = quick stop active
+inline constexpr std::uint16_t kSwitchOnDisabled = 1u << 6;
+inline constexpr std::uint16_t kWarning = 1u << 7;
+inline constexpr std::uint16_t kRemote = 1u << 9;
+inline constexpr std::uint16_t kTargetReached = 1u << 10;
+}  // namespace sw
+
+// The controlword that moves the drive one step towards "Operation enabled" from `s`
+// (fault: fault reset; the caller makes the 0 -> 0x80 edge).
+std::uint16_t controlword_towards_enabled(Cia402State s);
+
+// Device side: applies a controlword to the state (CiA 402 figure 7.2 transitions 2-16), the fault entry and the
+// completion of fault reaction / quick stop. `stopped` says whether the motor has come to rest.
+class Cia402Device {
+ public:
+  Cia402Device() { reset(); }
+  void reset() {  // power-on: transitions 0 and 1
+    state_ = Cia402State::kSwitchOnDisabled;
+    last_cw_ = 0;
+  }
+  void apply_controlword(std::uint16_t cw);
+  void set_fault() {
+    if (state_ != Cia402State::kFault) state_ = Cia402State::kFaultReactionActive;
+  }
+  // Completes fault reaction (-> Fault) and quick stop (-> Switch on disabled) once the motor is at rest.
+  void update(bool motor_stopped);
+  [[nodiscard]] Cia402State state() const { return state_; }
+  [[nodiscard]] std::uint16_t statusword() const;
+  // Power to the motor and the velocity command followed.
+  [[nodiscard]] bool operation_enabled() const { return state_ == Cia402State::kOperationEnabled; }
+  // The motor is being braked to rest (quick stop, fault reaction).
+  [[nodiscard]] bool braking() const {
+    return state_ == Cia402State::kQuickStopActive || state_ == Cia402State::kFaultReactionActive;
+  }
+
+ private:
+  Cia402State state_ = Cia402State::kSwitchOnDisabled;
+  std::uint16_t last_cw_ = 0;
+};
+
+}  // namespace bikesim::can

@@ -1,0 +1,133 @@
+// bikesim-rig: the CAN rig emulator. Emulates the CiA 402 drive node and the sensor node of DESIGN section 6 on a
+// SocketCAN interface, with the physical rig of hal/sim behind them, until SIGINT/SIGTERM (or --duration-s).
+//   bikesim-rig --can vcan0 [--config FILE] [--rider hands-off|balance|torque-script FILE]
+//               [--fault-script FILE] [--fault "AT_MS ACTION ARGS"]... [--pv-only] [--duration-s S]
+#include <poll.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "bikesim/can/clock.hpp"
+#include "bikesim/can/socketcan_bus.hpp"
+#include "bikesim/rig/can_config_file.hpp"
+#include "bikesim/rig/rig_emulator.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+bikesim::can::MonotonicClock g_clock;
+std::uint64_t g_t0 = 0;
+
+void log_line(const std::string& s) {
+  std::fprintf(stderr, "[bikesim-rig %10.3f ms] %s\n", double(g_clock.now_ns() - g_t0) / 1e6, s.c_str());
+  std::fflush(stderr);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace bikesim;
+  CLI::App app{"bikesim-rig: CAN rig emulator (CiA 402 drive + sensor node with the hal/sim plant)"};
+  std::string iface, config_path, fault_script;
+  std::vector<std::string> rider_args{"hands-off"}, faults;
+  bool pv_only = false;
+  double duration_s = 0.0, speed_mps = 5.0;
+  app.add_option("--can", iface, "SocketCAN interface (vcan0, can0)")->required();
+  app.add_option("--config", config_path, "TOML file; its [rig.can] table gives node ids, scale factors, period");
+  app.add_option("--rider", rider_args, "hands-off | balance | torque-script FILE")->expected(1, 2);
+  app.add_option("--fault-script", fault_script, "fault injection script (see fault_script.hpp)");
+  app.add_option("--fault", faults, "one fault line \"AT_MS ACTION [ARGS]\" (repeatable)");
+  app.add_flag("--pv-only", pv_only, "the drive supports profile velocity only (0x6502 without CSV)");
+  app.add_option("--duration-s", duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
+  app.add_option("--speed-mps", speed_mps, "roller speed (constant)");
+  CLI11_PARSE(app, argc, argv);
+  g_t0 = g_clock.now_ns();
+
+  rig::RigEmulatorConfig cfg;
+  if (!config_path.empty()) {
+    std::string err;
+    auto c = rig::load_can_rig_config(config_path, err);
+    if (!c) {
+      std::fprintf(stderr, "bikesim-rig: %s\n", err.c_str());
+      return 2;
+    }
+    cfg.can = *c;
+  }
+  cfg.supports_csv = !pv_only;
+  cfg.plant.speed_profile.constant_mps = speed_mps;
+  cfg.plant.steer_encoder.counts_per_rev = static_cast<std::int64_t>(cfg.can.steer_encoder_counts_per_rev);
+  cfg.plant.rear_wheel.counts_per_rev = static_cast<std::int64_t>(cfg.can.rear_wheel_counts_per_rev);
+  cfg.plant.rear_wheel.wheel_radius_m = cfg.can.rear_wheel_radius_m;
+
+  const std::string& kind = rider_args[0];
+  if (kind == "hands-off") {
+    cfg.plant.rider.kind = sim::RiderConfig::Kind::kHandsOff;
+  } else if (kind == "balance") {
+    // Over CAN the emulator does not see the virtual bicycle: the balance rider only damps the handlebar.
+    cfg.plant.rider.kind = sim::RiderConfig::Kind::kBalance;
+    log_line("note: rider 'balance' sees no virtual roll over CAN; it acts as handlebar damping only");
+  } else if (kind == "torque-script" && rider_args.size() == 2) {
+    cfg.plant.rider.kind = sim::RiderConfig::Kind::kTorqueScript;
+    cfg.plant.rider.torque_script_path = rider_args[1];
+  } else {
+    std::fprintf(stderr, "bikesim-rig: --rider %s: allowed hands-off | balance | torque-script FILE\n", kind.c_str());
+    return 2;
+  }
+  std::string err;
+  auto rider = sim::make_rider(cfg.plant.rider, err);
+  if (!rider) {
+    std::fprintf(stderr, "bikesim-rig: rider: %s\n", err.c_str());
+    return 2;
+  }
+  std::vector<rig::FaultEvent> events;
+  if (!fault_script.empty()) {
+    std::ifstream in(fault_script);
+    if (!in) {
+      std::fprintf(stderr, "bikesim-rig: %s: cannot open the fault script\n", fault_script.c_str());
+      return 2;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    auto ev = rig::parse_fault_script(ss.str(), fault_script, err);
+    if (!ev) {
+      std::fprintf(stderr, "bikesim-rig: %s\n", err.c_str());
+      return 2;
+    }
+    events = *ev;
+  }
+  for (const auto& line : faults) {
+    auto ev = rig::parse_fault_line(line, err);
+    if (!ev) {
+      std::fprintf(stderr, "bikesim-rig: --fault: %s\n", err.c_str());
+      return 2;
+    }
+    events.push_back(*ev);
+  }
+
+  can::SocketCanBus bus;
+  if (!bus.open(iface)) {
+    std::fprintf(stderr, "bikesim-rig: %s\n", bus.error().c_str());
+    return 3;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  rig::RigEmulator emu(bus, cfg, std::move(rider), log_line);
+  emu.add_faults(events);
+  log_line("emulating drive node " + std::to_string(cfg.can.drive_node_id) + " and sensor node " +
+           std::to_string(cfg.can.sensor_node_id) + " on " + iface);
+  emu.power_on(g_clock.now_ns());
+  const std::uint64_t end_ns = duration_s > 0 ? g_t0 + static_cast<std::uint64_t>(duration_s * 1e9) : 0;
+  while (!g_stop && (end_ns == 0 || g_clock.now_ns() < end_ns)) {
+    pollfd p{bus.fd(), POLLIN, 0};
+    ::poll(&p, 1, 1);  // wake on a frame, else every 1 ms for the timers
+    emu.poll(g_clock.now_ns());
+  }
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "exit: %llu SYNCs answered, drive %s, motor %s, rate %.4f rad/s",
+                static_cast<unsigned long long>(emu.syncs()), can::cia402_state_name(emu.drive_state()),
+                emu.motor_powered() ? "powered" : "unpowered", emu.motor_rate_radps());
+  log_line(buf);
+  return 0;
+}

@@ -1,0 +1,165 @@
+// bikesim-can-master: a small CANopen master for tests and benchmarks: CanRig in a plain 1 kHz loop (no daemon).
+// Boots and enables the drive, then per cycle read() -> command -> end_cycle(), with a constant/sine command or
+// the core's SimulatorStep in the loop (--closed-loop). Prints key=value lines that tests check:
+//   START ok | START failed error=...      ENABLE ok | ENABLE failed error=...
+//   FAULT cycle=K error=...                DISABLED cycle=J statusword=0x.... state=... controlword=0x.... target=N
+//   END status=... cycles=... ...
+// Exit status: 0 when the run matched the expectation (--expect-fault / --expect-start-failure, else no fault),
+// 1 otherwise, 2 bad arguments/config, 3 the interface could not be opened.
+#include <ctime>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+
+#include "bikesim/can/can_rig.hpp"
+#include "bikesim/can/clock.hpp"
+#include "bikesim/can/socketcan_bus.hpp"
+#include "bikesim/core/bicycle_parameters.hpp"
+#include "bikesim/core/simulator_step.hpp"
+#include "bikesim/rig/can_config_file.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+void sleep_until(std::uint64_t t_ns) {
+  timespec ts{static_cast<time_t>(t_ns / 1'000'000'000ull), static_cast<long>(t_ns % 1'000'000'000ull)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+bool powered(bikesim::can::Cia402State s) {
+  using S = bikesim::can::Cia402State;
+  return s == S::kOperationEnabled || s == S::kQuickStopActive || s == S::kFaultReactionActive;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace bikesim;
+  CLI::App app{"bikesim-can-master: CanRig in a plain loop (tests, benchmarks)"};
+  std::string iface = "vcan0", config_path, csv_path;
+  long cycles = 1000;
+  double rate = 0.0, sine_amp = 0.0, sine_hz = 1.0, speed = 5.0, roll0_deg = 0.0;
+  bool closed_loop = false, expect_fault = false, expect_start_failure = false, no_enable = false;
+  app.add_option("--can", iface, "SocketCAN interface");
+  app.add_option("--config", config_path, "TOML file with a [rig.can] table");
+  app.add_option("--cycles", cycles, "cycles to run after enable (1 ms each)");
+  app.add_option("--rate-radps", rate, "constant steer-rate command");
+  app.add_option("--sine-amplitude-radps", sine_amp, "sine steer-rate command amplitude");
+  app.add_option("--sine-hz", sine_hz, "sine frequency");
+  app.add_flag("--closed-loop", closed_loop, "run core::SimulatorStep (benchmark bicycle) in the loop");
+  app.add_option("--speed-mps", speed, "closed loop: fixed forward speed");
+  app.add_option("--roll0-deg", roll0_deg, "closed loop: initial roll angle");
+  app.add_option("--csv", csv_path, "write t_s,steer_rad,steer_rate_radps,torque_Nm,command_radps,roll_rad,health");
+  app.add_flag("--expect-fault", expect_fault, "success = a fault is detected and the drive ends disabled");
+  app.add_flag("--expect-start-failure", expect_start_failure, "success = start() fails with an error");
+  app.add_flag("--no-enable", no_enable, "start only, never enable");
+  CLI11_PARSE(app, argc, argv);
+
+  can::CanRigConfig cfg;
+  if (!config_path.empty()) {
+    std::string err;
+    auto c = rig::load_can_rig_config(config_path, err);
+    if (!c) {
+      std::fprintf(stderr, "bikesim-can-master: %s\n", err.c_str());
+      return 2;
+    }
+    cfg = *c;
+  }
+  cfg.interface = iface;
+  can::SocketCanBus bus;
+  if (!bus.open(iface)) {
+    std::fprintf(stderr, "bikesim-can-master: %s\n", bus.error().c_str());
+    return 3;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  can::MonotonicClock clock;
+  can::CanRig rig(bus, clock, cfg);
+  if (!rig.start()) {
+    std::printf("START failed error=%s\n", rig.error());
+    return expect_start_failure ? 0 : 1;
+  }
+  std::printf("START ok mode=%d\n", static_cast<int>(rig.drive_mode()));
+  const can::BusLoad load = rig.bus_load(cfg.cycle_period_us * 1e-6);
+  std::printf("BUSLOAD frames_per_cycle=%.3f bits_per_cycle=%.1f load_percent=%.2f bitrate_bps=%u\n",
+              load.frames_per_cycle, load.bits_per_cycle, 100.0 * load.load_fraction, cfg.bitrate_bps);
+  if (expect_start_failure) {
+    rig.disable_blocking();
+    return 1;
+  }
+  if (!no_enable) {
+    if (!rig.enable()) {
+      std::printf("ENABLE failed error=%s\n", rig.error());
+      rig.disable_blocking();
+      return 1;
+    }
+    std::printf("ENABLE ok\n");
+  }
+  core::SimulatorConfig scfg;
+  scfg.dt_s = cfg.cycle_period_us * 1e-6;
+  core::SimulatorStep step(core::BicycleParameters::benchmark(), scfg);
+  core::Vector5 x0 = core::Vector5::Zero();
+  x0[core::kRoll] = roll0_deg * M_PI / 180.0;
+  step.reset(x0, speed);
+  std::ofstream csv;
+  if (!csv_path.empty()) {
+    csv.open(csv_path);
+    csv << "t_s,steer_rad,steer_rate_radps,motor_torque_Nm,steer_torque_Nm,command_radps,roll_rad,health\n";
+  }
+  const std::uint64_t period = std::uint64_t{cfg.cycle_period_us} * 1000;
+  std::uint64_t next = clock.now_ns() + period;
+  long fault_cycle = -1, disabled_cycle = -1;
+  long k = 0;
+  const long max_cycles = cycles + 2000;  // room to see the disable after a late fault
+  for (; k < max_cycles && !g_stop; ++k) {
+    sleep_until(next);
+    next += period;
+    const hal::RigMeasurement m = rig.read();
+    double cmd = rate + sine_amp * std::sin(2 * M_PI * sine_hz * static_cast<double>(k) * scfg.dt_s);
+    double roll = 0.0;
+    if (closed_loop) {
+      core::StepInput in;
+      in.sensor_torque_Nm = m.steer_torque_Nm;
+      in.steer_angle_rad = m.steer_angle_rad;
+      in.speed_mps = speed;
+      const core::StepOutput& out = step.step(in);
+      cmd = out.steer_rate_command_radps;
+      roll = out.x[core::kRoll];
+    }
+    rig.command(cmd);
+    rig.end_cycle(period);
+    if (csv.is_open()) {
+      csv << static_cast<double>(k) * scfg.dt_s << ',' << m.steer_angle_rad << ',' << m.steer_rate_radps << ','
+          << m.motor_torque_Nm << ',' << m.steer_torque_Nm << ',' << cmd << ',' << roll << ',' << m.health << '\n';
+    }
+    if (fault_cycle < 0 && rig.status() == hal::RigStatus::kFault) {
+      fault_cycle = k;
+      std::printf("FAULT cycle=%ld health=0x%X error=%s\n", k, m.health, rig.error());
+    }
+    if (fault_cycle >= 0 && disabled_cycle < 0 && rig.controlword() == can::cw::kDisableVoltage &&
+        rig.target_velocity_units() == 0 && !powered(rig.drive_state())) {
+      disabled_cycle = k;
+      std::printf("DISABLED cycle=%ld after_fault_ms=%.1f statusword=0x%04X state=%s controlword=0x%04X target=%d\n",
+                  k, static_cast<double>(k - fault_cycle) * scfg.dt_s * 1e3, rig.statusword(),
+                  can::cia402_state_name(rig.drive_state()), rig.controlword(), rig.target_velocity_units());
+    }
+    if (k >= cycles && (fault_cycle < 0 || disabled_cycle >= 0)) break;
+  }
+  const bool faulted = fault_cycle >= 0;
+  if (!faulted) rig.disable_blocking();
+  const auto& c = rig.counters();
+  std::printf("END status=%s cycles=%ld drive_state=%s stale_cycles=%llu bad_dlc=%llu unexpected=%llu emcy=%llu "
+              "tx_failures=%llu tpdo1=%llu sensor_tpdo=%llu\n",
+              rig.status() == hal::RigStatus::kFault ? "FAULT"
+              : rig.status() == hal::RigStatus::kEnabled ? "ENABLED" : "DISABLED",
+              k, can::cia402_state_name(rig.drive_state()), static_cast<unsigned long long>(c.stale_cycles),
+              static_cast<unsigned long long>(c.bad_dlc_frames), static_cast<unsigned long long>(c.unexpected_frames),
+              static_cast<unsigned long long>(c.emcy_received), static_cast<unsigned long long>(c.tx_failures),
+              static_cast<unsigned long long>(c.drive_tpdo1), static_cast<unsigned long long>(c.sensor_tpdo1));
+  if (expect_fault) return (faulted && disabled_cycle >= 0) ? 0 : 1;
+  return faulted ? 1 : 0;
+}
