@@ -30,6 +30,13 @@ void SimulatorStep::reset(const Vector5& x0, double v0_mps) {
   out_ = StepOutput{x0, Vector2::Zero(), v0_mps, 0.0, false, RearContact{}};
 }
 
+void SimulatorStep::reset_state(const Vector5& x0, double v0_mps) {
+  kf_.set_state(x0);
+  ensure_discretized(v0_mps);
+  A_prev_ = ss_.A(v0_mps);
+  out_ = StepOutput{x0, Vector2::Zero(), v0_mps, 0.0, false, RearContact{}};
+}
+
 const StepOutput& SimulatorStep::step(const StepInput& in) {
   // Algorithm 1, lines 1-2: v^- and x^- are the previous cycle's v^+ and x^+.
   const Vector5 x_prior = kf_.x();

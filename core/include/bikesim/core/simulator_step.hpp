@@ -49,6 +49,9 @@ class SimulatorStep {
   // Sets x^+ = x0, v^+ = v0, P = I, primes the covariance, and zeroes the rear contact and command.
   void reset(const Vector5& x0, double v0_mps);
 
+  // Sets x^+ = x0 and v^+ = v0 but keeps the (primed) covariance: RT-safe, no priming loop.
+  void reset_state(const Vector5& x0, double v0_mps);
+
   const StepOutput& step(const StepInput& in);
 
   [[nodiscard]] const StepOutput& last() const { return out_; }

@@ -1,0 +1,87 @@
+#pragma once
+// The daemon's typed configuration (TOML, toml++). Every key carries its unit in its name, has a default and an
+// allowed range; unknown keys are errors. Documented key by key in docs/configuration.md.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bikesim/config/table_reader.hpp"
+#include "bikesim/core/bicycle_parameters.hpp"
+#include "bikesim/core/simulator_step.hpp"
+#include "bikesim/sim/virtual_rig_config.hpp"
+
+namespace bikesim::config {
+
+struct LoopConfig {
+  double rate_hz = 1000.0;           // [100, 10000]; the paper's loop runs at 1 kHz
+  bool require_rt = true;            // refuse to run without SCHED_FIFO + mlockall (false: warn once, best effort)
+  int priority = 80;                 // SCHED_FIFO priority [1, 99]
+  int cpu = -1;                      // CPU to pin the RT thread to; -1 = no affinity
+  int prefault_stack_kib = 256;      // stack pre-faulted before the loop [16, 8192]
+  int prefault_heap_mib = 8;         // heap pre-faulted and kept (M_TRIM_THRESHOLD) [0, 1024]
+  int max_consecutive_overruns = 20; // FAULT after this many consecutive overrun cycles [1, 100000]
+};
+
+struct RunConfig {
+  double speed_mps = 5.0;                  // virtual forward speed at start [0, speed_max_mps]
+  std::string speed_source = "fixed";      // "fixed" (the paper's runs) or "measured" (rear-wheel encoder)
+  std::array<double, 4> initial_state_deg{};  // x0 = [phi, delta, phidot, deltadot] in deg and deg/s
+  bool autostart = true;                   // READY -> RUNNING as soon as the rig is enabled
+};
+
+struct SafetyConfig {
+  double steer_angle_max_deg = 45.0;       // end-stop: |delta_pi| beyond -> FAULT [1, 90]
+  double fall_roll_deg = 45.0;             // |phi| beyond -> FALLEN (linear model meaningless there) [5, 89]
+  int stale_cycles_max = 10;               // consecutive cycles without fresh rig data -> FAULT [1, 1000]
+  double speed_max_mps = 10.0;             // largest speed set_speed accepts (0, 20]
+  double perturb_roll_max_Nm = 100.0;      // largest roll-torque pulse (0, 1000]
+  double perturb_steer_max_Nm = 10.0;      // largest steer-torque pulse (0, 50]
+  double perturb_duration_max_s = 2.0;     // longest pulse (0, 10]
+};
+
+struct IpcConfig {
+  std::string ring_path = "/dev/shm/bikesim-state";
+  int ring_slots = 16384;                  // power of two [1024, 1048576]; 16384 = 16 s at 1 kHz
+  std::string control_socket = "/run/bikesim/control.sock";
+};
+
+struct DdsConfig {
+  bool enabled = true;
+  int domain_id = 42;                      // [0, 232]; not 0 so tests never meet other DDS users
+  std::string profile_file = "dds-local.xml";  // relative paths are relative to the config file's folder
+  double pose_rate_hz = 120.0;             // [1, 1000]; the paper's visualization rate
+  double status_rate_hz = 10.0;            // [0.1, 100]
+};
+
+struct LogConfig {
+  std::string level = "info";              // trace, debug, info, warn, error
+};
+
+struct Config {
+  std::string source;                      // the file it was read from
+  core::BicycleParameters parameters = core::BicycleParameters::benchmark();
+  core::SimulatorConfig simulator{};
+  LoopConfig loop{};
+  RunConfig run{};
+  SafetyConfig safety{};
+  IpcConfig ipc{};
+  DdsConfig dds{};
+  LogConfig log{};
+  std::string rig_backend = "virtual";     // "virtual" (hal/sim in-process) or "can" (SocketCAN + CiA 402)
+  sim::VirtualRigConfig virtual_rig{};     // [rig.virtual]; also the plant of the CAN rig emulator
+  std::vector<std::string> effective;      // "key = value" lines, for --check-config
+};
+
+// Reads and validates a file; throws ConfigError naming the file, the key, the value and what is allowed.
+[[nodiscard]] Config load_config(const std::string& path);
+// Same for a TOML text (tests); `source` names it in errors.
+[[nodiscard]] Config parse_config(std::string_view toml_text, const std::string& source);
+
+// The [model.parameters] table: all 26 keys required (named as in Meijaard 2007, Table 1), each finite and physical.
+[[nodiscard]] core::BicycleParameters read_bicycle_parameters(TableReader& table);
+
+// Resolves `path` relative to the folder of the config file `source` (absolute paths pass through).
+[[nodiscard]] std::string resolve_relative(const std::string& source, const std::string& path);
+
+}  // namespace bikesim::config

@@ -1,0 +1,136 @@
+#include "bikesim/config/rig_sections.hpp"
+
+#include <fmt/format.h>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/sim/config_validation.hpp"
+
+namespace bikesim::config {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+void read_steering(TableReader t, sim::SteeringAssemblyConfig& s) {
+  using C = sim::SteeringAssemblyConfig::Coupling;
+  s.coupling = t.choice("coupling", "spring", {"spring", "rigid"}) == "rigid" ? C::kRigid : C::kSpring;
+  s.upper_inertia_kgm2 = t.number("upper_inertia_kgm2", s.upper_inertia_kgm2, 1e-6, 10.0);
+  s.motor_side_inertia_kgm2 = t.number("motor_side_inertia_kgm2", s.motor_side_inertia_kgm2, 1e-6, 10.0);
+  s.sensor_stiffness_Nm_per_rad = t.number("sensor_stiffness_Nm_per_rad", s.sensor_stiffness_Nm_per_rad, 10.0, 1e6);
+  s.sensor_damping_Nms_per_rad = t.number("sensor_damping_Nms_per_rad", s.sensor_damping_Nms_per_rad, 0.0, 1e3);
+  s.bearing_friction_Nms_per_rad = t.number("bearing_friction_Nms_per_rad", s.bearing_friction_Nms_per_rad, 0.0, 10.0);
+  s.end_stop_angle_rad = t.number("end_stop_angle_deg", s.end_stop_angle_rad / kDeg, 1.0, 180.0) * kDeg;
+  s.end_stop_stiffness_Nm_per_rad =
+      t.number("end_stop_stiffness_Nm_per_rad", s.end_stop_stiffness_Nm_per_rad, 0.0, 1e5);
+  s.end_stop_damping_Nms_per_rad = t.number("end_stop_damping_Nms_per_rad", s.end_stop_damping_Nms_per_rad, 0.0, 1e3);
+  t.finish();
+}
+
+void read_drive(TableReader t, sim::DriveConfig& d) {
+  d.command_lowpass_hz = t.number("command_lowpass_hz", d.command_lowpass_hz, 0.0, 1e4);
+  d.proportional_gain_Nm_per_radps =
+      t.number("proportional_gain_Nm_per_radps", d.proportional_gain_Nm_per_radps, 0.0, 1e4);
+  d.integral_gain_Nm_per_rad = t.number("integral_gain_Nm_per_rad", d.integral_gain_Nm_per_rad, 0.0, 1e6);
+  d.torque_limit_Nm = t.number("torque_limit_Nm", d.torque_limit_Nm, 0.01, 100.0);
+  d.max_velocity_radps = t.number("max_velocity_radps", d.max_velocity_radps, 0.01, 1000.0);
+  d.quick_stop_rate_threshold_radps =
+      t.number("quick_stop_rate_threshold_radps", d.quick_stop_rate_threshold_radps, 1e-6, 10.0);
+  d.quick_stop_timeout_s = t.number("quick_stop_timeout_s", d.quick_stop_timeout_s, 1e-3, 10.0);
+  t.finish();
+}
+
+void read_torque_sensor(TableReader t, sim::TorqueSensorConfig& s) {
+  s.full_scale_Nm = t.number("full_scale_Nm", s.full_scale_Nm, 0.01, 1000.0);
+  s.adc_bits = static_cast<int>(t.integer("adc_bits", s.adc_bits, 8, 24));
+  s.adc_zero_counts = static_cast<int>(t.integer("adc_zero_counts", s.adc_zero_counts, 0, (1 << 24) - 1));
+  s.adc_rate_hz = t.number("adc_rate_hz", s.adc_rate_hz, 100.0, 1e6);
+  s.average_samples = static_cast<int>(t.integer("average_samples", s.average_samples, 1, 16));
+  s.torque_noise_std_Nm = t.number("torque_noise_std_Nm", s.torque_noise_std_Nm, 0.0, 10.0);
+  s.torque_offset_Nm = t.number("torque_offset_Nm", s.torque_offset_Nm, -43.0, 43.0);
+  t.finish();
+}
+
+void read_encoders(TableReader steer, TableReader wheel, sim::VirtualRigConfig& c) {
+  using L = sim::SteerEncoderConfig::Location;
+  c.steer_encoder.counts_per_rev = steer.integer("counts_per_rev", c.steer_encoder.counts_per_rev, 16, 1'000'000'000);
+  c.steer_encoder.location =
+      steer.choice("location", "motor_side", {"motor_side", "upper_assembly"}) == "upper_assembly" ? L::kUpperAssembly
+                                                                                                  : L::kMotorSide;
+  steer.finish();
+  using E = sim::RearWheelEncoderConfig::Estimator;
+  auto& w = c.rear_wheel;
+  w.counts_per_rev = wheel.integer("counts_per_rev", w.counts_per_rev, 1, 1'000'000'000);
+  w.wheel_radius_m = wheel.number("wheel_radius_m", w.wheel_radius_m, 0.01, 2.0);
+  w.estimator = wheel.choice("estimator", "foaw", {"foaw", "difference"}) == "difference" ? E::kDifference : E::kFoaw;
+  w.foaw_window_samples = static_cast<int>(wheel.integer("foaw_window_samples", w.foaw_window_samples, 2, 64));
+  w.foaw_error_counts = wheel.number("foaw_error_counts", w.foaw_error_counts, 1e-3, 1000.0);
+  wheel.finish();
+}
+
+void read_speed_profile(TableReader t, sim::SpeedProfileConfig& s) {
+  using K = sim::SpeedProfileConfig::Kind;
+  const std::string kind = t.choice("kind", "constant", {"constant", "ramp", "table"});
+  s.kind = kind == "ramp" ? K::kRamp : kind == "table" ? K::kTable : K::kConstant;
+  s.constant_mps = t.number("constant_mps", s.constant_mps, -20.0, 20.0);
+  s.ramp_v0_mps = t.number("ramp_v0_mps", s.ramp_v0_mps, -20.0, 20.0);
+  s.ramp_v1_mps = t.number("ramp_v1_mps", s.ramp_v1_mps, -20.0, 20.0);
+  s.ramp_start_s = t.number("ramp_start_s", s.ramp_start_s, 0.0, 1e6);
+  s.ramp_duration_s = t.number("ramp_duration_s", s.ramp_duration_s, 0.0, 1e6);
+  // kind = "table": table_t_s and table_v_mps, two arrays of equal length (1..64 points), t strictly increasing.
+  if (s.kind == K::kTable || t.has("table_t_s") || t.has("table_v_mps")) {
+    const auto ts = t.number_list("table_t_s", 1, sim::kMaxSpeedTablePoints, 0.0, 1e6);
+    const auto vs = t.number_list("table_v_mps", ts.size(), ts.size(), -20.0, 20.0);
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      if (i > 0 && !(ts[i] > ts[i - 1]))
+        t.fail("table_t_s", fmt::format("{} after {}", ts[i], ts[i - 1]), "times must be strictly increasing");
+      s.table[i] = {ts[i], vs[i]};
+    }
+    s.table_size = ts.size();
+  }
+  t.finish();
+}
+
+}  // namespace
+
+void read_rig_sections(TableReader& rig, Config& c) {
+  auto& v = c.virtual_rig;
+  TableReader vr = rig.sub("virtual");
+  v.seed = static_cast<std::uint64_t>(vr.integer("seed", static_cast<std::int64_t>(v.seed), 0, INT64_MAX));
+  v.sub_step_rate_hz = vr.number("sub_step_rate_hz", v.sub_step_rate_hz, 10000.0, 1e6);
+  read_steering(vr.sub("steering"), v.steering);
+  read_drive(vr.sub("drive"), v.drive);
+  read_torque_sensor(vr.sub("torque_sensor"), v.torque_sensor);
+  read_encoders(vr.sub("steer_encoder"), vr.sub("rear_wheel"), v);
+  read_speed_profile(vr.sub("speed_profile"), v.speed_profile);
+  {
+    using K = sim::RiderConfig::Kind;
+    TableReader r = vr.sub("rider");
+    auto& rc = v.rider;
+    const std::string kind = r.choice("kind", "hands-off", {"hands-off", "torque-script", "balance"});
+    rc.kind = kind == "balance" ? K::kBalance : kind == "torque-script" ? K::kTorqueScript : K::kHandsOff;
+    rc.torque_script_path = r.has("torque_script_path")
+                                ? resolve_relative(c.source, r.string("torque_script_path", ""))
+                                : r.string("torque_script_path", "");
+    rc.torque_script_column = r.string("torque_script_column", rc.torque_script_column);
+    rc.torque_script_scale = r.number("torque_script_scale", rc.torque_script_scale, -100.0, 100.0);
+    rc.balance_delay_s = r.number("balance_delay_s", rc.balance_delay_s, 0.0, 1.0);
+    rc.balance_roll_gain_Nm_per_rad = r.number("balance_roll_gain_Nm_per_rad", rc.balance_roll_gain_Nm_per_rad, -1e3, 1e3);
+    rc.balance_roll_rate_gain_Nm_per_radps =
+        r.number("balance_roll_rate_gain_Nm_per_radps", rc.balance_roll_rate_gain_Nm_per_radps, -1e3, 1e3);
+    rc.balance_steer_rate_damping_Nm_per_radps =
+        r.number("balance_steer_rate_damping_Nm_per_radps", rc.balance_steer_rate_damping_Nm_per_radps, -1e3, 1e3);
+    rc.balance_torque_limit_Nm = r.number("balance_torque_limit_Nm", rc.balance_torque_limit_Nm, 0.01, 100.0);
+    if (rc.kind == K::kTorqueScript && rc.torque_script_path.empty())
+      r.fail("torque_script_path", "\"\"", "a torque-script rider needs a CSV file (columns t_s and T_Nm)");
+    r.finish();
+  }
+  // The rig's initial handlebar state follows the model's x0 (the paper's Fig. 3a starts the bars at delta0).
+  v.steering.initial_steer_rad = c.run.initial_state_deg[1] * kDeg;
+  v.steering.initial_steer_rate_radps = c.run.initial_state_deg[3] * kDeg;
+  if (auto problem = sim::validate(v)) vr.fail("", "this section", *problem);
+  vr.finish();
+
+  if (rig.has("can")) rig.sub("can").finish();  // mapped when the CAN backend's config lands
+}
+
+}  // namespace bikesim::config

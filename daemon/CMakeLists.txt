@@ -1,0 +1,12 @@
+# bikesim_loop: the cycle (Controller), RT set-up and the RT loop, shared by bikesimd and `bikesim simulate`.
+bikesim_add_library(bikesim_loop
+  SOURCES src/controller.cpp src/rt_setup.cpp src/rt_loop.cpp
+  DEPS bikesim_core bikesim_config bikesim_hal bikesim_ipc)
+
+# bikesimd: the daemon.
+add_executable(bikesimd
+  src/main.cpp src/daemon_app.cpp src/systemd_notify.cpp src/rig_factory.cpp src/supervisor.cpp)
+target_include_directories(bikesimd PRIVATE src)
+target_link_libraries(bikesimd PRIVATE bikesim_loop bikesim_sim spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
+bikesim_target_defaults(bikesimd)
+install(TARGETS bikesimd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})

@@ -1,0 +1,70 @@
+#pragma once
+// One 1 kHz cycle of bikesimd, without the clock: Algorithm 1 (core::SimulatorStep) against a hal::Rig, the state
+// machine and safety checks of DESIGN section 5, perturbations, and the sample of the cycle (core::CycleRecord).
+// The same code runs in the daemon (RtLoop, real time) and in `bikesim simulate --rig virtual` (virtual time).
+// RT-safe: no allocation, no locks, no logging, no exceptions after construction.
+#include <cstdint>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/core/cycle_record.hpp"
+#include "bikesim/core/kinematics.hpp"
+#include "bikesim/core/run_state.hpp"
+#include "bikesim/core/simulator_step.hpp"
+#include "bikesim/hal/rig.hpp"
+#include "bikesim/ipc/control_command.hpp"
+
+namespace bikesim::daemon {
+
+struct CycleTiming {
+  std::uint64_t cycle = 0;              // index since start (t = cycle * dt)
+  double wake_latency_us = 0.0;         // how late this cycle woke up
+  std::uint64_t overruns_total = 0;     // periods skipped so far
+  std::uint64_t stamp_realtime_ns = 0;  // CLOCK_REALTIME now (for cross-process latency)
+};
+
+class Controller {
+ public:
+  Controller(const config::Config& cfg, hal::Rig& rig);
+
+  // The rig is started and enabled: RUNNING (run.autostart) or READY.
+  void begin();
+  // One cycle: read the rig, step the model (when RUNNING), command, advance the rig, fill the record.
+  const core::CycleRecord& cycle(const CycleTiming& timing);
+  // Applies one command from the control socket (between cycles); acknowledged in the next record.
+  void apply(const ipc::ControlCommand& command);
+  // The loop itself declares a fault (e.g. consecutive overruns).
+  void enter_fault(core::FaultCode code);
+
+  [[nodiscard]] core::RunState state() const { return state_; }
+  [[nodiscard]] core::FaultCode fault_code() const { return fault_; }
+  [[nodiscard]] bool shutdown_requested() const { return shutdown_; }
+  [[nodiscard]] const core::CycleRecord& record() const { return record_; }
+  [[nodiscard]] const core::SimulatorStep& simulator() const { return step_; }
+  // The configured initial state x0 (rad), yaw 0.
+  [[nodiscard]] const core::Vector5& initial_state() const { return x0_; }
+
+ private:
+  void reset_model(const core::Vector5& x0);
+  core::FaultCode check_faults(const hal::RigMeasurement& m);
+  void fill_record(const CycleTiming& t, const hal::RigMeasurement& m, double command);
+
+  const config::Config& cfg_;
+  hal::Rig& rig_;
+  core::SimulatorStep step_;
+  core::PitchSolver pitch_solver_;
+  core::Vector5 x0_;
+  core::RunState state_ = core::RunState::kInit;
+  core::FaultCode fault_ = core::FaultCode::kNone;
+  double speed_mps_;
+  bool speed_measured_;
+  double pitch_rad_;
+  int stale_cycles_ = 0;
+  bool shutdown_ = false;
+  std::uint64_t command_ack_ = 0;
+  // Active perturbation pulse.
+  double roll_torque_Nm_ = 0.0, steer_torque_Nm_ = 0.0;
+  std::uint64_t perturb_cycles_left_ = 0;
+  core::CycleRecord record_{};
+};
+
+}  // namespace bikesim::daemon

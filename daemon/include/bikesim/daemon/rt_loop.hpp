@@ -1,0 +1,63 @@
+#pragma once
+// The 1 kHz real-time loop (DESIGN section 4): absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep TIMER_ABSTIME),
+// overrun policy "skip missed periods, keep phase, count them" (as cyclictest and ros2_control), per-cycle timing
+// (wake-up latency, compute time, histogram), the sample of each cycle into the state ring, and the control commands
+// drained from the SPSC queue. It talks to other threads only through atomics, the ring and the queue.
+#include <atomic>
+#include <cstdint>
+
+#include "bikesim/core/loop_counters.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/ipc/control_command.hpp"
+#include "bikesim/ipc/state_ring_writer.hpp"
+
+namespace bikesim::daemon {
+
+// What other threads may read while the loop runs (relaxed atomics; the supervisor polls them).
+struct LoopProgress {
+  std::atomic<std::uint64_t> cycles{0};
+  std::atomic<std::uint8_t> state{0};  // core::RunState
+  std::atomic<std::uint8_t> fault{0};  // core::FaultCode
+  std::atomic<std::uint64_t> overruns{0};
+  std::atomic<bool> finished{false};
+};
+
+struct LoopOptions {
+  std::uint64_t period_ns = 1'000'000;
+  std::uint64_t max_cycles = 0;  // 0: until stop() or a shutdown command
+  int max_consecutive_overruns = 20;
+};
+
+class RtLoop {
+ public:
+  // `ring` and `commands` may be null (tests, tools).
+  RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring, ipc::CommandQueue* commands);
+
+  // Runs on the calling thread until stop(), a shutdown command or max_cycles. RT-safe after entry.
+  void run();
+  void stop() { stop_.store(true, std::memory_order_relaxed); }
+
+  [[nodiscard]] const LoopProgress& progress() const { return progress_; }
+  // Valid after run() returned (or from the loop thread).
+  [[nodiscard]] const core::LoopCounters& counters() const { return counters_; }
+  // Test hook: called on the loop thread after each cycle's compute (e.g. to stall the loop). Not for production.
+  void set_cycle_hook(void (*hook)(void*, std::uint64_t), void* context) {
+    hook_ = hook;
+    hook_context_ = context;
+  }
+
+ private:
+  void record_latency(std::uint64_t latency_ns);
+
+  Controller& controller_;
+  LoopOptions options_;
+  ipc::StateRingWriter* ring_;
+  ipc::CommandQueue* commands_;
+  std::atomic<bool> stop_{false};
+  LoopProgress progress_;
+  core::LoopCounters counters_{};
+  void (*hook_)(void*, std::uint64_t) = nullptr;
+  void* hook_context_ = nullptr;
+};
+
+}  // namespace bikesim::daemon

@@ -1,0 +1,216 @@
+#include "daemon_app.hpp"
+
+#include <spdlog/async.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <thread>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/daemon/rt_setup.hpp"
+#include "bikesim/ipc/control_server.hpp"
+#include "bikesim/ipc/ring_status.hpp"
+#include "bikesim/ipc/state_ring_reader.hpp"
+#include "bikesim/ipc/state_ring_writer.hpp"
+#include "rig_factory.hpp"
+#include "supervisor.hpp"
+#include "systemd_notify.hpp"
+
+namespace bikesim::daemon {
+
+namespace {
+
+// Logging: an async logger (its own thread and a preallocated queue); the RT thread never logs.
+void setup_logging(const std::string& level) {
+  spdlog::init_thread_pool(8192, 1);
+  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto logger = std::make_shared<spdlog::async_logger>("bikesimd", sink, spdlog::thread_pool(),
+                                                       spdlog::async_overflow_policy::overrun_oldest);
+  // Under systemd the journal adds the time stamp; keep lines short.
+  logger->set_pattern(std::getenv("JOURNAL_STREAM") ? "<%l> %v" : "%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
+  logger->set_level(spdlog::level::from_str(level));
+  spdlog::set_default_logger(logger);
+}
+
+ipc::ControlLimits control_limits(const config::Config& c) {
+  ipc::ControlLimits l;
+  l.max_speed_mps = c.safety.speed_max_mps;
+  l.max_roll_perturbation_Nm = c.safety.perturb_roll_max_Nm;
+  l.max_steer_perturbation_Nm = c.safety.perturb_steer_max_Nm;
+  l.max_perturbation_duration_s = c.safety.perturb_duration_max_s;
+  l.max_reset_angle_deg = std::min(c.safety.fall_roll_deg, c.safety.steer_angle_max_deg);
+  return l;
+}
+
+// Test hook (documented in docs/testing.md): BIKESIM_TEST_STALL_AT_CYCLE=N makes the RT loop hang at cycle N, so
+// that tests can prove that a stuck loop stops the systemd watchdog pings. Never set in production.
+void stall_hook(void* context, std::uint64_t cycle) {
+  const auto at = *static_cast<std::uint64_t*>(context);
+  if (cycle == at) {
+    for (;;) pause();
+  }
+}
+
+}  // namespace
+
+int run_daemon(const DaemonOptions& options) {
+  config::Config cfg;
+  try {
+    cfg = config::load_config(options.config_path);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "bikesimd: bad configuration: %s\n", e.what());
+    return config::kExitConfig;
+  }
+  if (options.check_config) {
+    std::printf("# %s: valid; effective configuration:\n", cfg.source.c_str());
+    for (const auto& line : cfg.effective) std::printf("%s\n", line.c_str());
+    return kExitOk;
+  }
+
+  setup_logging(cfg.log.level);
+  block_termination_signals();  // before any thread exists, so every thread inherits the mask
+  SystemdNotifier notifier;
+  spdlog::info("bikesimd {} starting: config {}, rig {}, {} Hz, speed {} m/s ({})", "0.1.0", cfg.source,
+               cfg.rig_backend, cfg.loop.rate_hz, cfg.run.speed_mps, cfg.run.speed_source);
+
+  const RtSetupResult memory = prepare_process_memory(cfg.loop);
+  if (!memory.memory_locked) {
+    if (cfg.loop.require_rt) {
+      spdlog::critical("cannot lock memory: {}; loop.require_rt = true, refusing to run", memory.problems);
+      spdlog::shutdown();
+      return kExitNoPermission;
+    }
+    spdlog::warn("running best effort (loop.require_rt = false): {}", memory.problems);
+  }
+
+  std::unique_ptr<hal::Rig> rig;
+  try {
+    rig = make_rig(cfg);
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    spdlog::shutdown();
+    return kExitFailure;
+  }
+  // From here on every exit path disables the drive (RAII guard, also on exceptions).
+  struct DisableOnExit {
+    hal::Rig& rig;
+    ~DisableOnExit() { rig.disable(); }
+  } disable_on_exit{*rig};
+
+  notifier.status("starting the rig");
+  if (!rig->start()) {
+    spdlog::critical("rig start failed: {}", rig->error());
+    spdlog::shutdown();
+    return kExitFailure;
+  }
+
+  ipc::RingWriterOptions ring_options;
+  ring_options.slot_count = static_cast<std::size_t>(cfg.ipc.ring_slots);
+  ring_options.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / cfg.loop.rate_hz));
+  auto ring = ipc::StateRingWriter::create(cfg.ipc.ring_path, ring_options);
+  if (!ring) {
+    spdlog::critical("state ring: {}", ring.error().message);
+    spdlog::shutdown();
+    return kExitFailure;
+  }
+  spdlog::info("state ring {} ({} slots, generation {})", cfg.ipc.ring_path, ring.value().slot_count(),
+               ring.value().generation());
+
+  ipc::CommandQueue commands;
+  std::atomic<bool> shutdown_requested{false};
+  auto status_reader = ipc::StateRingReader::attach(cfg.ipc.ring_path);
+  ipc::ControlServerOptions server_options;
+  server_options.socket_path = cfg.ipc.control_socket;
+  server_options.limits = control_limits(cfg);
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
+  ipc::ControlServer server(
+      server_options, commands,
+      [&status_reader]() -> nlohmann::json {
+        if (!status_reader) return {{"state", "STARTING"}};
+        return ipc::ring_status_json(status_reader.value());
+      },
+      [&shutdown_requested]() { shutdown_requested.store(true); });
+  if (auto started = server.start(); !started) {
+    spdlog::critical("control socket: {}", started.error().message);
+    spdlog::shutdown();
+    return kExitFailure;
+  }
+  spdlog::info("control socket {}", cfg.ipc.control_socket);
+
+  Controller controller(cfg, *rig);
+  if (!rig->enable()) {
+    spdlog::critical("drive enable failed: {}", rig->error());
+    spdlog::shutdown();
+    return kExitFailure;
+  }
+  controller.begin();
+
+  LoopOptions loop_options;
+  loop_options.period_ns = ring_options.period_ns;
+  loop_options.max_consecutive_overruns = cfg.loop.max_consecutive_overruns;
+  if (options.duration_s > 0.0) {
+    loop_options.max_cycles = static_cast<std::uint64_t>(std::llround(options.duration_s * cfg.loop.rate_hz));
+  }
+  RtLoop loop(controller, loop_options, &ring.value(), &commands);
+  std::uint64_t stall_at = 0;
+  if (const char* s = std::getenv("BIKESIM_TEST_STALL_AT_CYCLE")) {
+    stall_at = std::strtoull(s, nullptr, 10);
+    spdlog::warn("test hook BIKESIM_TEST_STALL_AT_CYCLE={}: the loop will hang there", stall_at);
+    loop.set_cycle_hook(stall_hook, &stall_at);
+  }
+
+  // The RT thread: SCHED_FIFO is set on it alone, after every other thread (logger, socket) exists.
+  std::atomic<int> rt_status{0};  // 0 pending, 1 running, 2 refused
+  RtSetupResult rt_setup;
+  std::thread rt_thread([&] {
+    rt_setup = prepare_rt_thread(cfg.loop);
+    if (!rt_setup.complete() && cfg.loop.require_rt) {
+      rt_status.store(2);
+      return;
+    }
+    rt_status.store(1);
+    loop.run();
+  });
+  while (rt_status.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (rt_status.load() == 2) {
+    rt_thread.join();
+    spdlog::critical("real-time set-up failed: {}; loop.require_rt = true, refusing to run", rt_setup.problems);
+    server.stop();
+    spdlog::shutdown();
+    return kExitNoPermission;
+  }
+  if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
+  if (!kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
+
+  notifier.ready(fmt::format("running: rig {} enabled, {} Hz", cfg.rig_backend, cfg.loop.rate_hz));
+  spdlog::info("ready: loop running at {} Hz", cfg.loop.rate_hz);
+
+  // A shutdown command stops the loop from inside (the loop sees it); the callback only records it.
+  const SupervisorResult sup = supervise(loop, notifier);
+  rt_thread.join();
+  notifier.stopping("stopping: motor stopped, drive disabled");
+  rig->disable();
+  server.stop();
+
+  const core::LoopCounters& c = loop.counters();
+  const auto final_state = controller.state();
+  spdlog::info("stopped{}: {} cycles, {} overruns, max wake-up latency {:.1f} us, final state {}{}",
+               sup.signal ? fmt::format(" by signal {}", sup.signal) : std::string(shutdown_requested ? " by command" : ""),
+               c.cycles, c.overruns, static_cast<double>(c.max_latency_ns) * 1e-3, core::to_string(final_state),
+               final_state == core::RunState::kFault
+                   ? fmt::format(" ({})", core::to_string(controller.fault_code()))
+                   : std::string());
+  spdlog::shutdown();
+  return kExitOk;
+}
+
+}  // namespace bikesim::daemon

@@ -1,0 +1,102 @@
+#include "bikesim/daemon/rt_loop.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+
+namespace bikesim::daemon {
+
+namespace {
+
+constexpr std::uint64_t kNsPerSec = 1'000'000'000ull;
+
+std::uint64_t now_ns(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * kNsPerSec + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+timespec to_timespec(std::uint64_t ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / kNsPerSec);
+  ts.tv_nsec = static_cast<long>(ns % kNsPerSec);
+  return ts;
+}
+
+}  // namespace
+
+RtLoop::RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring,
+               ipc::CommandQueue* commands)
+    : controller_(controller), options_(options), ring_(ring), commands_(commands) {}
+
+void RtLoop::record_latency(std::uint64_t latency_ns) {
+  const std::uint64_t bin = std::min<std::uint64_t>(latency_ns / 1000, core::kLatencyHistogramBins - 1);
+  ++counters_.latency_histogram_us[bin];
+  counters_.max_latency_ns = std::max(counters_.max_latency_ns, latency_ns);
+}
+
+void RtLoop::run() {
+  counters_.start_realtime_ns = now_ns(CLOCK_REALTIME);
+  const std::uint64_t period = options_.period_ns;
+  std::uint64_t deadline = now_ns(CLOCK_MONOTONIC) + period;
+  int consecutive_overruns = 0;
+
+  for (std::uint64_t k = 0; !stop_.load(std::memory_order_relaxed); ++k) {
+    if (options_.max_cycles != 0 && k >= options_.max_cycles) break;
+    const timespec wake = to_timespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr) != 0) {
+      // EINTR: a signal arrived; sleep again to the same absolute deadline.
+    }
+    const std::uint64_t woke = now_ns(CLOCK_MONOTONIC);
+    const std::uint64_t latency = woke > deadline ? woke - deadline : 0;
+    record_latency(latency);
+
+    // Commands first so that an acknowledged command is visible in this cycle's sample.
+    ipc::ControlCommand command;
+    while (commands_ != nullptr && commands_->try_pop(command)) controller_.apply(command);
+
+    CycleTiming timing;
+    timing.cycle = k;
+    timing.wake_latency_us = static_cast<double>(latency) * 1e-3;
+    timing.overruns_total = counters_.overruns;
+    timing.stamp_realtime_ns = now_ns(CLOCK_REALTIME);
+    controller_.cycle(timing);
+    if (hook_ != nullptr) hook_(hook_context_, k);
+
+    const std::uint64_t done = now_ns(CLOCK_MONOTONIC);
+    const std::uint64_t compute = done - woke;
+    counters_.max_compute_ns = std::max(counters_.max_compute_ns, compute);
+    ++counters_.cycles;
+
+    // Overrun policy: skip the periods whose deadline already passed, keep the phase, count them.
+    deadline += period;
+    if (done >= deadline) {
+      const std::uint64_t missed = (done - deadline) / period + 1;
+      deadline += missed * period;
+      counters_.overruns += missed;
+      ++counters_.overrun_events;
+      ++consecutive_overruns;
+      if (consecutive_overruns >= options_.max_consecutive_overruns) controller_.enter_fault(core::FaultCode::kOverruns);
+    } else {
+      consecutive_overruns = 0;
+    }
+
+    if (ring_ != nullptr) {
+      core::CycleRecord record = controller_.record();
+      record.compute_us = static_cast<double>(compute) * 1e-3;
+      record.overruns = counters_.overruns;
+      ring_->publish(record);
+      ring_->update_counters(counters_);
+      ring_->heartbeat(done, timing.stamp_realtime_ns);
+    }
+    progress_.cycles.store(counters_.cycles, std::memory_order_relaxed);
+    progress_.overruns.store(counters_.overruns, std::memory_order_relaxed);
+    progress_.state.store(static_cast<std::uint8_t>(controller_.state()), std::memory_order_relaxed);
+    progress_.fault.store(static_cast<std::uint8_t>(controller_.fault_code()), std::memory_order_relaxed);
+    if (controller_.shutdown_requested()) break;
+  }
+  if (ring_ != nullptr) ring_->update_counters_full(counters_);
+  progress_.finished.store(true, std::memory_order_release);
+}
+
+}  // namespace bikesim::daemon

@@ -1,0 +1,97 @@
+#include "supervisor.hpp"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <time.h>
+
+#include <chrono>
+#include <fmt/format.h>
+
+#include "bikesim/core/run_state.hpp"
+
+namespace bikesim::daemon {
+
+namespace {
+
+sigset_t termination_set() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+std::string status_line(const LoopProgress& p) {
+  const auto state = static_cast<core::RunState>(p.state.load(std::memory_order_relaxed));
+  const auto fault = static_cast<core::FaultCode>(p.fault.load(std::memory_order_relaxed));
+  std::string line = fmt::format("{} cycles={} overruns={}", core::to_string(state),
+                                 p.cycles.load(std::memory_order_relaxed), p.overruns.load(std::memory_order_relaxed));
+  if (fault != core::FaultCode::kNone) line += fmt::format(" fault=\"{}\"", core::to_string(fault));
+  return line;
+}
+
+}  // namespace
+
+void block_termination_signals() {
+  const sigset_t set = termination_set();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {
+  using Clock = std::chrono::steady_clock;
+  const sigset_t set = termination_set();
+  const LoopProgress& progress = loop.progress();
+  SupervisorResult result;
+  // Ping at half the watchdog period, but only when the loop advanced since the previous ping: a stuck RT loop
+  // stops the pings and systemd kills and restarts the service (WatchdogSec).
+  const auto ping_every = std::chrono::microseconds(notifier.watchdog_usec() / 2);
+  auto next_ping = Clock::now();
+  auto next_status = Clock::now();
+  std::uint64_t cycles_at_ping = 0;
+  auto last_state = static_cast<core::RunState>(0xff);
+  auto last_fault = core::FaultCode::kNone;
+  bool stop_requested = false;
+
+  while (!progress.finished.load(std::memory_order_acquire)) {
+    const timespec wait{0, 20'000'000};
+    const int sig = sigtimedwait(&set, nullptr, &wait);
+    if (sig > 0 && !stop_requested) {
+      result.signal = sig;
+      stop_requested = true;
+      spdlog::info("received signal {} ({}): stopping", sig, strsignal(sig));
+      loop.stop();
+    }
+    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_relaxed));
+    const auto fault = static_cast<core::FaultCode>(progress.fault.load(std::memory_order_relaxed));
+    if (state != last_state || fault != last_fault) {
+      if (state == core::RunState::kFault) {
+        spdlog::error("state {} ({}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
+                      core::to_string(state), core::to_string(fault));
+      } else if (state == core::RunState::kFallen) {
+        spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
+                     "`bikesimctl reset` to restart");
+      } else {
+        spdlog::info("state {}", core::to_string(state));
+      }
+      last_state = state;
+      last_fault = fault;
+    }
+    const auto now = Clock::now();
+    if (notifier.watchdog_usec() > 0 && now >= next_ping) {
+      const std::uint64_t cycles = progress.cycles.load(std::memory_order_relaxed);
+      if (cycles != cycles_at_ping) {
+        notifier.watchdog();
+        cycles_at_ping = cycles;
+        next_ping = now + ping_every;
+      }
+    }
+    if (now >= next_status) {
+      notifier.status(status_line(progress));
+      next_status = now + std::chrono::seconds(1);
+    }
+  }
+  return result;
+}
+
+}  // namespace bikesim::daemon
