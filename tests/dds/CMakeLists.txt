@@ -1,0 +1,21 @@
+# DDS tests (issue 6). EVERY test here runs through tests/support/netns-run (a fresh network namespace with only
+# lo; also exports BIKESIM_DDS_REQUIRE_LOOPBACK=1 so a participant is refused if anything else is visible):
+# CMAKE_CROSSCOMPILING_EMULATOR makes ctest and doctest's test discovery launch the executables through it.
+# Each test uses a domain id of its own (100-129), since /dev/shm is shared between namespaces.
+if(NOT TARGET bikesim_dds)
+  return()
+endif()
+set(CMAKE_CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/tests/support/netns-run)
+
+# The daemon's PosePublisher on a synthetic 1 kHz source: two-process tests and the benchmark need no daemon.
+add_executable(bikesim-dds-testpub testpub_main.cpp)
+target_link_libraries(bikesim-dds-testpub PRIVATE bikesim_dds bikesim_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+bikesim_target_defaults(bikesim-dds-testpub)
+
+bikesim_add_test(test_dds_types SOURCES test_types.cpp DEPS bikesim_dds LABELS dds)
+bikesim_add_test(test_dds_stream_stats SOURCES test_stream_stats.cpp DEPS bikesim_dds LABELS dds)
+bikesim_add_test(test_dds_guard SOURCES test_guard.cpp DEPS bikesim_dds LABELS dds)
+bikesim_add_test(test_dds_profiles SOURCES test_profiles.cpp DEPS bikesim_dds LABELS dds)
+bikesim_add_test(test_dds_pubsub SOURCES test_pubsub.cpp DEPS bikesim_dds bikesim_core LABELS dds)
+target_compile_definitions(test_dds_pubsub PRIVATE BIKESIM_DDS_TESTPUB="$<TARGET_FILE:bikesim-dds-testpub>")
+add_dependencies(test_dds_pubsub bikesim-dds-testpub)
