@@ -5,3 +5,10 @@ include(${PROJECT_SOURCE_DIR}/cmake/BikesimVcan.cmake)
 # SocketCAN wrapper (hal/can/src/socketcan_*.cpp, can_error_decoder.cpp)
 bikesim_add_test(test_socketcan_host SOURCES test_socketcan_host.cpp DEPS bikesim_can)
 bikesim_add_vcan_test(test_socketcan_vcan SOURCES test_socketcan_vcan.cpp DEPS bikesim_can)
+
+# CANopen master subset, CiA 402, CanRig and the rig emulator (canopen engineer).
+bikesim_add_test(test_canopen_protocol SOURCES test_canopen_protocol.cpp DEPS bikesim_can)
+bikesim_add_test(test_canopen_sdo SOURCES test_canopen_sdo.cpp DEPS bikesim_can)
+bikesim_add_test(test_cia402_state_machine SOURCES test_cia402_state_machine.cpp DEPS bikesim_can)
+bikesim_add_test(test_can_rig_inprocess SOURCES test_can_rig_inprocess.cpp
+                 DEPS bikesim_can bikesim_rig_emulator bikesim_allocation_counter)

@@ -138,6 +138,8 @@ void CanRig::on_frame(const CanFrame& f, std::uint64_t now_ns) {
     }
     if (hb->state() == NmtState::kBootUp && running_) {
       ++counters_.boot_ups_seen;
+      // A rebooted drive has reset its application: its last statusword no longer holds.
+      if (hb == &drive_hb_) statusword_ = 0;
       pending_health_ |= hal::kNodeLost;
       std::snprintf(buf, sizeof buf, "%s node %u rebooted (boot-up message while running)",
                     hb == &drive_hb_ ? "drive" : "sensor", hb->node_id());
