@@ -61,7 +61,7 @@ Existing inspect_existing(const std::string& path) {
     e.kind = Existing::kStaleRing;
     return e;
   }
-  std::array<std::uint64_t, 16> words{};
+  std::array<std::uint64_t, 32> words{};  // identity, head and liveness lines
   const ssize_t n = pread(fd, words.data(), sizeof(words), 0);
   close(fd);
   const std::uint64_t magic = words[0];
@@ -72,6 +72,10 @@ Existing inspect_existing(const std::string& path) {
   e.pid = words[offsetof(RingHeader, writer_pid) / 8];
   e.generation = words[offsetof(RingHeader, generation) / 8];
   const std::uint64_t start_ticks = words[offsetof(RingHeader, writer_start_ticks) / 8];
+  if (magic == kRingMagic && words[offsetof(RingHeader, writer_closed) / 8] != 0) {
+    e.kind = Existing::kStaleRing;  // its writer closed it cleanly
+    return e;
+  }
   // magic == 0: a writer is (or was) still initializing; its pid is already written.
   e.kind = detail::process_alive(static_cast<pid_t>(e.pid), start_ticks) ? Existing::kLiveRing : Existing::kStaleRing;
   return e;

@@ -1,0 +1,75 @@
+// CsvRecordWriter: header from the X-macro (DESIGN section 10 column order), full-precision rows, write errors.
+#include <doctest/doctest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "bikesim/ipc/csv_record_writer.hpp"
+#include "ring_test_support.hpp"
+
+using namespace bikesim;
+using namespace bikesim::ipc;
+
+TEST_CASE("CSV header starts with the DESIGN section 10 schema and lists every field") {
+  const std::string h = CsvRecordWriter::header();
+  CHECK(h.rfind("t_s,cycle,v_mps,psi_rad,phi_rad,delta_rad,phidot_radps,deltadot_radps,x_m,y_m,pitch_rad,T_phi_Nm,"
+                "T_delta_Nm,T_sensor_Nm,delta_meas_rad,deltadot_cmd_radps,state,wake_latency_us,compute_us",
+                0) == 0);
+  std::size_t commas = 0;
+  for (char c : h) commas += c == ',';
+  CHECK(commas + 1 == core::kCycleRecordWords);
+}
+
+TEST_CASE("CSV rows keep full double precision and integers exact") {
+  const std::string path = test::unique_shm_path("csv") + ".csv";
+  core::CycleRecord r;
+  r.t_s = 0.1 + 0.2;  // 0.30000000000000004
+  r.cycle = 18446744073709551615ull;
+  r.phi_rad = -1.0 / 3.0;
+  r.y_m = 1e-300;
+  {
+    CsvRecordWriter w;
+    REQUIRE(w.open(path).ok());
+    CHECK(w.write(r));
+    r.cycle = 2;
+    CHECK(w.write(r));
+    CHECK(w.rows() == 2);
+    REQUIRE(w.close().ok());
+  }
+  std::ifstream in(path);
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  CHECK(header == CsvRecordWriter::header());
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  REQUIRE(cells.size() == core::kCycleRecordWords);
+  CHECK(std::stod(cells[0]) == 0.1 + 0.2);
+  CHECK(cells[1] == "18446744073709551615");
+  CHECK(std::stod(cells[4]) == -1.0 / 3.0);
+  CHECK(std::stod(cells[9]) == 1e-300);
+  std::getline(in, row);
+  CHECK(row.rfind("0.30000000000000004,2,", 0) == 0);
+  unlink(path.c_str());
+}
+
+TEST_CASE("CSV errors: unopenable path, a full disk") {
+  CsvRecordWriter bad;
+  auto r = bad.open("/nonexistent-dir/x.csv");
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("/nonexistent-dir/x.csv") != std::string::npos);
+
+  CsvRecordWriter full;
+  REQUIRE(full.open("/dev/full").ok());
+  core::CycleRecord rec;
+  for (int i = 0; i < 10000 && full.write(rec); ++i) {
+  }
+  auto closed = full.close();
+  REQUIRE_FALSE(closed.ok());
+  CHECK(closed.error().message.find("/dev/full") != std::string::npos);
+}

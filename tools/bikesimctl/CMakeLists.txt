@@ -1,0 +1,19 @@
+# bikesimctl: watch and control a running bikesimd. One file per command group; the DDS commands come from
+# dds_commands.cpp when the DDS layer provides it, otherwise dds_commands_none.cpp registers nothing.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds_commands.cpp)
+  set(_bikesimctl_dds dds_commands.cpp)
+else()
+  set(_bikesimctl_dds dds_commands_none.cpp)
+endif()
+add_executable(bikesimctl
+  main.cpp
+  status_commands.cpp
+  record_command.cpp
+  control_commands.cpp
+  ${_bikesimctl_dds})
+target_link_libraries(bikesimctl PRIVATE bikesim_ipc CLI11::CLI11 fmt::fmt)
+if(TARGET bikesim_dds)
+  target_link_libraries(bikesimctl PRIVATE bikesim_dds)
+endif()
+bikesim_target_defaults(bikesimctl)
+install(TARGETS bikesimctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,33 @@
+#pragma once
+// State shared by bikesimctl's subcommands: the global options and the exit code the chosen subcommand sets.
+#include <functional>
+#include <string>
+
+namespace bikesim::ctl {
+
+// Exit codes (also listed in `bikesimctl --help`).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,          // I/O or unexpected error
+  kExitUsage = 2,          // bad command line (CLI11)
+  kExitNotRunning = 3,     // no daemon: no ring / stale heartbeat / socket refused
+  kExitRejected = 4,       // the daemon answered {"ok":false,...}
+  kExitSamplesLost = 5,    // record: samples were overwritten before they could be written
+  kExitRestarted = 6,      // record: the daemon restarted during the recording
+  kExitNotApplied = 7,     // a command was accepted but the loop did not acknowledge it in time
+};
+
+struct CtlContext {
+  std::string ring_path = "/dev/shm/bikesim-state";
+  std::string socket_path = "/run/bikesim/control.sock";
+  bool json = false;
+  double max_heartbeat_age_s = 2.0;
+  int exit_code = kExitOk;
+
+  // For tools/bikesimctl/dds_commands.cpp: `status --dds` sets status_dds; when dds_status is set, `status` calls it
+  // after printing the ring status and uses its result as exit code if that is non-zero.
+  bool status_dds = false;
+  std::function<int(const CtlContext&)> dds_status;
+};
+
+}  // namespace bikesim::ctl

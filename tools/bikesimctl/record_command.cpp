@@ -1,0 +1,131 @@
+// bikesimctl record FILE.csv: every cycle from the state ring into a CSV file, with exact loss accounting.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "bikesim/ipc/csv_record_writer.hpp"
+#include "commands.hpp"
+
+namespace bikesim::ctl {
+
+namespace {
+
+struct RecordOptions {
+  std::string file;
+  double duration_s = 0.0;   // 0: until Ctrl-C or the daemon stops
+  double wait_s = 0.0;       // wait this long for the daemon to appear
+  bool from_oldest = false;  // start with the oldest sample still in the ring instead of the next one
+};
+
+int run_record(CtlContext& ctx, const RecordOptions& opt) {
+  ipc::RingReaderOptions ro = default_reader_options(ctx);
+  ro.wait_for_writer = std::chrono::milliseconds(static_cast<std::int64_t>(opt.wait_s * 1000.0));
+  ro.from_oldest = opt.from_oldest;
+  auto reader = attach_or_explain(ctx, ro);
+  if (!reader) return ctx.exit_code;
+
+  ipc::CsvRecordWriter csv;
+  if (auto r = csv.open(opt.file); !r) {
+    std::fprintf(stderr, "bikesimctl record: %s\n", r.error().message.c_str());
+    return kExitError;
+  }
+  install_interrupt_handler();
+  // --duration counts cycles (period from the ring header) so a recording has exactly duration / period rows.
+  const std::uint64_t period_ns = reader->period_ns();
+  std::uint64_t target = 0;
+  if (opt.duration_s > 0 && period_ns > 0) {
+    target = static_cast<std::uint64_t>(std::llround(opt.duration_s * 1e9 / static_cast<double>(period_ns)));
+  }
+  const auto wall_end = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<std::int64_t>(opt.duration_s * 1000.0));
+  std::fprintf(stderr, "bikesimctl record: recording %s from %s (generation %llu)%s\n", opt.file.c_str(),
+               ctx.ring_path.c_str(), static_cast<unsigned long long>(reader->generation()),
+               target ? (" for " + std::to_string(target) + " cycles").c_str() : ", Ctrl-C to stop");
+
+  core::CycleRecord rec;
+  std::uint64_t written = 0, first_cycle = 0, last_cycle = 0;
+  int exit_code = kExitOk;
+  std::string end_reason = "stopped";
+  auto last_check = std::chrono::steady_clock::now();
+  bool draining = false;  // the writer is gone: read what is left, then stop
+  for (;;) {
+    if (target != 0 && written >= target) {
+      end_reason = "duration reached";
+      break;
+    }
+    if (g_interrupted) {
+      end_reason = "interrupted";
+      break;
+    }
+    const ipc::ReadResult res = reader->read_next(rec);
+    if (res.status == ipc::ReadStatus::kOk) {
+      if (written == 0) first_cycle = rec.cycle;
+      last_cycle = rec.cycle;
+      if (!csv.write(rec)) break;  // reported by close()
+      ++written;
+      continue;
+    }
+    if (res.status != ipc::ReadStatus::kEmpty) continue;  // lapped / torn: counted by the reader
+    if (draining) break;
+    if (target == 0 && opt.duration_s > 0 && std::chrono::steady_clock::now() >= wall_end) {
+      end_reason = "duration reached";
+      break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check > std::chrono::milliseconds(100)) {
+      last_check = now;
+      const auto liveness = reader->check();
+      if (liveness == ipc::WriterLiveness::kRestarted) {
+        // Another daemon run is a different experiment: do not splice it into this file.
+        end_reason = "the daemon restarted (new generation at " + ctx.ring_path +
+                     "); stopping so runs are not mixed, start a new recording";
+        exit_code = kExitRestarted;
+        draining = true;
+      } else if (liveness != ipc::WriterLiveness::kAlive) {
+        end_reason = "the daemon stopped (" + std::string(ipc::to_string(liveness)) + ")";
+        draining = true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  auto closed = csv.close();
+  std::fprintf(stderr, "bikesimctl record: %s\n", end_reason.c_str());
+  std::FILE* summary = opt.file == "-" ? stderr : stdout;  // keep a CSV on stdout clean
+  std::fprintf(summary, "wrote %llu samples (cycles %llu..%llu) to %s; lost %llu to laps\n",
+               static_cast<unsigned long long>(written), static_cast<unsigned long long>(first_cycle),
+               static_cast<unsigned long long>(last_cycle), opt.file.c_str(),
+               static_cast<unsigned long long>(reader->lost()));
+  if (!closed) {
+    std::fprintf(stderr, "bikesimctl record: %s\n", closed.error().message.c_str());
+    return kExitError;
+  }
+  if (reader->lost() > 0) {
+    std::fprintf(stderr,
+                 "bikesimctl record: %llu samples were overwritten before they could be written (the recording "
+                 "has gaps): write to a faster disk or /dev/shm\n",
+                 static_cast<unsigned long long>(reader->lost()));
+    return kExitSamplesLost;
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+void add_record_command(CLI::App& app, CtlContext& ctx) {
+  static RecordOptions opt;
+  auto* rec = app.add_subcommand("record",
+                                 "Write every 1 kHz cycle to a CSV file (header row, SI units); prints how many "
+                                 "samples were written and lost, exits 5 if any were lost");
+  rec->add_option("file", opt.file, "Output CSV file ('-' for stdout)")->required();
+  rec->add_option("--duration", opt.duration_s, "Record this many seconds of cycles (default: until Ctrl-C or the "
+                                                "daemon stops)")
+      ->check(CLI::NonNegativeNumber);
+  rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
+      ->check(CLI::NonNegativeNumber);
+  rec->add_flag("--from-oldest", opt.from_oldest,
+                "Start with the oldest cycle still in the ring (up to ~16 s back) instead of the next one");
+  rec->callback([&ctx] { ctx.exit_code = run_record(ctx, opt); });
+}
+
+}  // namespace bikesim::ctl
