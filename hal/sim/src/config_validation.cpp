@@ -65,6 +65,7 @@ std::optional<std::string> validate(const VirtualRigConfig& c) {
   k.range("drive.torque_limit_Nm", d.torque_limit_Nm, 0.0, 100.0, true);
   k.range("drive.max_velocity_radps", d.max_velocity_radps, 0.0, 1000.0, true);
   k.range("drive.quick_stop_rate_threshold_radps", d.quick_stop_rate_threshold_radps, 0.0, 10.0, true);
+  k.range("drive.quick_stop_hold_s", d.quick_stop_hold_s, 0.0, 10.0);
   k.range("drive.quick_stop_timeout_s", d.quick_stop_timeout_s, 0.0, 10.0, true);
 
   const auto& t = c.torque_sensor;

@@ -24,7 +24,7 @@ void DriveVelocityLoop::disable() {
 
 void DriveVelocityLoop::quick_stop() {
   if (mode_ == Mode::kDisabled) return;
-  if (mode_ != Mode::kQuickStop) quick_stop_elapsed_s_ = 0.0;
+  if (mode_ != Mode::kQuickStop) quick_stop_elapsed_s_ = quick_stop_still_s_ = 0.0;
   mode_ = Mode::kQuickStop;
   command_ = filtered_ = 0.0;
 }
@@ -43,8 +43,8 @@ double DriveVelocityLoop::update(double measured_rate_radps, double h_s) {
   }
   if (mode_ == Mode::kQuickStop) {
     quick_stop_elapsed_s_ += h_s;
-    if (std::abs(measured_rate_radps) < cfg_.quick_stop_rate_threshold_radps ||
-        quick_stop_elapsed_s_ >= cfg_.quick_stop_timeout_s) {
+    quick_stop_still_s_ = std::abs(measured_rate_radps) < cfg_.quick_stop_rate_threshold_radps ? quick_stop_still_s_ + h_s : 0.0;
+    if (quick_stop_still_s_ >= cfg_.quick_stop_hold_s || quick_stop_elapsed_s_ >= cfg_.quick_stop_timeout_s) {
       disable();
       return torque_;
     }

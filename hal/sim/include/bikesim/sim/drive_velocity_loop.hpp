@@ -3,7 +3,7 @@
 // motor-side rate), torque limit with anti-windup (conditional integration: the integrator holds while the output is
 // saturated in the direction of the error; it is also clamped to the torque limit).
 // Modes: disabled (zero torque, the shaft is free), enabled, quick stop (command 0 without filter and with the full
-// torque limit until |rate| < threshold or the timeout, then disabled), as a CiA 402 drive does on a quick stop.
+// torque limit until |rate| < threshold for the hold time, or the timeout, then disabled), as a CiA 402 drive does on a quick stop.
 // Gains and their derivation from the rig facts: DriveConfig (virtual_rig_config.hpp).
 #include "bikesim/sim/virtual_rig_config.hpp"
 
@@ -43,6 +43,7 @@ class DriveVelocityLoop {
   double torque_ = 0.0;
   bool saturated_ = false;
   double quick_stop_elapsed_s_ = 0.0;
+  double quick_stop_still_s_ = 0.0;  // time |rate| has stayed below the threshold
   double alpha_h_ = -1.0;  // h for which alpha_ was computed
   double alpha_ = 1.0;
 };

@@ -48,22 +48,26 @@ struct SteeringAssemblyConfig {
 // published, so the absolute values cannot be converted. Documented assumption: both gains share the same scale and
 // the integral acts on the error integrated in seconds, so their ratio is unit free: integral time
 // Tn = Kp/Ki = 0.415/6.243 s = 66.5 ms (a PI zero at 15.0 rad/s). We keep that ratio and choose the absolute scale
-// from the requirement that the shaft tracks the rate command within a few ms: Kp = 40 N m/(rad/s) gives a velocity-loop
-// bandwidth Kp/I_total = 40/0.0828 = 483 rad/s (time constant 2.1 ms, plus 1.6 ms of the 100 Hz command filter);
-// Ki = Kp/Tn = 40 * 6.243/0.415 = 601.7 N m/rad. The loop feeds back the motor-side velocity (collocated).
+// from the requirement that the shaft tracks the rate command within a few ms: Kp = 80 N m/(rad/s) gives a velocity-loop
+// bandwidth Kp/I_total = 80/0.0828 = 966 rad/s (time constant 1.0 ms, behind the 1.6 ms of the 100 Hz command filter);
+// Ki = Kp/Tn = 80 * 6.243/0.415 = 1203 N m/rad. The loop feeds back the motor-side velocity (collocated, so the
+// sensor's spring mode cannot destabilize it); explicit sub-step margin Kp*h/I_m = 0.1 at 20 kHz.
 struct DriveConfig {
   // First-order low-pass on the velocity command (analog reference on the original rig). 0 = off. Range [0, 1e4].
   double command_lowpass_hz = 100.0;
   // PI gains of the velocity loop. Ranges [0, 1e4] and [0, 1e6].
-  double proportional_gain_Nm_per_radps = 40.0;
-  double integral_gain_Nm_per_rad = 40.0 * 6.243 / 0.415;
+  double proportional_gain_Nm_per_radps = 80.0;
+  double integral_gain_Nm_per_rad = 80.0 * 6.243 / 0.415;
   // Torque limit = motor full scale (rig-facts.md). Range (0, 100].
   double torque_limit_Nm = 10.78;
   // Velocity command clamp inside the drive (its maximum speed). Range (0, 1000].
   double max_velocity_radps = 20.0;
-  // Quick stop: velocity command 0 with the full torque limit until |rate| < threshold, then disable. Ranges (0, 10], (0, 10].
+  // Quick stop: velocity command 0 with the full torque limit until |rate| < threshold for quick_stop_hold_s (the
+  // twist oscillation of the sensor spring decays, then the shaft is left at rest), then disable; disable anyway after
+  // the timeout. Ranges (0, 10], [0, 10], (0, 10].
   double quick_stop_rate_threshold_radps = 0.01;
-  double quick_stop_timeout_s = 0.5;  // disable after this even if still moving
+  double quick_stop_hold_s = 0.05;
+  double quick_stop_timeout_s = 0.5;
 };
 
 // Inline steer torque sensor read by a 12-bit ADC: T = (adc - zero) * full_scale / 2^(bits-1) (rig-facts.md).
