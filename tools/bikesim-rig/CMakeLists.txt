@@ -1,7 +1,7 @@
 # tools/bikesim-rig: the CAN rig emulator (drive + sensor node in front of hal/sim's PhysicalRig) and a small test
 # master (bikesim-can-master) that runs CanRig in a plain loop.
 bikesim_add_library(bikesim_rig_emulator
-  SOURCES src/emulated_node.cpp src/rig_emulator.cpp src/fault_script.cpp src/can_config_file.cpp
+  SOURCES src/emulated_node.cpp src/rig_emulator.cpp src/fault_script.cpp src/can_config_file.cpp src/candump_log.cpp
   DEPS bikesim_can bikesim_sim PRIVATE_DEPS tomlplusplus::tomlplusplus)
 
 add_executable(bikesim-rig src/main.cpp)
@@ -12,4 +12,8 @@ add_executable(bikesim-can-master src/master_main.cpp)
 target_link_libraries(bikesim-can-master PRIVATE bikesim_rig_emulator bikesim_can bikesim_core CLI11::CLI11)
 bikesim_target_defaults(bikesim-can-master)
 
-install(TARGETS bikesim-rig bikesim-can-master RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(bikesim-can-decode src/decode_main.cpp)
+target_link_libraries(bikesim-can-decode PRIVATE bikesim_rig_emulator CLI11::CLI11)
+bikesim_target_defaults(bikesim-can-decode)
+
+install(TARGETS bikesim-rig bikesim-can-master bikesim-can-decode RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,77 @@
+// The [rig.can] configuration: defaults from rig-facts.md, range checks naming the key, the tools' TOML reader.
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "bikesim/can/can_rig_config.hpp"
+#include "bikesim/rig/can_config_file.hpp"
+
+using namespace bikesim;
+
+TEST_CASE("defaults are valid and follow the rig facts") {
+  const can::CanRigConfig c;
+  CHECK(can::validate_can_rig_config(c).empty());
+  CHECK(c.bitrate_bps == 1'000'000);
+  CHECK(c.drive_node_id == 1);
+  CHECK(c.sensor_node_id == 2);
+  CHECK(c.steer_encoder_counts_per_rev == 152000.0);
+  CHECK(c.rear_wheel_counts_per_rev == 1152.0);
+  CHECK(c.steer_torque_Nm_per_count == doctest::Approx(43.0 / 2048.0));
+  CHECK(c.rated_torque_Nm == 10.78);
+}
+
+TEST_CASE("invalid values are named with what is allowed") {
+  auto expect = [](can::CanRigConfig c, const char* key) {
+    const std::string e = can::validate_can_rig_config(c);
+    CAPTURE(e);
+    CHECK(e.find(key) != std::string::npos);
+    CHECK(e.find("allowed") != std::string::npos);
+  };
+  can::CanRigConfig c;
+  c.drive_node_id = 0;
+  expect(c, "can.drive_node_id = 0");
+  c = {};
+  c.sensor_node_id = 1;
+  expect(c, "distinct");
+  c = {};
+  c.drive_heartbeat_consumer_timeout_ms = 40;  // below the master's 50 ms period
+  expect(c, "drive_heartbeat_consumer_timeout_ms");
+  c = {};
+  c.drive_mode = "torque";
+  expect(c, "can.drive_mode");
+  c = {};
+  c.steer_encoder_counts_per_rev = 0;
+  expect(c, "steer_encoder_counts_per_rev");
+  c = {};
+  c.bitrate_bps = 2'000'000;
+  expect(c, "bitrate_bps");
+  c = {};
+  c.interface = "";
+  expect(c, "can.interface");
+  c = {};
+  c.steer_torque_Nm_per_count = 0;
+  expect(c, "steer_torque_Nm_per_count");
+}
+
+TEST_CASE("the tools read [rig.can] 1:1 and refuse unknown keys and bad values") {
+  std::string err;
+  auto c = rig::parse_can_rig_config("[rig.can]\ninterface = \"vcan0\"\ndrive_node_id = 5\nstale_cycles_to_fault = 30\n"
+                                     "steer_torque_Nm_per_count = 0.5\nconfigure_sensor_pdo = false\n",
+                                     "t.toml", err);
+  REQUIRE_MESSAGE(c, err);
+  CHECK(c->interface == "vcan0");
+  CHECK(c->drive_node_id == 5);
+  CHECK(c->stale_cycles_to_fault == 30);
+  CHECK(c->steer_torque_Nm_per_count == 0.5);
+  CHECK_FALSE(c->configure_sensor_pdo);
+  CHECK(rig::parse_can_rig_config("[loop]\nrate_hz = 1000\n", "t.toml", err));  // no [rig.can]: defaults
+  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\nbogus = 1\n", "t.toml", err));
+  CHECK(err.find("unknown key rig.can.bogus") != std::string::npos);
+  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ndrive_node_id = 300\n", "t.toml", err));
+  CHECK(err.find("rig.can.drive_node_id") != std::string::npos);
+  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ndrive_node_id = 0\n", "t.toml", err));
+  CHECK(err.find("allowed 1..127") != std::string::npos);
+  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ninterface = 3\n", "t.toml", err));
+  CHECK_FALSE(rig::parse_can_rig_config("[rig.can\n", "t.toml", err));
+  CHECK(err.rfind("t.toml", 0) == 0);
+}

@@ -1,0 +1,59 @@
+// bikesim-can-decode: decodes a `candump -L` log of this project's bus (one line per frame, or --summary counts).
+// Exit status 0 when every line parsed, 1 when a line was malformed (named on stderr), 2 on bad arguments.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "bikesim/rig/can_config_file.hpp"
+#include "bikesim/rig/candump_log.hpp"
+
+int main(int argc, char** argv) {
+  using namespace bikesim;
+  CLI::App app{"bikesim-can-decode: decode a candump -L log (CANopen, this project's nodes)"};
+  std::string path, config_path;
+  bool summary = false;
+  app.add_option("log", path, "candump -L file")->required();
+  app.add_option("--config", config_path, "TOML file with a [rig.can] table (node ids)");
+  app.add_flag("--summary", summary, "print counts per frame kind only");
+  CLI11_PARSE(app, argc, argv);
+  can::CanRigConfig cfg;
+  if (!config_path.empty()) {
+    std::string err;
+    auto c = rig::load_can_rig_config(config_path, err);
+    if (!c) {
+      std::fprintf(stderr, "bikesim-can-decode: %s\n", err.c_str());
+      return 2;
+    }
+    cfg = *c;
+  }
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "bikesim-can-decode: %s: cannot open\n", path.c_str());
+    return 2;
+  }
+  std::map<std::string, long> counts;
+  std::string line, iface, err;
+  long n = 0, bad = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    can::CanFrame f;
+    if (!rig::parse_candump_line(line, f, iface, err)) {
+      std::fprintf(stderr, "%s:%ld: %s\n", path.c_str(), n, err.c_str());
+      ++bad;
+      continue;
+    }
+    const std::string d = rig::describe_canopen_frame(f, cfg);
+    if (summary) {
+      ++counts[d.substr(0, d.find(' ', d.find(' ') + 1))];
+    } else {
+      std::printf("%.6f %s %s\n", static_cast<double>(f.timestamp_ns) / 1e9, iface.c_str(), d.c_str());
+    }
+  }
+  if (summary) {
+    for (const auto& [k, v] : counts) std::printf("%-28s %ld\n", k.c_str(), v);
+    std::printf("lines %ld malformed %ld\n", n, bad);
+  }
+  return bad ? 1 : 0;
+}
