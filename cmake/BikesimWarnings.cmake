@@ -2,6 +2,10 @@
 function(bikesim_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion)
+  # GCC 12 reports -Wrestrict inside libstdc++'s std::string at -O2 (GCC bug 105329, a false positive).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(BIKESIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
