@@ -16,7 +16,7 @@ include_guard(GLOBAL)
 
 option(BIKESIM_VCAN_TESTS "Register the tests that run in the QEMU guest (label vcan)" ON)
 set(BIKESIM_VM_RUNNER "${PROJECT_SOURCE_DIR}/tests/vm/run-in-vm" CACHE FILEPATH "The VM harness (tests/vm/run-in-vm)")
-set(BIKESIM_VCAN_DEFAULT_TIMEOUT 90)
+set(BIKESIM_VCAN_DEFAULT_TIMEOUT 90 CACHE STRING "Default guest timeout [s] of bikesim_add_vcan_test/command")
 
 function(_bikesim_vcan_register name rt timeout working_directory labels)
   set(flags "")
@@ -34,7 +34,8 @@ function(_bikesim_vcan_register name rt timeout working_directory labels)
            WORKING_DIRECTORY "${working_directory}")
   math(EXPR ctest_timeout "${timeout} + 30")
   set(all_labels vcan ${labels})
-  set_tests_properties(vcan.${name} PROPERTIES LABELS "${all_labels}" TIMEOUT ${ctest_timeout})
+  # PROCESSORS 2: the guest has two vCPUs (ctest -j counts them).
+  set_tests_properties(vcan.${name} PROPERTIES LABELS "${all_labels}" TIMEOUT ${ctest_timeout} PROCESSORS 2)
 endfunction()
 
 function(bikesim_add_vcan_test name)

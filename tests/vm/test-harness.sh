@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Self-test of tests/vm/run-in-vm, run on the host (ctest vcan.harness): exit statuses are propagated, a hang is
+# killed with the timeout status, a panic gives the harness status, the guest has vcan0, the caller's cwd and
+# environment, separate stdout/stderr, the shared folder read-write and the host root protected.
+#   test-harness.sh SCRATCH_DIR     (a folder inside a tree shared read-write, e.g. the build dir)
+set -uo pipefail
+run=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/run-in-vm
+scratch=${1:?usage: test-harness.sh SCRATCH_DIR}
+mkdir -p "$scratch"
+scratch=$(cd "$scratch" && pwd -P)
+cd "$scratch" || exit 1
+rm -f ./*.out ./*.err ./*.status from-guest
+failures=0
+passes=0
+check() {  # check <description> <command...>
+  local what=$1
+  shift
+  if "$@"; then
+    echo "ok   - $what"
+    passes=$((passes + 1))
+  else
+    echo "FAIL - $what"
+    failures=$((failures + 1))
+  fi
+}
+
+# The hang starts first; once it runs, the other guests boot in parallel while its timeout expires (each guest
+# costs ~2.5 s of CPU; the wall time is about the hang's timeout).
+"$run" --timeout 30 -- sh -c 'echo started; sleep 600' >hang.out 2>hang.err &
+hang_pid=$!
+for _ in $(seq 300); do grep -q started hang.out 2>/dev/null && break; sleep 0.1; done
+
+status_of() {  # status_of <label> <run-in-vm args...>: in the background; the status lands in <label>.status
+  local label=$1
+  shift
+  ("$run" "$@" >"$label.out" 2>"$label.err"; echo $? >"$label.status") &
+}
+status_of true -- true
+status_of false -- false
+status_of exit3 -- sh -c 'exit 3'
+status_of panic -- sh -c 'echo c >/proc/sysrq-trigger'
+status_of missing -- /no/such/program
+
+probe=/etc/bikesim-vm-harness-probe-$$
+BIKESIM_HARNESS_PROBE="a b'c" "$run" -- bash -c '
+  echo "cwd=$(pwd)"
+  echo "env=$BIKESIM_HARNESS_PROBE"
+  echo "to stderr" >&2
+  ip link show vcan0 >/dev/null && echo "vcan0=$(cat /sys/class/net/vcan0/operstate)"
+  test ! -e /sys/kernel/realtime && echo "kernel=standard"
+  echo written >from-guest
+  echo scratch >'"$probe"' && echo "overlay-write=ok"
+  test -t 1 || echo "stdout=pipe"
+  uname -r' >combined.out 2>combined.err
+s=$?
+check "combined probe -> 0 (got $s)" test "$s" -eq 0
+check "same working directory" grep -qx "cwd=$scratch" combined.out
+check "environment passed (with quoting)" grep -qx "env=a b'c" combined.out
+check "stderr separate from stdout" bash -c "grep -qx 'to stderr' combined.err && ! grep -q 'to stderr' combined.out"
+check "vcan0 exists and is up" grep -Eqx 'vcan0=(up|unknown)' combined.out
+check "standard kernel without --rt" grep -qx "kernel=standard" combined.out
+check "shared folder is read-write" grep -qx written from-guest
+check "writes elsewhere land in the tmpfs overlay" grep -qx "overlay-write=ok" combined.out
+check "... and never on the host root" test ! -e "$probe"
+check "the command's stdout is a pipe, not a tty" grep -qx "stdout=pipe" combined.out
+check "guest runs Debian's kernel, not the host's" bash -c "! grep -qx '$(uname -r)' combined.out"
+
+"$run" --no-such-option -- true 2>badopt.err; s=$?
+check "bad option -> 125 without booting (got $s)" test "$s" -eq 125
+
+wait_for_status() {  # the background guests of status_of
+  for _ in $(seq 1200); do [[ -f $1.status ]] && return; sleep 0.1; done
+}
+for t in "true 0" "false 1" "exit3 3" "panic 125" "missing 127"; do
+  set -- $t
+  wait_for_status "$1"
+  s=$(cat "$1.status" 2>/dev/null)
+  check "$1 -> $2 (got ${s:-nothing})" test "${s:-x}" = "$2"
+done
+check "panic reported as such" grep -q "panicked" panic.err
+
+wait "$hang_pid"; s=$?
+check "hang killed by the timeout -> 124 (got $s)" test "$s" -eq 124
+check "the hung command had started" grep -qx started hang.out
+check "timeout reported as such" grep -q "timeout" hang.err
+
+echo "$passes passed, $failures failed"
+((failures == 0))
