@@ -29,17 +29,10 @@ std::uint64_t monotonic_now_ns() {
   return to_ns(t);
 }
 
-// SO_TIMESTAMPNS stamps are CLOCK_REALTIME; the project's times are CLOCK_MONOTONIC (CanFrame::timestamp_ns).
-// Shift by the current offset between the clocks (two vDSO reads, no syscall).
-std::uint64_t realtime_stamp_to_monotonic_ns(const timespec& stamp) {
-  timespec real{};
-  timespec mono{};
-  clock_gettime(CLOCK_REALTIME, &real);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  const auto age_ns = static_cast<std::int64_t>(to_ns(real) - to_ns(stamp));
-  const auto mono_ns = static_cast<std::int64_t>(to_ns(mono));
-  // A stamp "from the future" (realtime stepped back meanwhile) is clamped to now.
-  return static_cast<std::uint64_t>(age_ns > 0 && age_ns < mono_ns ? mono_ns - age_ns : mono_ns);
+std::uint64_t realtime_now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return to_ns(t);
 }
 
 std::string errno_text(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
@@ -47,6 +40,37 @@ std::string errno_text(int err) { return std::string(std::strerror(err)) + " (er
 }  // namespace
 
 SocketCanBus::~SocketCanBus() { close(); }
+
+// SO_TIMESTAMPNS stamps are CLOCK_REALTIME; the project's times are CLOCK_MONOTONIC (CanFrame::timestamp_ns).
+// The offset between the clocks is measured with a monotonic-realtime-monotonic sandwich (the tightest of 8, so a
+// preemption between the reads does not enter it) and kept, so that stamps stay in order; it is re-measured every
+// kClockOffsetRefreshFrames frames and when a stamp converts to the future (the realtime clock was stepped).
+void SocketCanBus::measure_clock_offset() {
+  std::uint64_t best_window = ~0ull;
+  for (int i = 0; i < 8; ++i) {
+    const std::uint64_t before = monotonic_now_ns();
+    const std::uint64_t real = realtime_now_ns();
+    const std::uint64_t after = monotonic_now_ns();
+    if (after - before < best_window) {
+      best_window = after - before;
+      realtime_minus_monotonic_ns_ = static_cast<std::int64_t>(real - (before + (after - before) / 2));
+    }
+  }
+  frames_since_offset_ = 0;
+}
+
+std::uint64_t SocketCanBus::to_monotonic_ns(const timespec& stamp) {
+  if (++frames_since_offset_ >= kClockOffsetRefreshFrames) measure_clock_offset();
+  constexpr std::int64_t kFutureTolerance_ns = 1'000'000;
+  const auto now = static_cast<std::int64_t>(monotonic_now_ns());
+  auto mono = static_cast<std::int64_t>(to_ns(stamp)) - realtime_minus_monotonic_ns_;
+  if (mono > now + kFutureTolerance_ns) {
+    measure_clock_offset();
+    mono = static_cast<std::int64_t>(to_ns(stamp)) - realtime_minus_monotonic_ns_;
+  }
+  if (mono > now) mono = now;  // never from the future
+  return mono > 0 ? static_cast<std::uint64_t>(mono) : static_cast<std::uint64_t>(now);
+}
 
 bool SocketCanBus::fail(std::string message) {
   error_ = std::move(message);
@@ -69,6 +93,7 @@ bool SocketCanBus::open(std::string_view interface, const SocketCanOptions& opti
   bus_state_ = BusState::kErrorActive;
   last_error_frame_ = {};
   last_drop_count_ = 0;
+  measure_clock_offset();
 
   const std::string name = "CAN interface '" + interface_ + "'";
   if (interface_.empty() || interface_.size() >= IFNAMSIZ)
@@ -230,7 +255,7 @@ bool SocketCanBus::receive(CanFrame& out) {
     switch (from_kernel_frame(raw, out)) {
       case RxFrameKind::kData:
         if (stamp != nullptr) {
-          out.timestamp_ns = realtime_stamp_to_monotonic_ns(*stamp);
+          out.timestamp_ns = to_monotonic_ns(*stamp);
         } else {
           out.timestamp_ns = monotonic_now_ns();
           ++stats_.rx_without_kernel_timestamp;

@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 
+#include <time.h>
+
 #include "bikesim/can/can_bus.hpp"
 #include "bikesim/can/can_error_decoder.hpp"
 
@@ -81,6 +83,10 @@ class SocketCanBus final : public CanBus {
  private:
   bool fail(std::string message);
   bool set_option(int level, int name, const void* value, unsigned size, const char* what);
+  void measure_clock_offset();
+  std::uint64_t to_monotonic_ns(const timespec& realtime_stamp);
+
+  static constexpr std::uint32_t kClockOffsetRefreshFrames = 4096;
 
   int fd_ = -1;
   std::string interface_;
@@ -90,6 +96,8 @@ class SocketCanBus final : public CanBus {
   BusState bus_state_ = BusState::kErrorActive;
   ErrorFrameInfo last_error_frame_{};
   std::uint32_t last_drop_count_ = 0;  // SO_RXQ_OVFL is cumulative per socket
+  std::int64_t realtime_minus_monotonic_ns_ = 0;
+  std::uint32_t frames_since_offset_ = 0;
 };
 
 }  // namespace bikesim::can
