@@ -32,7 +32,7 @@ struct RunConfig {
 
 struct SafetyConfig {
   double steer_angle_max_deg = 45.0;       // end-stop: |delta_pi| beyond -> FAULT [1, 90]
-  double fall_roll_deg = 45.0;             // |phi| beyond -> FALLEN (linear model meaningless there) [5, 89]
+  double fall_roll_deg = 30.0;             // |phi| beyond -> FALLEN (linear model meaningless there) [5, 89]
   int stale_cycles_max = 10;               // consecutive cycles without fresh rig data -> FAULT [1, 1000]
   double speed_max_mps = 10.0;             // largest speed set_speed accepts (0, 20]
   double perturb_roll_max_Nm = 100.0;      // largest roll-torque pulse (0, 1000]

@@ -1,0 +1,184 @@
+#include "simulate_command.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/core/kinematics.hpp"
+#include "bikesim/core/whipple_integrator.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/ipc/csv_record_writer.hpp"
+#include "bikesim/sim/config_validation.hpp"
+#include "bikesim/sim/rider.hpp"
+#include "bikesim/sim/virtual_rig.hpp"
+
+namespace bikesim::tools {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+config::Config base_config(const SimulateOptions& o) {
+  config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
+  if (!std::isfinite(o.speed_mps) || o.speed_mps < 0.0 || o.speed_mps > cfg.safety.speed_max_mps)
+    throw std::invalid_argument(
+        fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)", o.speed_mps, cfg.safety.speed_max_mps));
+  if (!std::isfinite(o.duration_s) || !(o.duration_s > 0.0) || o.duration_s > 86400.0)
+    throw std::invalid_argument(fmt::format("--duration {}: must be in (0, 86400] s", o.duration_s));
+  if (o.dt_s) {
+    if (!std::isfinite(*o.dt_s) || *o.dt_s < 1e-5 || *o.dt_s > 0.1)
+      throw std::invalid_argument(fmt::format("--dt {}: must be in [1e-5, 0.1] s", *o.dt_s));
+    cfg.simulator.dt_s = *o.dt_s;
+    cfg.simulator.prime_steps = static_cast<int>(3.0 / *o.dt_s);
+  }
+  if (std::abs(o.x0_deg[0]) >= cfg.safety.fall_roll_deg)
+    throw std::invalid_argument(fmt::format("--x0-deg: roll {} deg must be below safety.fall_roll_deg = {}",
+                                            o.x0_deg[0], cfg.safety.fall_roll_deg));
+  cfg.run.speed_mps = o.speed_mps;
+  cfg.run.speed_source = "fixed";
+  cfg.run.initial_state_deg = o.x0_deg;
+  cfg.run.autostart = true;
+  return cfg;
+}
+
+core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t k, double dt, double pitch) {
+  core::CycleRecord r;
+  const core::Vector5& x = w.x();
+  r.t_s = static_cast<double>(k) * dt;
+  r.cycle = k;
+  r.v_mps = w.speed_mps();
+  r.psi_rad = x(core::kYaw);
+  r.phi_rad = x(core::kRoll);
+  r.delta_rad = x(core::kSteer);
+  r.phidot_radps = x(core::kRollRate);
+  r.deltadot_radps = x(core::kSteerRate);
+  r.x_m = w.rear_contact().x_m;
+  r.y_m = w.rear_contact().y_m;
+  r.pitch_rad = pitch;
+  r.delta_meas_rad = x(core::kSteer);  // no rig: the "measurement" is the model's own steer
+  r.deltadot_cmd_radps = x(core::kSteerRate);
+  r.state = static_cast<std::uint64_t>(core::RunState::kRunning);
+  return r;
+}
+
+// --rig none: x_{k+1} = Ad x_k with zero input (Fig. 3b).
+std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc::CsvRecordWriter& csv) {
+  const double dt = cfg.simulator.dt_s;
+  core::Vector5 x0;
+  x0 << 0.0, cfg.run.initial_state_deg[0] * kDeg, cfg.run.initial_state_deg[1] * kDeg,
+      cfg.run.initial_state_deg[2] * kDeg, cfg.run.initial_state_deg[3] * kDeg;
+  core::WhippleIntegrator whipple(cfg.parameters, cfg.run.speed_mps, dt, x0);
+  const core::PitchSolver pitch_solver(core::MooreGeometry::from_benchmark(cfg.parameters), 8, 1e-12);
+  double pitch = cfg.parameters.lambda;
+  for (std::uint64_t k = 0; k <= steps; ++k) {
+    if (k > 0) whipple.step();
+    const auto p = pitch_solver.solve(whipple.x()(core::kRoll), whipple.x()(core::kSteer), pitch);
+    if (p.converged) pitch = p.pitch_rad;
+    if (!csv.write(whipple_record(whipple, k, dt, pitch))) break;
+  }
+  return csv.rows();
+}
+
+// --rig virtual: the daemon's Controller against the VirtualRig, one cycle per dt of virtual time.
+std::size_t simulate_virtual(config::Config& cfg, const SimulateOptions& o, std::uint64_t steps,
+                             ipc::CsvRecordWriter& csv, std::string& final_state) {
+  using K = sim::RiderConfig::Kind;
+  auto& rider = cfg.virtual_rig.rider;
+  if (o.rider == "hands-off") {
+    rider.kind = K::kHandsOff;
+  } else if (o.rider == "balance") {
+    rider.kind = K::kBalance;
+  } else if (o.rider == "torque-script") {
+    if (o.torque_script.empty())
+      throw std::invalid_argument("--rider torque-script needs a CSV file: --rider torque-script FILE");
+    rider.kind = K::kTorqueScript;
+    rider.torque_script_path = o.torque_script;
+    rider.torque_script_column = o.torque_column;
+  } else {
+    throw std::invalid_argument(
+        fmt::format("--rider '{}': must be hands-off, torque-script FILE or balance", o.rider));
+  }
+  if (o.seed) cfg.virtual_rig.seed = *o.seed;
+  cfg.virtual_rig.steering.initial_steer_rad = cfg.run.initial_state_deg[1] * kDeg;
+  cfg.virtual_rig.steering.initial_steer_rate_radps = cfg.run.initial_state_deg[3] * kDeg;
+  cfg.virtual_rig.speed_profile.kind = sim::SpeedProfileConfig::Kind::kConstant;
+  cfg.virtual_rig.speed_profile.constant_mps = cfg.run.speed_mps;
+  if (auto problem = sim::validate(cfg.virtual_rig)) throw std::invalid_argument("virtual rig: " + *problem);
+
+  std::string error;
+  auto rider_model = sim::make_rider(rider, error);
+  if (!rider_model) throw std::invalid_argument(error);
+  sim::VirtualRig rig(cfg.virtual_rig, std::move(rider_model));
+  if (!rig.start() || !rig.enable()) throw std::runtime_error(std::string("virtual rig: ") + rig.error());
+
+  daemon::Controller controller(cfg, rig);
+  controller.begin();
+  // Row 0 is the initial state, as in --rig none; then one row per cycle.
+  core::CycleRecord first = controller.record();
+  first.state = static_cast<std::uint64_t>(controller.state());
+  const core::Vector5& x0 = controller.initial_state();
+  first.phi_rad = x0(core::kRoll);
+  first.delta_rad = x0(core::kSteer);
+  first.phidot_radps = x0(core::kRollRate);
+  first.deltadot_radps = x0(core::kSteerRate);
+  first.v_mps = cfg.run.speed_mps;
+  first.pitch_rad = cfg.parameters.lambda;
+  csv.write(first);
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    daemon::CycleTiming t;
+    t.cycle = k;
+    // Recording goes on after FALLEN/FAULT: the held handlebars after a fall are part of the experiment.
+    if (!csv.write(controller.cycle(t))) break;
+  }
+  rig.disable();
+  final_state = std::string(core::to_string(controller.state()));
+  if (controller.state() == core::RunState::kFault)
+    final_state += fmt::format(" ({})", core::to_string(controller.fault_code()));
+  return csv.rows();
+}
+
+}  // namespace
+
+std::array<double, 4> parse_x0_deg(const std::string& text) {
+  std::array<double, 4> x{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &x[3], &tail) != 4 ||
+      !std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) || !std::isfinite(x[3])) {
+    throw std::invalid_argument(fmt::format(
+        "--x0-deg '{}': expected four numbers PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s, e.g. 22.72,13.15,29.94,42.86",
+        text));
+  }
+  return x;
+}
+
+int run_simulate(const SimulateOptions& o) {
+  if (o.rig != "none" && o.rig != "virtual")
+    throw std::invalid_argument(fmt::format("--rig '{}': must be none or virtual", o.rig));
+  if (o.out_path.empty()) throw std::invalid_argument("--out FILE.csv is required");
+  config::Config cfg = base_config(o);
+  const auto steps = static_cast<std::uint64_t>(std::llround(o.duration_s / cfg.simulator.dt_s));
+
+  ipc::CsvRecordWriter csv;
+  if (auto opened = csv.open(o.out_path); !opened) throw std::runtime_error(opened.error().message);
+  const auto started = std::chrono::steady_clock::now();
+  std::string final_state = "RUNNING";
+  const std::size_t rows =
+      o.rig == "none" ? simulate_whipple(cfg, steps, csv) : simulate_virtual(cfg, o, steps, csv, final_state);
+  if (auto closed = csv.close(); !closed) throw std::runtime_error(closed.error().message);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!o.quiet) {
+    std::fprintf(stderr,
+                 "bikesim simulate: %zu samples (%.3f s of virtual time, rig %s) written to %s in %.3f s "
+                 "(%.0fx real time); final state %s\n",
+                 rows, static_cast<double>(steps) * cfg.simulator.dt_s, o.rig.c_str(), o.out_path.c_str(), wall_s,
+                 static_cast<double>(steps) * cfg.simulator.dt_s / std::max(wall_s, 1e-9), final_state.c_str());
+  }
+  return 0;
+}
+
+}  // namespace bikesim::tools
