@@ -10,14 +10,31 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <ctime>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "bikesim/can/socketcan_bus.hpp"
 
 using namespace bikesim::can;
+
+// Counts every operator new of this program, to check that send() and receive() never allocate.
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -343,4 +360,37 @@ TEST_CASE("open names the interface and says what is wrong") {
   // After a failure the same object opens fine.
   REQUIRE_MESSAGE(bus.open(kInterface), bus.error());
   CHECK(bus.is_open());
+}
+
+TEST_CASE("send and receive do not allocate (data, error and invalid frames, empty queue)") {
+  SocketCanBus tx;
+  SocketCanBus rx;
+  REQUIRE_MESSAGE(tx.open(kInterface), tx.error());
+  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  RawPeer peer(kInterface);
+  can_frame bus_off{};
+  bus_off.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  bus_off.len = CAN_ERR_DLC;
+  can_frame bad_dlc{};
+  bad_dlc.can_id = 0x181;
+  bad_dlc.len = 8;
+  bad_dlc.len8_dlc = 15;
+  peer.send(bus_off);
+  peer.send(bad_dlc);
+
+  const CanFrame data = frame(0x181, 8);
+  CanFrame got;
+  int received = 0;
+  const std::uint64_t before = g_allocations.load();
+  for (int i = 0; i < 100; ++i) {
+    if (tx.send(data) != SendResult::kSent) break;
+    if (receive_within(rx, got, 1000)) ++received;  // poll() between attempts: no allocation either
+  }
+  (void)tx.send(frame(0x900, 1));  // refused (kError) path
+  while (rx.receive(got)) ++received;
+  const std::uint64_t after = g_allocations.load();
+  CHECK(after == before);
+  CHECK(received == 100);  // the loop really exercised the paths
+  CHECK(rx.errors().bus_off == 1);
+  CHECK(rx.stats().rx_invalid_dlc == 1);
 }
