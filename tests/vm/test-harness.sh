@@ -26,7 +26,7 @@ check() {  # check <description> <command...>
 
 # The hang starts first; once it runs, the other guests boot in parallel while its timeout expires (each guest
 # costs ~2.5 s of CPU; the wall time is about the hang's timeout).
-"$run" --timeout 30 -- sh -c 'echo started; sleep 600' >hang.out 2>hang.err &
+"$run" --timeout 20 -- sh -c 'echo started; sleep 600' >hang.out 2>hang.err &
 hang_pid=$!
 for _ in $(seq 300); do grep -q started hang.out 2>/dev/null && break; sleep 0.1; done
 
