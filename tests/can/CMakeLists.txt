@@ -15,3 +15,7 @@ bikesim_add_test(test_can_rig_inprocess SOURCES test_can_rig_inprocess.cpp
 bikesim_add_test(test_rig_emulator_faults SOURCES test_rig_emulator_faults.cpp DEPS bikesim_rig_emulator)
 bikesim_add_test(test_canopen_candump SOURCES test_canopen_candump.cpp DEPS bikesim_rig_emulator)
 bikesim_add_test(test_canopen_config SOURCES test_canopen_config.cpp DEPS bikesim_rig_emulator)
+bikesim_add_vcan_command(can_rig_vcan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_rig_vcan.sh $<TARGET_FILE:bikesim-rig> $<TARGET_FILE:bikesim-can-master>
+          $<TARGET_FILE:bikesim-can-decode> ${CMAKE_CURRENT_BINARY_DIR}
+  TIMEOUT 150)

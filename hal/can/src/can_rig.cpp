@@ -30,7 +30,7 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       dtpdo1_(drive_tpdo1_mapping()),
       dtpdo2_(drive_tpdo2_mapping()),
       stpdo1_(sensor_tpdo1_mapping()),
-      speed_(config.speed_window_cycles) {}
+      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts) {}
 
 CanRig::~CanRig() = default;
 
@@ -298,8 +298,12 @@ hal::RigMeasurement CanRig::read() {
     health |= hal::kSensorOutOfRange;
   }
   m.rear_wheel_angle_rad = static_cast<double>(wheel_counts_) / cfg_.rear_wheel_counts_per_rev * kTwoPi;
-  if (fresh_s1_) speed_.add(wheel_counts_, now);
-  m.speed_mps = speed_.rate_counts_per_s() / cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m;
+  if (fresh_s1_) {
+    const double dt = last_speed_sample_ns_ ? static_cast<double>(now - last_speed_sample_ns_) * 1e-9 : 0.0;
+    speed_.update(static_cast<double>(wheel_counts_), dt);
+    last_speed_sample_ns_ = now;
+  }
+  m.speed_mps = speed_.velocity() / cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m;
   m.sample_time_ns = now;
   m.health = health;
   m.fault_code = fault_code_;
@@ -424,6 +428,7 @@ bool CanRig::start() {
   seen_d1_ = seen_s1_ = false;
   statusword_ = 0;
   speed_.reset();
+  last_speed_sample_ns_ = 0;
   drive_hb_.disarm();
   sensor_hb_.disarm();
   drain(clock_.now_ns());  // forget whatever was queued

@@ -42,7 +42,7 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
             {"state_transition_timeout_ms", double(c.state_transition_timeout_ms), 1, 10'000},
             {"disable_timeout_ms", double(c.disable_timeout_ms), 1, 10'000},
             {"stale_cycles_to_fault", double(c.stale_cycles_to_fault), 1, 10'000},
-            {"speed_window_cycles", double(c.speed_window_cycles), 1, 1024},
+            {"speed_window_cycles", double(c.speed_window_cycles), 2, 64},
             {"steer_torque_max_abs_counts", double(c.steer_torque_max_abs_counts), 1, 32767}};
   for (const auto& m : ms) {
     if (!in(m.v, m.lo, m.hi)) {
@@ -71,7 +71,8 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
              {"torque_actual_units_per_rated", c.torque_actual_units_per_rated},
              {"max_steer_rate_radps", c.max_steer_rate_radps},
              {"rear_wheel_counts_per_rev", c.rear_wheel_counts_per_rev},
-             {"rear_wheel_radius_m", c.rear_wheel_radius_m}};
+             {"rear_wheel_radius_m", c.rear_wheel_radius_m},
+             {"speed_foaw_error_counts", c.speed_foaw_error_counts}};
   for (const auto& p : pos) {
     if (!(std::isfinite(p.v) && p.v > 0)) return range_error(p.key, p.v, "a finite value > 0");
   }

@@ -57,7 +57,7 @@ std::optional<can::CanRigConfig> parse_can_rig_config(const std::string& text, c
                          "configure_sensor_pdo", "sensor_torque_index", "sensor_torque_sub", "sensor_wheel_count_index",
                          "sensor_wheel_count_sub", "steer_torque_Nm_per_count", "steer_torque_zero_counts",
                          "steer_torque_max_abs_counts", "rear_wheel_counts_per_rev", "rear_wheel_radius_m",
-                         "speed_window_cycles"};
+                         "speed_window_cycles", "speed_foaw_error_counts"};
   for (const auto& [k, v] : *t) {
     bool ok = false;
     for (const char* n : known) ok |= k.str() == n;
@@ -99,6 +99,7 @@ std::optional<can::CanRigConfig> parse_can_rig_config(const std::string& text, c
   num("rear_wheel_counts_per_rev", c.rear_wheel_counts_per_rev, -1e12, 1e12);
   num("rear_wheel_radius_m", c.rear_wheel_radius_m, -1e12, 1e12);
   num("speed_window_cycles", c.speed_window_cycles, 0, 1e9);
+  num("speed_foaw_error_counts", c.speed_foaw_error_counts, -1e12, 1e12);
   if (!bad.empty()) {
     error = source + ": " + bad;
     return std::nullopt;

@@ -13,6 +13,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/clock.hpp"
@@ -77,6 +78,17 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  // The model is built (and its covariance primed) before the rig starts: once enabled, the drive expects our
+  // heartbeat and SYNCs without a gap.
+  core::SimulatorConfig scfg;
+  scfg.dt_s = cfg.cycle_period_us * 1e-6;
+  std::optional<core::SimulatorStep> step;
+  if (closed_loop) {
+    step.emplace(core::BicycleParameters::benchmark(), scfg);
+    core::Vector5 x0 = core::Vector5::Zero();
+    x0[core::kRoll] = roll0_deg * M_PI / 180.0;
+    step->reset(x0, speed);
+  }
   can::MonotonicClock clock;
   can::CanRig rig(bus, clock, cfg);
   if (!rig.start()) {
@@ -99,12 +111,6 @@ int main(int argc, char** argv) {
     }
     std::printf("ENABLE ok\n");
   }
-  core::SimulatorConfig scfg;
-  scfg.dt_s = cfg.cycle_period_us * 1e-6;
-  core::SimulatorStep step(core::BicycleParameters::benchmark(), scfg);
-  core::Vector5 x0 = core::Vector5::Zero();
-  x0[core::kRoll] = roll0_deg * M_PI / 180.0;
-  step.reset(x0, speed);
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
@@ -113,6 +119,7 @@ int main(int argc, char** argv) {
   const std::uint64_t period = std::uint64_t{cfg.cycle_period_us} * 1000;
   std::uint64_t next = clock.now_ns() + period;
   long fault_cycle = -1, disabled_cycle = -1;
+  std::uint64_t fault_ns = 0;
   long k = 0;
   const long max_cycles = cycles + 2000;  // room to see the disable after a late fault
   for (; k < max_cycles && !g_stop; ++k) {
@@ -126,7 +133,7 @@ int main(int argc, char** argv) {
       in.sensor_torque_Nm = m.steer_torque_Nm;
       in.steer_angle_rad = m.steer_angle_rad;
       in.speed_mps = speed;
-      const core::StepOutput& out = step.step(in);
+      const core::StepOutput& out = step->step(in);
       cmd = out.steer_rate_command_radps;
       roll = out.x[core::kRoll];
     }
@@ -138,14 +145,19 @@ int main(int argc, char** argv) {
     }
     if (fault_cycle < 0 && rig.status() == hal::RigStatus::kFault) {
       fault_cycle = k;
+      fault_ns = clock.now_ns();
       std::printf("FAULT cycle=%ld health=0x%X error=%s\n", k, m.health, rig.error());
     }
+    // Disabled as far as the master commands it: zero target and disable voltage. (The drive's own view arrives
+    // with its TPDOs, which some faults suppress; tests take that from the emulator's log.)
     if (fault_cycle >= 0 && disabled_cycle < 0 && rig.controlword() == can::cw::kDisableVoltage &&
-        rig.target_velocity_units() == 0 && !powered(rig.drive_state())) {
+        rig.target_velocity_units() == 0) {
       disabled_cycle = k;
-      std::printf("DISABLED cycle=%ld after_fault_ms=%.1f statusword=0x%04X state=%s controlword=0x%04X target=%d\n",
-                  k, static_cast<double>(k - fault_cycle) * scfg.dt_s * 1e3, rig.statusword(),
-                  can::cia402_state_name(rig.drive_state()), rig.controlword(), rig.target_velocity_units());
+      std::printf("DISABLED cycle=%ld after_fault_ms=%.1f controlword=0x%04X target=%d last_statusword=0x%04X "
+                  "last_state=%s%s\n",
+                  k, static_cast<double>(clock.now_ns() - fault_ns) / 1e6, rig.controlword(),
+                  rig.target_velocity_units(), rig.statusword(), can::cia402_state_name(rig.drive_state()),
+                  powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
     }
     if (k >= cycles && (fault_cycle < 0 || disabled_cycle >= 0)) break;
   }

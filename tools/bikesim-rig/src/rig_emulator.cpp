@@ -1,5 +1,6 @@
 #include "bikesim/rig/rig_emulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -215,7 +216,9 @@ void RigEmulator::poll(std::uint64_t now_ns) {
   drive_.poll(now_ns);
   sensor_.poll(now_ns);
   // Free run when the master is gone, so that a quick stop brakes the motor to rest.
-  const auto limit_ns = static_cast<std::uint64_t>(cfg_.free_run_after_ms * 1e6);
+  // At least 5 periods, so a slow master (or a loaded machine) is not mistaken for a dead one.
+  const auto limit_ns = std::max(static_cast<std::uint64_t>(cfg_.free_run_after_ms * 1e6),
+                                 5 * std::uint64_t{cfg_.can.cycle_period_us} * 1000);
   if (now_ns - last_sync_ns_ > limit_ns && motor_powered()) {
     if (!free_running_) {
       free_running_ = true;

@@ -18,27 +18,9 @@
 #include "bikesim/can/sdo_blocking.hpp"
 #include "bikesim/can/sdo_client.hpp"
 #include "bikesim/hal/rig.hpp"
+#include "bikesim/sim/encoders.hpp"
 
 namespace bikesim::can {
-
-// Rear-wheel speed from the count: end-fit slope over a fixed window (a fixed-window simplification of the
-// firmware's FOAW, rig-facts.md). Allocation-free.
-class WheelSpeedEstimator {
- public:
-  static constexpr std::uint32_t kMaxWindow = 1024;
-  explicit WheelSpeedEstimator(std::uint32_t window = 32) : window_(window < 1 ? 1 : (window > kMaxWindow ? kMaxWindow : window)) {}
-  void reset() { n_ = 0; }
-  // One sample per cycle (t in ns). Returns the wheel rate in counts/s (0 until two samples).
-  double add(std::int64_t count, std::uint64_t t_ns);
-  [[nodiscard]] double rate_counts_per_s() const { return rate_; }
-
- private:
-  std::uint32_t window_;
-  std::array<std::int64_t, kMaxWindow + 1> counts_{};
-  std::array<std::uint64_t, kMaxWindow + 1> times_{};
-  std::uint32_t head_ = 0, n_ = 0;
-  double rate_ = 0.0;
-};
 
 // Counters of what the master saw (for status/diagnostics; monotonic).
 struct CanRigCounters {
@@ -120,7 +102,9 @@ class CanRig final : public hal::Rig, private FrameListener {
   HeartbeatConsumer drive_hb_;
   HeartbeatConsumer sensor_hb_;
   PdoMapping rpdo1_, dtpdo1_, dtpdo2_, stpdo1_;
-  WheelSpeedEstimator speed_;
+  // Rear-wheel speed: the firmware's end-fit FOAW estimator (rig-facts.md), shared with hal/sim.
+  sim::FoawEstimator speed_;
+  std::uint64_t last_speed_sample_ns_ = 0;
 
   hal::RigStatus status_ = hal::RigStatus::kDisabled;
   char error_[256] = "";

@@ -53,7 +53,8 @@ struct CanRigConfig {
   std::int32_t steer_torque_max_abs_counts = 2047;  // 1..32767; |counts - zero| >= this -> kSensorOutOfRange (ADC saturation)
   double rear_wheel_counts_per_rev = 1152.0;        // > 0; rig-facts.md: 48 lines x 4 edges x 6 roller ratio
   double rear_wheel_radius_m = 0.3;                 // > 0; v = r * wheel rate (benchmark bicycle rR)
-  std::uint32_t speed_window_cycles = 32;           // 1..1024; end-fit window of the speed estimate (rig-facts.md FOAW window)
+  std::uint32_t speed_window_cycles = 32;           // 2..64; FOAW window of the speed estimate in samples (rig-facts.md: 32)
+  double speed_foaw_error_counts = 3.0;             // > 0; FOAW error bound in counts (rig-facts.md: 3)
 };
 
 // Empty string when valid, else a message naming the field and what is allowed ("can.drive_node_id = 0: allowed 1..127").

@@ -24,7 +24,7 @@ struct RigEmulatorConfig {
   sim::VirtualRigConfig plant{};    // the physical rig (hal/sim)
   bool supports_csv = true;         // 0x6502 bit 8; false: PV only (exercises the master's fallback)
   bool supports_pv = true;          // 0x6502 bit 2
-  double free_run_after_ms = 20.0;  // > 0; no SYNC for this long -> the plant advances on the wall clock
+  double free_run_after_ms = 20.0;  // > 0; no SYNC for this long (at least 5 periods) -> the plant runs on the wall clock
 };
 
 class RigEmulator;
