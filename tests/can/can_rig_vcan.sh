@@ -70,7 +70,7 @@ less_than() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && a + 0 < b + 0) 
 
 # 1. boot, enable, $CYCLES cycles of a sine command; candump of the run; replay through the decoder.
 start_rig normal
-candump -L vcan0 > "$WORK/normal.candump" &
+candump -L -r 8388608 vcan0 > "$WORK/normal.candump" &
 dump=$!
 sleep 0.2
 "$MASTER" --can vcan0 --config "$CFG" --cycles $CYCLES --sine-amplitude-radps 1 --sine-hz 1 > "$WORK/normal.out" 2>&1
