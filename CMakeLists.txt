@@ -28,7 +28,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Layers, dependencies pointing down only (DESIGN section 2).
-foreach(layer core config hal ipc daemon tools)
+foreach(layer core config hal ipc daemon tools systemd)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -43,4 +43,3 @@ endif()
 
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bikesim
         FILES_MATCHING PATTERN "*.toml" PATTERN "*.xml")
-install(DIRECTORY systemd/ DESTINATION lib/systemd/system FILES_MATCHING PATTERN "*.service")
