@@ -19,3 +19,4 @@ bikesim_add_vcan_command(can_rig_vcan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_rig_vcan.sh $<TARGET_FILE:bikesim-rig> $<TARGET_FILE:bikesim-can-master>
           $<TARGET_FILE:bikesim-can-decode> ${CMAKE_CURRENT_BINARY_DIR}
   TIMEOUT 150)
+bikesim_add_test(test_can_rig_closed_loop SOURCES test_can_rig_closed_loop.cpp DEPS bikesim_rig_emulator bikesim_core)

@@ -130,7 +130,10 @@ SensorNode::SensorNode(CanBus& bus, RigEmulator& rig, LogSink log)
 void SensorNode::before_tpdos(std::uint64_t /*now_ns*/) {
   const auto& c = rig_.config().can;
   const sim::SensorSample& s = rig_.plant().sensors();
-  const int counts = s.torque_adc_counts - rig_.config().plant.torque_sensor.adc_zero_counts + c.steer_torque_zero_counts;
+  // The sensor node sends the averaged reading (rig-facts.md: 5-sample mean of the 10 kHz ADC) in counts of
+  // steer_torque_Nm_per_count about steer_torque_zero_counts.
+  const double counts =
+      std::round(s.steer_torque_Nm / c.steer_torque_Nm_per_count) + static_cast<double>(c.steer_torque_zero_counts);
   od().set_u32(c.sensor_torque_index, c.sensor_torque_sub,
                static_cast<std::uint32_t>(clamp_i64(counts, -32768.0, 32767.0)));
   od().set_u32(c.sensor_wheel_count_index, c.sensor_wheel_count_sub, static_cast<std::uint32_t>(s.rear_wheel_counts));
