@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace bikesim::sim {
 
@@ -24,29 +25,36 @@ void FoawEstimator::reset() {
   last_window_ = 0;
 }
 
-double FoawEstimator::at(std::size_t age) const { return buffer_[(newest_ + capacity_ - age) % capacity_]; }
+// The buffer is mirrored (sample i at i and i + capacity), so the window is contiguous backwards from newest + capacity.
+double FoawEstimator::at(std::size_t age) const { return buffer_[newest_ + capacity_ - age]; }
 
 double FoawEstimator::update(double position, double period_s) {
-  newest_ = (newest_ + 1) % capacity_;
+  newest_ = newest_ + 1 == capacity_ ? 0 : newest_ + 1;
   buffer_[newest_] = position;
+  buffer_[newest_ + capacity_] = position;
   size_ = std::min(size_ + 1, capacity_);
   if (size_ < 2 || !(period_s > 0.0)) {
     velocity_ = 0.0;
     last_window_ = 0;
     return velocity_;
   }
-  const double y0 = at(0);
-  double best = (y0 - at(1)) / period_s;
+  // Newest first, contiguous in the mirrored buffer.
+  const double* newest = &buffer_[newest_ + capacity_];
+  const auto y = [newest](std::size_t age) { return *(newest - age); };
+  const double y0 = y(0);
+  double best = (y0 - y(1)) / period_s;
   int best_n = 1;
+  // Window n fits when its slope per sample s_n = (y0 - y_n)/n satisfies |y_j - (y0 - s_n j)| <= d for all 0 < j < n,
+  // i.e. s_n lies in every interval [(y0 - y_j - d)/j, (y0 - y_j + d)/j]: keep their running intersection, O(N).
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
   for (std::size_t n = 2; n < size_; ++n) {
-    const double slope = (y0 - at(n)) / (static_cast<double>(n) * period_s);
-    bool fits = true;
-    for (std::size_t j = 1; j < n && fits; ++j) {
-      const double on_line = y0 - slope * static_cast<double>(j) * period_s;
-      fits = std::abs(at(j) - on_line) <= error_bound_;
-    }
-    if (!fits) break;
-    best = slope;
+    const double j = static_cast<double>(n - 1);
+    lo = std::max(lo, (y0 - y(n - 1) - error_bound_) / j);
+    hi = std::min(hi, (y0 - y(n - 1) + error_bound_) / j);
+    const double slope_per_sample = (y0 - y(n)) / static_cast<double>(n);
+    if (!(slope_per_sample >= lo && slope_per_sample <= hi)) break;
+    best = slope_per_sample / period_s;
     best_n = static_cast<int>(n);
   }
   velocity_ = best;

@@ -36,7 +36,15 @@ TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t c
   return r;
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+// Built with append: GCC 12 at -O3 reports a false -Wrestrict on `"'" + std::string(s) + "'"` (GCC bug 105651).
+std::string quoted(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() + 2);
+  out.push_back('\'');
+  out.append(s);
+  out.push_back('\'');
+  return out;
+}
 
 }  // namespace
 
@@ -82,7 +90,10 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
       if (!have_time) return fail(source, line_no, 0, "header has no time column 't_s'; allowed: a header row with 't_s' and a torque column");
       if (!have_torque) {
         std::string names;
-        for (auto f : header) names += (names.empty() ? "" : ",") + std::string(f);
+        for (auto f : header) {
+          if (!names.empty()) names.push_back(',');
+          names.append(f);
+        }
         return fail(source, line_no, 0,
                     "header has no torque column " + quoted(want) + " (header: " + names +
                         "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");

@@ -39,7 +39,7 @@ class FoawEstimator {
 
  private:
   [[nodiscard]] double at(std::size_t age) const;  // age 0 = newest
-  std::array<double, kMaxFoawWindow> buffer_{};
+  std::array<double, 2 * kMaxFoawWindow> buffer_{};  // mirrored ring (see encoders.cpp)
   std::size_t capacity_;
   std::size_t newest_ = 0;
   std::size_t size_ = 0;
