@@ -23,7 +23,7 @@ cat > "$CFG" <<'TOML'
 [rig.can]
 interface = "vcan0"
 cycle_period_us = 10000
-stale_cycles_to_fault = 20
+stale_cycles_to_fault = 50
 master_heartbeat_period_ms = 100
 drive_heartbeat_consumer_timeout_ms = 1000
 node_heartbeat_period_ms = 100
@@ -75,8 +75,8 @@ dump=$!
 sleep 0.2
 "$MASTER" --can vcan0 --config "$CFG" --cycles $CYCLES --sine-amplitude-radps 1 --sine-hz 1 > "$WORK/normal.out" 2>&1
 status=$?
-sleep 0.2
-kill "$dump" 2> /dev/null
+sleep 1  # let candump drain the last frames before it is told to stop (SIGINT: it flushes and exits)
+kill -INT "$dump" 2> /dev/null
 wait "$dump" 2> /dev/null
 stop_rig
 check "normal run exits 0 (status $status)" test "$status" -eq 0

@@ -2,6 +2,7 @@
 // time: boot, enable, commands, scaling, every fault injection, a dead master, and the RT path's allocation-freedom.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -122,6 +123,18 @@ TEST_CASE("boot configures the drive by SDO, starts both nodes and enables throu
   CHECK(b.emu->drive_state() == Cia402State::kSwitchOnDisabled);
   CHECK_FALSE(b.emu->motor_powered());
   CHECK(b.emu->drive().nmt_state() == NmtState::kOperational);  // NMT stays
+}
+
+TEST_CASE("before start() nothing is fresh, and the receive ids cover what the rig listens to") {
+  Bench b;
+  const hal::RigMeasurement m = b.rig->read();
+  CHECK((m.health & hal::kSteerAngleStale) != 0);
+  CHECK((m.health & hal::kDriveNotEnabled) != 0);
+  b.rig->end_cycle(kPeriod);  // sends nothing before start()
+  CHECK(b.medium.endpoint(0).sent() == 0);
+  const auto ids = b.rig->receive_ids();
+  const std::uint32_t expected[] = {0x581, 0x582, 0x701, 0x702, 0x081, 0x082, 0x181, 0x281, 0x182};
+  for (std::uint32_t id : expected) CHECK(std::find(ids.begin(), ids.end(), id) != ids.end());
 }
 
 TEST_CASE("a drive without CSV in 0x6502 is run in profile velocity") {

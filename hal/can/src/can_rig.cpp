@@ -59,6 +59,12 @@ PdoMapping CanRig::sensor_tpdo1_mapping() const {
   return m;
 }
 
+std::array<std::uint32_t, CanRig::kReceiveIdCount> CanRig::receive_ids() const {
+  const std::uint8_t d = cfg_.drive_node_id, s = cfg_.sensor_node_id;
+  return {sdo_tx_cob(d), sdo_tx_cob(s), heartbeat_cob(d), heartbeat_cob(s), emcy_cob(d), emcy_cob(s),
+          tpdo_cob(1, d), tpdo_cob(2, d), tpdo_cob(1, s)};
+}
+
 // --- conversions ---
 std::int32_t CanRig::velocity_units_from_radps(double radps) const {
   if (!std::isfinite(radps)) return 0;
@@ -237,7 +243,10 @@ hal::RigMeasurement CanRig::read() {
   drain(now);
   std::uint32_t health = pending_health_;
   pending_health_ = 0;
-  if (running_) {
+  if (!running_) {
+    // Not started (or start failed): nothing measured is fresh and the drive is not enabled.
+    health |= hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale | hal::kDriveNotEnabled;
+  } else {
     char buf[160];
     for (HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
       if (hb->poll(now)) {

@@ -91,6 +91,11 @@ int main(int argc, char** argv) {
   }
   can::MonotonicClock clock;
   can::CanRig rig(bus, clock, cfg);
+  const auto ids = rig.receive_ids();
+  if (!bus.set_filters(ids)) {
+    std::fprintf(stderr, "bikesim-can-master: %s\n", bus.error().c_str());
+    return 3;
+  }
   if (!rig.start()) {
     std::printf("START failed error=%s\n", rig.error());
     return expect_start_failure ? 0 : 1;

@@ -59,6 +59,11 @@ class CanRig final : public hal::Rig, private FrameListener {
   // configured bitrate and `period_s`.
   [[nodiscard]] BusLoad bus_load(double period_s = 0.001) const;
 
+  // The 9 COB-IDs the rig receives (SDO answers, heartbeats, EMCY of both nodes; the three TPDOs): for the kernel
+  // receive filters of SocketCanBus::set_filters().
+  static constexpr std::size_t kReceiveIdCount = 9;
+  [[nodiscard]] std::array<std::uint32_t, kReceiveIdCount> receive_ids() const;
+
   // Diagnostics.
   [[nodiscard]] const CanRigCounters& counters() const { return counters_; }
   [[nodiscard]] std::uint16_t statusword() const { return statusword_; }
