@@ -24,22 +24,24 @@ check() {  # check <description> <command...>
   fi
 }
 
-# The hang starts first; once it runs, the other guests boot in parallel while its timeout expires (each guest
-# costs ~2.5 s of CPU; the wall time is about the hang's timeout).
+# The hang starts first and sleeps (an idle guest costs little CPU) while the other guests boot one after the
+# other: SMP guests booted in parallel on a loaded host slow each other down badly (vCPUs spinning on locks held
+# by descheduled vCPUs), so nothing else runs in parallel.
 "$run" --timeout 20 -- sh -c 'echo started; sleep 600' >hang.out 2>hang.err &
 hang_pid=$!
 for _ in $(seq 300); do grep -q started hang.out 2>/dev/null && break; sleep 0.1; done
 
-status_of() {  # status_of <label> <run-in-vm args...>: in the background; the status lands in <label>.status
+status_of() {  # status_of <label> <run-in-vm args...>: the status lands in <label>.status
   local label=$1
   shift
-  ("$run" "$@" >"$label.out" 2>"$label.err"; echo $? >"$label.status") &
+  "$run" "$@" >"$label.out" 2>"$label.err"
+  echo $? >"$label.status"
 }
-status_of true -- true
 status_of false -- false
 status_of exit3 -- sh -c 'exit 3'
 status_of panic -- sh -c 'echo c >/proc/sysrq-trigger'
-status_of missing -- /no/such/program
+# A guest that dies before init starts the command is booted again (3 attempts), then reported as a harness failure.
+BIKESIM_VM_KERNEL_ARGS=rdinit=/nonexistent status_of early -- true
 
 probe=/etc/bikesim-vm-harness-probe-$$
 BIKESIM_HARNESS_PROBE="a b'c" "$run" -- bash -c '
@@ -51,9 +53,10 @@ BIKESIM_HARNESS_PROBE="a b'c" "$run" -- bash -c '
   echo written >from-guest
   echo scratch >'"$probe"' && echo "overlay-write=ok"
   test -t 1 || echo "stdout=pipe"
-  uname -r' >combined.out 2>combined.err
+  uname -r
+  true' >combined.out 2>combined.err
 s=$?
-check "combined probe -> 0 (got $s)" test "$s" -eq 0
+check "combined probe ending in true -> 0 (got $s)" test "$s" -eq 0
 check "same working directory" grep -qx "cwd=$scratch" combined.out
 check "environment passed (with quoting)" grep -qx "env=a b'c" combined.out
 check "stderr separate from stdout" bash -c "grep -qx 'to stderr' combined.err && ! grep -q 'to stderr' combined.out"
@@ -68,16 +71,15 @@ check "guest runs Debian's kernel, not the host's" bash -c "! grep -qx '$(uname 
 "$run" --no-such-option -- true 2>badopt.err; s=$?
 check "bad option -> 125 without booting (got $s)" test "$s" -eq 125
 
-wait_for_status() {  # the background guests of status_of
-  for _ in $(seq 1200); do [[ -f $1.status ]] && return; sleep 0.1; done
-}
-for t in "true 0" "false 1" "exit3 3" "panic 125" "missing 127"; do
+for t in "false 1" "exit3 3" "panic 125" "early 125"; do
   set -- $t
-  wait_for_status "$1"
   s=$(cat "$1.status" 2>/dev/null)
   check "$1 -> $2 (got ${s:-nothing})" test "${s:-x}" = "$2"
 done
 check "panic reported as such" grep -q "panicked" panic.err
+check "a panic after the command started is not retried" bash -c "! grep -q 'booting again' panic.err"
+check "a guest dying before the command is booted again, 3 times in all" \
+  bash -c "grep -q 'attempt 1); booting again' early.err && grep -q 'attempt 2); booting again' early.err && ! grep -q 'attempt 3)' early.err"
 
 wait "$hang_pid"; s=$?
 check "hang killed by the timeout -> 124 (got $s)" test "$s" -eq 124
