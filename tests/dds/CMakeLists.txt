@@ -19,3 +19,11 @@ bikesim_add_test(test_dds_profiles SOURCES test_profiles.cpp DEPS bikesim_dds LA
 bikesim_add_test(test_dds_pubsub SOURCES test_pubsub.cpp DEPS bikesim_dds bikesim_core LABELS dds)
 target_compile_definitions(test_dds_pubsub PRIVATE BIKESIM_DDS_TESTPUB="$<TARGET_FILE:bikesim-dds-testpub>")
 add_dependencies(test_dds_pubsub bikesim-dds-testpub)
+
+# bikesimctl pose / dds-status as real processes (bikesimctl is built by tools/bikesimctl when present).
+if(TARGET bikesimctl)
+  add_test(NAME dds_bikesimctl_commands
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/bikesimctl_dds.sh
+                   $<TARGET_FILE:bikesimctl> $<TARGET_FILE:bikesim-dds-testpub> 118)
+  set_tests_properties(dds_bikesimctl_commands PROPERTIES LABELS dds TIMEOUT 60)
+endif()
