@@ -394,3 +394,20 @@ TEST_CASE("send and receive do not allocate (data, error and invalid frames, emp
   CHECK(rx.errors().bus_off == 1);
   CHECK(rx.stats().rx_invalid_dlc == 1);
 }
+
+TEST_CASE("an interface going down is reported as kError and a receive error, and recovers when up again") {
+  REQUIRE(sh("ip link add dev vcanx0 type vcan && ip link set up vcanx0") == 0);
+  SocketCanBus bus;
+  REQUIRE_MESSAGE(bus.open("vcanx0"), bus.error());
+  CHECK(bus.send(frame(0x181, 1)) == SendResult::kSent);
+  REQUIRE(sh("ip link set down vcanx0") == 0);
+  CanFrame got;
+  CHECK_FALSE(bus.receive(got));
+  CHECK(bus.stats().receive_errors == 1);  // the socket's pending ENETDOWN
+  CHECK(bus.send(frame(0x181, 1)) == SendResult::kError);
+  CHECK(bus.stats().send_errors == 1);
+  CHECK(bus.errors().tx_queue_full == 0);  // a down interface is not a full queue
+  REQUIRE(sh("ip link set up vcanx0") == 0);
+  CHECK(bus.send(frame(0x181, 1)) == SendResult::kSent);
+  CHECK(sh("ip link del dev vcanx0") == 0);
+}

@@ -234,7 +234,10 @@ bool SocketCanBus::receive(CanFrame& out) {
     msg.msg_control = control.data();
     msg.msg_controllen = control.size();
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) return false;  // EAGAIN: nothing waiting (other errors: nothing usable either)
+    if (n < 0) {
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++stats_.receive_errors;  // e.g. ENETDOWN
+      return false;
+    }
 
     const timespec* stamp = nullptr;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {

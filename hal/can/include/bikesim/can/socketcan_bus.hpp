@@ -29,6 +29,7 @@ struct SocketCanStats {
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_received = 0;           // data frames returned by receive()
   std::uint64_t send_errors = 0;               // kError results (interface down, invalid frame, ...)
+  std::uint64_t receive_errors = 0;            // recvmsg failures other than "nothing waiting" (e.g. ENETDOWN)
   std::uint64_t rx_invalid_dlc = 0;            // DLC above 8: dropped
   std::uint64_t rx_extended_id = 0;            // 29-bit frames: dropped (CANopen here uses 11-bit ids)
   std::uint64_t rx_malformed = 0;              // short or truncated reads: dropped
@@ -65,7 +66,8 @@ class SocketCanBus final : public CanBus {
   // errors().tx_queue_full, never waited on); kError for an invalid frame or a failing interface.
   SendResult send(const CanFrame& frame) override;
   // RT. The next data frame, stamped with the kernel's receive time (SO_TIMESTAMPNS, converted to
-  // CLOCK_MONOTONIC). Error frames are decoded and counted; invalid frames counted and dropped; at most
+  // CLOCK_MONOTONIC). Hardware stamps (SO_TIMESTAMPING) are not used: a controller's clock is not CLOCK_MONOTONIC
+  // and most CAN controllers have none; the kernel's software stamp is taken when the driver hands the frame over. Error frames are decoded and counted; invalid frames counted and dropped; at most
   // kMaxFramesPerReceive frames are consumed per call so an error storm cannot hold the RT loop.
   bool receive(CanFrame& out) override;
   [[nodiscard]] const BusErrorCounters& errors() const override { return errors_; }
