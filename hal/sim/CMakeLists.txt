@@ -1,6 +1,7 @@
 # hal/sim: the physical rig as a simulation (no I/O except loading a rider torque script) and VirtualRig.
 bikesim_add_library(bikesim_sim
   SOURCES
+    src/config_names.cpp
     src/config_validation.cpp
     src/drive_velocity_loop.cpp
     src/encoders.cpp

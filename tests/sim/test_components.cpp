@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bikesim/sim/config_names.hpp"
 #include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/drive_velocity_loop.hpp"
 #include "bikesim/sim/encoders.hpp"
@@ -390,4 +391,26 @@ TEST_CASE("config validation names the field and the allowed range") {
   cfg.rider.kind = RiderConfig::Kind::kTorqueScript;
   REQUIRE(validate(cfg).has_value());
   CHECK(validate(cfg)->find("rider.torque_script_path") != std::string::npos);
+}
+
+TEST_CASE("config names: every enum spelling round-trips, unknown spellings are refused") {
+  for (auto v : {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
+    CHECK(coupling_from_name(name_of(v)) == v);
+  }
+  for (auto v : {SteerEncoderConfig::Location::kMotorSide, SteerEncoderConfig::Location::kUpperAssembly}) {
+    CHECK(encoder_location_from_name(name_of(v)) == v);
+  }
+  for (auto v : {RearWheelEncoderConfig::Estimator::kFoaw, RearWheelEncoderConfig::Estimator::kDifference}) {
+    CHECK(estimator_from_name(name_of(v)) == v);
+  }
+  for (auto v : {SpeedProfileConfig::Kind::kConstant, SpeedProfileConfig::Kind::kRamp, SpeedProfileConfig::Kind::kTable}) {
+    CHECK(speed_profile_from_name(name_of(v)) == v);
+  }
+  for (auto v : {RiderConfig::Kind::kHandsOff, RiderConfig::Kind::kTorqueScript, RiderConfig::Kind::kBalance}) {
+    CHECK(rider_from_name(name_of(v)) == v);
+  }
+  CHECK(name_of(RiderConfig::Kind::kTorqueScript) == "torque-script");
+  CHECK_FALSE(rider_from_name("handsoff").has_value());
+  CHECK_FALSE(coupling_from_name("Spring").has_value());
+  CHECK_FALSE(speed_profile_from_name("").has_value());
 }

@@ -41,6 +41,8 @@ class VirtualRig final : public hal::Rig {
   // start() refuses an invalid config.
   explicit VirtualRig(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider = nullptr);
 
+  // Validates the config and resets the simulation to its initial state (clock at start_time_ns, noise reseeded,
+  // rider reset, drive disabled); call set_steer_state() after it.
   bool start() override;
   bool enable() override;
   void disable() override;
