@@ -30,7 +30,7 @@ struct Run {
 };
 
 Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::Vector5& x0, double v, double seconds,
-        double stop_roll_rad = 1e9, const core::SimulatorConfig& sc = {}) {
+        double stop_roll_rad = 1e9, const core::SimulatorConfig& sc = {}, bool measured_speed = false) {
   VirtualRig rig(cfg, std::move(rider));
   REQUIRE(rig.start());
   rig.set_steer_state(x0[core::kSteer], x0[core::kSteerRate]);  // the handlebar starts where the model does
@@ -41,6 +41,7 @@ Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::V
   o.speed_mps = v;
   o.cycles = static_cast<std::size_t>(seconds * 1000.0);
   o.stop_when_roll_above_rad = stop_roll_rad;
+  o.use_measured_speed = measured_speed;
   return {test::run_closed_loop(rig, step, o), x0};
 }
 
@@ -95,6 +96,18 @@ TEST_CASE("hands-off at 5 m/s from the paper's x0: the virtual-rig loop tracks t
     CHECK(e.phi_deg > 0.5);
     CHECK(e.delta_deg > 0.5);
   }
+}
+
+TEST_CASE("hands-off at 5 m/s with the speed measured by the rear-wheel encoder (FOAW) instead of fixed") {
+  // The rollers run at 5 m/s; the FOAW estimate moves in steps of 0.053 m/s around it (test_components), and Ad, Bd
+  // are recomputed at every change. Same bound as with the fixed speed.
+  VirtualRigConfig cfg;
+  cfg.speed_profile.constant_mps = 5.0;
+  const Run r = run(cfg, nullptr, paper_x0(), 5.0, 3.0, 1e9, {}, true);
+  const Rms e = rms_vs_whipple(r, 5.0);
+  MESSAGE("measured speed: RMS vs Whipple phi " << e.phi_deg << " deg, delta " << e.delta_deg << " deg");
+  CHECK(e.phi_deg < 0.5);
+  CHECK(e.delta_deg < 0.5);
 }
 
 TEST_CASE("hands-off at 3 m/s (below the weave speed 4.29 m/s) diverges: |phi| > 30 deg within 3 s") {
