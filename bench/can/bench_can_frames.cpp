@@ -2,7 +2,7 @@
 // master cycle (CanRig read + command + end_cycle) in-process.
 //   Baseline for the bus load: the same 5 cyclic frames with 8-byte PDOs (a drive's factory mapping often pads
 //   PDOs to 8 bytes) - what the 6-byte mappings of DESIGN section 6 save.
-//   Baseline for the cycle cost: encoding and sending the two cyclic frames (RPDO1 + SYNC) by hand - the floor.
+//   Baseline for the cycle cost: the same frames in and out, decoded and encoded by hand - the floor.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -54,7 +54,7 @@ BENCHMARK(BM_BusLoad_Baseline8BytePdos);
 
 struct SimClock final : can::Clock {
   std::uint64_t t = 1'000'000'000;
-  rig::RigEmulator* emu = nullptr;
+  rig::RigEmulator* emu = nullptr;  // pumped while sleeping (boot); null afterwards: time stands still
   std::uint64_t now_ns() override { return t; }
   void sleep_for_ns(std::uint64_t ns) override {
     for (std::uint64_t left = ns; left > 0;) {
@@ -66,6 +66,8 @@ struct SimClock final : can::Clock {
   }
 };
 
+// One master cycle: the nodes' answers arrive, then read() + command() + end_cycle() (RPDO1 + SYNC + heartbeat).
+// The emulator only boots the rig; during the measurement the answers are injected (no emulator cost inside).
 void BM_MasterCycle_CanRig(benchmark::State& state) {
   can::LoopbackMedium m(2);
   SimClock clock;
@@ -78,36 +80,63 @@ void BM_MasterCycle_CanRig(benchmark::State& state) {
     state.SkipWithError(rig.error());
     return;
   }
+  clock.emu = nullptr;
+  can::CanFrame drain;
+  while (m.endpoint(1).receive(drain)) {
+  }
+  const can::PdoMapping s1 = rig.sensor_tpdo1_mapping();
+  can::CanFrame answers[3];
+  std::int64_t d1[2] = {0x0237, 1000}, d2[2] = {24192, 50}, sv[2] = {12, 4567};
+  answers[0].id = 0x181;
+  can::pdo_encode(can::CanRig::drive_tpdo1_mapping(), d1, answers[0]);
+  answers[1].id = 0x281;
+  can::pdo_encode(can::CanRig::drive_tpdo2_mapping(), d2, answers[1]);
+  answers[2].id = 0x182;
+  can::pdo_encode(s1, sv, answers[2]);
   for (auto _ : state) {
+    for (const auto& a : answers) m.endpoint(1).send(a);
     hal::RigMeasurement r = rig.read();
     benchmark::DoNotOptimize(r);
     rig.command(0.5);
     rig.end_cycle(1'000'000);
-    state.PauseTiming();
-    clock.sleep_for_ns(1'000'000);  // the emulator answers outside the measurement
-    state.ResumeTiming();
+    while (m.endpoint(1).receive(drain)) {
+    }
   }
+  if (rig.status() != hal::RigStatus::kEnabled) state.SkipWithError(rig.error());
 }
 BENCHMARK(BM_MasterCycle_CanRig);
 
-void BM_MasterCycle_BaselineRpdoAndSync(benchmark::State& state) {
+// Floor: the same frames in and out, decoded and encoded by hand (no health checks, no state machine).
+void BM_MasterCycle_BaselineByHand(benchmark::State& state) {
   can::LoopbackMedium m(2);
-  const can::PdoMapping map = can::CanRig::drive_rpdo1_mapping();
-  can::CanFrame f;
+  const can::PdoMapping rp = can::CanRig::drive_rpdo1_mapping(), t1 = can::CanRig::drive_tpdo1_mapping(),
+                        t2 = can::CanRig::drive_tpdo2_mapping();
+  can::CanFrame answers[3];
+  std::int64_t d1[2] = {0x0237, 1000}, d2[2] = {24192, 50}, sv[2] = {12, 4567};
+  answers[0].id = 0x181;
+  can::pdo_encode(t1, d1, answers[0]);
+  answers[1].id = 0x281;
+  can::pdo_encode(t2, d2, answers[1]);
+  answers[2].id = 0x182;
+  can::pdo_encode(t2, sv, answers[2]);
+  can::CanFrame f, drain;
+  std::int64_t v[2];
   for (auto _ : state) {
-    std::int64_t v[2] = {0x0F, 24192};
+    for (const auto& a : answers) m.endpoint(1).send(a);
+    while (m.endpoint(0).receive(f)) {
+      can::pdo_decode(f.id == 0x181 ? t1 : t2, f, v);
+      benchmark::DoNotOptimize(v);
+    }
+    std::int64_t out[2] = {0x0F, 12096};
     f.id = 0x201;
-    can::pdo_encode(map, v, f);
+    can::pdo_encode(rp, out, f);
     m.endpoint(0).send(f);
     m.endpoint(0).send(can::make_sync_frame());
-    state.PauseTiming();
-    can::CanFrame r;
-    while (m.endpoint(1).receive(r)) {
+    while (m.endpoint(1).receive(drain)) {
     }
-    state.ResumeTiming();
   }
 }
-BENCHMARK(BM_MasterCycle_BaselineRpdoAndSync);
+BENCHMARK(BM_MasterCycle_BaselineByHand);
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -18,5 +18,8 @@ bikesim_add_test(test_canopen_config SOURCES test_canopen_config.cpp DEPS bikesi
 bikesim_add_vcan_command(can_rig_vcan
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/can_rig_vcan.sh $<TARGET_FILE:bikesim-rig> $<TARGET_FILE:bikesim-can-master>
           $<TARGET_FILE:bikesim-can-decode> ${CMAKE_CURRENT_BINARY_DIR}
-  TIMEOUT 150)
+  TIMEOUT 400)
 bikesim_add_test(test_can_rig_closed_loop SOURCES test_can_rig_closed_loop.cpp DEPS bikesim_rig_emulator bikesim_core)
+bikesim_add_vcan_test(test_canopen_sdo_vcan SOURCES test_canopen_sdo_vcan.cpp DEPS bikesim_can TIMEOUT 120)
+target_compile_definitions(test_canopen_sdo_vcan PRIVATE BIKESIM_RIG_EXE="$<TARGET_FILE:bikesim-rig>")
+add_dependencies(test_canopen_sdo_vcan bikesim-rig)

@@ -35,9 +35,10 @@ disable_timeout_ms = 500
 TOML
 CYCLES=300                # 3 s at 100 Hz
 FAULT_AT_MS=1000          # emulated time (SYNCs x 10 ms)
-DISABLE_BOUND_MS=700      # disable_timeout_ms + 200 ms of guest jitter
-HB_DETECT_BOUND_MS=1500   # drive_heartbeat_consumer_timeout_ms + 500 ms of guest jitter
-STOP_BOUND_MS=1500        # from the heartbeat loss to the motor at rest (quick stop from 2 rad/s; sim timeout 0.5 s)
+DISABLE_BOUND_MS=1500     # disable_timeout_ms + 1 s: processes in the guest stall for hundreds of ms on a loaded
+                          # host; the tight bound (disable_timeout_ms) is asserted in virtual time by test_can_rig_inprocess
+HB_DETECT_BOUND_MS=2000   # drive_heartbeat_consumer_timeout_ms + 1 s of guest jitter
+STOP_BOUND_MS=2000        # from the heartbeat loss to the motor at rest (quick stop from 2 rad/s; sim timeout 0.5 s)
 
 failures=0
 ok() { echo "ok   - $*"; }
@@ -70,15 +71,20 @@ less_than() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && a + 0 < b + 0) 
 
 # 1. boot, enable, $CYCLES cycles of a sine command; candump of the run; replay through the decoder.
 start_rig normal
-candump -L -r 8388608 vcan0 > "$WORK/normal.candump" &
+# -T: candump ends by itself after 2 s without frames, i.e. after it has drained its backlog (a signal would drop
+# what it has not read yet: under TCG it can lag by seconds).
+candump -L -r 8388608 -T 2000 vcan0 > "$WORK/normal.candump" &
 dump=$!
 sleep 0.2
 "$MASTER" --can vcan0 --config "$CFG" --cycles $CYCLES --sine-amplitude-radps 1 --sine-hz 1 > "$WORK/normal.out" 2>&1
 status=$?
-sleep 1  # let candump drain the last frames before it is told to stop (SIGINT: it flushes and exits)
+stop_rig
+for _ in $(seq 600); do
+  kill -0 "$dump" 2> /dev/null || break
+  sleep 0.1
+done
 kill -INT "$dump" 2> /dev/null
 wait "$dump" 2> /dev/null
-stop_rig
 check "normal run exits 0 (status $status)" test "$status" -eq 0
 check "normal run enabled the drive" grep -q "ENABLE ok" "$WORK/normal.out"
 check "normal run reports the bus load" grep -q "^BUSLOAD frames_per_cycle=5.3" "$WORK/normal.out"

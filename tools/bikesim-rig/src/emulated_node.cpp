@@ -23,6 +23,7 @@ void EmulatedNode::add_communication_objects() {
   od_.add_u32(0x1000, 0, OdAccess::kRo, 0x00000192);  // device type (CiA 402 drive / generic)
   od_.add_u8(0x1001, 0, OdAccess::kRo, 0);            // error register
   od_.add_string(0x1008, 0, OdAccess::kConst, ("bikesim-rig " + name_).c_str());
+  od_.add(0x2100, 0, OdAccess::kRw, {}, true);  // manufacturer-specific scratch domain (segmented SDO tests)
   od_.add_u8(0x1016, 0, OdAccess::kRo, 1);
   od_.add_u32(0x1016, 1, OdAccess::kRw, 0);
   od_.add_u16(0x1017, 0, OdAccess::kRw, 0);

@@ -165,6 +165,8 @@ int main(int argc, char** argv) {
                   powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
     }
     if (k >= cycles && (fault_cycle < 0 || disabled_cycle >= 0)) break;
+    // With --expect-fault, stop 50 cycles after the disable (the drive keeps receiving SYNCs while it brakes).
+    if (expect_fault && disabled_cycle >= 0 && k >= disabled_cycle + 50) break;
   }
   const bool faulted = fault_cycle >= 0;
   if (!faulted) rig.disable_blocking();

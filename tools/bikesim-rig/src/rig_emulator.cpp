@@ -226,7 +226,10 @@ void RigEmulator::poll(std::uint64_t now_ns) {
     if (!free_running_) {
       free_running_ = true;
       last_free_run_ns_ = now_ns;
-      log("no SYNC for " + std::to_string(cfg_.free_run_after_ms) + " ms: the plant runs on the wall clock");
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "no SYNC for %.1f ms: the plant runs on the wall clock",
+                    static_cast<double>(limit_ns) / 1e6);
+      log(buf);
     }
     const std::uint64_t period = std::uint64_t{cfg_.can.cycle_period_us} * 1000;
     while (now_ns - last_free_run_ns_ >= period) {

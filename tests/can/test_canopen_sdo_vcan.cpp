@@ -1,0 +1,102 @@
+// SDO client over SocketCAN on vcan0 against the bikesim-rig process (run in the QEMU guest: ctest
+// vcan.test_canopen_sdo_vcan): expedited and segmented transfers both ways, aborts by name, a timeout.
+#include <doctest/doctest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <string>
+
+#include "bikesim/can/clock.hpp"
+#include "bikesim/can/nmt.hpp"
+#include "bikesim/can/sdo_abort.hpp"
+#include "bikesim/can/sdo_blocking.hpp"
+#include "bikesim/can/socketcan_bus.hpp"
+
+extern char** environ;
+using namespace bikesim::can;
+
+namespace {
+struct Emulator {
+  pid_t pid = -1;
+  Emulator() {
+    const char* argv[] = {BIKESIM_RIG_EXE, "--can", "vcan0", nullptr};
+    if (posix_spawn(&pid, BIKESIM_RIG_EXE, nullptr, nullptr, const_cast<char**>(argv), environ) != 0) pid = -1;
+    usleep(500'000);  // let it open its socket
+  }
+  ~Emulator() {
+    if (pid > 0) {
+      kill(pid, SIGTERM);
+      int st = 0;
+      waitpid(pid, &st, 0);
+    }
+  }
+};
+Emulator& emulator() {
+  static Emulator e;
+  return e;
+}
+struct Link {
+  SocketCanBus bus;
+  MonotonicClock clock;
+  SdoClient sdo{bus, 1};
+  SdoBlockingOptions opt;
+  Link() {
+    REQUIRE(emulator().pid > 0);
+    REQUIRE_MESSAGE(bus.open("vcan0"), bus.error());
+    opt.timeout_ns = 2'000'000'000;  // generous: software-emulated guest
+  }
+};
+}  // namespace
+
+TEST_CASE("expedited and segmented uploads from the emulated drive") {
+  Link l;
+  REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x1000, 0, l.opt) == SdoStatus::kDone);
+  CHECK(l.sdo.size() == 4);
+  REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x1008, 0, l.opt) == SdoStatus::kDone);
+  CHECK(std::string(reinterpret_cast<const char*>(l.sdo.data()), l.sdo.size()) == "bikesim-rig drive node 1");
+  CHECK(l.sdo.segments() == 4);  // 24 bytes in 7-byte segments
+  REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x6502, 0, l.opt) == SdoStatus::kDone);
+  CHECK((l.sdo.value_u32() & 0x104u) == 0x104u);  // CSV and PV
+}
+
+TEST_CASE("expedited and segmented downloads read back") {
+  Link l;
+  CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x1017, 0, 250, 2, l.opt) == SdoStatus::kDone);
+  REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x1017, 0, l.opt) == SdoStatus::kDone);
+  CHECK(l.sdo.value_u32() == 250);
+  CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x1017, 0, 0, 2, l.opt) == SdoStatus::kDone);
+  std::uint8_t blob[40];
+  for (int i = 0; i < 40; ++i) blob[i] = static_cast<std::uint8_t>(3 * i + 1);
+  REQUIRE(sdo_download_blocking(l.sdo, l.bus, l.clock, 0x2100, 0, blob, sizeof blob, l.opt) == SdoStatus::kDone);
+  CHECK(l.sdo.segments() == 6);
+  REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x2100, 0, l.opt) == SdoStatus::kDone);
+  REQUIRE(l.sdo.size() == sizeof blob);
+  CHECK(std::memcmp(l.sdo.data(), blob, sizeof blob) == 0);
+}
+
+TEST_CASE("aborts from the emulated drive carry their CiA 301 codes") {
+  Link l;
+  CHECK(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x5555, 0, l.opt) == SdoStatus::kAborted);
+  CHECK(l.sdo.abort_code() == kSdoAbortNoObject);
+  CHECK(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x1016, 9, l.opt) == SdoStatus::kAborted);
+  CHECK(l.sdo.abort_code() == kSdoAbortNoSubIndex);
+  CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x6041, 0, 0, 2, l.opt) == SdoStatus::kAborted);
+  CHECK(l.sdo.abort_code() == kSdoAbortReadOnly);
+  CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x6060, 0, 7, 1, l.opt) == SdoStatus::kAborted);
+  CHECK(l.sdo.abort_code() == kSdoAbortInvalidValue);
+  CHECK(std::string(sdo_abort_name(l.sdo.abort_code())) == "Invalid value for parameter (download only)");
+  CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x1017, 0, 1, 4, l.opt) == SdoStatus::kAborted);
+  CHECK(l.sdo.abort_code() == kSdoAbortLengthTooHigh);
+}
+
+TEST_CASE("a node that does not exist times out with abort 0x05040000") {
+  Link l;
+  SdoClient nobody(l.bus, 42);
+  SdoBlockingOptions opt;
+  opt.timeout_ns = 100'000'000;
+  CHECK(sdo_upload_blocking(nobody, l.bus, l.clock, 0x1000, 0, opt) == SdoStatus::kTimedOut);
+  CHECK(nobody.abort_code() == kSdoAbortTimeout);
+}
