@@ -207,6 +207,10 @@ TEST_CASE("open names the interface and the cause when it fails") {
   CHECK_FALSE(bus.open(""));
   CHECK(bus.error().find("1 to 15 characters") != std::string::npos);
   CHECK_FALSE(bus.open("a-name-longer-than-ifnamsiz"));
+  SocketCanOptions bad_mask;
+  bad_mask.error_mask = CAN_ERR_FLAG;
+  CHECK_FALSE(bus.open("vcan0", bad_mask));
+  CHECK(bus.error().find("CAN_ERR_MASK") != std::string::npos);
 }
 
 TEST_CASE("calls on a closed bus fail without touching the kernel") {

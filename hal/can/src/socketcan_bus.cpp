@@ -1,6 +1,5 @@
 #include "bikesim/can/socketcan_bus.hpp"
 
-#include <fcntl.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
@@ -44,7 +43,8 @@ SocketCanBus::~SocketCanBus() { close(); }
 // SO_TIMESTAMPNS stamps are CLOCK_REALTIME; the project's times are CLOCK_MONOTONIC (CanFrame::timestamp_ns).
 // The offset between the clocks is measured with a monotonic-realtime-monotonic sandwich (the tightest of 8, so a
 // preemption between the reads does not enter it) and kept, so that stamps stay in order; it is re-measured every
-// kClockOffsetRefreshFrames frames and when a stamp converts to the future (the realtime clock was stepped).
+// kClockOffsetRefreshFrames frames and when a stamp converts to the future or to more than a second ago (the
+// realtime clock may have been stepped; re-measuring changes nothing otherwise).
 void SocketCanBus::measure_clock_offset() {
   std::uint64_t best_window = ~0ull;
   for (int i = 0; i < 8; ++i) {
@@ -62,9 +62,10 @@ void SocketCanBus::measure_clock_offset() {
 std::uint64_t SocketCanBus::to_monotonic_ns(const timespec& stamp) {
   if (++frames_since_offset_ >= kClockOffsetRefreshFrames) measure_clock_offset();
   constexpr std::int64_t kFutureTolerance_ns = 1'000'000;
+  constexpr std::int64_t kImplausibleAge_ns = 1'000'000'000;
   const auto now = static_cast<std::int64_t>(monotonic_now_ns());
   auto mono = static_cast<std::int64_t>(to_ns(stamp)) - realtime_minus_monotonic_ns_;
-  if (mono > now + kFutureTolerance_ns) {
+  if (mono > now + kFutureTolerance_ns || now - mono > kImplausibleAge_ns) {
     measure_clock_offset();
     mono = static_cast<std::int64_t>(to_ns(stamp)) - realtime_minus_monotonic_ns_;
   }
@@ -98,6 +99,8 @@ bool SocketCanBus::open(std::string_view interface, const SocketCanOptions& opti
   const std::string name = "CAN interface '" + interface_ + "'";
   if (interface_.empty() || interface_.size() >= IFNAMSIZ)
     return fail(name + ": an interface name has 1 to " + std::to_string(IFNAMSIZ - 1) + " characters");
+  if ((options.error_mask & ~CAN_ERR_MASK) != 0)
+    return fail(name + ": error mask has bits outside CAN_ERR_MASK (0x1FFFFFFF)");
 
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0) {
@@ -126,7 +129,7 @@ bool SocketCanBus::open(std::string_view interface, const SocketCanOptions& opti
   const int loopback = options.loopback ? 1 : 0;
   const int own = options.receive_own_messages ? 1 : 0;
   const int one = 1;
-  const can_err_mask_t mask = options.error_mask & CAN_ERR_MASK;
+  const can_err_mask_t mask = options.error_mask;
   if (!set_option(SOL_CAN_RAW, CAN_RAW_LOOPBACK, &loopback, sizeof loopback, "CAN_RAW_LOOPBACK") ||
       !set_option(SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own, "CAN_RAW_RECV_OWN_MSGS") ||
       !set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask, "CAN_RAW_ERR_FILTER") ||
