@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/sim/config_validation.hpp"
 
 namespace bikesim::config {
@@ -90,6 +91,52 @@ void read_speed_profile(TableReader t, sim::SpeedProfileConfig& s) {
   t.finish();
 }
 
+template <typename T>
+T int_key(TableReader& t, std::string_view key, T fallback, std::int64_t min, std::int64_t max) {
+  return static_cast<T>(t.integer(key, static_cast<std::int64_t>(fallback), min, max));
+}
+
+void read_can(TableReader t, can::CanRigConfig& c) {
+  c.interface = t.string("interface", c.interface);
+  c.bitrate_bps = int_key(t, "bitrate_bps", c.bitrate_bps, 10'000, 1'000'000);
+  c.cycle_period_us = int_key(t, "cycle_period_us", c.cycle_period_us, 100, 100'000);
+  c.master_node_id = int_key(t, "master_node_id", c.master_node_id, 1, 127);
+  c.drive_node_id = int_key(t, "drive_node_id", c.drive_node_id, 1, 127);
+  c.sensor_node_id = int_key(t, "sensor_node_id", c.sensor_node_id, 1, 127);
+  c.master_heartbeat_period_ms = int_key(t, "master_heartbeat_period_ms", c.master_heartbeat_period_ms, 1, 65535);
+  c.drive_heartbeat_consumer_timeout_ms =
+      int_key(t, "drive_heartbeat_consumer_timeout_ms", c.drive_heartbeat_consumer_timeout_ms, 1, 65535);
+  c.node_heartbeat_period_ms = int_key(t, "node_heartbeat_period_ms", c.node_heartbeat_period_ms, 1, 65535);
+  c.node_heartbeat_timeout_ms = int_key(t, "node_heartbeat_timeout_ms", c.node_heartbeat_timeout_ms, 1, 65535);
+  c.sdo_timeout_ms = int_key(t, "sdo_timeout_ms", c.sdo_timeout_ms, 1, 10'000);
+  c.boot_timeout_ms = int_key(t, "boot_timeout_ms", c.boot_timeout_ms, 10, 60'000);
+  c.state_transition_timeout_ms = int_key(t, "state_transition_timeout_ms", c.state_transition_timeout_ms, 1, 10'000);
+  c.disable_timeout_ms = int_key(t, "disable_timeout_ms", c.disable_timeout_ms, 1, 10'000);
+  c.stale_cycles_to_fault = int_key(t, "stale_cycles_to_fault", c.stale_cycles_to_fault, 1, 10'000);
+  c.drive_mode = t.choice("drive_mode", c.drive_mode, {"auto", "csv", "pv"});
+  c.steer_encoder_counts_per_rev = t.number("steer_encoder_counts_per_rev", c.steer_encoder_counts_per_rev, 1.0, 1e9);
+  c.velocity_units_per_count_per_s =
+      t.number("velocity_units_per_count_per_s", c.velocity_units_per_count_per_s, 1e-9, 1e9);
+  c.rated_torque_Nm = t.number("rated_torque_Nm", c.rated_torque_Nm, 1e-3, 1000.0);
+  c.torque_actual_units_per_rated = t.number("torque_actual_units_per_rated", c.torque_actual_units_per_rated, 1e-3, 1e9);
+  c.steer_angle_zero_counts = int_key(t, "steer_angle_zero_counts", c.steer_angle_zero_counts, INT32_MIN, INT32_MAX);
+  c.max_steer_rate_radps = t.number("max_steer_rate_degps", c.max_steer_rate_radps / kDeg, 1.0, 2000.0) * kDeg;
+  c.configure_sensor_pdo = t.boolean("configure_sensor_pdo", c.configure_sensor_pdo);
+  c.sensor_torque_index = int_key(t, "sensor_torque_index", c.sensor_torque_index, 0x1000, 0xFFFF);
+  c.sensor_torque_sub = int_key(t, "sensor_torque_sub", c.sensor_torque_sub, 0, 255);
+  c.sensor_wheel_count_index = int_key(t, "sensor_wheel_count_index", c.sensor_wheel_count_index, 0x1000, 0xFFFF);
+  c.sensor_wheel_count_sub = int_key(t, "sensor_wheel_count_sub", c.sensor_wheel_count_sub, 0, 255);
+  c.steer_torque_Nm_per_count = t.number("steer_torque_Nm_per_count", c.steer_torque_Nm_per_count, -100.0, 100.0);
+  c.steer_torque_zero_counts = int_key(t, "steer_torque_zero_counts", c.steer_torque_zero_counts, -32768, 32767);
+  c.steer_torque_max_abs_counts = int_key(t, "steer_torque_max_abs_counts", c.steer_torque_max_abs_counts, 1, 32767);
+  c.rear_wheel_counts_per_rev = t.number("rear_wheel_counts_per_rev", c.rear_wheel_counts_per_rev, 1.0, 1e9);
+  c.rear_wheel_radius_m = t.number("rear_wheel_radius_m", c.rear_wheel_radius_m, 0.01, 2.0);
+  c.speed_window_cycles = int_key(t, "speed_window_cycles", c.speed_window_cycles, 2, 64);
+  c.speed_foaw_error_counts = t.number("speed_foaw_error_counts", c.speed_foaw_error_counts, 1e-3, 1000.0);
+  if (const std::string problem = can::validate_can_rig_config(c); !problem.empty()) t.fail("", "this section", problem);
+  t.finish();
+}
+
 }  // namespace
 
 void read_rig_sections(TableReader& rig, Config& c) {
@@ -130,7 +177,7 @@ void read_rig_sections(TableReader& rig, Config& c) {
   if (auto problem = sim::validate(v)) vr.fail("", "this section", *problem);
   vr.finish();
 
-  if (rig.has("can")) rig.sub("can").finish();  // mapped when the CAN backend's config lands
+  read_can(rig.sub("can"), c.can_rig);
 }
 
 }  // namespace bikesim::config

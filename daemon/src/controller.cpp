@@ -53,6 +53,7 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
 
 const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
   const hal::RigMeasurement m = rig_.read();
+  if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
   double command = 0.0;  // every state but RUNNING holds the handlebars still (or the drive is disabled)
 
   if (state_ != core::RunState::kFault) {
@@ -136,6 +137,10 @@ void Controller::apply(const ipc::ControlCommand& c) {
       if (state_ != RunState::kFault) {
         core::Vector5 x0 = x0_;
         if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
+        // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still),
+        // roll and roll rate from x0. (At start-up the virtual rig puts its bars at x0 instead.)
+        x0(core::kSteer) = last_measured_steer_rad_;
+        x0(core::kSteerRate) = 0.0;
         reset_model(x0);
         state_ = cfg_.run.autostart ? RunState::kRunning : RunState::kReady;
       }

@@ -105,13 +105,6 @@ int run_daemon(const DaemonOptions& options) {
     ~DisableOnExit() { rig.disable(); }
   } disable_on_exit{*rig};
 
-  notifier.status("starting the rig");
-  if (!rig->start()) {
-    spdlog::critical("rig start failed: {}", rig->error());
-    spdlog::shutdown();
-    return kExitFailure;
-  }
-
   ipc::RingWriterOptions ring_options;
   ring_options.slot_count = static_cast<std::size_t>(cfg.ipc.ring_slots);
   ring_options.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / cfg.loop.rate_hz));
@@ -146,9 +139,19 @@ int run_daemon(const DaemonOptions& options) {
   }
   spdlog::info("control socket {}", cfg.ipc.control_socket);
 
+  // The model (and its primed covariance) exists before the rig starts: once a CAN drive is configured it expects
+  // our heartbeat and SYNCs, so nothing slow may sit between rig start, enable and the first RT cycle.
   Controller controller(cfg, *rig);
+  notifier.status("starting the rig");
+  if (!rig->start()) {
+    spdlog::critical("rig start failed: {}", rig->error());
+    server.stop();
+    spdlog::shutdown();
+    return kExitFailure;
+  }
   if (!rig->enable()) {
     spdlog::critical("drive enable failed: {}", rig->error());
+    server.stop();
     spdlog::shutdown();
     return kExitFailure;
   }
@@ -199,6 +202,7 @@ int run_daemon(const DaemonOptions& options) {
   rt_thread.join();
   notifier.stopping("stopping: motor stopped, drive disabled");
   rig->disable();
+  spdlog::info("motor stopped, drive disabled");
   server.stop();
 
   const core::LoopCounters& c = loop.counters();

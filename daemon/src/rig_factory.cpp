@@ -1,11 +1,46 @@
 #include "rig_factory.hpp"
 
+#include <optional>
 #include <stdexcept>
 
+#include "bikesim/can/can_rig.hpp"
+#include "bikesim/can/clock.hpp"
+#include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
 namespace bikesim::daemon {
+
+namespace {
+
+// The CAN backend with the bus and clock it runs on, owned together.
+class SocketCanRig final : public hal::Rig {
+ public:
+  explicit SocketCanRig(const can::CanRigConfig& cfg) {
+    if (!bus_.open(cfg.interface))
+      throw std::runtime_error("rig.can.interface = \"" + cfg.interface + "\": " + bus_.error());
+    rig_.emplace(bus_, clock_, cfg);
+    const auto ids = rig_->receive_ids();
+    if (!bus_.set_filters(ids)) throw std::runtime_error("rig.can: receive filters: " + bus_.error());
+  }
+  bool start() override { return rig_->start(); }
+  bool enable() override { return rig_->enable(); }
+  void disable() override { rig_->disable(); }
+  void fault() override { rig_->fault(); }
+  hal::RigMeasurement read() override { return rig_->read(); }
+  void command(double rate) override { rig_->command(rate); }
+  void end_cycle(std::uint64_t period_ns) override { rig_->end_cycle(period_ns); }
+  void present(const VirtualView& view) override { rig_->present(view); }
+  [[nodiscard]] hal::RigStatus status() const override { return rig_->status(); }
+  [[nodiscard]] const char* error() const override { return rig_->error(); }
+
+ private:
+  can::SocketCanBus bus_;
+  can::MonotonicClock clock_;
+  std::optional<can::CanRig> rig_;
+};
+
+}  // namespace
 
 std::unique_ptr<hal::Rig> make_rig(const config::Config& cfg) {
   if (cfg.rig_backend == "virtual") {
@@ -14,6 +49,7 @@ std::unique_ptr<hal::Rig> make_rig(const config::Config& cfg) {
     if (!rider) throw std::runtime_error("rig.virtual.rider: " + error);
     return std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
   }
+  if (cfg.rig_backend == "can") return std::make_unique<SocketCanRig>(cfg.can_rig);
   throw std::runtime_error("rig.backend = \"" + cfg.rig_backend + "\": this build has no such backend");
 }
 

@@ -9,6 +9,7 @@
 #include "bikesim/config/table_reader.hpp"
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/simulator_step.hpp"
+#include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/sim/virtual_rig_config.hpp"
 
 namespace bikesim::config {
@@ -70,6 +71,7 @@ struct Config {
   LogConfig log{};
   std::string rig_backend = "virtual";     // "virtual" (hal/sim in-process) or "can" (SocketCAN + CiA 402)
   sim::VirtualRigConfig virtual_rig{};     // [rig.virtual]; also the plant of the CAN rig emulator
+  can::CanRigConfig can_rig{};             // [rig.can]
   std::vector<std::string> effective;      // "key = value" lines, for --check-config
 };
 

@@ -59,6 +59,7 @@ class Controller {
   bool speed_measured_;
   double pitch_rad_;
   int stale_cycles_ = 0;
+  double last_measured_steer_rad_ = 0.0;
   bool shutdown_ = false;
   std::uint64_t command_ack_ = 0;
   // Active perturbation pulse.

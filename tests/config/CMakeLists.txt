@@ -1,0 +1,1 @@
+bikesim_add_test(test_config SOURCES test_config.cpp DEPS bikesim_config)

@@ -1,0 +1,93 @@
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "bikesim/config/config.hpp"
+
+using bikesim::config::Config;
+using bikesim::config::ConfigError;
+using bikesim::config::parse_config;
+
+namespace {
+
+// The error message for a config text (fails the test when the text is accepted).
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_config(text, "test.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  FAIL("accepted: " << text);
+  return {};
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("defaults: an empty file is the benchmark bicycle on the virtual rig at 5 m/s, 1 kHz") {
+  const Config c = parse_config("", "empty.toml");
+  CHECK(c.rig_backend == "virtual");
+  CHECK(c.run.speed_mps == 5.0);
+  CHECK(c.loop.rate_hz == 1000.0);
+  CHECK(c.simulator.dt_s == doctest::Approx(0.001));
+  CHECK(c.parameters.mB == 85.0);
+  CHECK_FALSE(c.effective.empty());
+}
+
+TEST_CASE("the shipped config files are valid") {
+  for (const char* name : {"virtual.toml", "rig.toml"}) {
+    INFO(name);
+    const Config c = bikesim::config::load_config(std::string(BIKESIM_SOURCE_DIR) + "/config/" + name);
+    CHECK(c.loop.rate_hz == 1000.0);
+  }
+}
+
+TEST_CASE("unknown keys are errors that name the key (typos never pass)") {
+  CHECK(contains(error_of("[loop]\nrate_hzz = 1000\n"), "loop.rate_hzz"));
+  CHECK(contains(error_of("[lop]\nrate_hz = 1000\n"), "'lop'"));
+  CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"balance\"\nbalance_gain = 3\n"), "rig.virtual.rider.balance_gain"));
+}
+
+TEST_CASE("out-of-range and wrongly typed values name the key, the value and the allowed range") {
+  const std::string e = error_of("[loop]\npriority = 120\n");
+  CHECK(contains(e, "loop.priority"));
+  CHECK(contains(e, "120"));
+  CHECK(contains(e, "[1, 99]"));
+  CHECK(contains(error_of("[loop]\nrate_hz = \"fast\"\n"), "must be a number"));
+  CHECK(contains(error_of("[run]\nspeed_mps = nan\n"), "run.speed_mps"));
+  CHECK(contains(error_of("[run]\nspeed_source = \"gps\"\n"), "must be one of fixed, measured"));
+  CHECK(contains(error_of("[ipc]\nring_slots = 3000\n"), "power of two"));
+  CHECK(contains(error_of("[run]\ninitial_state_deg = [1, 2, 3]\n"), "array of 4 numbers"));
+  CHECK(contains(error_of("[run]\ninitial_state_deg = [40, 0, 0, 0]\n"), "fall_roll_deg"));
+  CHECK(contains(error_of("[loop\n"), "not valid TOML"));
+}
+
+TEST_CASE("[model.parameters] needs all 26 keys, each finite and physical") {
+  std::string full = "[model.parameters]\n";
+  for (const auto& f : bikesim::core::BicycleParameters::fields()) {
+    full += std::string(f.name) + " = " + std::to_string(bikesim::core::BicycleParameters{}.*(f.member)) + "\n";
+  }
+  CHECK_NOTHROW((void)parse_config(full, "full.toml"));
+  std::string missing = full;
+  missing.erase(missing.find("mB = "), missing.find('\n', missing.find("mB = ")) - missing.find("mB = ") + 1);
+  CHECK(contains(error_of(missing), "mB"));
+  CHECK(contains(error_of(full + "mX = 1\n"), "model.parameters.mX"));
+  std::string negative = full;
+  negative.replace(negative.find("mH = "), 5, "mH = -");
+  CHECK(contains(error_of(negative), "'mH'"));
+}
+
+TEST_CASE("virtual rig sections map onto the hal/sim config") {
+  const Config c = parse_config(
+      "[rig.virtual]\nseed = 7\n[rig.virtual.rider]\nkind = \"balance\"\nbalance_delay_s = 0.1\n"
+      "[rig.virtual.speed_profile]\nkind = \"table\"\ntable_t_s = [0, 1]\ntable_v_mps = [3, 5]\n",
+      "virtual.toml");
+  CHECK(c.virtual_rig.seed == 7);
+  CHECK(c.virtual_rig.rider.kind == bikesim::sim::RiderConfig::Kind::kBalance);
+  CHECK(c.virtual_rig.rider.balance_delay_s == 0.1);
+  CHECK(c.virtual_rig.speed_profile.table_size == 2);
+  CHECK(contains(error_of("[rig.virtual.speed_profile]\nkind = \"table\"\ntable_t_s = [1, 0]\ntable_v_mps = [3, 5]\n"),
+                 "strictly increasing"));
+  CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"torque-script\"\n"), "torque_script_path"));
+}

@@ -1,0 +1,8 @@
+bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp DEPS bikesim_loop bikesim_sim)
+bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp DEPS bikesim_loop bikesim_sim bikesim_allocation_counter)
+bikesim_add_test(test_daemon_process SOURCES test_daemon_process.cpp DEPS Threads::Threads)
+add_dependencies(test_daemon_process bikesimd)
+
+# The shipped unit file (paths pointed into the build tree) passes systemd's own checker.
+add_test(NAME systemd.verify_unit
+         COMMAND systemd-analyze verify ${PROJECT_BINARY_DIR}/systemd/test/bikesimd.service)

@@ -1,0 +1,180 @@
+// The daemon's cycle (Controller) against the in-process VirtualRig: the paper's Fig. 3a check, the state machine
+// (FALLEN, FAULT, pause/resume, reset, clear_fault) and perturbations. Same code as bikesimd and `bikesim simulate`.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/core/whipple_integrator.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/sim/rider.hpp"
+#include "bikesim/sim/virtual_rig.hpp"
+
+using namespace bikesim;
+using core::RunState;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct Bench {
+  config::Config cfg;
+  std::unique_ptr<sim::VirtualRig> rig;
+  std::unique_ptr<daemon::Controller> controller;
+  std::uint64_t k = 0;
+
+  explicit Bench(const std::string& toml) : cfg(config::parse_config(toml, "test.toml")) {
+    std::string error;
+    auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
+    REQUIRE(rider);
+    rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
+    REQUIRE(rig->start());
+    REQUIRE(rig->enable());
+    controller = std::make_unique<daemon::Controller>(cfg, *rig);
+    controller->begin();
+  }
+  const core::CycleRecord& cycle() {
+    daemon::CycleTiming t;
+    t.cycle = ++k;
+    return controller->cycle(t);
+  }
+  void run(int cycles) {
+    for (int i = 0; i < cycles; ++i) cycle();
+  }
+  void command(ipc::CommandKind kind, std::uint64_t seq) {
+    ipc::ControlCommand c;
+    c.kind = kind;
+    c.seq = seq;
+    controller->apply(c);
+  }
+};
+
+const char* kFig3 =
+    "[run]\nspeed_mps = 5.0\ninitial_state_deg = [22.72, 13.15, 29.94, 42.86]\n"
+    "[simulator]\nkalman_q = 1.0\nkalman_r = 0.001\n";
+
+}  // namespace
+
+TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whipple model") {
+  Bench b(kFig3);
+  core::Vector5 x0;
+  x0 << 0.0, 22.72 * kDeg, 13.15 * kDeg, 29.94 * kDeg, 42.86 * kDeg;
+  core::WhippleIntegrator whipple(b.cfg.parameters, 5.0, 0.001, x0);
+  double sum_phi = 0.0, sum_delta = 0.0;
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) {
+    const auto& r = b.cycle();
+    whipple.step();
+    sum_phi += std::pow(r.phi_rad - whipple.x()(core::kRoll), 2);
+    sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
+  }
+  const double rms_phi = std::sqrt(sum_phi / n) / kDeg, rms_delta = std::sqrt(sum_delta / n) / kDeg;
+  MESSAGE("virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
+  // Bound: 1.5 deg RMS on both, i.e. ~7 % of the initial roll of 22.7 deg. The ideal-rig test of core (perfect
+  // tracking, no sensor) already leaves 0.3 deg from the one-cycle lag of eq. 3-4; the rig adds the drive's velocity
+  // loop (~4 ms lag), the torque sensor's spring and noise, and encoder quantization. The paper's own Fig. 3a/3b
+  // comparison is visual ("similar damped oscillating behavior"); 1.5 deg is below the line width of its plots.
+  CHECK(rms_phi < 1.5);
+  CHECK(rms_delta < 1.5);
+  CHECK(b.controller->state() == RunState::kRunning);
+}
+
+TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN, handlebars held") {
+  Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
+  int cycles = 0;
+  while (b.controller->state() == RunState::kRunning && cycles < 20000) {
+    b.cycle();
+    ++cycles;
+  }
+  REQUIRE(b.controller->state() == RunState::kFallen);
+  MESSAGE("fell after ", cycles, " ms");
+  // After the fall the command is zero and the drive holds the handlebars: the measured steer stops moving.
+  b.run(500);
+  const double held = b.controller->record().delta_meas_rad;
+  for (int i = 0; i < 500; ++i) {
+    const auto& r = b.cycle();
+    CHECK(r.deltadot_cmd_radps == 0.0);
+  }
+  CHECK(std::abs(b.controller->record().delta_meas_rad - held) < 0.2 * kDeg);
+  CHECK(b.rig->status() == hal::RigStatus::kEnabled);
+  // reset brings it back to RUNNING from x0.
+  b.command(ipc::CommandKind::kReset, 1);
+  CHECK(b.controller->state() == RunState::kRunning);
+  CHECK(b.cycle().command_ack == 1);
+  CHECK(std::abs(b.controller->record().phi_rad - 2.0 * kDeg) < 0.1 * kDeg);
+}
+
+TEST_CASE("the balance rider keeps the bicycle upright at 3 m/s for 60 s") {
+  Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n[rig.virtual.rider]\nkind = \"balance\"\n");
+  double max_roll = 0.0;
+  for (int i = 0; i < 60000; ++i) max_roll = std::max(max_roll, std::abs(b.cycle().phi_rad));
+  MESSAGE("balance rider: max |phi| ", max_roll / kDeg, " deg");
+  CHECK(b.controller->state() == RunState::kRunning);
+  CHECK(max_roll < 10.0 * kDeg);
+}
+
+TEST_CASE("faults: stale sensor data, drive fault and end-stop each end in FAULT with the drive disabled") {
+  SUBCASE("stale steer encoder") {
+    Bench b(kFig3);
+    b.run(10);
+    sim::FaultInjection f;
+    f.steer_encoder_stale = true;
+    b.rig->inject(f);
+    b.run(b.cfg.safety.stale_cycles_max);
+    CHECK(b.controller->state() == RunState::kFault);
+    CHECK(b.controller->fault_code() == core::FaultCode::kStaleRigData);
+    CHECK(b.rig->status() != hal::RigStatus::kEnabled);
+    CHECK(b.cycle().deltadot_cmd_radps == 0.0);
+    // clear_fault fails while the cause persists? The encoder injection does not block enable, so clear it first.
+    b.rig->inject(sim::FaultInjection{});
+    b.command(ipc::CommandKind::kClearFault, 5);
+    CHECK(b.controller->state() == RunState::kRunning);
+    CHECK(b.cycle().command_ack == 5);
+  }
+  SUBCASE("drive fault") {
+    Bench b(kFig3);
+    b.run(10);
+    sim::FaultInjection f;
+    f.drive_fault = true;
+    b.rig->inject(f);
+    b.run(2);
+    CHECK(b.controller->state() == RunState::kFault);
+    CHECK(b.controller->fault_code() == core::FaultCode::kDriveFault);
+    b.command(ipc::CommandKind::kClearFault, 2);  // the drive refuses enable while faulted
+    CHECK(b.controller->state() == RunState::kFault);
+    CHECK(b.controller->fault_code() == core::FaultCode::kEnableFailed);
+  }
+  SUBCASE("steer beyond the end-stop") {
+    Bench b("[safety]\nsteer_angle_max_deg = 10.0\n[run]\ninitial_state_deg = [5.0, 9.0, 0.0, 200.0]\n");
+    b.run(200);
+    CHECK(b.controller->state() == RunState::kFault);
+    CHECK(b.controller->fault_code() == core::FaultCode::kSteerEndStop);
+  }
+}
+
+TEST_CASE("pause freezes the virtual bicycle, resume continues; a roll perturbation lasts its duration") {
+  Bench b(kFig3);
+  b.run(100);
+  b.command(ipc::CommandKind::kPause, 1);
+  const double roll = b.cycle().phi_rad;
+  b.run(100);
+  CHECK(b.controller->state() == RunState::kPaused);
+  CHECK(b.controller->record().phi_rad == roll);
+  CHECK(b.controller->record().deltadot_cmd_radps == 0.0);
+  b.command(ipc::CommandKind::kResume, 2);
+  CHECK(b.cycle().phi_rad != roll);
+
+  ipc::ControlCommand push;
+  push.kind = ipc::CommandKind::kPerturb;
+  push.perturb_axis = ipc::PerturbAxis::kRoll;
+  push.amplitude_Nm = 20.0;
+  push.duration_s = 0.05;
+  push.seq = 3;
+  b.controller->apply(push);
+  int pushed = 0;
+  for (int i = 0; i < 200; ++i) pushed += b.cycle().T_phi_Nm == 20.0 ? 1 : 0;
+  CHECK(pushed == 50);
+}

@@ -1,0 +1,104 @@
+// The RT loop with the virtual rig and a real shared-memory ring: no allocation inside the loop, commands reach the
+// controller through the SPSC queue, and the overrun policy skips missed periods while keeping the phase.
+#include <doctest/doctest.h>
+
+#include <thread>
+
+#include "allocation_counter.hpp"
+#include "bikesim/config/config.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/ipc/state_ring_reader.hpp"
+#include "bikesim/sim/rider.hpp"
+#include "bikesim/sim/virtual_rig.hpp"
+#include "child_process.hpp"
+
+using namespace bikesim;
+
+TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
+  const config::Config cfg = config::parse_config("[run]\ninitial_state_deg = [5, 0, 0, 0]\n", "test.toml");
+  std::string error;
+  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
+  REQUIRE(rig.start());
+  REQUIRE(rig.enable());
+  daemon::Controller controller(cfg, rig);
+  controller.begin();
+  const std::string path = "/dev/shm/" + test::unique_name("bikesim-test-loop");
+  ipc::RingWriterOptions options;
+  options.slot_count = 4096;
+  options.group = "";
+  auto ring = ipc::StateRingWriter::create(path, options);
+  REQUIRE(ring.ok());
+  ipc::CommandQueue queue;
+  ipc::ControlCommand perturb;
+  perturb.kind = ipc::CommandKind::kPerturb;
+  perturb.amplitude_Nm = 5.0;
+  perturb.duration_s = 0.1;
+  perturb.seq = 1;
+  REQUIRE(queue.try_push(perturb));
+
+  daemon::LoopOptions loop_options;
+  loop_options.max_cycles = 2000;
+  loop_options.max_consecutive_overruns = 1000000;  // this machine is shared: do not fault on its noise
+  daemon::RtLoop loop(controller, loop_options, &ring.value(), &queue);
+  {
+    test::AllocationCounter counter;
+    loop.run();
+    CHECK(counter.allocations() == 0);
+  }
+  CHECK(loop.counters().cycles == 2000);
+  CHECK(ring.value().published() == 2000);
+  CHECK(controller.record().command_ack == 1);
+
+  auto reader = ipc::StateRingReader::attach(path);
+  REQUIRE(reader.ok());
+  core::CycleRecord latest;
+  REQUIRE(reader.value().latest(latest));
+  CHECK(latest.cycle == 1999);
+}
+
+namespace {
+void slow_cycle(void* /*context*/, std::uint64_t cycle) {
+  if (cycle == 10) std::this_thread::sleep_for(std::chrono::microseconds(3500));  // 3.5 periods late
+}
+}  // namespace
+
+TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the phase, and counts them") {
+  const config::Config cfg = config::parse_config("", "test.toml");
+  std::string error;
+  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
+  REQUIRE(rig.start());
+  REQUIRE(rig.enable());
+  daemon::Controller controller(cfg, rig);
+  controller.begin();
+  daemon::LoopOptions loop_options;
+  loop_options.max_cycles = 100;
+  loop_options.max_consecutive_overruns = 1000000;
+  daemon::RtLoop loop(controller, loop_options, nullptr, nullptr);
+  loop.set_cycle_hook(slow_cycle, nullptr);
+  loop.run();
+  CHECK(loop.counters().cycles == 100);
+  // At least the 3 whole periods of the stall are skipped (more only if this shared machine adds its own delays).
+  CHECK(loop.counters().overruns >= 3);
+  CHECK(loop.counters().overrun_events >= 1);
+}
+
+TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor stopped, drive disabled)") {
+  const config::Config cfg = config::parse_config("", "test.toml");
+  std::string error;
+  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
+  REQUIRE(rig.start());
+  REQUIRE(rig.enable());
+  daemon::Controller controller(cfg, rig);
+  controller.begin();
+  daemon::LoopOptions loop_options;
+  loop_options.max_cycles = 10;
+  loop_options.max_consecutive_overruns = 3;
+  daemon::RtLoop loop(controller, loop_options, nullptr, nullptr);
+  loop.set_cycle_hook([](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); },
+                      nullptr);
+  loop.run();
+  CHECK(controller.state() == core::RunState::kFault);
+  CHECK(controller.fault_code() == core::FaultCode::kOverruns);
+  CHECK(rig.status() != hal::RigStatus::kEnabled);
+}
