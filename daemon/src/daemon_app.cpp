@@ -16,6 +16,7 @@
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/daemon/rt_loop.hpp"
 #include "bikesim/daemon/rt_setup.hpp"
+#include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "bikesim/ipc/ring_status.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
@@ -207,6 +208,9 @@ int run_daemon(const DaemonOptions& options) {
 
   const core::LoopCounters& c = loop.counters();
   const auto final_state = controller.state();
+  spdlog::info("wake-up latency_us p50={:.0f} p99={:.0f} p99.9={:.0f} max={:.1f} over {} cycles",
+               ipc::latency_percentile_us(c, 0.50), ipc::latency_percentile_us(c, 0.99),
+               ipc::latency_percentile_us(c, 0.999), static_cast<double>(c.max_latency_ns) * 1e-3, c.cycles);
   spdlog::info("stopped{}: {} cycles, {} overruns, max wake-up latency {:.1f} us, final state {}{}",
                sup.signal ? fmt::format(" by signal {}", sup.signal) : std::string(shutdown_requested ? " by command" : ""),
                c.cycles, c.overruns, static_cast<double>(c.max_latency_ns) * 1e-3, core::to_string(final_state),

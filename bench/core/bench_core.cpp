@@ -1,0 +1,68 @@
+// Cost of the per-cycle math against the 1 ms budget of the loop: one Algorithm-1 step (fixed speed, and with a new
+// speed every cycle, i.e. a fresh ZOH discretization), the discretization alone, and one pitch solve.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "bikesim/core/discretization.hpp"
+#include "bikesim/core/kinematics.hpp"
+#include "bikesim/core/simulator_step.hpp"
+
+using namespace bikesim::core;
+
+namespace {
+
+Vector5 fig3_x0() {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  Vector5 x;
+  x << 0.0, 22.72 * kDeg, 13.15 * kDeg, 29.94 * kDeg, 42.86 * kDeg;
+  return x;
+}
+
+void BM_SimulatorStep_FixedSpeed(benchmark::State& state) {
+  SimulatorStep step(BicycleParameters::benchmark(), SimulatorConfig{});
+  step.reset(fig3_x0(), 5.0);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    benchmark::DoNotOptimize(step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0, 0.0, 0.0}));
+  }
+}
+BENCHMARK(BM_SimulatorStep_FixedSpeed);
+
+void BM_SimulatorStep_NewSpeedEveryCycle(benchmark::State& state) {
+  SimulatorStep step(BicycleParameters::benchmark(), SimulatorConfig{});
+  step.reset(fig3_x0(), 5.0);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    benchmark::DoNotOptimize(step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0 + 0.1 * std::sin(t), 0.0, 0.0}));
+  }
+}
+BENCHMARK(BM_SimulatorStep_NewSpeedEveryCycle);
+
+void BM_DiscretizeZoh(benchmark::State& state) {
+  const StateSpace ss(BicycleParameters::benchmark());
+  double v = 4.0;
+  for (auto _ : state) {
+    v = v > 6.0 ? 4.0 : v + 1e-3;
+    benchmark::DoNotOptimize(discretize_zoh(ss.A(v), ss.B(), 0.001));
+  }
+}
+BENCHMARK(BM_DiscretizeZoh);
+
+void BM_PitchSolve_WarmStart(benchmark::State& state) {
+  const PitchSolver solver(MooreGeometry::from_benchmark(BicycleParameters::benchmark()), 3, 1e-12);
+  double pitch = 0.3141592653589793, t = 0.0;
+  for (auto _ : state) {
+    t += 1.0 / 120.0;
+    const auto r = solver.solve(0.3 * std::sin(t), 0.2 * std::cos(t), pitch);
+    pitch = r.pitch_rad;
+    benchmark::DoNotOptimize(pitch);
+  }
+}
+BENCHMARK(BM_PitchSolve_WarmStart);
+
+}  // namespace
+
+BENCHMARK_MAIN();
