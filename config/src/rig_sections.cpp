@@ -36,6 +36,7 @@ void read_drive(TableReader t, sim::DriveConfig& d) {
   d.max_velocity_radps = t.number("max_velocity_radps", d.max_velocity_radps, 0.01, 1000.0);
   d.quick_stop_rate_threshold_radps =
       t.number("quick_stop_rate_threshold_radps", d.quick_stop_rate_threshold_radps, 1e-6, 10.0);
+  d.quick_stop_hold_s = t.number("quick_stop_hold_s", d.quick_stop_hold_s, 0.0, 10.0);
   d.quick_stop_timeout_s = t.number("quick_stop_timeout_s", d.quick_stop_timeout_s, 1e-3, 10.0);
   t.finish();
 }
