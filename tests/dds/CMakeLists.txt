@@ -1,7 +1,7 @@
 # DDS tests (issue 6). EVERY test here runs through tests/support/netns-run (a fresh network namespace with only
 # lo; also exports BIKESIM_DDS_REQUIRE_LOOPBACK=1 so a participant is refused if anything else is visible):
 # CMAKE_CROSSCOMPILING_EMULATOR makes ctest and doctest's test discovery launch the executables through it.
-# Each test uses a domain id of its own (100-129), since /dev/shm is shared between namespaces.
+# Each test uses a domain id of its own (100-129; the benchmark uses 130-132), since /dev/shm is shared between namespaces.
 if(NOT TARGET bikesim_dds)
   return()
 endif()
@@ -16,6 +16,7 @@ bikesim_add_test(test_dds_types SOURCES test_types.cpp DEPS bikesim_dds LABELS d
 bikesim_add_test(test_dds_stream_stats SOURCES test_stream_stats.cpp DEPS bikesim_dds LABELS dds)
 bikesim_add_test(test_dds_guard SOURCES test_guard.cpp DEPS bikesim_dds LABELS dds)
 bikesim_add_test(test_dds_profiles SOURCES test_profiles.cpp DEPS bikesim_dds LABELS dds)
+bikesim_add_test(test_dds_publisher SOURCES test_publisher.cpp DEPS bikesim_dds bikesim_core LABELS dds)
 bikesim_add_test(test_dds_pubsub SOURCES test_pubsub.cpp DEPS bikesim_dds bikesim_core LABELS dds)
 target_compile_definitions(test_dds_pubsub PRIVATE BIKESIM_DDS_TESTPUB="$<TARGET_FILE:bikesim-dds-testpub>")
 add_dependencies(test_dds_pubsub bikesim-dds-testpub)

@@ -97,3 +97,10 @@ TEST_CASE("bad profile inputs are reported with the file or profile name") {
                        std::runtime_error);
   std::remove(broken.c_str());
 }
+
+TEST_CASE("participant_profile_of: the default participant profile of each shipped file") {
+  CHECK(bikesim::dds::participant_profile_of(kLocal) == "bikesim_local");
+  CHECK(bikesim::dds::participant_profile_of(kLab) == "bikesim_lab");
+  CHECK_THROWS_WITH_AS((void)bikesim::dds::participant_profile_of("/nonexistent.xml"), doctest::Contains("/nonexistent.xml"),
+                       std::runtime_error);
+}

@@ -12,7 +12,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
+#include <string_view>
 #include <set>
 #include <stdexcept>
 
@@ -52,6 +54,43 @@ std::string default_profile_file() {
   if (const char* env = std::getenv("BIKESIM_DDS_PROFILES_FILE"); env != nullptr && *env != '\0') return env;
   if (file_exists(BIKESIM_DDS_INSTALLED_PROFILES)) return BIKESIM_DDS_INSTALLED_PROFILES;
   return BIKESIM_DDS_SOURCE_PROFILES;
+}
+
+std::string participant_profile_of(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("DDS profile file '" + file + "' cannot be read");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Comments may mention profiles: drop them first.
+  std::string xml;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const auto open = text.find("<!--", pos);
+    xml.append(text, pos, open == std::string::npos ? std::string::npos : open - pos);
+    if (open == std::string::npos) break;
+    const auto close = text.find("-->", open + 4);
+    pos = close == std::string::npos ? text.size() : close + 3;
+  }
+  // <participant ...attributes...>: plain string scanning (std::regex trips GCC 12's -Wmaybe-uninitialized).
+  auto attribute = [](const std::string& attributes, const std::string& key) -> std::string {
+    const auto at = attributes.find(key + "=\"");
+    if (at == std::string::npos) return {};
+    const auto begin = at + key.size() + 2;
+    const auto close = attributes.find('"', begin);
+    return close == std::string::npos ? std::string() : attributes.substr(begin, close - begin);
+  };
+  std::string first;
+  for (auto pos = xml.find("<participant"); pos != std::string::npos; pos = xml.find("<participant", pos + 1)) {
+    const auto after = pos + std::string_view("<participant").size();
+    if (after >= xml.size() || (xml[after] != ' ' && xml[after] != '\t' && xml[after] != '\n')) continue;
+    const auto close = xml.find('>', after);
+    if (close == std::string::npos) break;
+    const std::string attributes = xml.substr(after, close - after);
+    const std::string name = attribute(attributes, "profile_name");
+    if (name.empty()) continue;
+    if (attribute(attributes, "is_default_profile") == "true") return name;
+    if (first.empty()) first = name;
+  }
+  if (first.empty()) throw std::runtime_error("DDS profile file '" + file + "' has no <participant profile_name=...>");
+  return first;
 }
 
 void check_confined_to_host(const fdds::DomainParticipantQos& qos, const std::string& profile) {

@@ -29,6 +29,11 @@ struct ParticipantOptions {
 // tree's config/dds-local.xml.
 [[nodiscard]] std::string default_profile_file();
 
+// The participant profile a profile file offers: the one marked is_default_profile="true", else the first
+// <participant profile_name=...>. Throws std::runtime_error naming the file if it has none or cannot be read.
+// (For the daemon's [dds] profile_file: dds-local.xml -> "bikesim_local", dds-lab.xml -> "bikesim_lab".)
+[[nodiscard]] std::string participant_profile_of(const std::string& profile_file);
+
 // Throws std::runtime_error naming the profile and the offending setting if `qos` could reach another host.
 void check_confined_to_host(const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& profile_name);
 
