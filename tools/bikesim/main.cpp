@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   model_cmd->add_flag("--json", model.json, "machine-readable output");
 
   bikesim::tools::SimulateOptions sim;
-  std::string x0_text = "0,0,0,0";
+  std::string x0_text;
+  double speed = 0.0;
   std::vector<std::string> rider = {"hands-off"};
   double dt = 0.0;
   unsigned long long seed = 0;
@@ -40,8 +41,9 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--torque-column", sim.torque_column, "torque-script column (default T_Nm, else T_delta_Nm)");
   sim_cmd->add_option("--config", sim.config_path, "base TOML configuration (parameters, rig, limits)")
       ->check(CLI::ExistingFile);
-  sim_cmd->add_option("--speed", sim.speed_mps, "forward speed v in m/s")->capture_default_str();
-  sim_cmd->add_option("--x0-deg", x0_text, "initial PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s")->capture_default_str();
+  auto* speed_opt = sim_cmd->add_option("--speed", speed, "forward speed v in m/s (default: run.speed_mps = 5)");
+  auto* x0_opt = sim_cmd->add_option("--x0-deg", x0_text,
+                                     "initial PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s (default: run.initial_state_deg)");
   sim_cmd->add_option("--duration", sim.duration_s, "simulated time in s")->capture_default_str();
   auto* dt_opt = sim_cmd->add_option("--dt", dt, "step in s (default: the loop period, 0.001)");
   auto* seed_opt = sim_cmd->add_option("--seed", seed, "virtual rig noise seed");
@@ -55,7 +57,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*model_cmd) return bikesim::tools::run_model(model);
-    sim.x0_deg = bikesim::tools::parse_x0_deg(x0_text);
+    if (*x0_opt) sim.x0_deg = bikesim::tools::parse_x0_deg(x0_text);
+    if (*speed_opt) sim.speed_mps = speed;
     sim.rider = rider.at(0);
     if (rider.size() > 1) sim.torque_script = rider[1];
     if (*dt_opt) sim.dt_s = dt;

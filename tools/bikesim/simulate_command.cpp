@@ -25,9 +25,11 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 config::Config base_config(const SimulateOptions& o) {
   config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
-  if (!std::isfinite(o.speed_mps) || o.speed_mps < 0.0 || o.speed_mps > cfg.safety.speed_max_mps)
+  const double speed = o.speed_mps.value_or(cfg.run.speed_mps);
+  if (!std::isfinite(speed) || speed < 0.0 || speed > cfg.safety.speed_max_mps)
     throw std::invalid_argument(
-        fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)", o.speed_mps, cfg.safety.speed_max_mps));
+        fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)", speed, cfg.safety.speed_max_mps));
+  const std::array<double, 4> x0 = o.x0_deg.value_or(cfg.run.initial_state_deg);
   if (!std::isfinite(o.duration_s) || !(o.duration_s > 0.0) || o.duration_s > 86400.0)
     throw std::invalid_argument(fmt::format("--duration {}: must be in (0, 86400] s", o.duration_s));
   if (o.dt_s) {
@@ -36,12 +38,12 @@ config::Config base_config(const SimulateOptions& o) {
     cfg.simulator.dt_s = *o.dt_s;
     cfg.simulator.prime_steps = static_cast<int>(3.0 / *o.dt_s);
   }
-  if (std::abs(o.x0_deg[0]) >= cfg.safety.fall_roll_deg)
-    throw std::invalid_argument(fmt::format("--x0-deg: roll {} deg must be below safety.fall_roll_deg = {}",
-                                            o.x0_deg[0], cfg.safety.fall_roll_deg));
-  cfg.run.speed_mps = o.speed_mps;
+  if (std::abs(x0[0]) >= cfg.safety.fall_roll_deg)
+    throw std::invalid_argument(fmt::format("--x0-deg: roll {} deg must be below safety.fall_roll_deg = {}", x0[0],
+                                            cfg.safety.fall_roll_deg));
+  cfg.run.speed_mps = speed;
   cfg.run.speed_source = "fixed";
-  cfg.run.initial_state_deg = o.x0_deg;
+  cfg.run.initial_state_deg = x0;
   cfg.run.autostart = true;
   return cfg;
 }

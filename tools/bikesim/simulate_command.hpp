@@ -13,8 +13,8 @@ struct SimulateOptions {
   std::string torque_script;              // CSV for the torque-script rider
   std::string torque_column;              // column of that CSV (default T_Nm, else T_delta_Nm)
   std::string config_path;                // optional base configuration (parameters, rig, limits)
-  double speed_mps = 5.0;
-  std::array<double, 4> x0_deg{};         // phi, delta, phidot, deltadot
+  std::optional<double> speed_mps;               // default: the config's run.speed_mps (5 m/s)
+  std::optional<std::array<double, 4>> x0_deg;   // phi, delta, phidot, deltadot; default: run.initial_state_deg
   double duration_s = 3.0;
   std::optional<double> dt_s;             // default: the config's loop period (1 ms)
   std::optional<unsigned long long> seed; // virtual rig noise seed
