@@ -41,7 +41,10 @@ status_of false -- false
 status_of exit3 -- sh -c 'exit 3'
 status_of panic -- sh -c 'echo c >/proc/sysrq-trigger'
 # A guest that dies before init starts the command is booted again (3 attempts), then reported as a harness failure.
-BIKESIM_VM_KERNEL_ARGS=rdinit=/nonexistent status_of early -- true
+# (mem=8M makes the kernel panic within a fraction of a second of boot: a cheap stand-in for emulation trouble.)
+BIKESIM_VM_KERNEL_ARGS=mem=8M status_of early -- true
+# init's own failures (here: a module the kernel refuses) are reported at once, without another boot.
+BIKESIM_VM_KERNEL_ARGS=module_blacklist=vcan status_of initfail -- true
 
 probe=/etc/bikesim-vm-harness-probe-$$
 BIKESIM_HARNESS_PROBE="a b'c" "$run" -- bash -c '
@@ -71,12 +74,14 @@ check "guest runs Debian's kernel, not the host's" bash -c "! grep -qx '$(uname 
 "$run" --no-such-option -- true 2>badopt.err; s=$?
 check "bad option -> 125 without booting (got $s)" test "$s" -eq 125
 
-for t in "false 1" "exit3 3" "panic 125" "early 125"; do
+for t in "false 1" "exit3 3" "panic 125" "early 125" "initfail 125"; do
   set -- $t
   s=$(cat "$1.status" 2>/dev/null)
   check "$1 -> $2 (got ${s:-nothing})" test "${s:-x}" = "$2"
 done
 check "panic reported as such" grep -q "panicked" panic.err
+check "an init failure names its cause and is not retried" \
+  bash -c "grep -q 'insmod vcan.ko failed' initfail.err && ! grep -q 'booting again' initfail.err"
 check "a panic after the command started is not retried" bash -c "! grep -q 'booting again' panic.err"
 check "a guest dying before the command is booted again, 3 times in all" \
   bash -c "grep -q 'attempt 1); booting again' early.err && grep -q 'attempt 2); booting again' early.err && ! grep -q 'attempt 3)' early.err"
