@@ -53,25 +53,29 @@ TEST_CASE("invalid values are named with what is allowed") {
   expect(c, "steer_torque_Nm_per_count");
 }
 
-TEST_CASE("the tools read [rig.can] 1:1 and refuse unknown keys and bad values") {
+TEST_CASE("the tools read [rig.can] and [rig.virtual] through the project's loader") {
   std::string err;
-  auto c = rig::parse_can_rig_config("[rig.can]\ninterface = \"vcan0\"\ndrive_node_id = 5\nstale_cycles_to_fault = 30\n"
-                                     "steer_torque_Nm_per_count = 0.5\nconfigure_sensor_pdo = false\n",
-                                     "t.toml", err);
+  auto c = rig::parse_rig_tool_config("[rig.can]\ninterface = \"vcan0\"\ndrive_node_id = 5\nstale_cycles_to_fault = 30\n"
+                                      "steer_torque_Nm_per_count = 0.5\nconfigure_sensor_pdo = false\n"
+                                      "[rig.virtual.speed_profile]\nconstant_mps = 3.5\n",
+                                      "t.toml", err);
   REQUIRE_MESSAGE(c, err);
-  CHECK(c->interface == "vcan0");
-  CHECK(c->drive_node_id == 5);
-  CHECK(c->stale_cycles_to_fault == 30);
-  CHECK(c->steer_torque_Nm_per_count == 0.5);
-  CHECK_FALSE(c->configure_sensor_pdo);
-  CHECK(rig::parse_can_rig_config("[loop]\nrate_hz = 1000\n", "t.toml", err));  // no [rig.can]: defaults
-  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\nbogus = 1\n", "t.toml", err));
-  CHECK(err.find("unknown key rig.can.bogus") != std::string::npos);
-  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ndrive_node_id = 300\n", "t.toml", err));
-  CHECK(err.find("rig.can.drive_node_id") != std::string::npos);
-  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ndrive_node_id = 0\n", "t.toml", err));
-  CHECK(err.find("allowed 1..127") != std::string::npos);
-  CHECK_FALSE(rig::parse_can_rig_config("[rig.can]\ninterface = 3\n", "t.toml", err));
-  CHECK_FALSE(rig::parse_can_rig_config("[rig.can\n", "t.toml", err));
-  CHECK(err.rfind("t.toml", 0) == 0);
+  CHECK(c->can.interface == "vcan0");
+  CHECK(c->can.drive_node_id == 5);
+  CHECK(c->can.stale_cycles_to_fault == 30);
+  CHECK(c->can.steer_torque_Nm_per_count == 0.5);
+  CHECK_FALSE(c->can.configure_sensor_pdo);
+  CHECK(c->plant.speed_profile.constant_mps == 3.5);
+  REQUIRE(rig::parse_rig_tool_config("", "t.toml", err));  // no [rig.can]: defaults
+  CHECK_FALSE(rig::parse_rig_tool_config("[rig.can]\nbogus = 1\n", "t.toml", err));
+  CHECK(err.find("bogus") != std::string::npos);
+  CHECK_FALSE(rig::parse_rig_tool_config("[rig.can]\ndrive_node_id = 300\n", "t.toml", err));
+  CHECK(err.find("drive_node_id") != std::string::npos);
+  CHECK_FALSE(rig::parse_rig_tool_config("[rig.can]\nsensor_node_id = 1\n", "t.toml", err));
+  CHECK(err.find("distinct") != std::string::npos);
+  CHECK_FALSE(rig::parse_rig_tool_config("[rig.can\n", "t.toml", err));
+  CHECK(err.find("t.toml") != std::string::npos);
+  std::string missing;
+  CHECK_FALSE(rig::load_can_rig_config("/nonexistent/bikesim.toml", missing));
+  CHECK(missing.find("/nonexistent/bikesim.toml") != std::string::npos);
 }

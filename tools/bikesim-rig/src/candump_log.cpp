@@ -110,17 +110,24 @@ std::string describe_canopen_frame(const CanFrame& f, const CanRigConfig& cfg) {
     return buf;
   }
   std::int64_t v[2];
-  auto pdo = [&](const char* name, const PdoEntry& a, const PdoEntry& b, const char* na, const char* nb) -> std::string {
+  auto pdo = [&](const char* name, const PdoEntry& a, const PdoEntry& b, const char* na, const char* nb,
+                 bool hex_first = false) -> std::string {
     PdoMapping map;
     map.add(a);
     map.add(b);
     if (!pdo_decode(map, f, v)) return std::string(name) + " with wrong length " + std::to_string(f.dlc);
-    std::snprintf(buf, sizeof buf, "%s %s=%lld %s=%lld", name, na, static_cast<long long>(v[0]), nb, static_cast<long long>(v[1]));
+    if (hex_first) {
+      std::snprintf(buf, sizeof buf, "%s %s=0x%04llX %s=%lld", name, na, static_cast<unsigned long long>(v[0]), nb,
+                    static_cast<long long>(v[1]));
+    } else {
+      std::snprintf(buf, sizeof buf, "%s %s=%lld %s=%lld", name, na, static_cast<long long>(v[0]), nb,
+                    static_cast<long long>(v[1]));
+    }
     return buf;
   };
-  if (f.id == rpdo_cob(1, d)) return pdo("RPDO1 drive", {0x6040, 0, 16, false}, {0x60FF, 0, 32, true}, "controlword", "target_velocity");
+  if (f.id == rpdo_cob(1, d)) return pdo("RPDO1 drive", {0x6040, 0, 16, false}, {0x60FF, 0, 32, true}, "controlword", "target_velocity", true);
   if (f.id == tpdo_cob(1, d)) {
-    std::string r = pdo("TPDO1 drive", {0x6041, 0, 16, false}, {0x6064, 0, 32, true}, "statusword", "position");
+    std::string r = pdo("TPDO1 drive", {0x6041, 0, 16, false}, {0x6064, 0, 32, true}, "statusword", "position", true);
     if (f.dlc == 6) r += std::string(" (") + cia402_state_name(decode_statusword(static_cast<std::uint16_t>(v[0]))) + ")";
     return r;
   }

@@ -31,38 +31,46 @@ int main(int argc, char** argv) {
   using namespace bikesim;
   CLI::App app{"bikesim-rig: CAN rig emulator (CiA 402 drive + sensor node with the hal/sim plant)"};
   std::string iface, config_path, fault_script;
-  std::vector<std::string> rider_args{"hands-off"}, faults;
+  std::vector<std::string> rider_args, faults;
   bool pv_only = false;
   double duration_s = 0.0, speed_mps = 5.0;
   app.add_option("--can", iface, "SocketCAN interface (vcan0, can0)")->required();
   app.add_option("--config", config_path, "TOML file; its [rig.can] table gives node ids, scale factors, period");
-  app.add_option("--rider", rider_args, "hands-off | balance | torque-script FILE")->expected(1, 2);
+  app.add_option("--rider", rider_args, "hands-off | balance | torque-script FILE (default: [rig.virtual.rider])")
+      ->expected(1, 2);
   app.add_option("--fault-script", fault_script, "fault injection script (see fault_script.hpp)");
   app.add_option("--fault", faults, "one fault line \"AT_MS ACTION [ARGS]\" (repeatable)");
   app.add_flag("--pv-only", pv_only, "the drive supports profile velocity only (0x6502 without CSV)");
   app.add_option("--duration-s", duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
-  app.add_option("--speed-mps", speed_mps, "roller speed (constant)");
+  auto* speed_opt = app.add_option("--speed-mps", speed_mps, "roller speed (constant; default: [rig.virtual] of --config, else 5)");
   CLI11_PARSE(app, argc, argv);
+  const bool speed_mps_given = speed_opt->count() > 0;
   g_t0 = g_clock.now_ns();
 
   rig::RigEmulatorConfig cfg;
   if (!config_path.empty()) {
     std::string err;
-    auto c = rig::load_can_rig_config(config_path, err);
+    auto c = rig::load_rig_tool_config(config_path, err);
     if (!c) {
       std::fprintf(stderr, "bikesim-rig: %s\n", err.c_str());
       return 2;
     }
-    cfg.can = *c;
+    cfg.can = c->can;
+    cfg.plant = c->plant;  // [rig.virtual]: the same plant as the daemon's virtual rig
   }
   cfg.supports_csv = !pv_only;
-  cfg.plant.speed_profile.constant_mps = speed_mps;
+  if (speed_mps_given) {
+    cfg.plant.speed_profile.kind = sim::SpeedProfileConfig::Kind::kConstant;
+    cfg.plant.speed_profile.constant_mps = speed_mps;
+  }
   cfg.plant.steer_encoder.counts_per_rev = static_cast<std::int64_t>(cfg.can.steer_encoder_counts_per_rev);
   cfg.plant.rear_wheel.counts_per_rev = static_cast<std::int64_t>(cfg.can.rear_wheel_counts_per_rev);
   cfg.plant.rear_wheel.wheel_radius_m = cfg.can.rear_wheel_radius_m;
 
-  const std::string& kind = rider_args[0];
-  if (kind == "hands-off") {
+  const std::string kind = rider_args.empty() ? std::string("config") : rider_args[0];
+  if (kind == "config") {
+    // the rider of [rig.virtual.rider] (hands-off by default)
+  } else if (kind == "hands-off") {
     cfg.plant.rider.kind = sim::RiderConfig::Kind::kHandsOff;
   } else if (kind == "balance") {
     // Over CAN the emulator does not see the virtual bicycle: the balance rider only damps the handlebar.

@@ -1,17 +1,24 @@
 #pragma once
-// Reads the [rig.can] table of a bikesim TOML file into CanRigConfig (keys = field names, 1:1) for the tools of
-// this folder; unknown keys and wrong types are errors naming the key. The daemon's own loader (config/) maps the
-// same keys.
+// The tools of this folder read the same TOML files as bikesimd, through the project's loader (config/): [rig.can]
+// gives CanRigConfig (node ids, scale factors, timeouts) and [rig.virtual] the plant of the emulator. Missing
+// sections keep their defaults; unknown keys and bad values are errors naming the file, the key and what is allowed.
 #include <optional>
 #include <string>
 
 #include "bikesim/can/can_rig_config.hpp"
+#include "bikesim/sim/virtual_rig_config.hpp"
 
 namespace bikesim::rig {
 
-// Missing file table [rig.can]: defaults. Errors: "<file>: rig.can.<key> = <value>: allowed ...".
+struct RigToolConfig {
+  can::CanRigConfig can{};
+  sim::VirtualRigConfig plant{};
+};
+
+std::optional<RigToolConfig> load_rig_tool_config(const std::string& path, std::string& error);
+std::optional<RigToolConfig> parse_rig_tool_config(const std::string& toml_text, const std::string& source,
+                                                   std::string& error);
+// [rig.can] only.
 std::optional<can::CanRigConfig> load_can_rig_config(const std::string& path, std::string& error);
-std::optional<can::CanRigConfig> parse_can_rig_config(const std::string& toml_text, const std::string& source,
-                                                      std::string& error);
 
 }  // namespace bikesim::rig
