@@ -260,6 +260,26 @@ TEST_CASE("enable() from a drive fault resets it first (0 -> 0x80 edge)") {
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
 }
 
+TEST_CASE("a 402 transition that does not happen times out naming the statusword") {
+  Bench b;
+  REQUIRE(b.rig->start());
+  // The drive's answers stop: the master never sees it leave Switch on disabled.
+  b.emu->drive().set_tpdo_dropped(true);
+  const std::uint64_t t0 = b.clock.now_ns();
+  CHECK_FALSE(b.rig->enable());
+  const std::string e = b.rig->error();
+  CAPTURE(e);
+  CHECK(e.find("still in Switch on disabled after 500 ms of controlword 0x0006") != std::string::npos);
+  CHECK(e.find("statusword 0x0240 = Switch on disabled") != std::string::npos);
+  CHECK(b.clock.now_ns() - t0 >= 500'000'000);
+  CHECK(b.rig->status() == hal::RigStatus::kDisabled);
+  b.emu->drive().set_tpdo_dropped(false);
+  for (int k = 0; k < 20; ++k) b.cycle(1.0);
+  CHECK(b.rig->controlword() == cw::kDisableVoltage);
+  CHECK(b.rig->target_velocity_units() == 0);
+  CHECK(b.emu->drive_state() == Cia402State::kSwitchOnDisabled);
+}
+
 TEST_CASE("a dead master: the drive's heartbeat consumer stops the motor on its own") {
   Bench b;
   b.boot_and_enable();
