@@ -10,7 +10,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+
 #include <cerrno>
+#include <exception>
 #include <cstring>
 #include <vector>
 
@@ -126,6 +129,16 @@ void ControlServer::stop() {
 }
 
 std::string ControlServer::handle_line(std::string_view line) {
+  // Nothing may escape the server thread (std::terminate would take the daemon, and the motor, down uncleanly).
+  try {
+    return handle_line_unchecked(line);
+  } catch (const std::exception& e) {
+    spdlog::error("control: internal error while handling a request: {}", e.what());
+    return error_response(std::string("internal error: ") + e.what());
+  }
+}
+
+std::string ControlServer::handle_line_unchecked(std::string_view line) {
   auto parsed = parse_control_request(line, options_.limits);
   if (!parsed) return error_response(parsed.error().message);
   if (parsed->is_status) {
@@ -144,6 +157,7 @@ std::string ControlServer::handle_line(std::string_view line) {
 }
 
 void ControlServer::run() {
+  pthread_setname_np(pthread_self(), "bikesim-ctl");
   std::vector<Client> clients;
   std::vector<pollfd> fds;
   char buffer[4096];

@@ -180,7 +180,8 @@ TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, rec
   SUBCASE("perturb shows in a concurrent recording as T_phi for the requested duration") {
     const std::string csv_path = test::unique_shm_path("perturb") + ".csv";
     auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path, "--duration", "1"})));
-    std::this_thread::sleep_for(200ms);
+    REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
+    std::this_thread::sleep_for(100ms);
     const Run p = ctl(cat(d.paths(), {"perturb", "--roll", "--amplitude-nm", "20", "--duration-s", "0.05"}));
     CHECK_MESSAGE(p.code == 0, p.output);
     CHECK(test::exit_code(rec->wait()) == 0);
@@ -213,6 +214,7 @@ TEST_CASE("bikesimctl record: the daemon restarting under it stops the recording
   d.start();
   const std::string csv_path = test::unique_shm_path("restart") + ".csv";
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path})));
+  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
   std::this_thread::sleep_for(300ms);
   kill(d.child->pid, SIGKILL);  // crash: ring file stays behind
   d.child->wait();
@@ -230,6 +232,7 @@ TEST_CASE("bikesimctl record: a daemon that dies ends the recording after draini
   d.start();
   const std::string csv_path = test::unique_shm_path("died") + ".csv";
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"--max-heartbeat-age-s", "0.3", "record", csv_path})));
+  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
   std::this_thread::sleep_for(300ms);
   kill(d.child->pid, SIGKILL);
   const int code = test::exit_code(rec->wait(10s));

@@ -460,9 +460,12 @@ TEST_CASE("a reader's mapping is read-only: writing to it kills the reader, not 
   }
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);
-  // SIGSEGV (or, under AddressSanitizer, its SEGV report and a non-zero exit).
-  CHECK_FALSE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-  if (WIFSIGNALED(status)) CHECK(WTERMSIG(status) == SIGSEGV);
+  REQUIRE(WIFSIGNALED(status));
+#if defined(__SANITIZE_ADDRESS__)
+  CHECK((WTERMSIG(status) == SIGSEGV || WTERMSIG(status) == SIGABRT));  // ASan reports the SEGV, then aborts
+#else
+  CHECK(WTERMSIG(status) == SIGSEGV);
+#endif
   auto r = StateRingReader::attach(path, oldest());
   REQUIRE(r.ok());
   CHECK(r->head() == 1);

@@ -66,6 +66,7 @@ class ControlServer {
 
  private:
   void run();
+  std::string handle_line_unchecked(std::string_view line);
 
   ControlServerOptions options_;
   CommandQueue& to_loop_;
