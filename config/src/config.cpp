@@ -52,7 +52,8 @@ SafetyConfig read_safety(TableReader t) {
 
 void read_limits_into_simulator(TableReader& t, core::SimulatorConfig& s) {
   s.max_steer_rate_radps = t.number("steer_rate_max_degps", 300.0, 1.0, 2000.0) * kDeg;
-  s.max_steer_accel_radps2 = t.number("steer_accel_max_degps2", 100000.0, 10.0, 1e7) * kDeg;
+  s.max_steer_accel_radps2 =
+      t.number("steer_accel_max_degps2", core::SimulatorConfig{}.max_steer_accel_radps2 / kDeg, 10.0, 1e7) * kDeg;
 }
 
 RunConfig read_run(TableReader t, const SafetyConfig& safety) {
@@ -90,7 +91,10 @@ DdsConfig read_dds(TableReader t, const std::string& source) {
   DdsConfig d;
   d.enabled = t.boolean("enabled", d.enabled);
   d.domain_id = static_cast<int>(t.integer("domain_id", d.domain_id, 0, 232));
-  d.profile_file = resolve_relative(source, t.string("profile_file", d.profile_file));
+  // Empty: the default profile lookup of ipc/dds ($BIKESIM_DDS_PROFILES_FILE, /etc/bikesim/dds-local.xml, the
+  // source tree's config/dds-local.xml). A relative path is relative to this config file's folder.
+  const std::string profile = t.string("profile_file", d.profile_file);
+  d.profile_file = profile.empty() ? profile : resolve_relative(source, profile);
   d.pose_rate_hz = t.number("pose_rate_hz", d.pose_rate_hz, 1.0, 1000.0);
   d.status_rate_hz = t.number("status_rate_hz", d.status_rate_hz, 0.1, 100.0);
   t.finish();

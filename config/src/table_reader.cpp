@@ -28,6 +28,9 @@ std::string TableReader::key_name(std::string_view key) const {
 }
 
 void TableReader::fail(std::string_view key, const std::string& value, const std::string& allowed) const {
+  if (key.empty()) {  // a problem of the whole table (e.g. a cross-check of its keys)
+    throw ConfigError(fmt::format("{}: [{}]: {}: {}", source_, path_, value, allowed));
+  }
   throw ConfigError(fmt::format("{}: {} = {}: {}", source_, key_name(key), value, allowed));
 }
 

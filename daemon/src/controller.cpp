@@ -26,7 +26,12 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
 
 void Controller::begin() { state_ = cfg_.run.autostart ? core::RunState::kRunning : core::RunState::kReady; }
 
-void Controller::reset_model(const core::Vector5& x0) {
+void Controller::reset_model(const core::Vector5& x0_requested) {
+  // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still), roll and
+  // roll rate from x0. (At start-up the virtual rig puts its bars at x0 instead.)
+  core::Vector5 x0 = x0_requested;
+  x0(core::kSteer) = last_measured_steer_rad_;
+  x0(core::kSteerRate) = 0.0;
   step_.reset_state(x0, speed_mps_);
   pitch_rad_ = cfg_.parameters.lambda;
   perturb_cycles_left_ = 0;
@@ -137,10 +142,6 @@ void Controller::apply(const ipc::ControlCommand& c) {
       if (state_ != RunState::kFault) {
         core::Vector5 x0 = x0_;
         if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
-        // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still),
-        // roll and roll rate from x0. (At start-up the virtual rig puts its bars at x0 instead.)
-        x0(core::kSteer) = last_measured_steer_rad_;
-        x0(core::kSteerRate) = 0.0;
         reset_model(x0);
         state_ = cfg_.run.autostart ? RunState::kRunning : RunState::kReady;
       }

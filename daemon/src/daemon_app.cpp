@@ -21,6 +21,7 @@
 #include "bikesim/ipc/ring_status.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
+#include "pose_bridge.hpp"
 #include "rig_factory.hpp"
 #include "supervisor.hpp"
 #include "systemd_notify.hpp"
@@ -140,6 +141,20 @@ int run_daemon(const DaemonOptions& options) {
   }
   spdlog::info("control socket {}", cfg.ipc.control_socket);
 
+  // DDS entities and their threads exist before the RT thread switches to SCHED_FIFO (threads inherit the policy).
+  std::unique_ptr<PoseBridge> pose_bridge;
+  if (cfg.dds.enabled) {
+    try {
+      pose_bridge = std::make_unique<PoseBridge>(cfg);
+      pose_bridge->start();
+    } catch (const std::exception& e) {
+      spdlog::critical("dds: {}", e.what());
+      server.stop();
+      spdlog::shutdown();
+      return kExitFailure;
+    }
+  }
+
   // The model (and its primed covariance) exists before the rig starts: once a CAN drive is configured it expects
   // our heartbeat and SYNCs, so nothing slow may sit between rig start, enable and the first RT cycle.
   Controller controller(cfg, *rig);
@@ -204,6 +219,7 @@ int run_daemon(const DaemonOptions& options) {
   notifier.stopping("stopping: motor stopped, drive disabled");
   rig->disable();
   spdlog::info("motor stopped, drive disabled");
+  if (pose_bridge) pose_bridge->stop();
   server.stop();
 
   const core::LoopCounters& c = loop.counters();

@@ -42,7 +42,14 @@ RtSetupResult prepare_process_memory(const config::LoopConfig& loop) {
   // nothing the loop touches later page-faults (cactus-rt and the RT wiki's "HOWTO build a simple RT application").
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_MAX, 0);
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan reserves terabytes of shadow memory: lock pages only as they are touched, or mlockall would try to
+  // populate all of it.
+  constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT;
+#else
+  constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE;
+#endif
+  if (mlockall(kLockFlags) == 0) {
     r.memory_locked = true;
   } else {
     append(r.problems, std::string("mlockall: ") + std::strerror(errno) +

@@ -50,7 +50,7 @@ struct IpcConfig {
 struct DdsConfig {
   bool enabled = true;
   int domain_id = 42;                      // [0, 232]; not 0 so tests never meet other DDS users
-  std::string profile_file = "dds-local.xml";  // relative paths are relative to the config file's folder
+  std::string profile_file;                // "" = default lookup; relative paths: relative to the config file's folder
   double pose_rate_hz = 120.0;             // [1, 1000]; the paper's visualization rate
   double status_rate_hz = 10.0;            // [0.1, 100]
 };
