@@ -6,3 +6,6 @@ add_dependencies(test_daemon_process bikesimd)
 # The shipped unit file (paths pointed into the build tree) passes systemd's own checker.
 add_test(NAME systemd.verify_unit
          COMMAND systemd-analyze verify ${PROJECT_BINARY_DIR}/systemd/test/bikesimd.service)
+
+bikesim_add_test(test_daemon_e2e SOURCES test_daemon_e2e.cpp DEPS Threads::Threads)
+add_dependencies(test_daemon_e2e bikesimd bikesimctl)
