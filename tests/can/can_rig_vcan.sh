@@ -33,7 +33,7 @@ sdo_timeout_ms = 1000
 state_transition_timeout_ms = 3000
 disable_timeout_ms = 500
 TOML
-CYCLES=300                # 3 s at 100 Hz
+CYCLES=200                # 2 s at 100 Hz
 FAULT_AT_MS=1000          # emulated time (SYNCs x 10 ms)
 DISABLE_BOUND_MS=1500     # disable_timeout_ms + 1 s: processes in the guest stall for hundreds of ms on a loaded
                           # host; the tight bound (disable_timeout_ms) is asserted in virtual time by test_can_rig_inprocess

@@ -164,7 +164,9 @@ int main(int argc, char** argv) {
                   rig.target_velocity_units(), rig.statusword(), can::cia402_state_name(rig.drive_state()),
                   powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
     }
-    if (k >= cycles && (fault_cycle < 0 || disabled_cycle >= 0)) break;
+    // Normally stop after --cycles; with --expect-fault keep going (up to 2000 more cycles) until the fault came.
+    if (k >= cycles && !expect_fault && (fault_cycle < 0 || disabled_cycle >= 0)) break;
+    if (k >= cycles && expect_fault && fault_cycle >= 0 && disabled_cycle >= 0) break;
     // With --expect-fault, stop 50 cycles after the disable (the drive keeps receiving SYNCs while it brakes).
     if (expect_fault && disabled_cycle >= 0 && k >= disabled_cycle + 50) break;
   }
