@@ -13,12 +13,15 @@ struct WriteCost {
 };
 
 inline nlohmann::json report(const std::string& implementation, const std::string& transport, double seconds,
-                             const PoseStreamSummary& s, std::uint64_t written, const WriteCost& w) {
+                             const PoseStreamSummary& s, std::uint64_t written, std::uint64_t publisher_missed,
+                             const WriteCost& w) {
   return {{"type", "dds_bench"},
           {"implementation", implementation},
           {"transport", transport},
           {"seconds", seconds},
           {"written", written},
+          // Deadlines the publisher itself skipped (woke > 1 period late: CPU starvation), part of `lost`.
+          {"publisher_missed", publisher_missed},
           {"received", s.received},
           {"lost", s.lost},
           {"loss_ratio", s.loss_ratio},

@@ -63,7 +63,7 @@ int run_publisher(dds_domainid_t domain, int out_fd, double max_seconds) {
   const double period_ns = 1e9 / 120.0;
   double pitch = 0.3141592653589793;
   std::uint64_t last_cycle = UINT64_MAX;
-  std::uint64_t written = 0;
+  std::uint64_t written = 0, missed = 0;
   for (std::uint64_t tick = 1; !g_stop.load(); ++tick) {
     const auto deadline = start + static_cast<std::uint64_t>(static_cast<double>(tick) * period_ns);
     timespec ts{static_cast<time_t>(deadline / 1'000'000'000ULL), static_cast<long>(deadline % 1'000'000'000ULL)};
@@ -93,10 +93,15 @@ int run_publisher(dds_domainid_t domain, int out_fd, double max_seconds) {
     if (write_us.size() < write_us.capacity()) write_us.push_back(static_cast<double>(t1 - t0) / 1e3);
     // Woke more than a period late: skip the missed deadlines (same policy as bikesim's publisher).
     const auto next = start + static_cast<std::uint64_t>(static_cast<double>(tick + 1) * period_ns);
-    if (t1 > next) tick = static_cast<std::uint64_t>(static_cast<double>(t1 - start) / period_ns);
+    if (t1 > next) {
+      const auto now_tick = static_cast<std::uint64_t>(static_cast<double>(t1 - start) / period_ns);
+      missed += now_tick - tick;
+      tick = now_tick;
+    }
   }
   const auto w = bikesim::dds::percentiles(write_us);
   const std::string line = nlohmann::json{{"written", written},
+                                          {"missed", missed},
                                           {"write_us", {{"p50", w.p50}, {"p99", w.p99}, {"max", w.max}}}}
                                .dump() +
                            "\n";
@@ -176,12 +181,13 @@ int main(int argc, char** argv) {
   dds_delete(pp);
   const auto js = nlohmann::json::parse(line, nullptr, false);
   dds::bench::WriteCost w;
-  std::uint64_t written = 0;
+  std::uint64_t written = 0, missed = 0;
   if (js.is_object()) {
+    missed = js["missed"];
     w = {js["write_us"]["p50"], js["write_us"]["p99"], js["write_us"]["max"]};
     written = js["written"];
   }
-  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), written, w).dump()
+  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), written, missed, w).dump()
             << std::endl;
   return 0;
 }

@@ -96,13 +96,14 @@ int main(int argc, char** argv) {
       }
     }
     dds::bench::WriteCost w;
-    std::uint64_t written = 0;
+    std::uint64_t written = 0, missed = 0;
     if (pub_stats.is_object()) {
+      missed = pub_stats["missed_deadlines"];
       w = {pub_stats["write_us"]["p50"], pub_stats["write_us"]["p99"], pub_stats["write_us"]["max"]};
       written = pub_stats["poses_written"];
     }
     std::cout << dds::bench::report("Fast DDS 2.9.1", profile == "bikesim_local_shm" ? "SHM" : "UDPv4 127.0.0.1", seconds,
-                                    stats.total(), written, w)
+                                    stats.total(), written, missed, w)
                      .dump()
               << std::endl;
   } catch (const std::exception& e) {
