@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <spdlog/spdlog.h>
+#include <grp.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -291,6 +292,21 @@ TEST_CASE("server: socket mode 0660, stale socket removed, live socket and non-s
 
   f.server.stop();
   CHECK(lstat(f.path.c_str(), &st) != 0);  // removed on stop
+}
+
+TEST_CASE("server: the socket is given to the configured group when that group exists") {
+  group* g = getgrnam("users");
+  if (g == nullptr) return;
+  const std::string path = test::unique_socket_path("group");
+  CommandQueue queue;
+  ControlServerOptions o = options_for(path);
+  o.group = "users";
+  ControlServer server(o, queue, {}, {});
+  REQUIRE(server.start().ok());
+  struct stat st {};
+  REQUIRE(lstat(path.c_str(), &st) == 0);
+  if (getuid() == 0) CHECK(st.st_gid == g->gr_gid);
+  server.stop();
 }
 
 TEST_CASE("client: clear errors when no daemon listens") {

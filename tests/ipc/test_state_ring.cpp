@@ -2,6 +2,7 @@
 // (live writer refuses a second one, a dead writer's file is replaced), restarts seen by readers. Real /dev/shm files.
 #include <doctest/doctest.h>
 
+#include <grp.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,6 +95,23 @@ TEST_CASE("file is created 0640, regular, sized for the declared slots") {
   CHECK(S_ISREG(st.st_mode));
   CHECK((st.st_mode & 07777) == 0640);
   CHECK(static_cast<std::size_t>(st.st_size) == ring_file_size(128));
+}
+
+TEST_CASE("the file is given to the configured group when that group exists") {
+  // The machine may have no group bikesim; any existing group shows the mechanism (chown needs root or membership).
+  group* g = getgrnam("users");
+  if (g == nullptr) return;
+  ShmPath path("group");
+  RingWriterOptions o = small();
+  o.group = "users";
+  auto w = StateRingWriter::create(path, o);
+  REQUIRE(w.ok());
+  struct stat st {};
+  REQUIRE(lstat(path.path.c_str(), &st) == 0);
+  if (getuid() == 0) CHECK(st.st_gid == g->gr_gid);
+  o.group = "no-such-group-bikesim-test";  // a missing group is not an error
+  ShmPath path2("nogroup");
+  CHECK(StateRingWriter::create(path2, o).ok());
 }
 
 TEST_CASE("a reader that starts late begins at the newest sample; from_oldest at the oldest still in the ring") {
