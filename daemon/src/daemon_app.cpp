@@ -119,6 +119,25 @@ int run_daemon(const DaemonOptions& options) {
   spdlog::info("state ring {} ({} slots, generation {})", cfg.ipc.ring_path, ring.value().slot_count(),
                ring.value().generation());
 
+  // Until the RT loop takes over, a start-up thread keeps the ring's heartbeat fresh (rig boot can take seconds), so
+  // that bikesimctl sees a starting daemon, not a dead one.
+  std::atomic<bool> startup_done{false};
+  std::thread startup_heartbeat([&ring, &startup_done] {
+    while (!startup_done.load()) {
+      ring.value().heartbeat_now();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  struct JoinOnExit {
+    std::atomic<bool>& done;
+    std::thread& thread;
+    void join() {
+      done.store(true);
+      if (thread.joinable()) thread.join();
+    }
+    ~JoinOnExit() { join(); }
+  } startup_heartbeat_guard{startup_done, startup_heartbeat};
+
   ipc::CommandQueue commands;
   std::atomic<bool> shutdown_requested{false};
   auto status_reader = ipc::StateRingReader::attach(cfg.ipc.ring_path);
@@ -186,6 +205,8 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::warn("test hook BIKESIM_TEST_STALL_AT_CYCLE={}: the loop will hang there", stall_at);
     loop.set_cycle_hook(stall_hook, &stall_at);
   }
+
+  startup_heartbeat_guard.join();  // from here on only the RT loop writes the ring
 
   // The RT thread: SCHED_FIFO is set on it alone, after every other thread (logger, socket) exists.
   std::atomic<int> rt_status{0};  // 0 pending, 1 running, 2 refused

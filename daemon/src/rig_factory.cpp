@@ -23,6 +23,12 @@ class SocketCanRig final : public hal::Rig {
     const auto ids = rig_->receive_ids();
     if (!bus_.set_filters(ids)) throw std::runtime_error("rig.can: receive filters: " + bus_.error());
   }
+  // Exit path: quick stop, then wait until the drive confirms "disable voltage" (or its timeout).
+  ~SocketCanRig() override {
+    if (rig_) rig_->disable_blocking();
+  }
+  SocketCanRig(const SocketCanRig&) = delete;
+  SocketCanRig& operator=(const SocketCanRig&) = delete;
   bool start() override { return rig_->start(); }
   bool enable() override { return rig_->enable(); }
   void disable() override { rig_->disable(); }

@@ -9,3 +9,10 @@ add_test(NAME systemd.verify_unit
 
 bikesim_add_test(test_daemon_e2e SOURCES test_daemon_e2e.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_e2e bikesimd bikesimctl)
+
+# bikesimd + the CAN rig emulator on vcan0 in the QEMU guest with the PREEMPT_RT kernel (tests/vm).
+include(${PROJECT_SOURCE_DIR}/cmake/BikesimVcan.cmake)
+bikesim_add_vcan_command(daemon_vcan RT
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan.sh $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl>
+          $<TARGET_FILE:bikesim> $<TARGET_FILE:bikesim-rig> ${CMAKE_CURRENT_BINARY_DIR}
+  TIMEOUT 300)

@@ -1,0 +1,137 @@
+#!/usr/bin/env bash
+# bikesimd (the real daemon, rig.backend = "can") against the rig emulator bikesim-rig on vcan0, inside the QEMU guest
+# booting Debian's PREEMPT_RT kernel (ctest vcan.daemon_vcan):
+#   1. start-up with loop.require_rt = true: mlockall + SCHED_FIFO really succeed in the guest, READY, RUNNING;
+#   2. the Fig. 3a check through CAN: hands-off at 5 m/s from a tilted x0 at rest, recorded with bikesimctl, against the Whipple model
+#      alone (bikesim simulate --rig none), same RMS bound as the virtual rig (1.5 deg);
+#   3. SIGTERM: exit 0, the drive quick-stopped and disabled (the emulator's log says so);
+#   4. kill -9 of the daemon: the emulated drive's heartbeat consumer stops the motor on its own.
+# The guest runs under software emulation: the loop runs at 100 Hz (10 ms per SYNC, as in tests/can/can_rig_vcan.sh);
+# the same code runs at 1 kHz on a real bus.
+# Usage: daemon_vcan.sh BIKESIMD BIKESIMCTL BIKESIM BIKESIM_RIG WORK_DIR
+set -u
+BIKESIMD=$1 CTL=$2 BIKESIM=$3 RIG=$4
+WORK=$5/daemon_vcan.work
+rm -rf "$WORK"
+mkdir -p "$WORK"
+failures=0
+ok() { echo "ok   - $*"; }
+bad() { echo "FAIL - $*"; failures=$((failures + 1)); }
+check() {
+  local what=$1
+  shift
+  if "$@"; then ok "$what"; else bad "$what"; fi
+}
+
+CFG=$WORK/daemon.toml
+cat > "$CFG" <<TOML
+[loop]
+rate_hz = 100.0
+require_rt = true
+priority = 80
+max_consecutive_overruns = 1000   # the emulated guest is not real time (tests/vm/README.md): never fault on its stalls
+[run]
+speed_mps = 5.0
+initial_state_deg = [10.0, 0.0, 0.0, 0.0]  # from rest: the emulated bars wait through the CAN boot, so they cannot
+                                          # start moving at the paper's 42.86 deg/s the way the in-process rig does
+[safety]
+stale_cycles_max = 50     # as rig.can.stale_cycles_to_fault: the emulated guest stalls for ~100 ms at times
+[simulator]
+kalman_q = 1.0
+kalman_r = 0.001
+[ipc]
+ring_path = "/dev/shm/bikesim-vcan"
+control_socket = "/tmp/bikesim-vcan.sock"   # the guest's tmpfs: 9p cannot hold sockets
+[dds]
+enabled = false
+[rig]
+backend = "can"
+[rig.can]
+interface = "vcan0"
+cycle_period_us = 10000
+stale_cycles_to_fault = 50
+master_heartbeat_period_ms = 100
+drive_heartbeat_consumer_timeout_ms = 1000
+node_heartbeat_period_ms = 100
+node_heartbeat_timeout_ms = 1500
+boot_timeout_ms = 10000
+sdo_timeout_ms = 1000
+state_transition_timeout_ms = 3000
+disable_timeout_ms = 500
+TOML
+
+start_rig() {
+  "$RIG" --can vcan0 --config "$CFG" --rider hands-off 2> "$WORK/$1.rig.log" &
+  RIG_PID=$!
+  for _ in $(seq 200); do
+    grep -q "emulating drive node" "$WORK/$1.rig.log" 2> /dev/null && return 0
+    sleep 0.05
+  done
+  bad "$1: the emulator did not come up"
+}
+wait_for_log() {  # file pattern tries
+  for _ in $(seq "$3"); do
+    grep -q "$2" "$1" 2> /dev/null && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+# 1 + 2 + 3: a 3 s run (300 cycles), recorded from the first cycle.
+start_rig run
+"$BIKESIMD" --config "$CFG" > "$WORK/run.daemon.log" 2>&1 &
+daemon=$!
+check "the daemon comes up READY on the emulated drive" wait_for_log "$WORK/run.daemon.log" "ready: loop running" 600
+check "mlockall + SCHED_FIFO worked (no best-effort warning)" bash -c "! grep -q 'best effort' '$WORK/run.daemon.log'"
+timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/run.csv" --duration 3 --from-oldest --wait 30 \
+  > "$WORK/record.log" 2>&1
+check "bikesimctl record lost no sample" test $? -eq 0
+kill -TERM "$daemon"
+for _ in $(seq 300); do kill -0 "$daemon" 2> /dev/null || break; sleep 0.1; done
+kill -9 "$daemon" 2> /dev/null
+wait "$daemon"
+status=$?
+check "SIGTERM: the daemon exits 0" test "$status" -eq 0
+check "SIGTERM: the daemon disabled the drive" grep -q "motor stopped, drive disabled" "$WORK/run.daemon.log"
+sleep 0.5
+check "the emulated drive saw quick stop + disable voltage" grep -Eqi "quick stop|switch on disabled|disable" "$WORK/run.rig.log"
+kill -TERM "$RIG_PID" 2> /dev/null
+wait "$RIG_PID" 2> /dev/null
+
+"$BIKESIM" simulate --rig none --config "$CFG" --duration 3 --dt 0.01 --out "$WORK/whipple.csv" --quiet
+rms=$(python3 - "$WORK/run.csv" "$WORK/whipple.csv" <<'PY'
+import csv, math, sys
+run = list(csv.DictReader(open(sys.argv[1])))
+ref = list(csv.DictReader(open(sys.argv[2])))
+n = min(len(run), len(ref))
+def rms(k):
+    return math.degrees(math.sqrt(sum((float(run[i][k]) - float(ref[i][k])) ** 2 for i in range(n)) / n))
+print(f"{rms('phi_rad'):.3f} {rms('delta_rad'):.3f} {n} {run[0]['cycle']}")
+PY
+)
+read -r rms_phi rms_delta rows first_cycle <<< "$rms"
+echo "Fig. 3a through CAN: RMS phi $rms_phi deg, delta $rms_delta deg over $rows rows (first cycle $first_cycle)"
+check "the recording starts at cycle 0 and has 300 rows" test "$first_cycle" = 0 -a "$rows" -ge 299
+check "Fig. 3a through CAN: RMS phi $rms_phi deg < 1.5" awk -v v="$rms_phi" 'BEGIN { exit !(v < 1.5) }'
+check "Fig. 3a through CAN: RMS delta $rms_delta deg < 1.5" awk -v v="$rms_delta" 'BEGIN { exit !(v < 1.5) }'
+
+# 4: kill -9 of the daemon while it drives the motor.
+start_rig kill
+"$BIKESIMD" --config "$CFG" > "$WORK/kill.daemon.log" 2>&1 &
+daemon=$!
+wait_for_log "$WORK/kill.daemon.log" "ready: loop running" 600
+sleep 1
+kill -9 "$daemon"
+wait "$daemon" 2> /dev/null
+check "kill -9: the drive detects the lost heartbeat of bikesimd (node 127)" \
+  wait_for_log "$WORK/kill.rig.log" "heartbeat of node 127 lost" 60
+check "kill -9: the motor comes to rest unpowered" wait_for_log "$WORK/kill.rig.log" "motor at rest and unpowered" 60
+kill -TERM "$RIG_PID" 2> /dev/null
+wait "$RIG_PID" 2> /dev/null
+
+if [ "$failures" -ne 0 ]; then
+  for f in "$WORK"/*.log; do echo "--- $f"; tail -n 30 "$f"; done
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all checks passed"
