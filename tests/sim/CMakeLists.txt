@@ -13,5 +13,5 @@ bikesim_add_test(test_sim_closed_loop
   LABELS sim)
 bikesim_add_test(test_sim_no_alloc
   SOURCES test_no_alloc.cpp
-  DEPS bikesim_sim_test_support
+  DEPS bikesim_sim_test_support bikesim_allocation_counter
   LABELS sim)

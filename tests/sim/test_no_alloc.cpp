@@ -1,5 +1,5 @@
 // VirtualRig::read/command/end_cycle/present (and the closed loop through core::SimulatorStep) do not allocate:
-// a counting global operator new / malloc hook local to this test executable.
+// the shared counting hook of tests/support (operator new and the malloc family, per thread).
 #include <doctest/doctest.h>
 
 #include <atomic>
@@ -10,48 +10,16 @@
 
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
+#include "allocation_counter.hpp"
 #include "closed_loop.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  count();
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  count();
-  return std::malloc(n == 0 ? 1 : n);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace bikesim;
 using namespace bikesim::sim;
 
 TEST_CASE("the hook counts (self-check)") {
-  g_allocations = 0;
-  g_counting = true;
+  bikesim::test::AllocationCounter counter;
   auto p = std::make_unique<int>(3);
-  g_counting = false;
-  CHECK(g_allocations.load() == 1);
+  CHECK(counter.allocations() == 1);
 }
 
 TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind and with faults") {
@@ -76,8 +44,7 @@ TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind a
     core::Vector5 x0;
     x0 << 0, 0.1, 0.05, 0, 0;
     step.reset(x0, 3.0);
-    g_allocations = 0;
-    g_counting = true;
+    bikesim::test::AllocationCounter counter;
     for (int k = 0; k < 2000; ++k) {
       const auto m = rig.read();
       const auto& out = step.step({m.steer_torque_Nm, m.steer_angle_rad, 3.0, 0.0, 0.0});
@@ -89,7 +56,6 @@ TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind a
       (void)rig.status();
       (void)rig.error();
     }
-    g_counting = false;
-    CHECK(g_allocations.load() == 0);
+    CHECK(counter.allocations() == 0);
   }
 }
