@@ -48,7 +48,13 @@ PoseBridge::PoseBridge(const config::Config& cfg) {
 PoseBridge::~PoseBridge() { stop(); }
 void PoseBridge::start() { impl_->publisher->start(); }
 void PoseBridge::stop() {
-  if (impl_ && impl_->publisher) impl_->publisher->stop();
+  if (!impl_ || !impl_->publisher || !impl_->publisher->running()) return;
+  impl_->publisher->stop();
+  const dds::PosePublisherStats s = impl_->publisher->stats();
+  spdlog::info("dds: {} poses and {} statuses written, {} missed deadlines, {} write failures; write() p50 {:.1f} us, "
+               "p99 {:.1f} us, max {:.1f} us",
+               s.poses_written, s.statuses_written, s.missed_deadlines, s.write_failures, s.write_p50_us,
+               s.write_p99_us, s.write_max_us);
 }
 
 }  // namespace bikesim::daemon

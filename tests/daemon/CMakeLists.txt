@@ -16,3 +16,9 @@ bikesim_add_vcan_command(daemon_vcan RT
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon_vcan.sh $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl>
           $<TARGET_FILE:bikesim> $<TARGET_FILE:bikesim-rig> ${CMAKE_CURRENT_BINARY_DIR}
   TIMEOUT 300)
+
+# bikesimd's DDS pose/status with bikesimctl subscribers, in a network namespace with only lo.
+add_test(NAME daemon.dds_pose
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/daemon_dds.sh
+                 $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 140)
+set_tests_properties(daemon.dds_pose PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL ON)

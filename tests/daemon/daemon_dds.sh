@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# bikesimd publishing pose/status over DDS, with bikesimctl subscribers, all inside ONE network namespace that has
+# only lo (ctest runs this through tests/support/netns-run) and with the loopback profile config/dds-local.xml:
+#   1. bikesimctl pose --count 1000: 1000 samples, cycles strictly increasing, 120 Hz +- 2 %, values equal to the
+#      state ring's samples of the same cycles (recorded in parallel with bikesimctl record);
+#   2. a late joiner (bikesimctl dds-status) gets the Status at once (TRANSIENT_LOCAL);
+#   3. a subscriber SIGSTOPped for 3 s does not disturb the RT loop: overruns no more than in the same run without DDS.
+# Usage: daemon_dds.sh BIKESIMD BIKESIMCTL SOURCE_DIR WORK_DIR DOMAIN
+set -u
+BIKESIMD=$1 CTL=$2 SRC=$3 DOMAIN=$5
+WORK=$4/daemon_dds.work
+rm -rf "$WORK"
+mkdir -p "$WORK"
+failures=0
+ok() { echo "ok   - $*"; }
+bad() { echo "FAIL - $*"; failures=$((failures + 1)); }
+check() {
+  local what=$1
+  shift
+  if "$@"; then ok "$what"; else bad "$what"; fi
+}
+write_config() {  # file dds_enabled
+  cat > "$1" <<TOML
+[loop]
+require_rt = false
+max_consecutive_overruns = 100000
+[ipc]
+ring_path = "/dev/shm/bikesim-dds-test-$$"
+control_socket = "$WORK/control.sock"
+[dds]
+enabled = $2
+domain_id = $DOMAIN
+profile_file = "$SRC/config/dds-local.xml"
+TOML
+}
+overruns_of() { sed -nE 's/.*stopped.*: [0-9]+ cycles, ([0-9]+) overruns.*/\1/p' "$1" | tail -1; }
+RING=/dev/shm/bikesim-dds-test-$$
+
+# 1 + 2: a 14 s run.
+write_config "$WORK/dds.toml" true
+"$BIKESIMD" --config "$WORK/dds.toml" --duration 14 > "$WORK/run.daemon.log" 2>&1 &
+daemon=$!
+for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
+"$CTL" --ring "$RING" record "$WORK/ring.csv" --duration 11 --wait 10 > "$WORK/record.log" 2>&1 &
+record=$!
+"$CTL" --json pose --domain "$DOMAIN" --count 1000 --timeout-s 20 > "$WORK/pose.jsonl" 2> "$WORK/pose.err"
+check "pose --count 1000 exits 0" test $? -eq 0
+"$CTL" --json dds-status --domain "$DOMAIN" --timeout-s 2 > "$WORK/status.json" 2>&1
+check "late joiner: dds-status gets the Status at once" grep -q '"state_name":"RUNNING"' "$WORK/status.json"
+wait "$record"
+check "record of the ring lost nothing" test $? -eq 0
+wait "$daemon"
+check "the daemon exits 0" test $? -eq 0
+missed=$(sed -nE 's/.*dds: .* ([0-9]+) missed deadlines.*/\1/p' "$WORK/run.daemon.log" | tail -1)
+python3 - "$WORK/pose.jsonl" "$WORK/ring.csv" "${missed:-0}" > "$WORK/compare.txt" 2>&1 <<'PY'
+import csv, json, sys
+poses = [json.loads(l) for l in open(sys.argv[1]) if '"type":"pose"' in l]
+ring = {int(r["cycle"]): r for r in csv.DictReader(open(sys.argv[2]))}
+missed = int(sys.argv[3])
+problems = []
+if len(poses) != 1000: problems.append(f"{len(poses)} pose samples, expected 1000")
+cycles = [p["cycle"] for p in poses]
+if any(b <= a for a, b in zip(cycles, cycles[1:])): problems.append("cycles not strictly increasing")
+# Rate in the daemon's own time base (1 kHz cycles): 120 Hz +- 2 % when the publisher kept all its deadlines.
+rate = (len(cycles) - 1) / ((cycles[-1] - cycles[0]) / 1000.0)
+print(f"pose rate {rate:.2f} Hz over {len(cycles)} samples; publisher missed {missed} deadlines")
+if rate > 120 * 1.02: problems.append(f"rate {rate:.2f} Hz above 120 Hz + 2 %")
+if missed == 0 and rate < 120 * 0.98: problems.append(f"rate {rate:.2f} Hz below 120 Hz - 2 % with no missed deadline")
+fields = {"x": "x_m", "y": "y_m", "yaw": "psi_rad", "roll": "phi_rad", "steer": "delta_rad", "speed": "v_mps",
+          "pitch": "pitch_rad", "rear_wheel_angle": "rear_wheel_angle_rad"}
+compared = 0
+for p in poses:
+    r = ring.get(p["cycle"])
+    if r is None: continue
+    compared += 1
+    for k, col in fields.items():
+        if abs(float(p[k]) - float(r[col])) > 1e-9 * max(1.0, abs(float(r[col]))):
+            problems.append(f"cycle {p['cycle']}: pose {k} = {p[k]} but ring {col} = {r[col]}")
+            break
+print(f"{compared} pose samples compared with the ring's samples of the same cycle")
+if compared < 900: problems.append(f"only {compared} samples found in the ring recording")
+print("\n".join(problems[:10]) or "all equal")
+sys.exit(1 if problems else 0)
+PY
+check "pose samples: count, order, rate, equal to the ring ($(head -2 "$WORK/compare.txt" | tr '\n' ' '))" test $? -eq 0
+
+# 3: a stalled subscriber vs. the same run without DDS (5 s each).
+write_config "$WORK/nodds.toml" false
+"$BIKESIMD" --config "$WORK/nodds.toml" --duration 5 > "$WORK/nodds.daemon.log" 2>&1
+base=$(overruns_of "$WORK/nodds.daemon.log")
+"$BIKESIMD" --config "$WORK/dds.toml" --duration 5 > "$WORK/stall.daemon.log" 2>&1 &
+daemon=$!
+for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
+"$CTL" --json pose --domain "$DOMAIN" --timeout-s 0 > /dev/null 2>&1 &
+sub=$!
+sleep 1
+kill -STOP "$sub"
+sleep 3
+kill -CONT "$sub"
+wait "$daemon"
+kill "$sub" 2> /dev/null
+wait "$sub" 2> /dev/null
+stalled=$(overruns_of "$WORK/stall.daemon.log")
+# The loop never touches DDS; both counts are this shared machine's noise. Allowed: twice the baseline + 20.
+check "stalled subscriber: $stalled overruns vs $base without DDS" test "${stalled:-999999}" -le $((2 * ${base:-0} + 20))
+
+if [ "$failures" -ne 0 ]; then
+  for f in "$WORK"/*.log "$WORK"/*.err "$WORK"/compare.txt; do echo "--- $f"; tail -n 20 "$f"; done
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all checks passed"
