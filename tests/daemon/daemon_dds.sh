@@ -24,6 +24,8 @@ write_config() {  # file dds_enabled
 [loop]
 require_rt = false
 max_consecutive_overruns = 100000
+[run]
+initial_state_deg = [10.0, 5.0, 0.0, 0.0]   # a moving bicycle, so that the compared values are not all zero
 [ipc]
 ring_path = "/dev/shm/bikesim-dds-test-$$"
 control_socket = "$WORK/control.sock"
@@ -66,8 +68,9 @@ rate = (len(cycles) - 1) / ((cycles[-1] - cycles[0]) / 1000.0)
 print(f"pose rate {rate:.2f} Hz over {len(cycles)} samples; publisher missed {missed} deadlines")
 if rate > 120 * 1.02: problems.append(f"rate {rate:.2f} Hz above 120 Hz + 2 %")
 if missed == 0 and rate < 120 * 0.98: problems.append(f"rate {rate:.2f} Hz below 120 Hz - 2 % with no missed deadline")
-fields = {"x": "x_m", "y": "y_m", "yaw": "psi_rad", "roll": "phi_rad", "steer": "delta_rad", "speed": "v_mps",
-          "pitch": "pitch_rad", "rear_wheel_angle": "rear_wheel_angle_rad"}
+fields = {"x_m": "x_m", "y_m": "y_m", "yaw_rad": "psi_rad", "roll_rad": "phi_rad", "steer_rad": "delta_rad",
+          "speed_mps": "v_mps", "pitch_rad": "pitch_rad", "rear_wheel_angle_rad": "rear_wheel_angle_rad",
+          "stamp_ns": "stamp_ns"}
 compared = 0
 for p in poses:
     r = ring.get(p["cycle"])
@@ -82,7 +85,9 @@ if compared < 900: problems.append(f"only {compared} samples found in the ring r
 print("\n".join(problems[:10]) or "all equal")
 sys.exit(1 if problems else 0)
 PY
-check "pose samples: count, order, rate, equal to the ring ($(head -2 "$WORK/compare.txt" | tr '\n' ' '))" test $? -eq 0
+compare_status=$?
+check "pose samples: count, order, rate, equal to the ring ($(head -2 "$WORK/compare.txt" | tr '\n' ' '))" \
+  test "$compare_status" -eq 0
 
 # 3: a stalled subscriber vs. the same run without DDS (5 s each).
 write_config "$WORK/nodds.toml" false
