@@ -49,7 +49,7 @@ TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind a
       const auto m = rig.read();
       const auto& out = step.step({m.steer_torque_Nm, m.steer_angle_rad, 3.0, 0.0, 0.0});
       rig.command(out.steer_rate_command_radps);
-      rig.present(test::view_of(out.x, out.speed_mps));
+      rig.present(sim::test::view_of(out.x, out.speed_mps));
       rig.end_cycle(1'000'000);
       if (k == 1000) rig.fault();  // the fault path (quick stop) is RT too
       if (k == 1500) rig.disable();
