@@ -180,7 +180,7 @@ TEST_CASE("bus load of one cycle comes from the frames in use") {
   CHECK(l.load_fraction == doctest::Approx(bits / 1000.0));
 }
 
-TEST_CASE("a missing cycle is flagged stale; N of them are a fault") {
+TEST_CASE("a missing cycle is flagged stale, N of them are a fault") {
   Bench b({{100.0, rig::FaultAction::kDropTpdo, 3.0, 0, 0}});
   b.boot_and_enable();
   bool saw_stale = false;

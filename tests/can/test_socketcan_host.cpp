@@ -108,7 +108,7 @@ TEST_CASE("protocol violations, bus errors and missing ACKs count as protocol vi
   CHECK(c.protocol_violations == 2);
 }
 
-TEST_CASE("controller overflows count as rx overflow / tx queue full; error counters are read") {
+TEST_CASE("controller overflows count as rx overflow / tx queue full, error counters are read") {
   const auto info = decode_error_frame(
       error_frame(CAN_ERR_CRTL | CAN_ERR_CNT, {{1, CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW}, {6, 130}, {7, 5}}));
   REQUIRE(info);
@@ -210,6 +210,7 @@ TEST_CASE("open names the interface and the cause when it fails") {
   SocketCanOptions bad_mask;
   bad_mask.error_mask = CAN_ERR_FLAG;
   CHECK_FALSE(bus.open("vcan0", bad_mask));
+  INFO("error: ", bus.error());
   CHECK(bus.error().find("CAN_ERR_MASK") != std::string::npos);
 }
 

@@ -7,7 +7,7 @@
 
 using namespace bikesim::core;
 
-TEST_CASE("weave and capsize speeds of the benchmark bicycle (Meijaard et al. 2007, section 5; g = 9.81)") {
+TEST_CASE("weave and capsize speeds of the benchmark bicycle (Meijaard et al. 2007, section 5, g = 9.81)") {
   const auto& ref = bikesim::test::benchmark_json()["critical_speeds"];
   BicycleParameters p;
   p.g = ref["g"].get<double>();

@@ -155,7 +155,7 @@ TEST_CASE("faults: stale sensor data, drive fault and end-stop each end in FAULT
   }
 }
 
-TEST_CASE("pause freezes the virtual bicycle, resume continues; a roll perturbation lasts its duration") {
+TEST_CASE("pause freezes the virtual bicycle, resume continues, a roll perturbation lasts its duration") {
   Bench b(kFig3);
   b.run(100);
   b.command(ipc::CommandKind::kPause, 1);

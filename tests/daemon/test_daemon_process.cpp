@@ -65,7 +65,7 @@ TEST_CASE("SIGTERM stops the daemon cleanly: exit 0, drive disabled, ring and so
   CHECK_FALSE(std::filesystem::exists(files.socket));
 }
 
-TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs; no WATCHDOG=1 once the loop is stalled") {
+TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs, no WATCHDOG=1 once the loop is stalled") {
   DaemonFiles files;
   const std::string sock = files.dir + "/notify.sock";
   NotifySocket notify(sock);

@@ -114,7 +114,7 @@ TEST_CASE("the file is given to the configured group when that group exists") {
   CHECK(StateRingWriter::create(path2, o).ok());
 }
 
-TEST_CASE("a reader that starts late begins at the newest sample; from_oldest at the oldest still in the ring") {
+TEST_CASE("a reader that starts late begins at the newest sample, from_oldest at the oldest still in the ring") {
   ShmPath path("late");
   auto w = StateRingWriter::create(path, small(16));
   REQUIRE(w.ok());
@@ -349,7 +349,7 @@ TEST_CASE("a second writer on a live ring refuses, naming the path and the pid")
   CHECK(r->generation() == first->generation());
 }
 
-TEST_CASE("a writer in another live process blocks a second writer; after SIGKILL its file is replaced") {
+TEST_CASE("a writer in another live process blocks a second writer, after SIGKILL its file is replaced") {
   ShmPath path("holder");
   auto holder = test::spawn({RING_TEST_PEER, "hold", path.path});
   REQUIRE(holder);
@@ -433,7 +433,7 @@ TEST_CASE("clean close without unlink: readers see kClosed") {
   CHECK(again.ok());
 }
 
-TEST_CASE("a path that is not a ring is left alone; a symlink is not followed") {
+TEST_CASE("a path that is not a ring is left alone, a symlink is not followed") {
   ShmPath path("notring");
   write_file(path, std::string(8192, 'x'));
   auto w = StateRingWriter::create(path, small());

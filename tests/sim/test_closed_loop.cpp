@@ -138,7 +138,7 @@ TEST_CASE("balance rider at 3 m/s keeps the bicycle upright for 60 s (|phi| < 10
   CHECK(rider_max > 0.5);
 }
 
-TEST_CASE("Fig. 3a: compared with the real rig's log; replaying its T_delta as a torque script comes closer") {
+TEST_CASE("Fig. 3a: compared with the real rig's log, replaying its T_delta as a torque script comes closer") {
   const std::string log = std::string(BIKESIM_REFERENCE_DIR) + "/fig3a-rig-log.csv";
   auto phi = load_torque_script(log, "phi_deg");
   auto delta = load_torque_script(log, "delta_deg");

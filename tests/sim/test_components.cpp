@@ -220,7 +220,7 @@ TEST_CASE("drive: step in the rate command is tracked within a few ms, small ove
   CHECK(max_torque <= 10.78);
 }
 
-TEST_CASE("drive: torque limit respected on a large step; anti-windup limits the overshoot") {
+TEST_CASE("drive: torque limit respected on a large step, anti-windup limits the overshoot") {
   PhysicalRig rig(quiet_config());
   rig.drive().enable(0.0);
   rig.drive().set_command(3.0);
@@ -241,7 +241,7 @@ TEST_CASE("drive: torque limit respected on a large step; anti-windup limits the
   CHECK(rig.truth().steering.motor_rate_radps == doctest::Approx(3.0).epsilon(0.01));
 }
 
-TEST_CASE("drive: quick stop brakes to zero with the torque limit and disables; disabled = free shaft") {
+TEST_CASE("drive: quick stop brakes to zero with the torque limit and disables, disabled = free shaft") {
   PhysicalRig rig(quiet_config());
   rig.drive().enable(0.0);
   rig.drive().set_command(2.0);

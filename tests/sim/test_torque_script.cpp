@@ -19,7 +19,7 @@ std::string error_of(const std::string& text, std::string_view column = {}) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 }  // namespace
 
-TEST_CASE("torque script: t_s,T_Nm parsed; comments, CRLF and blank lines accepted") {
+TEST_CASE("torque script: t_s,T_Nm parsed, comments, CRLF and blank lines accepted") {
   auto r = parse_torque_script("# a comment\nt_s,T_Nm\r\n0,0\r\n0.5, 1.5\n1.0,-2e-1\n\n", "s.csv");
   REQUIRE(r.script.has_value());
   CHECK(r.script->column == "T_Nm");
