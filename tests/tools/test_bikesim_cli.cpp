@@ -102,7 +102,7 @@ TEST_CASE("Fig. 3a: against the real rig's log, replaying its T_delta comes clos
   std::remove(replay.c_str());
 }
 
-TEST_CASE("bikesim simulate --rig virtual: hands-off at 3 m/s ends FALLEN, the balance rider stays upright") {
+TEST_CASE("bikesim simulate --rig virtual: hands-off at 3 m/s ends FALLEN") {
   const std::string fall = "/tmp/" + unique_name("fall") + ".csv";
   const Run r = run({"simulate", "--rig", "virtual", "--speed", "3", "--x0-deg", "2,0,0,0", "--duration", "10",
                      "--out", fall});
