@@ -109,33 +109,20 @@ std::string TableReader::choice(std::string_view key, std::string fallback,
 
 std::vector<double> TableReader::numbers(std::string_view key, std::vector<double> fallback, std::size_t length,
                                          double min, double max) {
-  std::vector<double> values = std::move(fallback);
-  if (const auto* node = lookup(key)) {
-    const auto* array = node->as_array();
-    const std::string allowed = fmt::format("must be an array of {} numbers, each in [{}, {}]", length, min, max);
-    if (!array || array->size() != length) fail(key, describe(*node), allowed);
-    values.clear();
-    for (const auto& element : *array) {
-      double v = 0.0;
-      if (const auto* f = element.as_floating_point()) {
-        v = f->get();
-      } else if (const auto* i = element.as_integer()) {
-        v = static_cast<double>(i->get());
-      } else {
-        fail(key, describe(element) + " (in the array)", allowed);
-      }
-      if (!std::isfinite(v) || v < min || v > max) fail(key, fmt::format("{} (in the array)", v), allowed);
-      values.push_back(v);
-    }
+  if (!has(key)) {
+    read_.emplace(key);
+    record(key, fmt::format("[{}]", fmt::join(fallback, ", ")));
+    return fallback;
   }
-  record(key, fmt::format("[{}]", fmt::join(values, ", ")));
-  return values;
+  return number_list(key, length, length, min, max);
 }
 
 std::vector<double> TableReader::number_list(std::string_view key, std::size_t min_length, std::size_t max_length,
                                              double min, double max) {
   const std::string allowed =
-      fmt::format("must be an array of {}..{} numbers, each in [{}, {}]", min_length, max_length, min, max);
+      min_length == max_length
+          ? fmt::format("must be an array of {} numbers, each in [{}, {}]", min_length, min, max)
+          : fmt::format("must be an array of {}..{} numbers, each in [{}, {}]", min_length, max_length, min, max);
   const auto* node = lookup(key);
   if (!node) fail(key, "missing", allowed);
   const auto* array = node->as_array();

@@ -2,6 +2,7 @@
 // controller through the SPSC queue, and the overrun policy skips missed periods while keeping the phase.
 #include <doctest/doctest.h>
 
+#include <stdexcept>
 #include <thread>
 
 #include "allocation_counter.hpp"
@@ -15,14 +16,33 @@
 
 using namespace bikesim;
 
-TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
-  const config::Config cfg = config::parse_config("[run]\ninitial_state_deg = [5, 0, 0, 0]\n", "test.toml");
+namespace {
+
+// Starts and enables the rig (throws, failing the test, when it cannot); returns `cfg` for the next member.
+const config::Config& enable_rig(sim::VirtualRig& rig, const config::Config& cfg) {
+  if (!rig.start() || !rig.enable()) throw std::runtime_error(std::string("virtual rig: ") + rig.error());
+  return cfg;
+}
+
+// A controller on the in-process virtual rig, started and enabled.
+struct VirtualLoopFixture {
+  config::Config cfg;
   std::string error;
-  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
-  REQUIRE(rig.start());
-  REQUIRE(rig.enable());
-  daemon::Controller controller(cfg, rig);
-  controller.begin();
+  sim::VirtualRig rig;
+  daemon::Controller controller;
+  explicit VirtualLoopFixture(const std::string& toml = "")
+      : cfg(config::parse_config(toml, "test.toml")),
+        rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error)),
+        controller(enable_rig(rig, cfg), rig) {
+    controller.begin();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
+  VirtualLoopFixture f("[run]\ninitial_state_deg = [5, 0, 0, 0]\n");
+  daemon::Controller& controller = f.controller;
   const std::string path = "/dev/shm/" + test::unique_name("bikesim-test-loop");
   ipc::RingWriterOptions options;
   options.slot_count = 4096;
@@ -64,13 +84,8 @@ void slow_cycle(void* /*context*/, std::uint64_t cycle) {
 }  // namespace
 
 TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the phase, and counts them") {
-  const config::Config cfg = config::parse_config("", "test.toml");
-  std::string error;
-  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
-  REQUIRE(rig.start());
-  REQUIRE(rig.enable());
-  daemon::Controller controller(cfg, rig);
-  controller.begin();
+  VirtualLoopFixture f;
+  daemon::Controller& controller = f.controller;
   daemon::LoopOptions loop_options;
   loop_options.max_cycles = 100;
   loop_options.max_consecutive_overruns = 1000000;
@@ -84,13 +99,8 @@ TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the ph
 }
 
 TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor stopped, drive disabled)") {
-  const config::Config cfg = config::parse_config("", "test.toml");
-  std::string error;
-  sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
-  REQUIRE(rig.start());
-  REQUIRE(rig.enable());
-  daemon::Controller controller(cfg, rig);
-  controller.begin();
+  VirtualLoopFixture f;
+  daemon::Controller& controller = f.controller;
   daemon::LoopOptions loop_options;
   loop_options.max_cycles = 10;
   loop_options.max_consecutive_overruns = 3;
@@ -100,5 +110,5 @@ TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor 
   loop.run();
   CHECK(controller.state() == core::RunState::kFault);
   CHECK(controller.fault_code() == core::FaultCode::kOverruns);
-  CHECK(rig.status() != hal::RigStatus::kEnabled);
+  CHECK(f.rig.status() != hal::RigStatus::kEnabled);
 }
