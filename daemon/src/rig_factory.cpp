@@ -1,5 +1,7 @@
 #include "rig_factory.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <optional>
 #include <stdexcept>
 
@@ -16,7 +18,7 @@ namespace {
 // The CAN backend with the bus and clock it runs on, owned together.
 class SocketCanRig final : public hal::Rig {
  public:
-  explicit SocketCanRig(const can::CanRigConfig& cfg) {
+  SocketCanRig(const can::CanRigConfig& cfg, double period_s) : cfg_bitrate_(cfg.bitrate_bps), period_s_(period_s) {
     if (!bus_.open(cfg.interface))
       throw std::runtime_error("rig.can.interface = \"" + cfg.interface + "\": " + bus_.error());
     rig_.emplace(bus_, clock_, cfg);
@@ -29,7 +31,15 @@ class SocketCanRig final : public hal::Rig {
   }
   SocketCanRig(const SocketCanRig&) = delete;
   SocketCanRig& operator=(const SocketCanRig&) = delete;
-  bool start() override { return rig_->start(); }
+  bool start() override {
+    if (!rig_->start()) return false;
+    const auto load = rig_->bus_load(period_s_);
+    spdlog::info("can: drive and sensor node booted on {}; per {:.1f} ms cycle {:.2f} frames, {:.1f} bits (worst-case "
+                 "stuffing) = {:.1f} % of {} bit/s",
+                 bus_.interface_name(), period_s_ * 1e3, load.frames_per_cycle, load.bits_per_cycle,
+                 100.0 * load.load_fraction, cfg_bitrate_);
+    return true;
+  }
   bool enable() override { return rig_->enable(); }
   void disable() override { rig_->disable(); }
   void fault() override { rig_->fault(); }
@@ -41,6 +51,8 @@ class SocketCanRig final : public hal::Rig {
   [[nodiscard]] const char* error() const override { return rig_->error(); }
 
  private:
+  std::uint32_t cfg_bitrate_;
+  double period_s_;
   can::SocketCanBus bus_;
   can::MonotonicClock clock_;
   std::optional<can::CanRig> rig_;
@@ -55,7 +67,7 @@ std::unique_ptr<hal::Rig> make_rig(const config::Config& cfg) {
     if (!rider) throw std::runtime_error("rig.virtual.rider: " + error);
     return std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
   }
-  if (cfg.rig_backend == "can") return std::make_unique<SocketCanRig>(cfg.can_rig);
+  if (cfg.rig_backend == "can") return std::make_unique<SocketCanRig>(cfg.can_rig, cfg.simulator.dt_s);
   throw std::runtime_error("rig.backend = \"" + cfg.rig_backend + "\": this build has no such backend");
 }
 

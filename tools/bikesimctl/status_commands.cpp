@@ -57,6 +57,8 @@ std::string status_text(const json& s) {
 }
 
 int run_status(CtlContext& ctx) {
+  // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic only.
+  if (ctx.status_dds && ctx.dds_status) return ctx.dds_status(ctx);
   auto reader = attach_or_explain(ctx, default_reader_options(ctx));
   if (!reader) return ctx.exit_code;
   const json s = ipc::ring_status_json(*reader);
@@ -64,10 +66,6 @@ int run_status(CtlContext& ctx) {
     std::printf("%s\n", s.dump(2).c_str());
   } else {
     std::printf("%s", status_text(s).c_str());
-  }
-  if (ctx.status_dds && ctx.dds_status) {
-    std::fflush(stdout);
-    if (const int rc = ctx.dds_status(ctx); rc != 0) return rc;
   }
   return kExitOk;
 }
