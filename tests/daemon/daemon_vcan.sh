@@ -2,7 +2,7 @@
 # bikesimd (the real daemon, rig.backend = "can") against the rig emulator bikesim-rig on vcan0, inside the QEMU guest
 # booting Debian's PREEMPT_RT kernel (ctest vcan.daemon_vcan):
 #   1. start-up with loop.require_rt = true: mlockall + SCHED_FIFO really succeed in the guest, READY, RUNNING;
-#   2. the Fig. 3a check through CAN: hands-off at 5 m/s from a tilted x0 at rest, recorded with bikesimctl, against the Whipple model
+#   2. the Fig. 3a check through CAN for 10 s: hands-off at 5 m/s from the paper's x0 (bars at rest), recorded with bikesimctl, against the Whipple model
 #      alone (bikesim simulate --rig none), same RMS bound as the virtual rig (1.5 deg);
 #   3. SIGTERM: exit 0, the drive quick-stopped and disabled (the emulator's log says so);
 #   4. kill -9 of the daemon: the emulated drive's heartbeat consumer stops the motor on its own.
@@ -32,8 +32,9 @@ priority = 80
 max_consecutive_overruns = 1000   # the emulated guest is not real time (tests/vm/README.md): never fault on its stalls
 [run]
 speed_mps = 5.0
-initial_state_deg = [10.0, 0.0, 0.0, 0.0]  # from rest: the emulated bars wait through the CAN boot, so they cannot
-                                          # start moving at the paper's 42.86 deg/s the way the in-process rig does
+# The paper's x0 but with the handlebars at rest: the emulated bars wait through the seconds of CAN boot, so they
+# cannot start moving at the paper's 42.86 deg/s the way the in-process rig does (they start at 13.15 deg).
+initial_state_deg = [22.72, 13.15, 29.94, 0.0]
 [safety]
 stale_cycles_max = 50     # as rig.can.stale_cycles_to_fault: the emulated guest stalls for ~100 ms at times
 [simulator]
@@ -77,13 +78,13 @@ wait_for_log() {  # file pattern tries
   return 1
 }
 
-# 1 + 2 + 3: a 3 s run (300 cycles), recorded from the first cycle.
+# 1 + 2 + 3: a 10 s run (1000 cycles at 100 Hz), recorded from the first cycle.
 start_rig run
 "$BIKESIMD" --config "$CFG" > "$WORK/run.daemon.log" 2>&1 &
 daemon=$!
 check "the daemon comes up READY on the emulated drive" wait_for_log "$WORK/run.daemon.log" "ready: loop running" 600
 check "mlockall + SCHED_FIFO worked (no best-effort warning)" bash -c "! grep -q 'best effort' '$WORK/run.daemon.log'"
-timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/run.csv" --duration 3 --from-oldest --wait 30 \
+timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/run.csv" --duration 10 --from-oldest --wait 30 \
   > "$WORK/record.log" 2>&1
 check "bikesimctl record lost no sample" test $? -eq 0
 kill -TERM "$daemon"
@@ -98,7 +99,7 @@ check "the emulated drive saw quick stop + disable voltage" grep -Eqi "quick sto
 kill -TERM "$RIG_PID" 2> /dev/null
 wait "$RIG_PID" 2> /dev/null
 
-"$BIKESIM" simulate --rig none --config "$CFG" --duration 3 --dt 0.01 --out "$WORK/whipple.csv" --quiet
+"$BIKESIM" simulate --rig none --config "$CFG" --duration 10 --dt 0.01 --out "$WORK/whipple.csv" --quiet
 rms=$(python3 - "$WORK/run.csv" "$WORK/whipple.csv" <<'PY'
 import csv, math, sys
 run = list(csv.DictReader(open(sys.argv[1])))
@@ -111,7 +112,7 @@ PY
 )
 read -r rms_phi rms_delta rows first_cycle <<< "$rms"
 echo "Fig. 3a through CAN: RMS phi $rms_phi deg, delta $rms_delta deg over $rows rows (first cycle $first_cycle)"
-check "the recording starts at cycle 0 and has 300 rows" test "$first_cycle" = 0 -a "$rows" -ge 299
+check "the recording starts at cycle 0 and has 1000 rows (10 s)" test "$first_cycle" = 0 -a "$rows" -ge 999
 check "Fig. 3a through CAN: RMS phi $rms_phi deg < 1.5" awk -v v="$rms_phi" 'BEGIN { exit !(v < 1.5) }'
 check "Fig. 3a through CAN: RMS delta $rms_delta deg < 1.5" awk -v v="$rms_delta" 'BEGIN { exit !(v < 1.5) }'
 
