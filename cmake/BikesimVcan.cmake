@@ -35,7 +35,7 @@ function(_bikesim_vcan_register name rt timeout memory working_directory labels)
     set(working_directory "${CMAKE_CURRENT_BINARY_DIR}")
   endif()
   add_test(NAME vcan.${name}
-           COMMAND "${BIKESIM_VM_RUNNER}" ${flags} --timeout ${timeout} --rw "${PROJECT_BINARY_DIR}" -- ${ARGN}
+           COMMAND "${BIKESIM_VM_RUNNER}" ${flags} --timeout ${timeout} --rw "${PROJECT_SOURCE_DIR}" --rw "${PROJECT_BINARY_DIR}" -- ${ARGN}
            WORKING_DIRECTORY "${working_directory}")
   math(EXPR ctest_timeout "${timeout} + 30")
   set(all_labels vcan ${labels})
