@@ -40,14 +40,7 @@ DISABLE_BOUND_MS=1500     # disable_timeout_ms + 1 s: processes in the guest sta
 HB_DETECT_BOUND_MS=2000   # drive_heartbeat_consumer_timeout_ms + 1 s of guest jitter
 STOP_BOUND_MS=2000        # from the heartbeat loss to the motor at rest (quick stop from 2 rad/s; sim timeout 0.5 s)
 
-failures=0
-ok() { echo "ok   - $*"; }
-bad() { echo "FAIL - $*"; failures=$((failures + 1)); }
-check() {
-  local what=$1
-  shift
-  if "$@"; then ok "$what"; else bad "$what"; fi
-}
+. "$(dirname "$0")/../support/checks.sh"
 RIG_PID=
 start_rig() {
   local name=$1

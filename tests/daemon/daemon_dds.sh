@@ -11,14 +11,7 @@ BIKESIMD=$1 CTL=$2 SRC=$3 DOMAIN=$5
 WORK=$4/daemon_dds.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
-failures=0
-ok() { echo "ok   - $*"; }
-bad() { echo "FAIL - $*"; failures=$((failures + 1)); }
-check() {
-  local what=$1
-  shift
-  if "$@"; then ok "$what"; else bad "$what"; fi
-}
+. "$(dirname "$0")/../support/checks.sh"
 write_config() {  # file dds_enabled
   cat > "$1" <<TOML
 [loop]

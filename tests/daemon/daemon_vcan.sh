@@ -14,14 +14,7 @@ BIKESIMD=$1 CTL=$2 BIKESIM=$3 RIG=$4
 WORK=$5/daemon_vcan.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
-failures=0
-ok() { echo "ok   - $*"; }
-bad() { echo "FAIL - $*"; failures=$((failures + 1)); }
-check() {
-  local what=$1
-  shift
-  if "$@"; then ok "$what"; else bad "$what"; fi
-}
+. "$(dirname "$0")/../support/checks.sh"
 
 CFG=$WORK/daemon.toml
 cat > "$CFG" <<TOML
