@@ -19,20 +19,7 @@ CFG=$WORK/vcan.toml
 # The guest runs under TCG on a shared build machine, where stalls of tens of ms are normal (vcan-vm.md): the
 # protocol runs at 100 Hz here (10 ms per SYNC for the emulator to answer) with timeouts to match. The same code runs
 # at 1 kHz in the in-process tests (test_can_rig_inprocess) and on a real bus.
-cat > "$CFG" <<'TOML'
-[rig.can]
-interface = "vcan0"
-cycle_period_us = 10000
-stale_cycles_to_fault = 50
-master_heartbeat_period_ms = 100
-drive_heartbeat_consumer_timeout_ms = 1000
-node_heartbeat_period_ms = 100
-node_heartbeat_timeout_ms = 1500
-boot_timeout_ms = 10000
-sdo_timeout_ms = 1000
-state_transition_timeout_ms = 3000
-disable_timeout_ms = 500
-TOML
+cp "$(dirname "$0")/../support/vcan-rig-can.toml" "$CFG"
 CYCLES=200                # 2 s at 100 Hz
 FAULT_AT_MS=1000          # emulated time (SYNCs x 10 ms)
 DISABLE_BOUND_MS=1500     # disable_timeout_ms + 1 s: processes in the guest stall for hundreds of ms on a loaded

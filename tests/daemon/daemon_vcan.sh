@@ -40,19 +40,8 @@ control_socket = "/tmp/bikesim-vcan.sock"   # the guest's tmpfs: 9p cannot hold 
 enabled = false
 [rig]
 backend = "can"
-[rig.can]
-interface = "vcan0"
-cycle_period_us = 10000
-stale_cycles_to_fault = 50
-master_heartbeat_period_ms = 100
-drive_heartbeat_consumer_timeout_ms = 1000
-node_heartbeat_period_ms = 100
-node_heartbeat_timeout_ms = 1500
-boot_timeout_ms = 10000
-sdo_timeout_ms = 1000
-state_transition_timeout_ms = 3000
-disable_timeout_ms = 500
 TOML
+cat "$(dirname "$0")/../support/vcan-rig-can.toml" >> "$CFG"
 
 start_rig() {
   "$RIG" --can vcan0 --config "$CFG" --rider hands-off 2> "$WORK/$1.rig.log" &
