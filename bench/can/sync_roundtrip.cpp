@@ -42,16 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "TOML with [rig.can]");
   app.add_option("--cycles", cycles, "cycles per measurement");
   CLI11_PARSE(app, argc, argv);
-  can::CanRigConfig cfg;
-  if (!config_path.empty()) {
-    std::string err;
-    auto c = rig::load_can_rig_config(config_path, err);
-    if (!c) {
-      std::fprintf(stderr, "%s\n", err.c_str());
-      return 2;
-    }
-    cfg = *c;
-  }
+  const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-sync-roundtrip");
+  if (!loaded) return 2;
+  can::CanRigConfig cfg = *loaded;
   can::SocketCanBus master, observer;
   if (!master.open(iface) || !observer.open(iface)) {
     std::fprintf(stderr, "open %s: %s %s\n", iface.c_str(), master.error().c_str(), observer.error().c_str());

@@ -1,5 +1,7 @@
 #include "bikesim/rig/can_config_file.hpp"
 
+#include <cstdio>
+
 #include "bikesim/config/config.hpp"
 #include "bikesim/config/config_error.hpp"
 
@@ -31,6 +33,14 @@ std::optional<can::CanRigConfig> load_can_rig_config(const std::string& path, st
   auto c = load_rig_tool_config(path, error);
   if (!c) return std::nullopt;
   return c->can;
+}
+
+std::optional<can::CanRigConfig> can_rig_config_for_tool(const std::string& path, const char* tool) {
+  if (path.empty()) return can::CanRigConfig{};
+  std::string err;
+  auto c = load_can_rig_config(path, err);
+  if (!c) std::fprintf(stderr, "%s: %s\n", tool, err.c_str());
+  return c;
 }
 
 }  // namespace bikesim::rig

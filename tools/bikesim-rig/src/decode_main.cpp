@@ -17,16 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "TOML file with a [rig.can] table (node ids)");
   app.add_flag("--summary", summary, "print counts per frame kind only");
   CLI11_PARSE(app, argc, argv);
-  can::CanRigConfig cfg;
-  if (!config_path.empty()) {
-    std::string err;
-    auto c = rig::load_can_rig_config(config_path, err);
-    if (!c) {
-      std::fprintf(stderr, "bikesim-can-decode: %s\n", err.c_str());
-      return 2;
-    }
-    cfg = *c;
-  }
+  const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-decode");
+  if (!loaded) return 2;
+  can::CanRigConfig cfg = *loaded;
   std::ifstream in(path);
   if (!in) {
     std::fprintf(stderr, "bikesim-can-decode: %s: cannot open\n", path.c_str());

@@ -59,16 +59,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-enable", no_enable, "start only, never enable");
   CLI11_PARSE(app, argc, argv);
 
-  can::CanRigConfig cfg;
-  if (!config_path.empty()) {
-    std::string err;
-    auto c = rig::load_can_rig_config(config_path, err);
-    if (!c) {
-      std::fprintf(stderr, "bikesim-can-master: %s\n", err.c_str());
-      return 2;
-    }
-    cfg = *c;
-  }
+  const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-master");
+  if (!loaded) return 2;
+  can::CanRigConfig cfg = *loaded;
   cfg.interface = iface;
   can::SocketCanBus bus;
   if (!bus.open(iface)) {

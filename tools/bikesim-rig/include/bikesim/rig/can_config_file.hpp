@@ -20,5 +20,8 @@ std::optional<RigToolConfig> parse_rig_tool_config(const std::string& toml_text,
                                                    std::string& error);
 // [rig.can] only.
 std::optional<can::CanRigConfig> load_can_rig_config(const std::string& path, std::string& error);
+// A tool's --config: the defaults when `path` is empty, else the file's [rig.can]. On an error prints
+// "<tool>: <error>" to stderr and returns nothing (the tool then exits 2).
+std::optional<can::CanRigConfig> can_rig_config_for_tool(const std::string& path, const char* tool);
 
 }  // namespace bikesim::rig
