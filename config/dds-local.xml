@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  bikesim DDS profiles for ONE HOST (DESIGN section 9; measured facts in shared/notes/dds.md).
+  bikesim DDS profiles for ONE HOST (docs/design.md §9).
   Used by default by bikesimd's pose publisher, `bikesimctl pose`, the tests, the benchmark and the demo.
   Nothing configured here can leave the machine:
   - useBuiltinTransports=false: the built-in default would bind 0.0.0.0 and multicast discovery on every interface.

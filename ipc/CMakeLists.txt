@@ -1,4 +1,4 @@
-# ipc: state ring in shared memory (ABI v1), control socket protocol + server, CSV recording (DESIGN sections 7, 8, 10).
+# ipc: state ring in shared memory (ABI v1), control socket protocol + server, CSV recording (docs/design.md §7, §8, §10).
 # The DDS publisher/subscriber lives in ipc/dds/ (its own CMakeLists.txt, owned separately).
 bikesim_add_library(bikesim_ipc
   SOURCES

@@ -1,5 +1,5 @@
 set(BIKESIM_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/tests/reference" CACHE PATH
-    "Folder with benchmark.json (copied from shared/reference, sources in its README.md), rig-facts.md and fig3a-rig-log.csv")
+    "Folder with benchmark.json (sources in its README.md), rig-facts.md and fig3a-rig-log.csv")
 
 include(doctest)
 add_library(bikesim_doctest_main STATIC doctest_main.cpp)

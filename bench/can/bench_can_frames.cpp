@@ -1,7 +1,7 @@
 // Per-cycle CAN frame count and bus load at 1 Mbit/s (computed, worst-case stuffing), and the CPU cost of one
 // master cycle (CanRig read + command + end_cycle) in-process.
 //   Baseline for the bus load: the same 5 cyclic frames with 8-byte PDOs (a drive's factory mapping often pads
-//   PDOs to 8 bytes) - what the 6-byte mappings of DESIGN section 6 save.
+//   PDOs to 8 bytes) - what the 6-byte mappings of docs/design.md §6 save.
 //   Baseline for the cycle cost: the same frames in and out, decoded and encoded by hand - the floor.
 #include <benchmark/benchmark.h>
 

@@ -7,7 +7,7 @@ namespace bikesim::core {
 
 StateSpace::StateSpace(const BicycleParameters& p)
     : p_(p), m_(canonical_matrices(p)), M_inv_(m_.M.inverse()), B_(Matrix5x2::Zero()) {
-  B_.bottomRows<2>() = M_inv_;  // B = [0; M^-1] (DESIGN 3)
+  B_.bottomRows<2>() = M_inv_;  // B = [0; M^-1] (docs/design.md §3)
 }
 
 Matrix5 StateSpace::A(double v) const {

@@ -92,7 +92,7 @@ TEST_CASE("boot configures the drive by SDO, starts both nodes and enables throu
   CHECK(b.emu->drive_state() == Cia402State::kOperationEnabled);
   CHECK(b.emu->drive().nmt_state() == NmtState::kOperational);
   CHECK(b.emu->sensor().nmt_state() == NmtState::kOperational);
-  // What the master wrote into the drive's dictionary (DESIGN section 6).
+  // What the master wrote into the drive's dictionary (docs/design.md §6).
   auto& od = b.emu->drive().od();
   CHECK(od.get_u32(0x6060, 0) == 9);
   CHECK(od.get_u32(0x1016, 1) == ((127u << 16) | 200u));

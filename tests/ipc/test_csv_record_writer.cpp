@@ -1,4 +1,4 @@
-// CsvRecordWriter: header from the X-macro (DESIGN section 10 column order), full-precision rows, write errors.
+// CsvRecordWriter: header from the X-macro (docs/design.md §10 column order), full-precision rows, write errors.
 #include <doctest/doctest.h>
 
 #include <unistd.h>
@@ -14,7 +14,7 @@
 using namespace bikesim;
 using namespace bikesim::ipc;
 
-TEST_CASE("CSV header starts with the DESIGN section 10 schema and lists every field") {
+TEST_CASE("CSV header starts with the docs/design.md §10 schema and lists every field") {
   const std::string h = CsvRecordWriter::header();
   CHECK(h.rfind("t_s,cycle,v_mps,psi_rad,phi_rad,delta_rad,phidot_radps,deltadot_radps,x_m,y_m,pitch_rad,T_phi_Nm,"
                 "T_delta_Nm,T_sensor_Nm,delta_meas_rad,deltadot_cmd_radps,state,wake_latency_us,compute_us",

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   unsigned long long seed = 0;
   auto* sim_cmd = app.add_subcommand(
       "simulate",
-      "simulate from an initial state and write one CSV row per step (columns: DESIGN section 10).\n"
+      "simulate from an initial state and write one CSV row per step (columns: docs/design.md §10).\n"
       "Example (the paper's Fig. 3b): bikesim simulate --rig none --speed 5 --x0-deg 22.72,13.15,29.94,42.86 "
       "--duration 3 --out fig3b.csv");
   sim_cmd->add_option("--rig", sim.rig, "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")

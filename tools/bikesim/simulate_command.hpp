@@ -1,6 +1,6 @@
 #pragma once
 // `bikesim simulate`: the Whipple model alone (--rig none, the paper's Fig. 3b) or the daemon's loop code against the
-// virtual rig in virtual time (--rig virtual, Fig. 3a), as fast as the CPU allows; writes the CSV of DESIGN section 10.
+// virtual rig in virtual time (--rig virtual, Fig. 3a), as fast as the CPU allows; writes the CSV of docs/design.md §10.
 #include <array>
 #include <optional>
 #include <string>

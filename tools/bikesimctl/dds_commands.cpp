@@ -1,4 +1,4 @@
-// bikesimctl's DDS subcommands (issue 6, DESIGN section 9), on bikesim_dds:
+// bikesimctl's DDS subcommands (issue 6, docs/design.md §9), on bikesim_dds:
 //   pose [--count N] [--json] [--summary] [--max-age-ms A] [--timeout-s T]   subscribe to bikesim/pose
 //   dds-status [--count N] [--json] [--timeout-s T]                        read bikesim/status (works on remote hosts)
 //   status --dds                                                           the ring status, then bikesim/status

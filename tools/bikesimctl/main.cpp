@@ -1,4 +1,4 @@
-// bikesimctl: watch and control a running bikesimd (DESIGN sections 7, 8, 10).
+// bikesimctl: watch and control a running bikesimd (docs/design.md §7, §8, §10).
 // It reads the daemon's state ring (read-only shared memory) and talks to its control socket.
 #include <CLI/CLI.hpp>
 

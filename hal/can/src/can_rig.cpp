@@ -219,7 +219,7 @@ void CanRig::send_cycle_frames(std::uint64_t now_ns) {
     const Cia402State st = drive_state();
     const bool in_time = now_ns - disable_since_ns_ < std::uint64_t{cfg_.disable_timeout_ms} * kMs;
     // Quick stop brakes the motor actively; once the drive has left the powered states (or the time is up),
-    // disable voltage removes power (DESIGN section 5).
+    // disable voltage removes power (docs/design.md §5).
     controlword_ = (drive_powered(st) && in_time) ? cw::kQuickStop : cw::kDisableVoltage;
     target_units_ = 0;
   }
@@ -457,7 +457,7 @@ bool CanRig::start() {
   const std::uint64_t deadline = clock_.now_ns() + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
   if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
 
-  // Drive: mode of operation (DESIGN section 6).
+  // Drive: mode of operation (docs/design.md §6).
   std::uint32_t modes = 0;
   bool missing = false;
   bool csv = cfg_.drive_mode == "csv";

@@ -35,7 +35,7 @@ timespec to_timespec(std::uint64_t ns) {
 }
 
 // Pose: BEST_EFFORT, VOLATILE, KEEP_LAST 1, PREALLOCATED history, SYNCHRONOUS publish mode (the asynchronous
-// mode stalls write() for milliseconds in Fast DDS 2.9, shared/notes/dds.md).
+// mode stalls write() for milliseconds in Fast DDS 2.9, measured on the build machine).
 fdds::DataWriterQos pose_writer_qos(const fdds::Publisher& publisher) {
   fdds::DataWriterQos q = publisher.get_default_datawriter_qos();
   q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
@@ -172,7 +172,7 @@ PosePublisherStats PosePublisher::stats() const {
 }
 
 void PosePublisher::run() {
-  // Normal priority even if started from a SCHED_FIFO thread by mistake (DESIGN section 9: non-RT thread).
+  // Normal priority even if started from a SCHED_FIFO thread by mistake (docs/design.md §9: non-RT thread).
   sched_param param{};
   param.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);

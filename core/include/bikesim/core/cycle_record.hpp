@@ -1,7 +1,7 @@
 #pragma once
 // One 1 kHz cycle's sample: the payload of a state-ring slot, one CSV row of a recording, the source of a DDS pose.
 // Every field is one 8-byte word (double or uint64) so the ring can copy it as relaxed atomic words.
-// The first 19 columns are the CSV schema of DESIGN section 10; more follow. The field list is the single source of
+// The first 19 columns are the CSV schema of docs/design.md §10; more follow. The field list is the single source of
 // truth for the struct, the CSV header and the ring's schema hash (X-macro).
 #include <cstddef>
 #include <cstdint>

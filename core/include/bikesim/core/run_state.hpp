@@ -1,5 +1,5 @@
 #pragma once
-// The daemon's state machine states (DESIGN section 5). Numeric values are part of the ring ABI and the CSV.
+// The daemon's state machine states (docs/design.md §5). Numeric values are part of the ring ABI and the CSV.
 #include <cstdint>
 #include <string_view>
 
@@ -30,7 +30,7 @@ enum class RunState : std::uint8_t {
   return "UNKNOWN";
 }
 
-// Why the loop entered FAULT (CycleRecord::fault_code; DESIGN section 5). Part of the ring ABI.
+// Why the loop entered FAULT (CycleRecord::fault_code; docs/design.md §5). Part of the ring ABI.
 enum class FaultCode : std::uint8_t {
   kNone = 0,
   kStaleRigData = 1,      // no fresh sensor/drive data for safety.stale_cycles_max cycles

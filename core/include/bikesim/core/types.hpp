@@ -1,5 +1,5 @@
 #pragma once
-// Fixed-size Eigen types of the model (DESIGN section 3). State x = [psi, phi, delta, phidot, deltadot],
+// Fixed-size Eigen types of the model (docs/design.md §3). State x = [psi, phi, delta, phidot, deltadot],
 // input u = [T_phi, T_delta], measurement z = [psi (pseudo), delta].
 #include <Eigen/Core>
 

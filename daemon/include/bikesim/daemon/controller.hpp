@@ -1,6 +1,6 @@
 #pragma once
 // One 1 kHz cycle of bikesimd, without the clock: Algorithm 1 (core::SimulatorStep) against a hal::Rig, the state
-// machine and safety checks of DESIGN section 5, perturbations, and the sample of the cycle (core::CycleRecord).
+// machine and safety checks of docs/design.md §5, perturbations, and the sample of the cycle (core::CycleRecord).
 // The same code runs in the daemon (RtLoop, real time) and in `bikesim simulate --rig virtual` (virtual time).
 // RT-safe: no allocation, no locks, no logging, no exceptions after construction.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The 1 kHz real-time loop (DESIGN section 4): absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep TIMER_ABSTIME),
+// The 1 kHz real-time loop (docs/design.md §4): absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep TIMER_ABSTIME),
 // overrun policy "skip missed periods, keep phase, count them" (as cyclictest and ros2_control), per-cycle timing
 // (wake-up latency, compute time, histogram), the sample of each cycle into the state ring, and the control commands
 // drained from the SPSC queue. It talks to other threads only through atomics, the ring and the queue.

@@ -1,5 +1,5 @@
 #pragma once
-// Process and thread set-up for the RT loop (DESIGN section 4): memory locked and pre-faulted, SCHED_FIFO with the
+// Process and thread set-up for the RT loop (docs/design.md §4): memory locked and pre-faulted, SCHED_FIFO with the
 // configured priority and CPU affinity. Not RT itself: runs once before the loop.
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 // A validated control command as the RT loop receives it (fixed size, no strings, no allocation), and the queue that
-// carries it from the control-socket thread to the loop (DESIGN section 8).
+// carries it from the control-socket thread to the loop (docs/design.md §8).
 #include <cstdint>
 #include <string_view>
 

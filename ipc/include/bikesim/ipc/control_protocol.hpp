@@ -1,5 +1,5 @@
 #pragma once
-// The control protocol (DESIGN section 8): one JSON object per line, e.g.
+// The control protocol (docs/design.md §8): one JSON object per line, e.g.
 //   {"cmd":"set_speed","speed_mps":4.5}
 //   {"cmd":"reset"}                      {"cmd":"reset","x0_deg":[5,0,0,0]}   (phi, delta [deg], phidot, deltadot [deg/s])
 //   {"cmd":"perturb","kind":"roll","amplitude_Nm":20,"duration_s":0.1}

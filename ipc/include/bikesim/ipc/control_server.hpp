@@ -1,5 +1,5 @@
 #pragma once
-// The control socket server (DESIGN section 8): a non-RT thread with poll(), a Unix stream socket, several clients,
+// The control socket server (docs/design.md §8): a non-RT thread with poll(), a Unix stream socket, several clients,
 // one JSON request per line. Validated commands go to the RT loop through the SPSC queue; `status` is answered from
 // the daemon's StatusProvider; `shutdown` is also queued and additionally calls the shutdown callback (to wake the
 // daemon's main thread). The server knows nothing about the loop.

@@ -1,5 +1,5 @@
 #pragma once
-// Writes CycleRecords as CSV (DESIGN section 10): a header row of the X-macro column names, then one row per record;
+// Writes CycleRecords as CSV (docs/design.md §10): a header row of the X-macro column names, then one row per record;
 // doubles in shortest round-trip form (full precision), integers as integers. Used by `bikesimctl record` and
 // `bikesim simulate`. Not for the RT thread (buffered stdio).
 #include <cstdio>

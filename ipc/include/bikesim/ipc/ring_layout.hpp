@@ -1,5 +1,5 @@
 #pragma once
-// State ring ABI v1 (DESIGN section 7): the byte layout of the shared-memory file, shared by the writer (bikesimd's RT
+// State ring ABI v1 (docs/design.md §7): the byte layout of the shared-memory file, shared by the writer (bikesimd's RT
 // loop) and every reader (bikesimctl, the DDS publisher, Python via numpy.memmap). Little-endian, every field one
 // 8-byte word accessed as std::atomic<uint64_t> (lock-free, so a PROT_READ mapping can be read with plain loads).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The single writer of the state ring (DESIGN section 7): the daemon's RT loop. create() is not RT (file system,
+// The single writer of the state ring (docs/design.md §7): the daemon's RT loop. create() is not RT (file system,
 // mmap); publish(), update_counters() and heartbeat() are wait-free, allocation-free, syscall-free and noexcept.
 #include <cstddef>
 #include <cstdint>

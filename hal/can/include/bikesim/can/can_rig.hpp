@@ -1,5 +1,5 @@
 #pragma once
-// CanRig: the Rig backend on CAN (DESIGN section 6). The daemon is NMT master, SYNC producer and heartbeat
+// CanRig: the Rig backend on CAN (docs/design.md §6). The daemon is NMT master, SYNC producer and heartbeat
 // producer; the drive (CiA 402) and the sensor node answer each SYNC with their TPDOs.
 // Cycle k: read() drains the frames answered to SYNC k-1; command() scales the rate; end_cycle() sends RPDO1
 // (controlword, target velocity) then SYNC (+ the heartbeat when due). read/command/end_cycle/disable/fault

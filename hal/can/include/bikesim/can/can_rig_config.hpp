@@ -1,6 +1,6 @@
 #pragma once
 // The [can] section of the rig configuration (config/rig.toml): one field per TOML key, same names, units in the
-// names, defaults from reference/rig-facts.md and DESIGN section 6. Allowed ranges in the comments;
+// names, defaults from tests/reference/rig-facts.md and docs/design.md §6. Allowed ranges in the comments;
 // validate_can_rig_config() checks them.
 #include <cstddef>
 #include <cstdint>

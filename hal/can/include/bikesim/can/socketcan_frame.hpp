@@ -1,5 +1,5 @@
 #pragma once
-// Conversion between the kernel's struct can_frame and CanFrame, with the validation DESIGN section 6 asks for
+// Conversion between the kernel's struct can_frame and CanFrame, with the validation docs/design.md §6 asks for
 // ("frames are validated before use"). Pure functions: testable on any host.
 #include <linux/can.h>
 

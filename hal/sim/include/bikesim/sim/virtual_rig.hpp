@@ -1,6 +1,6 @@
 #pragma once
 // VirtualRig: the simulated physical rig (PhysicalRig) and a simulated rider behind the hal::Rig interface, in-process
-// and in virtual time (DESIGN 2). Deterministic for a given VirtualRigConfig::seed.
+// and in virtual time (docs/design.md §2). Deterministic for a given VirtualRigConfig::seed.
 //
 // Timing: read() returns the sensors sampled at the current virtual time; command() sets the drive's velocity
 // reference; end_cycle(period) evaluates the rider once (torque held for the period) and advances the physics by

@@ -2,7 +2,7 @@
 // Configuration of the simulated physical rig (hal/sim). Plain structs with defaults; every field carries its unit in
 // its name and the allowed range in its comment, so that a TOML loader can map keys 1:1 (`validate()` in
 // config_validation.hpp checks exactly these ranges and names the offending field).
-// Defaults: reference/rig-facts.md (TU Delft rig, oliverlee/phobos Sep 2017) unless a comment says otherwise.
+// Defaults: tests/reference/rig-facts.md (TU Delft rig, oliverlee/phobos Sep 2017) unless a comment says otherwise.
 #include <array>
 #include <cstddef>
 #include <cstdint>

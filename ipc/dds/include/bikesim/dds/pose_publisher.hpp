@@ -1,5 +1,5 @@
 #pragma once
-// The pose/status publisher thread of bikesimd (DESIGN section 9, issue 6).
+// The pose/status publisher thread of bikesimd (docs/design.md §9, issue 6).
 // Construct it (DDS entities are created in the constructor) and start() it BEFORE the RT thread switches to
 // SCHED_FIFO: threads inherit the creator's policy, and Fast DDS starts its own threads at participant creation.
 // It never touches the RT thread: it only calls `latest` (e.g. a StateRingReader) from its own thread.

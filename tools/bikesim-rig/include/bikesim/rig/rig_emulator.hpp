@@ -1,5 +1,5 @@
 #pragma once
-// The rig emulator (tools/bikesim-rig): the CiA 402 drive node and the sensor node of DESIGN section 6 on a CanBus,
+// The rig emulator (tools/bikesim-rig): the CiA 402 drive node and the sensor node of docs/design.md §6 on a CanBus,
 // in front of the physical rig simulation of hal/sim (PhysicalRig + a rider model). Lock-step with the master: each
 // SYNC applies the RPDO received before it, advances the plant by one cycle period and answers with the TPDOs.
 // Without SYNCs for free_run_after_ms the plant advances on the caller's clock, so a drive that lost the master's
