@@ -15,6 +15,7 @@ target_compile_definitions(test_ipc_ring_stress PRIVATE ${_peer_def})
 add_dependencies(test_ipc_ring_stress ring_test_peer)
 bikesim_add_test(test_ipc_control SOURCES test_control.cpp DEPS bikesim_ipc spdlog::spdlog LABELS ipc)
 bikesim_add_test(test_ipc_csv SOURCES test_csv_record_writer.cpp DEPS bikesim_ipc LABELS ipc)
+bikesim_add_test(test_ipc_command_table SOURCES test_command_table.cpp DEPS bikesim_ipc LABELS ipc)
 
 if(TARGET bikesimctl)
   bikesim_add_test(test_bikesimctl SOURCES test_bikesimctl.cpp DEPS bikesim_ipc LABELS ipc)
