@@ -7,4 +7,5 @@ bikesim_add_test(test_core
     test_kalman_filter.cpp
     test_kinematics.cpp
     test_simulator_step.cpp
+    test_haptic_law.cpp
   DEPS bikesim_core bikesim_allocation_counter)

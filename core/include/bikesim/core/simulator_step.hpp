@@ -8,6 +8,7 @@
 //   8-9: the steer-rate command delta'^+ (clamped to the configured rate and acceleration limits)
 // plus the explicit integration of the rear contact (x_p, y_p) of the extended state.
 #include "bikesim/core/discretization.hpp"
+#include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/kalman_filter.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/state_space.hpp"
@@ -20,6 +21,12 @@ struct SimulatorConfig {
   KalmanNoise noise{};
   // Ad, Bd are recomputed when |v - v_discretized| > this (0: at every change).
   double speed_epsilon_mps = 0.0;
+  // The model's speed v^+ follows the input speed only in steps: it is replaced when the input differs from it by at
+  // least this much, and then A(v), Ad, Bd are recomputed (0: every change). The firmware used 0.1 m/s (rig-facts.md).
+  double speed_quantum_mps = 0.0;
+  HapticLaw haptic_law = HapticLaw::kEq3;       // haptic_law.hpp; fixed for the object's life
+  double full_assembly_inertia_kgm2 = 0.0828;   // torque-ratio: the full steering assembly (rig-facts.md)
+  double max_motor_torque_Nm = 10.78;           // kinematic-torque: clamp of the motor command (motor full scale)
   double max_steer_rate_radps = 300.0 * 3.14159265358979323846 / 180.0;  // firmware clamp (rig-facts.md)
   double max_steer_accel_radps2 = 2000.0;      // limit of the command's change per cycle
   int prime_steps = 3000;                      // covariance priming at reset, 3 s at 1 kHz (rig-facts.md)
@@ -31,6 +38,7 @@ struct StepInput {
   double speed_mps = 0.0;          // v^+ to use this cycle (v_pi, or a fixed speed)
   double roll_torque_Nm = 0.0;     // T_phi (perturbation; 0 in the paper)
   double steer_torque_offset_Nm = 0.0;  // added to T_delta (steer-torque perturbation)
+  double motor_torque_Nm = 0.0;    // the drive's torque actual (torque-ratio law)
 };
 
 struct StepOutput {
@@ -39,6 +47,7 @@ struct StepOutput {
   double speed_mps;                // v^+
   double steer_rate_command_radps;  // clamped delta'^+
   bool command_limited;            // the clamp was active
+  double motor_torque_command_Nm;  // kinematic-torque: the motor's torque command (clamped); else 0
   RearContact rear_contact;        // x_p, y_p
 };
 
@@ -62,6 +71,10 @@ class SimulatorStep {
 
  private:
   void ensure_discretized(double v);
+  [[nodiscard]] double model_speed(double v_in) const;
+  [[nodiscard]] double rider_torque(const StepInput& in, const Vector5& x_prior) const;
+  const StepOutput& step_kinematic(const StepInput& in, double v);
+  void finish_command(double wanted);
 
   StateSpace ss_;
   SimulatorConfig cfg_;

@@ -3,8 +3,8 @@
 //   T_delta = I_delta_u * delta''^-  -  T_S,   delta''^- = [0 0 0 0 1] (A(v^-) x^- + B u^-)
 // where the upper assembly (handlebar, stem, shaft above the torque sensor) obeys T_delta + T_S = I_delta_u delta''
 // (eq. 2). Eq. 4 of the paper writes A(v^-) x^-; the B u term is zero there because T_phi = 0 and the paper's
-// formulation does not feed T_delta back; we follow the paper and use A(v^-) x^- only.
-#include "bikesim/core/types.hpp"
+// formulation does not feed T_delta back; we follow the paper and use A(v^-) x^- only. The other laws: haptic_law.hpp.
+#include "bikesim/core/haptic_law.hpp"
 
 namespace bikesim::core {
 
@@ -12,8 +12,7 @@ namespace bikesim::core {
 [[nodiscard]] inline double virtual_steer_torque(const Eigen::Matrix<double, 1, 5>& A_steer_row,
                                                  const Vector5& x_prior, double upper_assembly_inertia_kgm2,
                                                  double sensor_torque_Nm) {
-  const double steer_acceleration = A_steer_row.dot(x_prior);  // eq. 4
-  return upper_assembly_inertia_kgm2 * steer_acceleration - sensor_torque_Nm;  // eq. 3
+  return eq3_steer_torque(A_steer_row, x_prior, upper_assembly_inertia_kgm2, sensor_torque_Nm);
 }
 
 }  // namespace bikesim::core
