@@ -17,12 +17,10 @@ function(bikesim_add_library name)
   add_library(${name} STATIC ${ARG_SOURCES})
   add_library(bikesim::${name} ALIAS ${name})
   target_include_directories(${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   bikesim_target_defaults(${name})
-  install(TARGETS ${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # The layers are internal static libraries: linked into the executables, never installed (no headers, no .a).
 endfunction()
 
 # bikesim_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a doctest executable registered case by case.

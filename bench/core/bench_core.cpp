@@ -7,15 +7,17 @@
 #include "bikesim/core/discretization.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/simulator_step.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
 
 namespace {
 
 Vector5 fig3_x0() {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
   Vector5 x;
-  x << 0.0, 22.72 * kDeg, 13.15 * kDeg, 29.94 * kDeg, 42.86 * kDeg;
+  x << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
   return x;
 }
 

@@ -6,12 +6,13 @@
 #include <sstream>
 
 #include "bikesim/config/rig_sections.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 namespace bikesim::config {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void read_simulator(TableReader t, core::SimulatorConfig& s, const LoopConfig& loop) {
   s.dt_s = 1.0 / loop.rate_hz;
@@ -51,9 +52,9 @@ SafetyConfig read_safety(TableReader t) {
 }
 
 void read_limits_into_simulator(TableReader& t, core::SimulatorConfig& s) {
-  s.max_steer_rate_radps = t.number("steer_rate_max_degps", 300.0, 1.0, 2000.0) * kDeg;
+  s.max_steer_rate_radps = t.number("steer_rate_max_degps", 300.0, 1.0, 2000.0) * kRadPerDeg;
   s.max_steer_accel_radps2 =
-      t.number("steer_accel_max_degps2", core::SimulatorConfig{}.max_steer_accel_radps2 / kDeg, 10.0, 1e7) * kDeg;
+      t.number("steer_accel_max_degps2", core::SimulatorConfig{}.max_steer_accel_radps2 / kRadPerDeg, 10.0, 1e7) * kRadPerDeg;
 }
 
 RunConfig read_run(TableReader t, const SafetyConfig& safety) {

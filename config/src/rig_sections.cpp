@@ -5,12 +5,13 @@
 #include "bikesim/config/config.hpp"
 #include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/sim/config_validation.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 namespace bikesim::config {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 void read_steering(TableReader t, sim::SteeringAssemblyConfig& s) {
   using C = sim::SteeringAssemblyConfig::Coupling;
@@ -20,7 +21,7 @@ void read_steering(TableReader t, sim::SteeringAssemblyConfig& s) {
   s.sensor_stiffness_Nm_per_rad = t.number("sensor_stiffness_Nm_per_rad", s.sensor_stiffness_Nm_per_rad, 10.0, 1e6);
   s.sensor_damping_Nms_per_rad = t.number("sensor_damping_Nms_per_rad", s.sensor_damping_Nms_per_rad, 0.0, 1e3);
   s.bearing_friction_Nms_per_rad = t.number("bearing_friction_Nms_per_rad", s.bearing_friction_Nms_per_rad, 0.0, 10.0);
-  s.end_stop_angle_rad = t.number("end_stop_angle_deg", s.end_stop_angle_rad / kDeg, 1.0, 180.0) * kDeg;
+  s.end_stop_angle_rad = t.number("end_stop_angle_deg", s.end_stop_angle_rad / kRadPerDeg, 1.0, 180.0) * kRadPerDeg;
   s.end_stop_stiffness_Nm_per_rad =
       t.number("end_stop_stiffness_Nm_per_rad", s.end_stop_stiffness_Nm_per_rad, 0.0, 1e5);
   s.end_stop_damping_Nms_per_rad = t.number("end_stop_damping_Nms_per_rad", s.end_stop_damping_Nms_per_rad, 0.0, 1e3);
@@ -121,7 +122,7 @@ void read_can(TableReader t, can::CanRigConfig& c) {
   c.rated_torque_Nm = t.number("rated_torque_Nm", c.rated_torque_Nm, 1e-3, 1000.0);
   c.torque_actual_units_per_rated = t.number("torque_actual_units_per_rated", c.torque_actual_units_per_rated, 1e-3, 1e9);
   c.steer_angle_zero_counts = int_key(t, "steer_angle_zero_counts", c.steer_angle_zero_counts, INT32_MIN, INT32_MAX);
-  c.max_steer_rate_radps = t.number("max_steer_rate_degps", c.max_steer_rate_radps / kDeg, 1.0, 2000.0) * kDeg;
+  c.max_steer_rate_radps = t.number("max_steer_rate_degps", c.max_steer_rate_radps / kRadPerDeg, 1.0, 2000.0) * kRadPerDeg;
   c.configure_sensor_pdo = t.boolean("configure_sensor_pdo", c.configure_sensor_pdo);
   c.sensor_torque_index = int_key(t, "sensor_torque_index", c.sensor_torque_index, 0x1000, 0xFFFF);
   c.sensor_torque_sub = int_key(t, "sensor_torque_sub", c.sensor_torque_sub, 0, 255);
@@ -173,8 +174,8 @@ void read_rig_sections(TableReader& rig, Config& c) {
     r.finish();
   }
   // The rig's initial handlebar state follows the model's x0 (the paper's Fig. 3a starts the bars at delta0).
-  v.steering.initial_steer_rad = c.run.initial_state_deg[1] * kDeg;
-  v.steering.initial_steer_rate_radps = c.run.initial_state_deg[3] * kDeg;
+  v.steering.initial_steer_rad = c.run.initial_state_deg[1] * kRadPerDeg;
+  v.steering.initial_steer_rate_radps = c.run.initial_state_deg[3] * kRadPerDeg;
   if (auto problem = sim::validate(v)) vr.fail("", "this section", *problem);
   vr.finish();
 

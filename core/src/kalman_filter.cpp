@@ -2,13 +2,13 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::core {
 
 Matrix5 process_noise(double q, double dt) {
   // Q = q (0.1 deg)^2 Q0(dt): white-noise acceleration on roll and steer, white-noise rate on yaw (rig-facts.md).
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  const double scale = q * (0.1 * kDeg) * (0.1 * kDeg);
+  const double scale = q * (0.1 * kRadPerDeg) * (0.1 * kRadPerDeg);
   const double dt2 = dt * dt / 2.0, dt3 = dt * dt * dt / 3.0;
   Matrix5 Q0;
   Q0 << dt, 0, 0, 0, 0,   //
@@ -21,8 +21,7 @@ Matrix5 process_noise(double q, double dt) {
 
 Matrix2 measurement_noise(double r) {
   // R = r diag(0.1, 0.008) pi/180, as written in the firmware (not squared; rig-facts.md).
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  return (r * kDeg * Vector2(0.1, 0.008)).asDiagonal();
+  return (r * kRadPerDeg * Vector2(0.1, 0.008)).asDiagonal();
 }
 
 KalmanFilter::KalmanFilter(const Matrix5& Q, const Matrix2& R, const Vector5& x0, const Matrix5& P0)

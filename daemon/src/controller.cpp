@@ -1,11 +1,13 @@
 #include "bikesim/daemon/controller.hpp"
 
 #include <cmath>
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 namespace bikesim::daemon {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr std::uint32_t kStaleBits = hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale;
 }  // namespace
 
@@ -17,8 +19,8 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
       speed_mps_(cfg.run.speed_mps),
       speed_measured_(cfg.run.speed_source == "measured"),
       pitch_rad_(cfg.parameters.lambda) {
-  x0_ << 0.0, cfg.run.initial_state_deg[0] * kDeg, cfg.run.initial_state_deg[1] * kDeg,
-      cfg.run.initial_state_deg[2] * kDeg, cfg.run.initial_state_deg[3] * kDeg;
+  x0_ << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
+      cfg.run.initial_state_deg[2] * kRadPerDeg, cfg.run.initial_state_deg[3] * kRadPerDeg;
   // Priming the covariance (3 s of the Riccati recursion) happens here, before the loop, never in it.
   step_.reset(x0_, speed_mps_);
   state_ = core::RunState::kConfiguring;
@@ -52,7 +54,7 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
   if (rig_.status() == hal::RigStatus::kFault) return core::FaultCode::kRigFault;
   if (!std::isfinite(m.steer_angle_rad) || !std::isfinite(m.steer_torque_Nm) || !std::isfinite(m.speed_mps))
     return core::FaultCode::kNonFiniteState;
-  if (std::abs(m.steer_angle_rad) > cfg_.safety.steer_angle_max_deg * kDeg) return core::FaultCode::kSteerEndStop;
+  if (std::abs(m.steer_angle_rad) > cfg_.safety.steer_angle_max_deg * kRadPerDeg) return core::FaultCode::kSteerEndStop;
   return core::FaultCode::kNone;
 }
 
@@ -79,7 +81,7 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     if (!out.x.allFinite()) {
       enter_fault(core::FaultCode::kNonFiniteState);
       step_.reset_state(x0_, speed_mps_);  // never carry NaN into the next cycle
-    } else if (std::abs(out.x(core::kRoll)) > cfg_.safety.fall_roll_deg * kDeg) {
+    } else if (std::abs(out.x(core::kRoll)) > cfg_.safety.fall_roll_deg * kRadPerDeg) {
       state_ = core::RunState::kFallen;  // handlebars held still until `reset`
     } else {
       command = out.steer_rate_command_radps;

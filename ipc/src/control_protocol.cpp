@@ -7,14 +7,16 @@
 #include <numbers>
 
 #include "bikesim/core/run_state.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
+using bikesim::core::kDegPerRad;
 
 namespace bikesim::ipc {
 
 namespace {
 
 using nlohmann::json;
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 Error invalid(std::string message) { return Error{ErrorCode::kInvalidArgument, std::move(message)}; }
 
@@ -114,7 +116,7 @@ Result<ControlRequest> parse_control_request(std::string_view line, const Contro
         return invalid(fmt::format("\"x0_deg\"[{}] ({}) = {} is out of range [{}, {}]", i, kNames[i], e.dump(),
                                    -limit, limit));
       }
-      c.x0[i] = v * kDegToRad;
+      c.x0[i] = v * kRadPerDeg;
     }
     c.has_x0 = true;
     return out;
@@ -151,7 +153,7 @@ nlohmann::json command_to_json(const ControlCommand& c) {
   switch (c.kind) {
     case CommandKind::kSetSpeed: j["speed_mps"] = c.speed_mps; break;
     case CommandKind::kReset:
-      if (c.has_x0) j["x0_deg"] = {c.x0[0] / kDegToRad, c.x0[1] / kDegToRad, c.x0[2] / kDegToRad, c.x0[3] / kDegToRad};
+      if (c.has_x0) j["x0_deg"] = {c.x0[0] / kRadPerDeg, c.x0[1] / kRadPerDeg, c.x0[2] / kRadPerDeg, c.x0[3] / kRadPerDeg};
       break;
     case CommandKind::kPerturb:
       j["kind"] = c.perturb_axis == PerturbAxis::kRoll ? "roll" : "steer";
@@ -182,7 +184,6 @@ double latency_percentile_us(const core::LoopCounters& counters, double q) {
 }
 
 nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters& counters, const StatusContext& ctx) {
-  constexpr double kRadToDeg = 180.0 / std::numbers::pi;
   json j;
   const auto state = static_cast<core::RunState>(r.state);
   j["state"] = ctx.has_sample ? std::string(core::to_string(state)) : std::string("NO DATA");
@@ -190,11 +191,11 @@ nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters&
   j["cycle"] = r.cycle;
   j["t_s"] = r.t_s;
   j["speed_mps"] = r.v_mps;
-  j["roll_deg"] = r.phi_rad * kRadToDeg;
-  j["steer_deg"] = r.delta_rad * kRadToDeg;
-  j["roll_rate_degps"] = r.phidot_radps * kRadToDeg;
-  j["steer_rate_degps"] = r.deltadot_radps * kRadToDeg;
-  j["steer_measured_deg"] = r.delta_meas_rad * kRadToDeg;
+  j["roll_deg"] = r.phi_rad * kDegPerRad;
+  j["steer_deg"] = r.delta_rad * kDegPerRad;
+  j["roll_rate_degps"] = r.phidot_radps * kDegPerRad;
+  j["steer_rate_degps"] = r.deltadot_radps * kDegPerRad;
+  j["steer_measured_deg"] = r.delta_meas_rad * kDegPerRad;
   j["T_delta_Nm"] = r.T_delta_Nm;
   j["T_sensor_Nm"] = r.T_sensor_Nm;
   j["fault_code"] = r.fault_code;

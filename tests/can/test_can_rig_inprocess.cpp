@@ -14,6 +14,9 @@
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "test_canopen_support.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kPi;
 
 using namespace bikesim;
 using namespace bikesim::can;
@@ -146,9 +149,9 @@ TEST_CASE("a drive without CSV in 0x6502 is run in profile velocity") {
 
 TEST_CASE("velocity commands are scaled to counts/s and the measured motion comes back in SI units") {
   Bench b;
-  CHECK(b.rig->velocity_units_from_radps(2 * 3.141592653589793) == 152000);
+  CHECK(b.rig->velocity_units_from_radps(2 * kPi) == 152000);
   CHECK(b.rig->velocity_units_from_radps(-1.0) == -24192);  // -152000 / 2pi = -24191.55
-  CHECK(b.rig->radps_from_velocity_units(152000) == doctest::Approx(2 * 3.141592653589793));
+  CHECK(b.rig->radps_from_velocity_units(152000) == doctest::Approx(2 * kPi));
   CHECK(b.rig->torque_Nm_from_units(1000) == doctest::Approx(10.78));
   CHECK(b.rig->steer_torque_Nm_from_counts(2048) == doctest::Approx(43.0));
   CHECK(b.rig->velocity_units_from_radps(1e12) == 2147483647);

@@ -4,11 +4,12 @@
 
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/simulator_step.hpp"
+#include "bikesim/core/units.hpp"
 
 using namespace bikesim::core;
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = bikesim::core::kRadPerDeg;
 
 SimulatorStep make_step(HapticLaw law, double quantum_mps = 0.0) {
   SimulatorConfig cfg;

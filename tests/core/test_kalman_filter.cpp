@@ -6,6 +6,9 @@
 #include "bikesim/core/discretization.hpp"
 #include "bikesim/core/kalman_filter.hpp"
 #include "bikesim/core/state_space.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
 
@@ -27,7 +30,7 @@ Matrix5x2 steady_state_gain(const Matrix5& Ad, const Matrix5& Q, const Matrix2& 
 }  // namespace
 
 TEST_CASE("Q and R follow the firmware's formulas (rig-facts.md)") {
-  const double deg = 3.14159265358979323846 / 180.0;
+  const double deg = bikesim::core::kRadPerDeg;
   const Matrix5 Q = process_noise(10.0, 0.001);
   CHECK(Q(0, 0) == doctest::Approx(10.0 * 0.01 * deg * deg * 0.001).epsilon(1e-15));
   CHECK(Q(1, 3) == doctest::Approx(10.0 * 0.01 * deg * deg * 0.001 * 0.001 / 2.0).epsilon(1e-15));

@@ -4,11 +4,14 @@
 
 #include "bikesim/core/kinematics.hpp"
 #include "reference_data.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kPi;
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }
 
 TEST_CASE("Moore geometry of the benchmark bicycle matches dtk benchmark_to_moore") {
@@ -27,10 +30,10 @@ TEST_CASE("pitch at the two published points (benchmark.json -> pitch)") {
   CHECK(upright.converged);
   CHECK(std::abs(upright.pitch_rad - points[0]["pitch_rad"].get<double>()) < 1e-12);
   // roll = 10 deg, steer = -5 deg (dtk pitch_from_roll_and_steer doctest).
-  const auto tilted = solver.solve(points[1]["roll_deg"].get<double>() * kDeg,
-                                   points[1]["steer_deg"].get<double>() * kDeg, 0.3);
+  const auto tilted = solver.solve(points[1]["roll_deg"].get<double>() * kRadPerDeg,
+                                   points[1]["steer_deg"].get<double>() * kRadPerDeg, 0.3);
   CHECK(tilted.converged);
-  CHECK(std::abs(tilted.pitch_rad / kDeg - points[1]["pitch_deg"].get<double>()) < 1e-10);
+  CHECK(std::abs(tilted.pitch_rad / kRadPerDeg - points[1]["pitch_deg"].get<double>()) < 1e-10);
 }
 
 TEST_CASE("pitch symmetry, bounded iterations and convergence over |roll|, |steer| <= 45 deg") {
@@ -40,11 +43,11 @@ TEST_CASE("pitch symmetry, bounded iterations and convergence over |roll|, |stee
   for (double roll = -45.0; roll <= 45.0; roll += 5.0) {
     for (double steer = -45.0; steer <= 45.0; steer += 5.0) {
       INFO("roll ", roll, " steer ", steer);
-      const auto r = solver.solve(roll * kDeg, steer * kDeg, p.lambda);
+      const auto r = solver.solve(roll * kRadPerDeg, steer * kRadPerDeg, p.lambda);
       REQUIRE(r.converged);
       CHECK(r.iterations <= 8);
-      CHECK(std::abs(solver.constraint(r.pitch_rad, roll * kDeg, steer * kDeg)) < 1e-12);
-      const auto mirrored = solver.solve(-roll * kDeg, -steer * kDeg, p.lambda);
+      CHECK(std::abs(solver.constraint(r.pitch_rad, roll * kRadPerDeg, steer * kRadPerDeg)) < 1e-12);
+      const auto mirrored = solver.solve(-roll * kRadPerDeg, -steer * kRadPerDeg, p.lambda);
       CHECK(std::abs(mirrored.pitch_rad - r.pitch_rad) < 1e-12);
       worst_iterations = std::max(worst_iterations, r.iterations);
     }
@@ -57,7 +60,7 @@ TEST_CASE("warm start: a pose-rate step from the previous pitch converges in at 
   double pitch = 0.3141592653589793;
   for (int k = 0; k < 120; ++k) {  // 1 s at 120 Hz of a 0.5 Hz weave with 20 deg roll and 10 deg steer
     const double t = k / 120.0;
-    const double roll = 20.0 * kDeg * std::sin(3.14159 * t), steer = 10.0 * kDeg * std::cos(3.14159 * t);
+    const double roll = 20.0 * kRadPerDeg * std::sin(kPi * t), steer = 10.0 * kRadPerDeg * std::cos(kPi * t);
     const auto r = solver.solve(roll, steer, pitch);
     CHECK(r.converged);
     pitch = r.pitch_rad;
@@ -71,7 +74,7 @@ TEST_CASE("rear contact: straight line at zero yaw, quarter circle at constant y
   CHECK(p.y_m == 0.0);
   // Yaw rate omega = v / radius; after a quarter turn the rear contact is at (R, R) (Euler error O(dt)).
   const double v = 5.0, radius = 10.0, dt = 1e-5;
-  const int steps = static_cast<int>(std::round((3.14159265358979323846 / 2.0) * radius / v / dt));
+  const int steps = static_cast<int>(std::round((kPi / 2.0) * radius / v / dt));
   RearContact q;
   for (int k = 0; k < steps; ++k) q = integrate_rear_contact(q, v, v / radius * k * dt, dt);
   CHECK(q.x_m == doctest::Approx(radius).epsilon(1e-4));

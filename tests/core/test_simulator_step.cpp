@@ -7,17 +7,18 @@
 #include "allocation_counter.hpp"
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 // The paper's Fig. 3 initial state (seed, Fig. 3 caption), yaw 0.
 Vector5 fig3_x0() {
   Vector5 x;
-  x << 0.0, 22.72 * kDeg, 13.15 * kDeg, 29.94 * kDeg, 42.86 * kDeg;
+  x << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
   return x;
 }
 
@@ -61,8 +62,8 @@ TEST_CASE("with an ideal rig and no rider the simulator reproduces the Whipple m
     sum_sq_roll += std::pow(out.x(kRoll) - whipple.x()(kRoll), 2);
     sum_sq_steer += std::pow(out.x(kSteer) - whipple.x()(kSteer), 2);
   }
-  const double rms_roll_deg = std::sqrt(sum_sq_roll / n) / kDeg;
-  const double rms_steer_deg = std::sqrt(sum_sq_steer / n) / kDeg;
+  const double rms_roll_deg = std::sqrt(sum_sq_roll / n) / kRadPerDeg;
+  const double rms_steer_deg = std::sqrt(sum_sq_steer / n) / kRadPerDeg;
   MESSAGE("ideal rig vs Whipple: RMS roll ", rms_roll_deg, " deg, steer ", rms_steer_deg, " deg");
   // The remaining difference is the one-cycle lag of eq. 3 (A(v^-) x^-) and the measurement update: well below
   // the 1 deg resolution of the paper's Fig. 3.
@@ -70,7 +71,7 @@ TEST_CASE("with an ideal rig and no rider the simulator reproduces the Whipple m
   CHECK(rms_steer_deg < 0.5);
   // Both decay (5 m/s is inside the self-stable range; the slow capsize mode dominates after the weave has died out).
   CHECK(std::abs(whipple.x()(kRoll)) < 0.5 * fig3_x0()(kRoll));
-  CHECK(std::abs(step.last().x(kRoll) - whipple.x()(kRoll)) < 1.0 * kDeg);
+  CHECK(std::abs(step.last().x(kRoll) - whipple.x()(kRoll)) < 1.0 * kRadPerDeg);
 }
 
 TEST_CASE("the steer-rate command respects the rate and acceleration limits") {

@@ -12,13 +12,14 @@
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim;
 using core::RunState;
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Bench {
   config::Config cfg;
@@ -61,7 +62,7 @@ const char* kFig3 =
 TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whipple model") {
   Bench b(kFig3);
   core::Vector5 x0;
-  x0 << 0.0, 22.72 * kDeg, 13.15 * kDeg, 29.94 * kDeg, 42.86 * kDeg;
+  x0 << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
   core::WhippleIntegrator whipple(b.cfg.parameters, 5.0, 0.001, x0);
   double sum_phi = 0.0, sum_delta = 0.0;
   const int n = 3000;
@@ -71,7 +72,7 @@ TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whi
     sum_phi += std::pow(r.phi_rad - whipple.x()(core::kRoll), 2);
     sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
   }
-  const double rms_phi = std::sqrt(sum_phi / n) / kDeg, rms_delta = std::sqrt(sum_delta / n) / kDeg;
+  const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg, rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
   MESSAGE("virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
   // Bound: 1.5 deg RMS on both, i.e. ~7 % of the initial roll of 22.7 deg. The ideal-rig test of core (perfect
   // tracking, no sensor) already leaves 0.3 deg from the one-cycle lag of eq. 3-4; the rig adds the drive's velocity
@@ -98,22 +99,22 @@ TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN,
     const auto& r = b.cycle();
     CHECK(r.deltadot_cmd_radps == 0.0);
   }
-  CHECK(std::abs(b.controller->record().delta_meas_rad - held) < 0.2 * kDeg);
+  CHECK(std::abs(b.controller->record().delta_meas_rad - held) < 0.2 * kRadPerDeg);
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
   // reset brings it back to RUNNING from x0.
   b.command(ipc::CommandKind::kReset, 1);
   CHECK(b.controller->state() == RunState::kRunning);
   CHECK(b.cycle().command_ack == 1);
-  CHECK(std::abs(b.controller->record().phi_rad - 2.0 * kDeg) < 0.1 * kDeg);
+  CHECK(std::abs(b.controller->record().phi_rad - 2.0 * kRadPerDeg) < 0.1 * kRadPerDeg);
 }
 
 TEST_CASE("the balance rider keeps the bicycle upright at 3 m/s for 60 s") {
   Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n[rig.virtual.rider]\nkind = \"balance\"\n");
   double max_roll = 0.0;
   for (int i = 0; i < 60000; ++i) max_roll = std::max(max_roll, std::abs(b.cycle().phi_rad));
-  MESSAGE("balance rider: max |phi| ", max_roll / kDeg, " deg");
+  MESSAGE("balance rider: max |phi| ", max_roll / kRadPerDeg, " deg");
   CHECK(b.controller->state() == RunState::kRunning);
-  CHECK(max_roll < 10.0 * kDeg);
+  CHECK(max_roll < 10.0 * kRadPerDeg);
 }
 
 TEST_CASE("faults: stale sensor data, drive fault and end-stop each end in FAULT with the drive disabled") {

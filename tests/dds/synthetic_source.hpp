@@ -11,6 +11,7 @@
 #include "bikesim/core/cycle_record.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/run_state.hpp"
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::dds::testing {
 
@@ -33,7 +34,7 @@ inline core::CycleRecord synthetic_record(std::uint64_t cycle) {
   r.x_m = 4.5 * t;
   r.y_m = 0.25 * std::sin(0.2 * t);
   r.pitch_rad = std::numeric_limits<double>::quiet_NaN();
-  r.rear_wheel_angle_rad = std::fmod(4.5 * t / 0.3, 2.0 * M_PI);
+  r.rear_wheel_angle_rad = std::fmod(4.5 * t / 0.3, 2.0 * core::kPi);
   r.state = static_cast<std::uint64_t>(core::RunState::kRunning);
   r.fault_code = 0;
   r.overruns = cycle / 100'000;

@@ -14,6 +14,9 @@
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "ring_test_support.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kPi;
 
 using namespace bikesim;
 using namespace bikesim::ipc;
@@ -71,8 +74,8 @@ TEST_CASE("parse: every command in its valid form") {
   auto reset_x0 = parse(R"({"cmd":"reset","x0_deg":[22.72,13.15,29.94,42.86]})");
   REQUIRE(reset_x0.ok());
   CHECK(reset_x0->command.has_x0);
-  CHECK(reset_x0->command.x0[0] == doctest::Approx(22.72 * M_PI / 180.0));
-  CHECK(reset_x0->command.x0[3] == doctest::Approx(42.86 * M_PI / 180.0));
+  CHECK(reset_x0->command.x0[0] == doctest::Approx(22.72 * kPi / 180.0));
+  CHECK(reset_x0->command.x0[3] == doctest::Approx(42.86 * kPi / 180.0));
   auto p = parse(R"({"cmd":"perturb","kind":"steer","amplitude_Nm":-2,"duration_s":0.5})");
   REQUIRE(p.ok());
   CHECK(p->command.kind == CommandKind::kPerturb);
@@ -144,7 +147,7 @@ TEST_CASE("status_json names state, speed, angles in degrees and loop statistics
   core::CycleRecord r;
   r.state = 3;
   r.v_mps = 5.0;
-  r.phi_rad = M_PI / 180.0;
+  r.phi_rad = kPi / 180.0;
   r.cycle = 1234;
   core::LoopCounters c;
   c.cycles = 1235;

@@ -9,18 +9,20 @@
 #include "bikesim/core/whipple_integrator.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "closed_loop.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim;
 using namespace bikesim::sim;
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 // The paper's x0 at full precision (tests/reference/README.md): roll 22.72302 deg, steer 13.15809 deg,
 // roll rate 29.94748 deg/s, steer rate 42.86906 deg/s.
 core::Vector5 paper_x0() {
   core::Vector5 x;
-  x << 0.0, 22.72302 * kDeg, 13.15809 * kDeg, 29.94748 * kDeg, 42.86906 * kDeg;
+  x << 0.0, 22.72302 * kRadPerDeg, 13.15809 * kRadPerDeg, 29.94748 * kRadPerDeg, 42.86906 * kRadPerDeg;
   return x;
 }
 
@@ -58,7 +60,7 @@ Rms rms_vs_whipple(const Run& r, double v) {
     s_delta += std::pow(s.x[core::kSteer] - w.x()[core::kSteer], 2);
   }
   const double n = static_cast<double>(r.result.trace.size());
-  return {std::sqrt(s_phi / n) / kDeg, std::sqrt(s_delta / n) / kDeg};
+  return {std::sqrt(s_phi / n) / kRadPerDeg, std::sqrt(s_delta / n) / kRadPerDeg};
 }
 }  // namespace
 
@@ -112,10 +114,10 @@ TEST_CASE("hands-off at 5 m/s with the speed measured by the rear-wheel encoder 
 
 TEST_CASE("hands-off at 3 m/s (below the weave speed 4.29 m/s) diverges: |phi| > 30 deg within 3 s") {
   core::Vector5 x0 = core::Vector5::Zero();
-  x0[core::kRoll] = 5.0 * kDeg;
-  const Run r = run(VirtualRigConfig{}, nullptr, x0, 3.0, 3.0, 30.0 * kDeg);
+  x0[core::kRoll] = 5.0 * kRadPerDeg;
+  const Run r = run(VirtualRigConfig{}, nullptr, x0, 3.0, 3.0, 30.0 * kRadPerDeg);
   MESSAGE("fell past 30 deg after " << r.result.cycles_run << " ms");
-  CHECK(r.result.max_abs_roll_rad > 30.0 * kDeg);
+  CHECK(r.result.max_abs_roll_rad > 30.0 * kRadPerDeg);
   CHECK(r.result.cycles_run < 3000);
 }
 
@@ -123,18 +125,18 @@ TEST_CASE("balance rider at 3 m/s keeps the bicycle upright for 60 s (|phi| < 10
   VirtualRigConfig cfg;
   cfg.rider.kind = RiderConfig::Kind::kBalance;
   core::Vector5 x0 = core::Vector5::Zero();
-  x0[core::kRoll] = 5.0 * kDeg;  // a 5 deg lean to recover from
+  x0[core::kRoll] = 5.0 * kRadPerDeg;  // a 5 deg lean to recover from
   const Run r = run(cfg, std::make_unique<BalanceRider>(cfg.rider), x0, 3.0, 60.0);
   REQUIRE(r.result.cycles_run == 60000);
-  MESSAGE("max |phi| " << r.result.max_abs_roll_rad / kDeg << " deg");
-  CHECK(r.result.max_abs_roll_rad < 10.0 * kDeg);
+  MESSAGE("max |phi| " << r.result.max_abs_roll_rad / kRadPerDeg << " deg");
+  CHECK(r.result.max_abs_roll_rad < 10.0 * kRadPerDeg);
   // And it is the rider who does it: the last 10 s are quiet, with the rider's torque reaching the model.
   double late_max = 0.0, rider_max = 0.0;
   for (std::size_t k = 50000; k < r.result.trace.size(); ++k) {
     late_max = std::max(late_max, std::abs(r.result.trace[k].x[core::kRoll]));
   }
   for (const auto& s : r.result.trace) rider_max = std::max(rider_max, std::abs(s.rider_torque_Nm));
-  CHECK(late_max < 1.0 * kDeg);
+  CHECK(late_max < 1.0 * kRadPerDeg);
   CHECK(rider_max > 0.5);
 }
 
@@ -149,8 +151,8 @@ TEST_CASE("Fig. 3a: compared with the real rig's log, replaying its T_delta as a
     std::size_t n = 0;
     // trace[k] is x after cycle k, i.e. at t = (k + 1) ms = row k + 1 of the log.
     for (std::size_t k = 0; k + 1 < phi.script->t_s.size() && k < r.result.trace.size(); ++k, ++n) {
-      s_phi += std::pow(r.result.trace[k].x[core::kRoll] / kDeg - phi.script->torque_Nm[k + 1], 2);
-      s_delta += std::pow(r.result.trace[k].x[core::kSteer] / kDeg - delta.script->torque_Nm[k + 1], 2);
+      s_phi += std::pow(r.result.trace[k].x[core::kRoll] / kRadPerDeg - phi.script->torque_Nm[k + 1], 2);
+      s_delta += std::pow(r.result.trace[k].x[core::kSteer] / kRadPerDeg - delta.script->torque_Nm[k + 1], 2);
     }
     return Rms{std::sqrt(s_phi / static_cast<double>(n)), std::sqrt(s_delta / static_cast<double>(n))};
   };

@@ -8,6 +8,9 @@
 #include "child_process.hpp"
 #include "csv_table.hpp"
 #include "reference_data.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::test;
 using namespace std::chrono_literals;
@@ -16,7 +19,6 @@ namespace {
 
 const std::string kBikesim = std::string(BIKESIM_BINARY_DIR) + "/tools/bikesim/bikesim";
 const std::string kRef = BIKESIM_REFERENCE_DIR;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Run {
   int status;
@@ -37,7 +39,7 @@ Run run(std::vector<std::string> args) {
 double rms_vs_log_deg(const CsvTable& ours, const std::string& column, const CsvTable& log, const std::string& log_col) {
   const std::size_t n = std::min(ours.rows.size(), log.rows.size());
   double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += std::pow(ours.at(i, column) / kDeg - log.at(i, log_col), 2);
+  for (std::size_t i = 0; i < n; ++i) sum += std::pow(ours.at(i, column) / kRadPerDeg - log.at(i, log_col), 2);
   return std::sqrt(sum / static_cast<double>(n));
 }
 
@@ -71,11 +73,11 @@ TEST_CASE("bikesim simulate --rig none: the Whipple model alone from the Fig. 3 
   CHECK(t.header[0] == "t_s");
   CHECK(t.header[18] == "compute_us");
   REQUIRE(t.rows.size() == 3001);
-  CHECK(t.at(0, "phi_rad") == doctest::Approx(22.72 * kDeg));
+  CHECK(t.at(0, "phi_rad") == doctest::Approx(22.72 * kRadPerDeg));
   CHECK(t.at(3000, "t_s") == doctest::Approx(3.0));
   CHECK(std::abs(t.at(3000, "phi_rad")) < 0.5 * t.at(0, "phi_rad"));
   // Pitch is filled: near the upright value lambda = pi/10 (benchmark.json -> pitch), varying with roll and steer.
-  CHECK(std::abs(t.at(0, "pitch_rad") - 0.3141592653589793) < 2.0 * kDeg);
+  CHECK(std::abs(t.at(0, "pitch_rad") - 0.3141592653589793) < 2.0 * kRadPerDeg);
   CHECK(t.at(0, "pitch_rad") != 0.3141592653589793);
   CHECK(std::abs(t.at(3000, "pitch_rad") - 0.3141592653589793) < std::abs(t.at(0, "pitch_rad") - 0.3141592653589793));
   std::remove(out.c_str());

@@ -16,12 +16,13 @@
 #include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kRadPerDeg;
 
 namespace bikesim::tools {
 
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 config::Config base_config(const SimulateOptions& o) {
   config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
@@ -72,8 +73,8 @@ core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t
 std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc::CsvRecordWriter& csv) {
   const double dt = cfg.simulator.dt_s;
   core::Vector5 x0;
-  x0 << 0.0, cfg.run.initial_state_deg[0] * kDeg, cfg.run.initial_state_deg[1] * kDeg,
-      cfg.run.initial_state_deg[2] * kDeg, cfg.run.initial_state_deg[3] * kDeg;
+  x0 << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
+      cfg.run.initial_state_deg[2] * kRadPerDeg, cfg.run.initial_state_deg[3] * kRadPerDeg;
   core::WhippleIntegrator whipple(cfg.parameters, cfg.run.speed_mps, dt, x0);
   const core::PitchSolver pitch_solver(core::MooreGeometry::from_benchmark(cfg.parameters), 8, 1e-12);
   double pitch = cfg.parameters.lambda;
@@ -106,8 +107,8 @@ std::size_t simulate_virtual(config::Config& cfg, const SimulateOptions& o, std:
         fmt::format("--rider '{}': must be hands-off, torque-script FILE or balance", o.rider));
   }
   if (o.seed) cfg.virtual_rig.seed = *o.seed;
-  cfg.virtual_rig.steering.initial_steer_rad = cfg.run.initial_state_deg[1] * kDeg;
-  cfg.virtual_rig.steering.initial_steer_rate_radps = cfg.run.initial_state_deg[3] * kDeg;
+  cfg.virtual_rig.steering.initial_steer_rad = cfg.run.initial_state_deg[1] * kRadPerDeg;
+  cfg.virtual_rig.steering.initial_steer_rate_radps = cfg.run.initial_state_deg[3] * kRadPerDeg;
   cfg.virtual_rig.speed_profile.kind = sim::SpeedProfileConfig::Kind::kConstant;
   cfg.virtual_rig.speed_profile.constant_mps = cfg.run.speed_mps;
   if (auto problem = sim::validate(cfg.virtual_rig)) throw std::invalid_argument("virtual rig: " + *problem);

@@ -1,6 +1,9 @@
 #include "bikesim/sim/gaussian_noise.hpp"
 
 #include <cmath>
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kPi;
 
 namespace bikesim::sim {
 namespace {
@@ -44,7 +47,7 @@ double GaussianNoise::sample(double std_dev) {
   while (u1 <= 0.0) u1 = uniform();
   const double u2 = uniform();
   const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * 3.14159265358979323846 * u2;
+  const double a = 2.0 * kPi * u2;
   spare_ = r * std::sin(a);
   has_spare_ = true;
   return r * std::cos(a) * std_dev;

@@ -21,6 +21,9 @@
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/rig/can_config_file.hpp"
+#include "bikesim/core/units.hpp"
+
+using bikesim::core::kPi;
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -79,7 +82,7 @@ int main(int argc, char** argv) {
   if (closed_loop) {
     step.emplace(core::BicycleParameters::benchmark(), scfg);
     core::Vector5 x0 = core::Vector5::Zero();
-    x0[core::kRoll] = roll0_deg * M_PI / 180.0;
+    x0[core::kRoll] = roll0_deg * kPi / 180.0;
     step->reset(x0, speed);
   }
   can::MonotonicClock clock;
@@ -124,7 +127,7 @@ int main(int argc, char** argv) {
     sleep_until(next);
     next += period;
     const hal::RigMeasurement m = rig.read();
-    double cmd = rate + sine_amp * std::sin(2 * M_PI * sine_hz * static_cast<double>(k) * scfg.dt_s);
+    double cmd = rate + sine_amp * std::sin(2 * kPi * sine_hz * static_cast<double>(k) * scfg.dt_s);
     double roll = 0.0;
     if (closed_loop) {
       core::StepInput in;

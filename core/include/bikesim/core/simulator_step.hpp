@@ -12,6 +12,7 @@
 #include "bikesim/core/kalman_filter.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/state_space.hpp"
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::core {
 
@@ -27,7 +28,7 @@ struct SimulatorConfig {
   HapticLaw haptic_law = HapticLaw::kEq3;       // haptic_law.hpp; fixed for the object's life
   double full_assembly_inertia_kgm2 = 0.0828;   // torque-ratio: the full steering assembly (rig-facts.md)
   double max_motor_torque_Nm = 10.78;           // kinematic-torque: clamp of the motor command (motor full scale)
-  double max_steer_rate_radps = 300.0 * 3.14159265358979323846 / 180.0;  // firmware clamp (rig-facts.md)
+  double max_steer_rate_radps = 300.0 * kRadPerDeg;  // firmware clamp (rig-facts.md)
   double max_steer_accel_radps2 = 2000.0;      // limit of the command's change per cycle
   int prime_steps = 3000;                      // covariance priming at reset, 3 s at 1 kHz (rig-facts.md)
 };

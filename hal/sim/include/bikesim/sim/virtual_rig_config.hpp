@@ -7,10 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::sim {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using core::kPi;
 
 // The steering shaft: motor side (rotor + lower shaft) and upper assembly (handlebar, stem, shaft above the sensor).
 struct SteeringAssemblyConfig {
