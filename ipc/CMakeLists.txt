@@ -10,6 +10,7 @@ bikesim_add_library(bikesim_ipc
     src/control_server.cpp
     src/control_client.cpp
     src/csv_record_writer.cpp
+    src/run_folder.cpp
   DEPS nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_DEPS spdlog::spdlog fmt::fmt)
 if(TARGET bikesim_core)

@@ -147,7 +147,15 @@ std::vector<double> TableReader::number_list(std::string_view key, std::size_t m
 TableReader TableReader::sub(std::string_view key) {
   const toml::node* node = lookup(key);
   if (node && !node->is_table()) fail(key, describe(*node), "must be a table");
-  return TableReader(node ? node->as_table() : nullptr, key_name(key), source_, effective_);
+  TableReader sub_reader(node ? node->as_table() : nullptr, key_name(key), source_, effective_);
+  sub_reader.doc_ = doc_;
+  return sub_reader;
+}
+
+const toml::array* TableReader::array(std::string_view key) {
+  const toml::node* node = lookup(key);
+  if (node && !node->is_array()) fail(key, describe(*node), "must be an array");
+  return node ? node->as_array() : nullptr;
 }
 
 void TableReader::finish() const {
@@ -155,8 +163,8 @@ void TableReader::finish() const {
   for (const auto& [k, v] : *table_) {
     if (!read_.contains(k.str())) {
       throw ConfigError(fmt::format("{}: unknown key '{}' (check the spelling; the keys of [{}] are documented in "
-                                    "docs/configuration.md)",
-                                    source_, key_name(k.str()), path_.empty() ? "the top level" : path_));
+                                    "{})",
+                                    source_, key_name(k.str()), path_.empty() ? "the top level" : path_, doc_));
     }
   }
 }

@@ -73,8 +73,9 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     in.steer_angle_rad = m.steer_angle_rad;
     in.speed_mps = speed_measured_ ? m.speed_mps : speed_mps_;
     if (perturb_cycles_left_ > 0) {
-      in.roll_torque_Nm = roll_torque_Nm_;
-      in.steer_torque_offset_Nm = steer_torque_Nm_;
+      const double f = core::pulse_factor(perturb_shape_, perturb_cycles_ - perturb_cycles_left_, perturb_cycles_);
+      in.roll_torque_Nm = roll_torque_Nm_ * f;
+      in.steer_torque_offset_Nm = steer_torque_Nm_ * f;
       --perturb_cycles_left_;
     }
     const core::StepOutput& out = step_.step(in);
@@ -103,7 +104,7 @@ void Controller::fill_record(const CycleTiming& t, const hal::RigMeasurement& m,
   if (pitch.converged) pitch_rad_ = pitch.pitch_rad;
 
   core::CycleRecord& r = record_;
-  r.t_s = static_cast<double>(t.cycle) * cfg_.simulator.dt_s;
+  r.t_s = core::cycle_time_s(t.cycle, cfg_.simulator.dt_s);
   r.cycle = t.cycle;
   r.v_mps = out.speed_mps;
   r.psi_rad = out.x(core::kYaw);
@@ -158,6 +159,8 @@ void Controller::apply(const ipc::ControlCommand& c) {
       roll_torque_Nm_ = c.perturb_axis == ipc::PerturbAxis::kRoll ? c.amplitude_Nm : 0.0;
       steer_torque_Nm_ = c.perturb_axis == ipc::PerturbAxis::kSteer ? c.amplitude_Nm : 0.0;
       perturb_cycles_left_ = static_cast<std::uint64_t>(std::llround(c.duration_s / cfg_.simulator.dt_s));
+      perturb_cycles_ = perturb_cycles_left_;
+      perturb_shape_ = c.perturb_shape;
       break;
     case CommandKind::kClearFault:
       if (state_ == RunState::kFault) {

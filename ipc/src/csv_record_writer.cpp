@@ -1,10 +1,12 @@
 #include "bikesim/ipc/csv_record_writer.hpp"
 
-#include <fmt/format.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
-#include <iterator>
 #include <utility>
 
 #include "posix_util.hpp"
@@ -13,19 +15,41 @@ namespace bikesim::ipc {
 
 namespace {
 
-template <class Out>
-void append_row(Out out, const core::CycleRecord& r) {
-  bool first = true;
-  // fmt's "{}" for double is the shortest representation that round-trips (no precision lost).
-#define BIKESIM_CSV_FIELD(type, name, column)        \
-  if (!first) *out++ = ',';                          \
-  first = false;                                     \
-  out = fmt::format_to(out, "{}", r.name);
-  BIKESIM_CYCLE_RECORD_FIELDS(BIKESIM_CSV_FIELD)
-#undef BIKESIM_CSV_FIELD
+constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+
+// std::to_chars without a precision gives the shortest form that round-trips (C++17 [charconv]).
+inline char* put(char* out, double v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
+inline char* put(char* out, std::uint64_t v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
+
+// O_EXCL first, so a file that appears meanwhile is never truncated; an existing non-regular file (a device, a FIFO)
+// is opened as it is.
+int open_output(const std::string& path, bool overwrite, int& err) {
+  int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd >= 0 || errno != EEXIST) {
+    err = errno;
+    return fd;
+  }
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && !overwrite) {
+    err = EEXIST;
+    return -1;
+  }
+  fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | (S_ISREG(st.st_mode) ? O_TRUNC : 0));
+  err = errno;
+  return fd;
 }
 
 }  // namespace
+
+char* CsvRecordWriter::format_row(char* out, const core::CycleRecord& r) noexcept {
+#define BIKESIM_CSV_FIELD(type, name, column) \
+  out = put(out, r.name);                     \
+  *out++ = ',';
+  BIKESIM_CYCLE_RECORD_FIELDS(BIKESIM_CSV_FIELD)
+#undef BIKESIM_CSV_FIELD
+  out[-1] = '\n';
+  return out;
+}
 
 std::string CsvRecordWriter::header() {
   std::string h;
@@ -38,9 +62,9 @@ std::string CsvRecordWriter::header() {
 }
 
 std::string CsvRecordWriter::row(const core::CycleRecord& record) {
-  std::string s;
-  append_row(std::back_inserter(s), record);
-  return s;
+  char buf[kMaxRowBytes];
+  const char* end = format_row(buf, record);
+  return std::string(static_cast<const char*>(buf), end - 1);
 }
 
 CsvRecordWriter::CsvRecordWriter(CsvRecordWriter&& other) noexcept { *this = std::move(other); }
@@ -48,11 +72,13 @@ CsvRecordWriter::CsvRecordWriter(CsvRecordWriter&& other) noexcept { *this = std
 CsvRecordWriter& CsvRecordWriter::operator=(CsvRecordWriter&& other) noexcept {
   if (this != &other) {
     (void)close();
-    file_ = std::exchange(other.file_, nullptr);
-    owns_file_ = other.owns_file_;
+    fd_ = std::exchange(other.fd_, -1);
+    owns_fd_ = other.owns_fd_;
     failed_ = other.failed_;
     error_ = other.error_;
     rows_ = other.rows_;
+    buffer_ = std::move(other.buffer_);
+    used_ = std::exchange(other.used_, 0);
     path_ = std::move(other.path_);
   }
   return *this;
@@ -60,63 +86,73 @@ CsvRecordWriter& CsvRecordWriter::operator=(CsvRecordWriter&& other) noexcept {
 
 CsvRecordWriter::~CsvRecordWriter() { (void)close(); }
 
-Result<void> CsvRecordWriter::open(const std::string& path) {
-  if (file_ != nullptr) return Error{ErrorCode::kInvalidArgument, "CSV writer already open on " + path_};
+Result<void> CsvRecordWriter::open(const std::string& path, CsvOpenOptions options) {
+  if (fd_ >= 0) return Error{ErrorCode::kInvalidArgument, "CSV writer already open on " + path_};
   path_ = path;
   failed_ = false;
   error_ = 0;
   rows_ = 0;
+  used_ = 0;
   if (path == "-") {
-    file_ = stdout;
-    owns_file_ = false;
+    fd_ = STDOUT_FILENO;
+    owns_fd_ = false;
   } else {
-    file_ = std::fopen(path.c_str(), "w");
-    if (file_ == nullptr) {
-      return Error{errno == EACCES ? ErrorCode::kPermission : ErrorCode::kIo,
-                   detail::errno_message("cannot create CSV file", path, errno)};
+    int err = 0;
+    fd_ = open_output(path, options.overwrite, err);
+    if (fd_ < 0) {
+      if (err == EEXIST) {
+        return Error{ErrorCode::kExists, path + " exists; recordings are never overwritten (use --force to replace it)"};
+      }
+      return Error{err == EACCES ? ErrorCode::kPermission : ErrorCode::kIo,
+                   detail::errno_message("cannot create CSV file", path, err)};
     }
-    owns_file_ = true;
-    std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
+    owns_fd_ = true;
   }
+  buffer_.resize(kBufferBytes);
   const std::string h = header() + "\n";
-  if (std::fwrite(h.data(), 1, h.size(), file_) != h.size()) {
-    failed_ = true;
-    error_ = errno;
-  }
+  std::memcpy(buffer_.data(), h.data(), h.size());
+  used_ = h.size();
   return {};
 }
 
-bool CsvRecordWriter::write(const core::CycleRecord& record) {
-  if (file_ == nullptr || failed_) return false;
-  fmt::memory_buffer buf;
-  append_row(std::back_inserter(buf), record);
-  buf.push_back('\n');
-  if (std::fwrite(buf.data(), 1, buf.size(), file_) != buf.size()) {
-    failed_ = true;
-    error_ = errno;
-    return false;
+bool CsvRecordWriter::drain() noexcept {
+  std::size_t done = 0;
+  while (done < used_) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, used_ - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      failed_ = true;
+      error_ = n < 0 ? errno : EIO;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
   }
+  used_ = 0;
+  return true;
+}
+
+bool CsvRecordWriter::write(const core::CycleRecord& record) {
+  if (fd_ < 0 || failed_) return false;
+  if (buffer_.size() - used_ < kMaxRowBytes && !drain()) return false;
+  used_ = static_cast<std::size_t>(format_row(buffer_.data() + used_, record) - buffer_.data());
   ++rows_;
   return true;
 }
 
 Result<void> CsvRecordWriter::flush() {
-  if (file_ == nullptr) return Error{ErrorCode::kInvalidArgument, "CSV writer is not open"};
-  if (!failed_ && std::fflush(file_) != 0) {
-    failed_ = true;
-    error_ = errno;
-  }
+  if (fd_ < 0) return Error{ErrorCode::kInvalidArgument, "CSV writer is not open"};
+  if (!failed_) (void)drain();
   if (failed_) return Error{ErrorCode::kIo, detail::errno_message("cannot write CSV file", path_, error_)};
   return {};
 }
 
 Result<void> CsvRecordWriter::close() {
-  if (file_ == nullptr) return {};
+  if (fd_ < 0) return {};
   Result<void> result = flush();
-  if (owns_file_ && std::fclose(file_) != 0 && result.ok()) {
+  if (owns_fd_ && ::close(fd_) != 0 && result.ok()) {
     result = Error{ErrorCode::kIo, detail::errno_message("cannot close CSV file", path_, errno)};
   }
-  file_ = nullptr;
+  fd_ = -1;
   return result;
 }
 

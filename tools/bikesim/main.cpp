@@ -2,11 +2,44 @@
 // against the virtual rig with the daemon's own loop code) and writes a recording CSV.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 #include "bikesim/config/config_error.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
+#include "trial_simulate.hpp"
+
+namespace {
+
+// bikesim simulate --protocol: the virtual rig only; speeds come from the protocol.
+int run_protocol(const bikesim::tools::SimulateOptions& sim, const std::vector<std::string>& rider,
+                 const std::string& protocol_path, const std::string& subject,
+                 std::optional<std::uint64_t> protocol_seed, std::optional<unsigned long long> seed, bool rig_given,
+                 bool speed_or_dt_given) {
+  if (rig_given && sim.rig != "virtual")
+    throw std::invalid_argument("--protocol runs on the virtual rig: --rig must be virtual (or left out)");
+  if (speed_or_dt_given)
+    throw std::invalid_argument("--protocol: the protocol sets the speeds and the loop period comes from --config; "
+                                "--speed and --dt are not allowed with it");
+  bikesim::tools::TrialSimOptions t;
+  t.protocol_path = protocol_path;
+  t.config_path = sim.config_path;
+  t.out_dir = sim.out_path;
+  t.subject = subject;
+  t.rider.rider = rider.at(0);
+  if (rider.size() > 1) t.rider.torque_script = rider[1];
+  t.rider.torque_column = sim.torque_column;
+  t.rider.seed = seed;
+  t.protocol_seed = protocol_seed;
+  t.x0_deg = sim.x0_deg;
+  t.force = sim.force;
+  t.quiet = sim.quiet;
+  (void)bikesim::tools::run_trial_offline(t);
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"bikesim: the Whipple bicycle model of bikesim, offline.\n"
@@ -34,7 +67,7 @@ int main(int argc, char** argv) {
       "simulate from an initial state and write one CSV row per step (columns: docs/design.md §10).\n"
       "Example (the paper's Fig. 3b): bikesim simulate --rig none --speed 5 --x0-deg 22.72,13.15,29.94,42.86 "
       "--duration 3 --out fig3b.csv");
-  sim_cmd->add_option("--rig", sim.rig, "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")
+  auto* rig_opt = sim_cmd->add_option("--rig", sim.rig, "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")
       ->capture_default_str();
   sim_cmd->add_option("--rider", rider, "virtual rig only: hands-off | torque-script FILE | balance")
       ->expected(1, 2);
@@ -47,8 +80,17 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--duration", sim.duration_s, "simulated time in s")->capture_default_str();
   auto* dt_opt = sim_cmd->add_option("--dt", dt, "step in s (default: the loop period, 0.001)");
   auto* seed_opt = sim_cmd->add_option("--seed", seed, "virtual rig noise seed");
-  sim_cmd->add_option("--out", sim.out_path, "output CSV file ('-' = stdout)")->required();
+  sim_cmd->add_option("--out", sim.out_path, "output CSV file ('-' = stdout); with --protocol a run folder")->required();
   sim_cmd->add_flag("--quiet", sim.quiet, "no summary line on stderr");
+  sim_cmd->add_flag("--force", sim.force, "replace an existing --out file or run folder");
+  std::string protocol_path, subject = "virtual";
+  std::uint64_t protocol_seed = 0;
+  auto* protocol_opt = sim_cmd->add_option(
+      "--protocol", protocol_path,
+      "run a trial protocol (docs/protocols.md) on the virtual rig; --out is then a run folder (docs/run-folder.md)");
+  sim_cmd->add_option("--subject", subject, "--protocol: subject id for run.json")->capture_default_str();
+  auto* pseed_opt =
+      sim_cmd->add_option("--protocol-seed", protocol_seed, "--protocol: seed of the random pulses (default [protocol].seed)");
 
   try {
     app.parse(argc, argv);
@@ -58,6 +100,10 @@ int main(int argc, char** argv) {
   try {
     if (*model_cmd) return bikesim::tools::run_model(model);
     if (*x0_opt) sim.x0_deg = bikesim::tools::parse_x0_deg(x0_text);
+    if (*protocol_opt) {
+      return run_protocol(sim, rider, protocol_path, subject, *pseed_opt ? std::optional(protocol_seed) : std::nullopt,
+                          *seed_opt ? std::optional(seed) : std::nullopt, bool(*rig_opt), bool(*speed_opt) || bool(*dt_opt));
+    }
     if (*speed_opt) sim.speed_mps = speed;
     sim.rider = rider.at(0);
     if (rider.size() > 1) sim.torque_script = rider[1];

@@ -1,5 +1,7 @@
 #include "simulate_command.hpp"
 
+#include "virtual_setup.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -21,8 +23,6 @@
 using bikesim::core::kRadPerDeg;
 
 namespace bikesim::tools {
-
-namespace {
 
 config::Config base_config(const SimulateOptions& o) {
   config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
@@ -49,10 +49,12 @@ config::Config base_config(const SimulateOptions& o) {
   return cfg;
 }
 
+namespace {
+
 core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t k, double dt, double pitch) {
   core::CycleRecord r;
   const core::Vector5& x = w.x();
-  r.t_s = static_cast<double>(k) * dt;
+  r.t_s = core::cycle_time_s(k, dt);
   r.cycle = k;
   r.v_mps = w.speed_mps();
   r.psi_rad = x(core::kYaw);
@@ -90,34 +92,14 @@ std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc
 // --rig virtual: the daemon's Controller against the VirtualRig, one cycle per dt of virtual time.
 std::size_t simulate_virtual(config::Config& cfg, const SimulateOptions& o, std::uint64_t steps,
                              ipc::CsvRecordWriter& csv, std::string& final_state) {
-  using K = sim::RiderConfig::Kind;
-  auto& rider = cfg.virtual_rig.rider;
-  if (o.rider == "hands-off") {
-    rider.kind = K::kHandsOff;
-  } else if (o.rider == "balance") {
-    rider.kind = K::kBalance;
-  } else if (o.rider == "torque-script") {
-    if (o.torque_script.empty())
-      throw std::invalid_argument("--rider torque-script needs a CSV file: --rider torque-script FILE");
-    rider.kind = K::kTorqueScript;
-    rider.torque_script_path = o.torque_script;
-    rider.torque_script_column = o.torque_column;
-  } else {
-    throw std::invalid_argument(
-        fmt::format("--rider '{}': must be hands-off, torque-script FILE or balance", o.rider));
-  }
-  if (o.seed) cfg.virtual_rig.seed = *o.seed;
-  cfg.virtual_rig.steering.initial_steer_rad = cfg.run.initial_state_deg[1] * kRadPerDeg;
-  cfg.virtual_rig.steering.initial_steer_rate_radps = cfg.run.initial_state_deg[3] * kRadPerDeg;
-  cfg.virtual_rig.speed_profile.kind = sim::SpeedProfileConfig::Kind::kConstant;
-  cfg.virtual_rig.speed_profile.constant_mps = cfg.run.speed_mps;
-  if (auto problem = sim::validate(cfg.virtual_rig)) throw std::invalid_argument("virtual rig: " + *problem);
-
-  std::string error;
-  auto rider_model = sim::make_rider(rider, error);
-  if (!rider_model) throw std::invalid_argument(error);
-  sim::VirtualRig rig(cfg.virtual_rig, std::move(rider_model));
-  if (!rig.start() || !rig.enable()) throw std::runtime_error(std::string("virtual rig: ") + rig.error());
+  RiderOptions ro;
+  ro.rider = o.rider;
+  ro.torque_script = o.torque_script;
+  ro.torque_column = o.torque_column;
+  ro.seed = o.seed;
+  configure_virtual_rig(cfg, ro);
+  auto rig_owner = make_virtual_rig(cfg);
+  sim::VirtualRig& rig = *rig_owner;
 
   daemon::Controller controller(cfg, rig);
   controller.begin();
@@ -167,7 +149,10 @@ int run_simulate(const SimulateOptions& o) {
   const auto steps = static_cast<std::uint64_t>(std::llround(o.duration_s / cfg.simulator.dt_s));
 
   ipc::CsvRecordWriter csv;
-  if (auto opened = csv.open(o.out_path); !opened) throw std::runtime_error(opened.error().message);
+  if (auto opened = csv.open(o.out_path, ipc::CsvOpenOptions{o.force}); !opened) {
+    if (opened.error().code == ipc::ErrorCode::kExists) throw std::invalid_argument("--out " + opened.error().message);
+    throw std::runtime_error(opened.error().message);
+  }
   const auto started = std::chrono::steady_clock::now();
   std::string final_state = "RUNNING";
   const std::size_t rows =

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "bikesim/config/config.hpp"
+
 namespace bikesim::tools {
 
 struct SimulateOptions {
@@ -20,10 +22,17 @@ struct SimulateOptions {
   std::optional<unsigned long long> seed; // virtual rig noise seed
   std::string out_path;
   bool quiet = false;
+  bool force = false;                     // replace an existing --out file
 };
+
+
 
 // Throws std::invalid_argument for bad options (the caller exits 2).
 int run_simulate(const SimulateOptions& options);
+
+// The configuration of an offline run: --config (or the defaults), --speed, --x0-deg, --duration, --dt checked and
+// applied; speed source fixed, autostart. Throws std::invalid_argument naming the option.
+[[nodiscard]] config::Config base_config(const SimulateOptions& options);
 
 // "a,b,c,d" -> four finite numbers; throws std::invalid_argument naming the input.
 std::array<double, 4> parse_x0_deg(const std::string& text);

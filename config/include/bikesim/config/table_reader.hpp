@@ -34,12 +34,16 @@ class TableReader {
                                   double max);
   // A nested table; the caller reads it with its own TableReader (and must call finish() on it).
   TableReader sub(std::string_view key);
+  // A raw array (e.g. an array of tables, [[phase]]), or null when absent; the caller checks its elements.
+  const toml::array* array(std::string_view key);
   [[nodiscard]] bool has(std::string_view key) const;
 
   // Every key present in the table must have been read (or be a sub-table that was opened).
   void finish() const;
 
   [[nodiscard]] const std::string& path() const { return path_; }
+  // The document named by the unknown-key error (default docs/configuration.md); sub-tables inherit it.
+  void set_documentation(std::string doc) { doc_ = std::move(doc); }
   [[nodiscard]] std::string key_name(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, const std::string& value, const std::string& allowed) const;
 
@@ -52,6 +56,7 @@ class TableReader {
   std::string source_;
   EffectiveConfig* effective_;
   std::set<std::string, std::less<>> read_;
+  std::string doc_ = "docs/configuration.md";
 };
 
 // The effective configuration as "key = value" lines in read order (printed by --check-config).

@@ -3,6 +3,7 @@
 // Every field is one 8-byte word (double or uint64) so the ring can copy it as relaxed atomic words.
 // The first 19 columns are the CSV schema of docs/design.md §10; more follow. The field list is the single source of
 // truth for the struct, the CSV header and the ring's schema hash (X-macro).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -51,6 +52,16 @@ static_assert(std::is_trivially_copyable_v<CycleRecord>);
 static_assert(std::is_standard_layout_v<CycleRecord>);
 
 // `stamp_ns` is CLOCK_REALTIME at the end of the cycle's computation (for cross-process latency);
-// `t_s` is seconds since the run started (cycle * dt).
+// `t_s` is seconds since the run started (cycle * dt, see cycle_time_s).
+
+// t_s of a cycle: the double nearest to the exact decimal cycle * dt when dt is a whole number of nanoseconds, so the
+// shortest round-trip form of t_s is that decimal (cycle 1 at 1 kHz is written 0.001, not 0.0010000000000000002).
+[[nodiscard]] inline double cycle_time_s(std::uint64_t cycle, double dt_s) {
+  const double dt_ns = dt_s * 1e9;
+  const double whole_ns = std::round(dt_ns);
+  if (std::abs(dt_ns - whole_ns) > 1e-6 || whole_ns <= 0.0) return static_cast<double>(cycle) * dt_s;
+  // Both operands exact (below 2^53), so the quotient is correctly rounded.
+  return static_cast<double>(cycle * static_cast<std::uint64_t>(whole_ns)) / 1e9;
+}
 
 }  // namespace bikesim::core

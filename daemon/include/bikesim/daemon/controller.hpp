@@ -65,6 +65,8 @@ class Controller {
   // Active perturbation pulse.
   double roll_torque_Nm_ = 0.0, steer_torque_Nm_ = 0.0;
   std::uint64_t perturb_cycles_left_ = 0;
+  std::uint64_t perturb_cycles_ = 0;  // of the active pulse (its shape runs over them)
+  core::PulseShape perturb_shape_ = core::PulseShape::kRectangular;
   core::CycleRecord record_{};
 };
 

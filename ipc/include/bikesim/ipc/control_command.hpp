@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "bikesim/core/pulse_shape.hpp"
 #include "bikesim/ipc/spsc_queue.hpp"
 
 namespace bikesim::ipc {
@@ -14,7 +15,7 @@ enum class CommandKind : std::uint32_t {
   kReset = 2,       // has_x0 ? x0 : the configured initial state
   kPause = 3,
   kResume = 4,
-  kPerturb = 5,     // perturb_axis, amplitude_Nm, duration_s
+  kPerturb = 5,     // perturb_axis, perturb_shape, amplitude_Nm, duration_s
   kClearFault = 6,
   kShutdown = 7,
 };
@@ -29,6 +30,7 @@ struct ControlCommand {
                           // seq in CycleRecord::command_ack
   CommandKind kind = CommandKind::kNone;
   PerturbAxis perturb_axis = PerturbAxis::kRoll;
+  core::PulseShape perturb_shape = core::PulseShape::kRectangular;
   double speed_mps = 0.0;
   double amplitude_Nm = 0.0;
   double duration_s = 0.0;

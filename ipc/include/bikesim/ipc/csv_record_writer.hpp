@@ -1,14 +1,20 @@
 #pragma once
 // Writes CycleRecords as CSV (docs/design.md §10): a header row of the X-macro column names, then one row per record;
-// doubles in shortest round-trip form (full precision), integers as integers. Used by `bikesimctl record` and
-// `bikesim simulate`. Not for the RT thread (buffered stdio).
-#include <cstdio>
+// doubles in the shortest form that round-trips (std::to_chars), integers as integers. Used by `bikesimctl record`,
+// `bikesim simulate` and the run folders. Rows are formatted into a 1 MiB buffer and written with write(2) in big
+// blocks. An existing regular file is never replaced unless `overwrite` is set. Not for the RT thread.
+#include <cstddef>
 #include <string>
+#include <vector>
 
 #include "bikesim/core/cycle_record.hpp"
 #include "bikesim/ipc/result.hpp"
 
 namespace bikesim::ipc {
+
+struct CsvOpenOptions {
+  bool overwrite = false;  // replace an existing regular file (--force); devices such as /dev/null are always fine
+};
 
 class CsvRecordWriter {
  public:
@@ -19,27 +25,35 @@ class CsvRecordWriter {
   CsvRecordWriter& operator=(CsvRecordWriter&& other) noexcept;
   ~CsvRecordWriter();  // closes (errors lost: call close() to see them)
 
-  // Creates/truncates `path` ("-" = stdout) and writes the header row.
-  [[nodiscard]] Result<void> open(const std::string& path);
+  // Creates `path` ("-" = stdout) and writes the header row. An existing regular file is an error (ErrorCode::kExists) naming
+  // the path, unless options.overwrite.
+  [[nodiscard]] Result<void> open(const std::string& path, CsvOpenOptions options = {});
   // One row. False once a write failed (the error is reported by flush()/close()).
   bool write(const core::CycleRecord& record);
   [[nodiscard]] Result<void> flush();
   [[nodiscard]] Result<void> close();
 
-  [[nodiscard]] bool is_open() const noexcept { return file_ != nullptr; }
+  [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
 
   // "t_s,cycle,...,stamp_ns" (no newline).
   [[nodiscard]] static std::string header();
   // One row (no newline).
   [[nodiscard]] static std::string row(const core::CycleRecord& record);
+  // Appends one row and its newline at `out` (at least kMaxRowBytes free); returns the end.
+  static char* format_row(char* out, const core::CycleRecord& record) noexcept;
+  static constexpr std::size_t kMaxRowBytes = 32 * core::kCycleRecordWords;
 
  private:
-  std::FILE* file_ = nullptr;
-  bool owns_file_ = false;
+  bool drain() noexcept;
+
+  int fd_ = -1;
+  bool owns_fd_ = false;
   bool failed_ = false;
   int error_ = 0;
   std::size_t rows_ = 0;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
   std::string path_;
 };
 

@@ -21,6 +21,7 @@ enum class ErrorCode {
   kConnectionRefused,    // socket exists but nobody listens
   kInvalidArgument,      // bad parameter
   kIo,                   // any other system error
+  kExists,               // an output file already exists (recordings are never overwritten without --force)
 };
 
 struct Error {

@@ -1,0 +1,137 @@
+#include "trial_simulate.hpp"
+
+#include <fmt/format.h>
+
+#include "bikesim/core/units.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "bikesim/config/protocol_file.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/trial/run_metadata.hpp"
+#include "simulate_command.hpp"
+
+namespace bikesim::tools {
+
+namespace {
+
+
+ipc::ControlCommand to_command(const core::TrialAction& a, std::uint64_t seq, double dt_s) {
+  ipc::ControlCommand c;
+  c.seq = seq;
+  switch (a.kind) {
+    case core::TrialActionKind::kSetSpeed:
+      c.kind = ipc::CommandKind::kSetSpeed;
+      c.speed_mps = a.speed_mps;
+      break;
+    case core::TrialActionKind::kReset:
+      c.kind = ipc::CommandKind::kReset;
+      c.has_x0 = a.has_x0;
+      for (int i = 0; i < 4; ++i) c.x0[i] = a.x0_deg[static_cast<std::size_t>(i)] * core::kRadPerDeg;
+      break;
+    case core::TrialActionKind::kPerturb:
+      c.kind = ipc::CommandKind::kPerturb;
+      c.perturb_axis = a.axis == core::PulseAxis::kRoll ? ipc::PerturbAxis::kRoll : ipc::PerturbAxis::kSteer;
+      c.perturb_shape = a.shape;
+      c.amplitude_Nm = a.amplitude_Nm;
+      c.duration_s = static_cast<double>(a.duration_cycles) * dt_s;
+      break;
+  }
+  return c;
+}
+
+// The sweep's speed: every phase runs at it (profiles replaced by the set-point).
+void override_speed(core::TrialProtocol& p, double v) {
+  for (auto& phase : p.phases) {
+    phase.speed_mps = v;
+    phase.speed_profile.clear();
+  }
+}
+
+nlohmann::json rider_json(const config::Config& cfg, const RiderOptions& o) {
+  nlohmann::json j{{"model", o.rider}, {"rig_noise_seed", cfg.virtual_rig.seed}};
+  if (o.rider == "balance") j["delay_s"] = cfg.virtual_rig.rider.balance_delay_s;
+  if (o.rider == "torque-script") j["script"] = o.torque_script;
+  return j;
+}
+
+}  // namespace
+
+TrialSimResult run_trial_offline(const TrialSimOptions& o) {
+  config::ProtocolFile protocol = config::load_protocol(o.protocol_path);
+  if (o.protocol_seed) protocol.protocol.seed = *o.protocol_seed;
+  if (o.speed_mps) override_speed(protocol.protocol, *o.speed_mps);
+
+  SimulateOptions base;
+  base.config_path = o.config_path;
+  base.x0_deg = o.x0_deg;
+  const config::Config defaults = base_config(base);
+  const core::TrialSchedule schedule = config::schedule_protocol(protocol, defaults);
+  // The run starts at the first phase's speed (the Kalman covariance is primed there).
+  for (const auto& a : schedule.actions)
+    if (a.offset_cycle == 0 && a.kind == core::TrialActionKind::kSetSpeed) base.speed_mps = a.speed_mps;
+  config::Config cfg = base_config(base);
+  configure_virtual_rig(cfg, o.rider);
+  auto rig = make_virtual_rig(cfg);
+
+  auto folder = ipc::RunFolder::create(o.out_dir, o.force);
+  if (!folder) {
+    if (folder.error().code == ipc::ErrorCode::kExists) throw std::invalid_argument("--out " + folder.error().message);
+    throw std::runtime_error(folder.error().message);
+  }
+  const double dt = cfg.simulator.dt_s;
+  const std::uint64_t first_cycle = 1;  // cycle 0 is the initial state; the trial's first computed cycle is 1
+  trial::TrialRecorder recorder(std::move(folder.value()), schedule, first_cycle, dt);
+  const std::uint64_t start_ns = trial::realtime_now_ns();
+  nlohmann::json run{{"format", "bikesim run folder 1"},
+                     {"kind", "offline"},
+                     {"rig", "virtual"},
+                     {"subject", o.subject},
+                     {"build", trial::build_json()},
+                     {"start_utc", trial::utc_iso8601(start_ns)},
+                     {"start_cycle", first_cycle},
+                     {"time_base", "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
+                     {"rider", rider_json(cfg, o.rider)},
+                     {"config", trial::config_json(cfg)},
+                     {"parameters", trial::parameters_json(cfg.parameters)},
+                     {"protocol", trial::protocol_json(protocol, schedule, dt)},
+                     {"codes", trial::codes_json()},
+                     {"completed", false}};
+  if (auto r = recorder.folder().write_run_json(run); !r) throw std::runtime_error(r.error().message);
+
+  daemon::Controller controller(cfg, *rig);
+  controller.begin();
+  std::size_t next = 0;
+  std::uint64_t seq = 0;
+  bool write_ok = true;
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (std::uint64_t k = 0; k < schedule.total_cycles && write_ok; ++k) {
+    const std::uint64_t cycle = first_cycle + k;
+    for (; next < schedule.actions.size() && schedule.actions[next].offset_cycle == k; ++next) {
+      const core::TrialAction& a = schedule.actions[next];
+      controller.apply(to_command(a, ++seq, dt));
+      recorder.command({a, cycle, cycle, "applied", "", seq});
+    }
+    daemon::CycleTiming t;
+    t.cycle = cycle;
+    write_ok = recorder.record(controller.cycle(t));
+  }
+  rig->disable();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  run["completed"] = write_ok;
+  run["end_reason"] = write_ok ? "protocol completed" : "cycles.csv could not be written";
+  run["end_utc"] = trial::utc_iso8601(trial::realtime_now_ns());
+  run["wall_time_s"] = wall_s;
+  TrialSimResult result{recorder.stats(), std::string(core::to_string(controller.state())), o.out_dir};
+  if (auto r = recorder.finish(run, 0); !r) throw std::runtime_error(r.error().message);
+  if (!o.quiet) {
+    std::fprintf(stderr, "bikesim simulate: protocol %s: %llu cycles (%.3f s of virtual time) in %s in %.3f s; final state %s\n",
+                 protocol.protocol.name.c_str(), static_cast<unsigned long long>(result.stats.rows),
+                 static_cast<double>(schedule.total_cycles) * dt, o.out_dir.c_str(), wall_s,
+                 result.final_state.c_str());
+  }
+  return result;
+}
+
+}  // namespace bikesim::tools
