@@ -95,7 +95,9 @@ core::Phase read_phase(TableReader& t, std::size_t index, const std::string& sou
 
 }  // namespace
 
-ProtocolFile parse_protocol(std::string_view toml_text, const std::string& source) {
+namespace {
+
+ProtocolFile parse_unchecked(std::string_view toml_text, const std::string& source) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source);
@@ -131,12 +133,24 @@ ProtocolFile parse_protocol(std::string_view toml_text, const std::string& sourc
   return f;
 }
 
+}  // namespace
+
+ProtocolFile parse_protocol(std::string_view toml_text, const std::string& source) {
+  try {
+    return parse_unchecked(toml_text, source);
+  } catch (const ProtocolFileError&) {
+    throw;
+  } catch (const ConfigError& e) {
+    throw ProtocolFileError(e.what());  // the table reader's errors, as protocol errors
+  }
+}
+
 ProtocolFile load_protocol(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot read the protocol file: {}", path, std::strerror(errno)));
+  if (!in) throw ProtocolFileError(fmt::format("{}: cannot read the protocol file: {}", path, std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
-  if (text.str().size() > (1u << 20)) throw ConfigError(path + ": the protocol file is larger than 1 MiB");
+  if (text.str().size() > (1u << 20)) throw ProtocolFileError(path + ": the protocol file is larger than 1 MiB");
   return parse_protocol(text.str(), path);
 }
 
@@ -153,7 +167,7 @@ core::TrialSchedule schedule_protocol(const ProtocolFile& file, const Config& cf
   try {
     return core::expand_protocol(file.protocol, cfg.simulator.dt_s, trial_limits(cfg));
   } catch (const core::ProtocolError& e) {
-    throw ConfigError(file.path + ": " + e.what());
+    throw ProtocolFileError(file.path + ": " + e.what());
   }
 }
 

@@ -112,6 +112,31 @@ TEST_CASE("bikesimctl: clear message when the daemon is not running") {
   CHECK(contains(child->output, ring));
 }
 
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST_CASE("bikesimctl record never overwrites an existing file (exit 2) unless --force") {
+  const std::string ring = test::unique_shm_path("none");
+  const std::string keep = test::unique_shm_path("keep") + ".csv";
+  { std::ofstream(keep) << "t_s,cycle\n0,0\n"; }
+  const Run refused = ctl({"--ring", ring, "record", keep});
+  CHECK(refused.code == 2);
+  CHECK(contains(refused.output, keep + " exists"));
+  CHECK(contains(refused.output, "--force"));
+  CHECK(slurp(keep) == "t_s,cycle\n0,0\n");
+  // --force gets past the check (here to "not running", which leaves the file alone too).
+  const Run forced = ctl({"--ring", ring, "record", keep, "--force"});
+  CHECK(forced.code == 3);
+  CHECK(slurp(keep) == "t_s,cycle\n0,0\n");
+  std::remove(keep.c_str());
+}
+
 TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, record, commands with acks") {
   FakeDaemon d;
   d.start();

@@ -73,3 +73,57 @@ TEST_CASE("CSV errors: unopenable path, a full disk") {
   REQUIRE_FALSE(closed.ok());
   CHECK(closed.error().message.find("/dev/full") != std::string::npos);
 }
+
+TEST_CASE("CSV: an existing file is never overwritten without overwrite; devices are fine") {
+  const std::string path = test::unique_shm_path("csv-keep") + ".csv";
+  { std::ofstream(path) << "keep\n"; }
+  CsvRecordWriter w;
+  auto r = w.open(path);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().code == ErrorCode::kExists);
+  CHECK(r.error().message.find(path + " exists") != std::string::npos);
+  CHECK(r.error().message.find("--force") != std::string::npos);
+  {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    CHECK(line == "keep");
+  }
+  REQUIRE(w.open(path, CsvOpenOptions{true}).ok());
+  REQUIRE(w.close().ok());
+  {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    CHECK(line == CsvRecordWriter::header());
+  }
+  CsvRecordWriter null_writer;
+  REQUIRE(null_writer.open("/dev/null").ok());
+  CHECK(null_writer.write(core::CycleRecord{}));
+  CHECK(null_writer.close().ok());
+  unlink(path.c_str());
+}
+
+TEST_CASE("CSV: t_s from the cycle is written as the exact decimal (shortest round-trip form)") {
+  core::CycleRecord r;
+  const auto t_cell = [&](std::uint64_t cycle, double dt) {
+    r.t_s = core::cycle_time_s(cycle, dt);
+    const std::string row = CsvRecordWriter::row(r);
+    return row.substr(0, row.find(','));
+  };
+  CHECK(t_cell(1, 0.001) == "0.001");
+  CHECK(t_cell(3, 0.001) == "0.003");
+  CHECK(t_cell(1001, 0.001) == "1.001");  // 1001 * 0.001 would be 1.0010000000000001
+  CHECK(t_cell(123456789, 0.001) == "123456.789");
+  CHECK(t_cell(7, 0.0005) == "0.0035");
+  CHECK(t_cell(0, 0.001) == "0");
+  // Every cycle of an hour at 1 kHz: the text is the decimal cycle / 1000.
+  for (std::uint64_t c = 0; c < 3600000; c += 997) {
+    const std::string expected =
+        std::to_string(c / 1000) + (c % 1000 ? "." + std::to_string(1000 + c % 1000).substr(1) : "");
+    std::string trimmed = expected;
+    if (trimmed.find('.') != std::string::npos)
+      while (trimmed.back() == '0') trimmed.pop_back();
+    REQUIRE(t_cell(c, 0.001) == trimmed);
+  }
+}

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "bikesim/config/config_error.hpp"
+#include "bikesim/config/protocol_file.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
 #include "trial_simulate.hpp"
@@ -112,6 +113,9 @@ int main(int argc, char** argv) {
     return bikesim::tools::run_simulate(sim);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "bikesim: %s\n", e.what());
+    return 2;
+  } catch (const bikesim::config::ProtocolFileError& e) {
+    std::fprintf(stderr, "bikesim: bad protocol: %s\n", e.what());
     return 2;
   } catch (const bikesim::config::ConfigError& e) {
     std::fprintf(stderr, "bikesim: bad configuration: %s\n", e.what());

@@ -9,6 +9,7 @@
 
 #include "bikesim/config/protocol_file.hpp"
 #include "bikesim/daemon/controller.hpp"
+#include "bikesim/ipc/command_table.hpp"
 #include "bikesim/trial/run_metadata.hpp"
 #include "simulate_command.hpp"
 
@@ -110,8 +111,17 @@ TrialSimResult run_trial_offline(const TrialSimOptions& o) {
     const std::uint64_t cycle = first_cycle + k;
     for (; next < schedule.actions.size() && schedule.actions[next].offset_cycle == k; ++next) {
       const core::TrialAction& a = schedule.actions[next];
-      controller.apply(to_command(a, ++seq, dt));
-      recorder.command({a, cycle, cycle, "applied", "", seq});
+      const ipc::ControlCommand command = to_command(a, ++seq, dt);
+      // The daemon's state x command table decides, as in the loop (docs/design.md §15).
+      const ipc::TableCell cell = ipc::allowed(controller.state(), command.kind);
+      if (cell.verdict == ipc::Verdict::kReject) {
+        recorder.command({a, cycle, std::nullopt, "rejected", std::string(ipc::to_string(cell.reason)), seq});
+        continue;
+      }
+      controller.apply(command);
+      const bool applied = cell.verdict == ipc::Verdict::kApply;
+      recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt, applied ? "applied" : "no change",
+                        "", seq});
     }
     daemon::CycleTiming t;
     t.cycle = cycle;

@@ -1,4 +1,6 @@
 // bikesimctl record FILE.csv: every cycle from the state ring into a CSV file, with exact loss accounting.
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,19 +18,27 @@ struct RecordOptions {
   double duration_s = 0.0;   // 0: until Ctrl-C or the daemon stops
   double wait_s = 0.0;       // wait this long for the daemon to appear
   bool from_oldest = false;  // start with the oldest sample still in the ring instead of the next one
+  bool force = false;        // replace an existing file
 };
 
 int run_record(CtlContext& ctx, const RecordOptions& opt) {
   ipc::RingReaderOptions ro = default_reader_options(ctx);
   ro.wait_for_writer = std::chrono::milliseconds(static_cast<std::int64_t>(opt.wait_s * 1000.0));
   ro.from_oldest = opt.from_oldest;
+  // An existing recording is refused before anything else happens (and never touched).
+  struct stat st {};
+  if (!opt.force && opt.file != "-" && ::stat(opt.file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+    std::fprintf(stderr, "bikesimctl record: %s exists; recordings are never overwritten (use --force to replace it)\n",
+                 opt.file.c_str());
+    return kExitUsage;
+  }
   auto reader = attach_or_explain(ctx, ro);
   if (!reader) return ctx.exit_code;
 
   ipc::CsvRecordWriter csv;
-  if (auto r = csv.open(opt.file); !r) {
+  if (auto r = csv.open(opt.file, ipc::CsvOpenOptions{opt.force}); !r) {
     std::fprintf(stderr, "bikesimctl record: %s\n", r.error().message.c_str());
-    return kExitError;
+    return r.error().code == ipc::ErrorCode::kExists ? kExitUsage : kExitError;
   }
   install_interrupt_handler();
   // --duration counts cycles (period from the ring header) so a recording has exactly duration / period rows.
@@ -123,6 +133,7 @@ void add_record_command(CLI::App& app, CtlContext& ctx) {
       ->check(CLI::NonNegativeNumber);
   rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
       ->check(CLI::NonNegativeNumber);
+  rec->add_flag("--force", opt.force, "Replace FILE if it exists (without it an existing file is never touched)");
   rec->add_flag("--from-oldest", opt.from_oldest,
                 "Start with the oldest cycle still in the ring (up to ~16 s back) instead of the next one");
   rec->callback([&ctx] { ctx.exit_code = run_record(ctx, opt); });

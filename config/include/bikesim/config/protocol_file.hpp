@@ -9,6 +9,12 @@
 
 namespace bikesim::config {
 
+// A problem of a protocol file (a ConfigError: names the file, the key and what is allowed). Tools exit 2 on it.
+class ProtocolFileError : public ConfigError {
+ public:
+  using ConfigError::ConfigError;
+};
+
 struct ProtocolFile {
   std::string path;
   std::string text;  // the file as read (for run.json)
