@@ -41,5 +41,9 @@ if(BIKESIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# The Python package (python/bikesim) and its command; Debian's python3 finds lib/python3/dist-packages under /usr.
+install(DIRECTORY python/bikesim DESTINATION lib/python3/dist-packages PATTERN __pycache__ EXCLUDE)
+install(PROGRAMS python/bikesim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bikesim
         FILES_MATCHING PATTERN "*.toml" PATTERN "*.xml")

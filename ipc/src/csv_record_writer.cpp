@@ -75,6 +75,7 @@ CsvRecordWriter& CsvRecordWriter::operator=(CsvRecordWriter&& other) noexcept {
     fd_ = std::exchange(other.fd_, -1);
     owns_fd_ = other.owns_fd_;
     failed_ = other.failed_;
+    discard_ = std::exchange(other.discard_, false);
     error_ = other.error_;
     rows_ = other.rows_;
     buffer_ = std::move(other.buffer_);
@@ -132,6 +133,10 @@ bool CsvRecordWriter::drain() noexcept {
 }
 
 bool CsvRecordWriter::write(const core::CycleRecord& record) {
+  if (discard_) {
+    ++rows_;
+    return true;
+  }
   if (fd_ < 0 || failed_) return false;
   if (buffer_.size() - used_ < kMaxRowBytes && !drain()) return false;
   used_ = static_cast<std::size_t>(format_row(buffer_.data() + used_, record) - buffer_.data());
@@ -140,6 +145,7 @@ bool CsvRecordWriter::write(const core::CycleRecord& record) {
 }
 
 Result<void> CsvRecordWriter::flush() {
+  if (discard_) return {};
   if (fd_ < 0) return Error{ErrorCode::kInvalidArgument, "CSV writer is not open"};
   if (!failed_) (void)drain();
   if (failed_) return Error{ErrorCode::kIo, detail::errno_message("cannot write CSV file", path_, error_)};
@@ -147,6 +153,7 @@ Result<void> CsvRecordWriter::flush() {
 }
 
 Result<void> CsvRecordWriter::close() {
+  discard_ = false;
   if (fd_ < 0) return {};
   Result<void> result = flush();
   if (owns_fd_ && ::close(fd_) != 0 && result.ok()) {

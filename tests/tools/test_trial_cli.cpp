@@ -217,3 +217,37 @@ TEST_CASE("existing outputs are never overwritten without --force; bad protocols
   fs::remove(csv);
   fs::remove(protocol);
 }
+
+TEST_CASE("bikesim sweep: one run folder per grid point and a summary row each; every point checked first") {
+  const std::string protocol = write_protocol(
+      "[[phase]]\nduration_s = 1\nspeed_mps = 3\n[[phase.pulse]]\namplitude_Nm = 10\ncount = 1\nrandom_sign = true\n");
+  const std::string dir = "/tmp/" + unique_name("sweep");
+  const Run r = run({"sweep", "--protocol", protocol, "--speeds", "3,4.5", "--seeds", "1,2", "--riders",
+                     "balance,hands-off", "--jobs", "2", "--out", dir, "--quiet"});
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  const std::string summary = read_file(dir + "/summary.csv");
+  std::size_t lines = 0;
+  for (char ch : summary) lines += ch == '\n';
+  CHECK(lines == 1 + 8);  // 2 speeds x 2 seeds x 2 riders
+  CHECK(summary.rfind("point,dir,speed_mps,config,seed,rider,rider_delay_s,final_state,", 0) == 0);
+  CHECK(summary.find("\n8,point-0008,4.5,,2,hands-off,,RUNNING,,1000,") != std::string::npos);
+  for (int i = 1; i <= 8; ++i) {
+    const std::string point = dir + "/point-000" + std::to_string(i);
+    CHECK(fs::exists(point + "/cycles.csv"));
+    CHECK(run_json(point)["completed"] == true);
+  }
+  // The seed is the point's protocol seed; the speed replaces the phase's.
+  CHECK(run_json(dir + "/point-0002")["protocol"]["seed"] == 1);
+  CHECK(run_json(dir + "/point-0003")["protocol"]["seed"] == 2);
+  CHECK(read_file(dir + "/point-0005/cycles.csv").find("\n0.001,1,4.5,") != std::string::npos);
+  // Same folder again: refused; a bad speed: refused before any folder exists.
+  CHECK(run({"sweep", "--protocol", protocol, "--out", dir, "--quiet"}).status == 2);
+  const std::string dir2 = "/tmp/" + unique_name("sweep-bad");
+  const Run bad = run({"sweep", "--protocol", protocol, "--speeds", "3,12", "--out", dir2});
+  CHECK(bad.status == 2);
+  CHECK(bad.output.find("speed_mps = 12") != std::string::npos);
+  CHECK(!fs::exists(dir2));
+  fs::remove_all(dir);
+  fs::remove(protocol);
+}

@@ -9,6 +9,7 @@
 #include "bikesim/config/protocol_file.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
+#include "sweep_command.hpp"
 #include "trial_simulate.hpp"
 
 namespace {
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
   CLI::App app{"bikesim: the Whipple bicycle model of bikesim, offline.\n"
                "  bikesim model      matrices, eigenvalues per speed, weave and capsize speeds\n"
                "  bikesim simulate   a run of the model alone (--rig none) or closed through the virtual rig "
-               "(--rig virtual), to CSV",
+               "(--rig virtual), to CSV, or a trial protocol (--protocol) to a run folder\n"
+               "  bikesim sweep      a trial protocol over a grid of speeds, parameter files, seeds and riders",
                "bikesim"};
   app.require_subcommand(1);
 
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--duration", sim.duration_s, "simulated time in s")->capture_default_str();
   auto* dt_opt = sim_cmd->add_option("--dt", dt, "step in s (default: the loop period, 0.001)");
   auto* seed_opt = sim_cmd->add_option("--seed", seed, "virtual rig noise seed");
-  sim_cmd->add_option("--out", sim.out_path, "output CSV file ('-' = stdout); with --protocol a run folder")->required();
+  sim_cmd->add_option("--out", sim.out_path, "output CSV file ('-' = stdout); with --protocol a run folder");
+  sim_cmd->add_flag("--no-csv", sim.no_csv, "write nothing (benchmarks: the loop without the CSV)");
   sim_cmd->add_flag("--quiet", sim.quiet, "no summary line on stderr");
   sim_cmd->add_flag("--force", sim.force, "replace an existing --out file or run folder");
   std::string protocol_path, subject = "virtual";
@@ -93,6 +96,28 @@ int main(int argc, char** argv) {
   auto* pseed_opt =
       sim_cmd->add_option("--protocol-seed", protocol_seed, "--protocol: seed of the random pulses (default [protocol].seed)");
 
+  bikesim::tools::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "run a trial protocol over a grid (speeds x parameter files x seeds x riders) on all cores: one run folder per "
+      "point in DIR and DIR/summary.csv.\n"
+      "Example: bikesim sweep --protocol config/protocols/roll-perturbation-3-speeds.toml --speeds 3,4,5 --seeds 1,2 "
+      "--riders balance --out sweep1");
+  sweep_cmd->add_option("--protocol", sweep.protocol_path, "trial protocol (docs/protocols.md)")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "output folder (refused if it exists, unless --force)")->required();
+  sweep_cmd->add_option("--speeds", sweep.speeds_mps, "speeds in m/s; each replaces every phase's speed")
+      ->delimiter(',');
+  sweep_cmd->add_option("--configs", sweep.config_paths, "configuration / parameter files ([model.parameters])")
+      ->delimiter(',')
+      ->check(CLI::ExistingFile);
+  sweep_cmd->add_option("--seeds", sweep.seeds, "seeds: the protocol's random pulses and the rig's noise")
+      ->delimiter(',');
+  sweep_cmd->add_option("--riders", sweep.riders, "rider models: hands-off, balance")->delimiter(',');
+  sweep_cmd->add_option("--rider-delays-s", sweep.rider_delays_s, "balance rider delays in s")->delimiter(',');
+  sweep_cmd->add_option("--jobs", sweep.jobs, "parallel runs (default: every core)");
+  sweep_cmd->add_flag("--force", sweep.force, "replace an existing output folder");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress lines on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,6 +125,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*model_cmd) return bikesim::tools::run_model(model);
+    if (*sweep_cmd) return bikesim::tools::run_sweep(sweep);
     if (*x0_opt) sim.x0_deg = bikesim::tools::parse_x0_deg(x0_text);
     if (*protocol_opt) {
       return run_protocol(sim, rider, protocol_path, subject, *pseed_opt ? std::optional(protocol_seed) : std::nullopt,

@@ -144,12 +144,15 @@ std::array<double, 4> parse_x0_deg(const std::string& text) {
 int run_simulate(const SimulateOptions& o) {
   if (o.rig != "none" && o.rig != "virtual")
     throw std::invalid_argument(fmt::format("--rig '{}': must be none or virtual", o.rig));
-  if (o.out_path.empty()) throw std::invalid_argument("--out FILE.csv is required");
+  if (o.out_path.empty() && !o.no_csv) throw std::invalid_argument("--out FILE.csv is required (or --no-csv)");
+  if (!o.out_path.empty() && o.no_csv) throw std::invalid_argument("--no-csv and --out exclude each other");
   config::Config cfg = base_config(o);
   const auto steps = static_cast<std::uint64_t>(std::llround(o.duration_s / cfg.simulator.dt_s));
 
   ipc::CsvRecordWriter csv;
-  if (auto opened = csv.open(o.out_path, ipc::CsvOpenOptions{o.force}); !opened) {
+  if (o.no_csv) {
+    csv.open_discard();
+  } else if (auto opened = csv.open(o.out_path, ipc::CsvOpenOptions{o.force}); !opened) {
     if (opened.error().code == ipc::ErrorCode::kExists) throw std::invalid_argument("--out " + opened.error().message);
     throw std::runtime_error(opened.error().message);
   }
@@ -163,7 +166,8 @@ int run_simulate(const SimulateOptions& o) {
     std::fprintf(stderr,
                  "bikesim simulate: %zu samples (%.3f s of virtual time, rig %s) written to %s in %.3f s "
                  "(%.0fx real time); final state %s\n",
-                 rows, static_cast<double>(steps) * cfg.simulator.dt_s, o.rig.c_str(), o.out_path.c_str(), wall_s,
+                 rows, static_cast<double>(steps) * cfg.simulator.dt_s, o.rig.c_str(),
+                 o.no_csv ? "nothing (--no-csv)" : o.out_path.c_str(), wall_s,
                  static_cast<double>(steps) * cfg.simulator.dt_s / std::max(wall_s, 1e-9), final_state.c_str());
   }
   return 0;

@@ -23,6 +23,7 @@ struct SimulateOptions {
   std::string out_path;
   bool quiet = false;
   bool force = false;                     // replace an existing --out file
+  bool no_csv = false;                    // run without writing (benchmarks)
 };
 
 

@@ -59,7 +59,7 @@ nlohmann::json rider_json(const config::Config& cfg, const RiderOptions& o) {
 
 }  // namespace
 
-TrialSimResult run_trial_offline(const TrialSimOptions& o) {
+PreparedTrial prepare_trial(const TrialSimOptions& o) {
   config::ProtocolFile protocol = config::load_protocol(o.protocol_path);
   if (o.protocol_seed) protocol.protocol.seed = *o.protocol_seed;
   if (o.speed_mps) override_speed(protocol.protocol, *o.speed_mps);
@@ -74,11 +74,20 @@ TrialSimResult run_trial_offline(const TrialSimOptions& o) {
     if (a.offset_cycle == 0 && a.kind == core::TrialActionKind::kSetSpeed) base.speed_mps = a.speed_mps;
   config::Config cfg = base_config(base);
   configure_virtual_rig(cfg, o.rider);
-  auto rig = make_virtual_rig(cfg);
+  return {std::move(cfg), std::move(protocol), schedule};
+}
 
+TrialSimResult run_trial_offline(const TrialSimOptions& o) { return run_prepared_trial(prepare_trial(o), o); }
+
+TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOptions& o) {
+  const config::Config& cfg = trial.cfg;
+  const config::ProtocolFile& protocol = trial.protocol;
+  const core::TrialSchedule& schedule = trial.schedule;
+  auto rig = make_virtual_rig(cfg);
   auto folder = ipc::RunFolder::create(o.out_dir, o.force);
   if (!folder) {
-    if (folder.error().code == ipc::ErrorCode::kExists) throw std::invalid_argument("--out " + folder.error().message);
+    if (folder.error().code == ipc::ErrorCode::kExists || folder.error().code == ipc::ErrorCode::kInvalidArgument)
+      throw std::invalid_argument("--out " + folder.error().message);
     throw std::runtime_error(folder.error().message);
   }
   const double dt = cfg.simulator.dt_s;

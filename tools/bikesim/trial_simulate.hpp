@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "bikesim/config/protocol_file.hpp"
 #include "bikesim/trial/trial_recorder.hpp"
 #include "virtual_setup.hpp"
 
@@ -29,8 +30,19 @@ struct TrialSimResult {
   std::string dir;
 };
 
-// Everything is checked (protocol, configuration, rider, output folder) before the first cycle: a problem throws
-// config::ConfigError or std::invalid_argument (exit 2/78) and nothing is written.
+// A trial checked and ready to run: the effective configuration, the protocol and its schedule.
+struct PreparedTrial {
+  config::Config cfg;
+  config::ProtocolFile protocol;
+  core::TrialSchedule schedule;
+};
+
+// Loads and checks everything but the output folder; throws config::ConfigError / ProtocolFileError /
+// std::invalid_argument naming the input. Nothing is written.
+[[nodiscard]] PreparedTrial prepare_trial(const TrialSimOptions& options);
+// Creates the run folder (refused if it exists, unless options.force) and runs the trial.
+TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOptions& options);
+// Both: everything is checked before the first cycle and nothing is written on a problem.
 TrialSimResult run_trial_offline(const TrialSimOptions& options);
 
 }  // namespace bikesim::tools

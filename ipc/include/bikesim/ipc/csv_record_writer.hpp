@@ -28,12 +28,14 @@ class CsvRecordWriter {
   // Creates `path` ("-" = stdout) and writes the header row. An existing regular file is an error (ErrorCode::kExists) naming
   // the path, unless options.overwrite.
   [[nodiscard]] Result<void> open(const std::string& path, CsvOpenOptions options = {});
+  // A writer that formats nothing and writes nothing, but counts rows (benchmarks: the loop without the CSV).
+  void open_discard() noexcept { discard_ = true; rows_ = 0; }
   // One row. False once a write failed (the error is reported by flush()/close()).
   bool write(const core::CycleRecord& record);
   [[nodiscard]] Result<void> flush();
   [[nodiscard]] Result<void> close();
 
-  [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
+  [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0 || discard_; }
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
 
   // "t_s,cycle,...,stamp_ns" (no newline).
@@ -48,6 +50,7 @@ class CsvRecordWriter {
   bool drain() noexcept;
 
   int fd_ = -1;
+  bool discard_ = false;
   bool owns_fd_ = false;
   bool failed_ = false;
   int error_ = 0;
