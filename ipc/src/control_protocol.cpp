@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <numbers>
 
+#include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/core/units.hpp"
 
@@ -199,7 +200,9 @@ nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters&
   j["T_delta_Nm"] = r.T_delta_Nm;
   j["T_sensor_Nm"] = r.T_sensor_Nm;
   j["fault_code"] = r.fault_code;
+  j["fault"] = std::string(core::to_string(static_cast<core::FaultCode>(r.fault_code)));  // docs/codes.md
   j["rig_health"] = r.rig_health;
+  j["rig_health_names"] = core::rig_health_names(r.rig_health);
   j["command_ack"] = r.command_ack;
   const double uptime_s = counters.start_realtime_ns != 0 && ctx.now_realtime_ns > counters.start_realtime_ns
                               ? static_cast<double>(ctx.now_realtime_ns - counters.start_realtime_ns) * 1e-9

@@ -2,3 +2,4 @@ bikesim_add_test(test_bikesim_cli SOURCES test_bikesim_cli.cpp DEPS nlohmann_jso
 add_dependencies(test_bikesim_cli bikesim)
 bikesim_add_test(test_trial_cli SOURCES test_trial_cli.cpp DEPS nlohmann_json::nlohmann_json)
 add_dependencies(test_trial_cli bikesim)
+bikesim_add_test(test_codes_doc SOURCES test_codes_doc.cpp DEPS bikesim_sim)

@@ -6,6 +6,8 @@
 #include <thread>
 
 #include "bikesim/core/loop_counters.hpp"
+#include "bikesim/core/rig_health_names.hpp"
+#include "bikesim/core/run_state.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/ring_status.hpp"
 #include "commands.hpp"
@@ -20,7 +22,10 @@ std::string fault_text(const json& s) {
   const auto fault = s["fault_code"].get<std::uint64_t>();
   const auto health = s["rig_health"].get<std::uint64_t>();
   if (fault == 0 && health == 0) return "none";
-  return fmt::format("fault code 0x{:x}, rig health bits 0x{:x}", fault, health);
+  // The names of docs/codes.md (the same as in run.json, events.csv and dds-status).
+  return fmt::format("{} (fault_code {}), rig health {} (0x{:x})",
+                     core::to_string(static_cast<core::FaultCode>(fault)), fault, core::rig_health_names(health),
+                     health);
 }
 
 std::string format_uptime(double s) {
