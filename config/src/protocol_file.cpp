@@ -1,9 +1,10 @@
 #include "bikesim/config/protocol_file.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -31,7 +32,8 @@ void for_each_table(TableReader& parent, std::string_view key, const std::string
 
 core::PulseSchedule read_pulse(TableReader& t) {
   core::PulseSchedule s;
-  s.axis = t.choice("axis", "roll", {"roll", "steer"}) == "roll" ? core::PulseAxis::kRoll : core::PulseAxis::kSteer;
+  s.axis = t.choice("axis", "roll", {"roll", "steer"}) == "roll" ? core::PulseAxis::kRoll
+                                                                 : core::PulseAxis::kSteer;
   s.shape = *core::pulse_shape_from(t.choice("shape", "rectangular", {"rectangular", "half-sine"}));
   if (!t.has("amplitude_Nm")) t.fail("amplitude_Nm", "missing", "every pulse needs an amplitude in N m");
   s.amplitude_Nm = t.number("amplitude_Nm", 0.0, -1000.0, 1000.0);
@@ -74,7 +76,8 @@ core::Phase read_phase(TableReader& t, std::size_t index, const std::string& sou
   core::Phase p;
   p.name = t.string("name", fmt::format("{}", index + 1));
   if (t.has("start_s")) p.start_s = t.number("start_s", 0.0, 0.0, kMaxTrial_s);
-  if (!t.has("duration_s")) t.fail("duration_s", "missing", "every phase needs a duration in s, in (0, 86400]");
+  if (!t.has("duration_s"))
+    t.fail("duration_s", "missing", "every phase needs a duration in s, in (0, 86400]");
   p.duration_s = t.number("duration_s", 0.0, -kMaxTrial_s, kMaxTrial_s);
   if (!(p.duration_s > 0.0)) t.fail("duration_s", fmt::format("{}", p.duration_s), "must be in (0, 86400] s");
   if (t.has("speed_mps") && t.has("speed_profile"))
@@ -129,7 +132,8 @@ ProtocolFile parse_unchecked(std::string_view toml_text, const std::string& sour
     f.protocol.markers.push_back(m);
   });
   top.finish();
-  if (f.protocol.phases.empty()) throw ConfigError(source + ": no [[phase]]: a protocol needs at least one phase");
+  if (f.protocol.phases.empty())
+    throw ConfigError(source + ": no [[phase]]: a protocol needs at least one phase");
   return f;
 }
 
@@ -147,10 +151,12 @@ ProtocolFile parse_protocol(std::string_view toml_text, const std::string& sourc
 
 ProtocolFile load_protocol(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ProtocolFileError(fmt::format("{}: cannot read the protocol file: {}", path, std::strerror(errno)));
+  if (!in)
+    throw ProtocolFileError(fmt::format("{}: cannot read the protocol file: {}", path, std::strerror(errno)));
   std::ostringstream text;
   text << in.rdbuf();
-  if (text.str().size() > (1u << 20)) throw ProtocolFileError(path + ": the protocol file is larger than 1 MiB");
+  if (text.str().size() > (1u << 20))
+    throw ProtocolFileError(path + ": the protocol file is larger than 1 MiB");
   return parse_protocol(text.str(), path);
 }
 

@@ -16,10 +16,12 @@ std::string num(double v) {
   return s.str();
 }
 
-std::uint64_t to_cycles(double t_s, double dt_s) { return static_cast<std::uint64_t>(std::llround(t_s / dt_s)); }
+std::uint64_t to_cycles(double t_s, double dt_s) {
+  return static_cast<std::uint64_t>(std::llround(t_s / dt_s));
+}
 
-// splitmix64 (Steele, Lea, Flood 2014): decorrelates the seeds of the pulse tables, so adding a phase does not
-// reshuffle the pulses of the others.
+// splitmix64 (Steele, Lea, Flood 2014): decorrelates the seeds of the pulse tables, so adding a phase does
+// not reshuffle the pulses of the others.
 std::uint64_t mix(std::uint64_t z) {
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -51,8 +53,8 @@ struct PhaseContext {
 void check_speed(const std::string& key, double v, const TrialLimits& limits) {
   if (!std::isfinite(v) || v < limits.speed_min_mps || v > limits.speed_max_mps) {
     throw ProtocolError(key, num(v),
-                        "must be a speed in [" + num(limits.speed_min_mps) + ", " + num(limits.speed_max_mps) +
-                            "] m/s (safety.speed_max_mps)");
+                        "must be a speed in [" + num(limits.speed_min_mps) + ", " +
+                            num(limits.speed_max_mps) + "] m/s (safety.speed_max_mps)");
   }
 }
 
@@ -74,8 +76,9 @@ void add_speed_actions(const PhaseContext& c, std::vector<TrialAction>& out) {
     const auto& [t, v] = p.speed_profile[i];
     check_speed(key, v, c.limits);
     if (!(t >= 0.0 && t <= p.duration_s) || (i > 0 && !(t > p.speed_profile[i - 1][0]))) {
-      throw ProtocolError(key, "[" + num(t) + ", " + num(v) + "]",
-                          "times must increase strictly and lie within the phase, [0, " + num(p.duration_s) + "] s");
+      throw ProtocolError(
+          key, "[" + num(t) + ", " + num(v) + "]",
+          "times must increase strictly and lie within the phase, [0, " + num(p.duration_s) + "] s");
     }
   }
   const std::uint64_t step = std::max<std::uint64_t>(1, to_cycles(p.speed_update_s, c.dt_s));
@@ -108,8 +111,9 @@ std::vector<std::uint64_t> pulse_starts(const PhaseContext& c, const PulseSchedu
     for (std::size_t i = 0; i < s.times_s.size(); ++i) {
       const double t = s.times_s[i];
       if (!(t >= 0.0) || to_cycles(t, c.dt_s) > last_start) {
-        throw ProtocolError(key + ".times_s[" + std::to_string(i) + "]", num(t),
-                            "a pulse must start and end within its phase: start in [0, " + num(last_start_s) + "] s");
+        throw ProtocolError(
+            key + ".times_s[" + std::to_string(i) + "]", num(t),
+            "a pulse must start and end within its phase: start in [0, " + num(last_start_s) + "] s");
       }
       starts.push_back(to_cycles(t, c.dt_s));
     }
@@ -117,8 +121,9 @@ std::vector<std::uint64_t> pulse_starts(const PhaseContext& c, const PulseSchedu
   }
   const double b_s = s.window_s[1] < 0.0 ? last_start_s : s.window_s[1];
   if (!(s.window_s[0] >= 0.0) || !(b_s >= s.window_s[0]) || to_cycles(b_s, c.dt_s) > last_start) {
-    throw ProtocolError(key + ".window_s", "[" + num(s.window_s[0]) + ", " + num(s.window_s[1]) + "]",
-                        "pulse starts must lie within [0, " + num(last_start_s) + "] s of the phase, as [a, b] with a <= b");
+    throw ProtocolError(
+        key + ".window_s", "[" + num(s.window_s[0]) + ", " + num(s.window_s[1]) + "]",
+        "pulse starts must lie within [0, " + num(last_start_s) + "] s of the phase, as [a, b] with a <= b");
   }
   const std::uint64_t a = to_cycles(s.window_s[0], c.dt_s), b = to_cycles(b_s, c.dt_s);
   const auto gap = static_cast<std::uint64_t>(std::ceil(s.min_gap_s / c.dt_s - 1e-9));
@@ -127,9 +132,9 @@ std::vector<std::uint64_t> pulse_starts(const PhaseContext& c, const PulseSchedu
   const std::uint64_t fit = (b - a) / pitch + 1;
   if (n > fit) {
     throw ProtocolError(key + ".count", std::to_string(n),
-                        "at most " + std::to_string(fit) + " pulses of " + num(s.duration_s) + " s with min_gap_s = " +
-                            num(s.min_gap_s) + " fit into the window [" + num(static_cast<double>(a) * c.dt_s) +
-                            ", " + num(b_s) + "] s");
+                        "at most " + std::to_string(fit) + " pulses of " + num(s.duration_s) +
+                            " s with min_gap_s = " + num(s.min_gap_s) + " fit into the window [" +
+                            num(static_cast<double>(a) * c.dt_s) + ", " + num(b_s) + "] s");
   }
   // Uniform over all admissible placements: n sorted draws in [0, slack], then spread by the pitch.
   const std::uint64_t slack = (b - a) - (n - 1) * pitch;
@@ -147,14 +152,14 @@ void add_pulse_actions(const PhaseContext& c, std::vector<TrialAction>& out) {
     const double max_Nm = s.axis == PulseAxis::kRoll ? c.limits.roll_max_Nm : c.limits.steer_max_Nm;
     if (!std::isfinite(s.amplitude_Nm) || s.amplitude_Nm == 0.0 || std::abs(s.amplitude_Nm) > max_Nm) {
       throw ProtocolError(key + ".amplitude_Nm", num(s.amplitude_Nm),
-                          std::string("must be non-zero with |amplitude| <= ") + num(max_Nm) + " N m (safety.perturb_" +
-                              to_string(s.axis) + "_max_Nm)");
+                          std::string("must be non-zero with |amplitude| <= ") + num(max_Nm) +
+                              " N m (safety.perturb_" + to_string(s.axis) + "_max_Nm)");
     }
     const std::uint64_t pulse_cycles = to_cycles(s.duration_s, c.dt_s);
     if (!(s.duration_s <= c.limits.pulse_duration_max_s) || pulse_cycles < 1 || pulse_cycles > c.cycles) {
       throw ProtocolError(key + ".duration_s", num(s.duration_s),
-                          "must be in [" + num(c.dt_s) + ", " + num(std::min(c.limits.pulse_duration_max_s,
-                                                                              c.phase.duration_s)) +
+                          "must be in [" + num(c.dt_s) + ", " +
+                              num(std::min(c.limits.pulse_duration_max_s, c.phase.duration_s)) +
                               "] s (one cycle .. safety.perturb_duration_max_s, within the phase)");
     }
     std::mt19937_64 rng(mix(c.seed ^ mix((c.index << 20) + j)));
@@ -177,8 +182,8 @@ void add_pulse_actions(const PhaseContext& c, std::vector<TrialAction>& out) {
     if (all[i].start < all[i - 1].start + all[i - 1].cycles) {
       throw ProtocolError(c.key + ".pulse[" + std::to_string(all[i].table) + "]",
                           "a pulse at " + num(static_cast<double>(all[i].start) * c.dt_s) + " s",
-                          "overlaps the pulse of " + c.key + ".pulse[" + std::to_string(all[i - 1].table) + "] at " +
-                              num(static_cast<double>(all[i - 1].start) * c.dt_s) +
+                          "overlaps the pulse of " + c.key + ".pulse[" + std::to_string(all[i - 1].table) +
+                              "] at " + num(static_cast<double>(all[i - 1].start) * c.dt_s) +
                               " s; the loop applies one pulse at a time (separate the windows or times)");
     }
   }
@@ -187,7 +192,8 @@ void add_pulse_actions(const PhaseContext& c, std::vector<TrialAction>& out) {
 }  // namespace
 
 TrialSchedule expand_protocol(const TrialProtocol& protocol, double dt_s, const TrialLimits& limits) {
-  if (protocol.phases.empty()) throw ProtocolError("phase", "none", "a protocol needs at least one [[phase]]");
+  if (protocol.phases.empty())
+    throw ProtocolError("phase", "none", "a protocol needs at least one [[phase]]");
   TrialSchedule out;
   double end_s = 0.0;
   for (std::size_t i = 0; i < protocol.phases.size(); ++i) {
@@ -202,8 +208,8 @@ TrialSchedule expand_protocol(const TrialProtocol& protocol, double dt_s, const 
     if (!(p.duration_s > 0.0) || to_cycles(p.duration_s, dt_s) < 1) {
       throw ProtocolError(key + ".duration_s", num(p.duration_s), "must be positive (at least one cycle)");
     }
-    const PhaseContext c{p, key, i, to_cycles(start_s, dt_s), to_cycles(p.duration_s, dt_s), dt_s, limits,
-                         protocol.seed};
+    const PhaseContext c{
+        p, key, i, to_cycles(start_s, dt_s), to_cycles(p.duration_s, dt_s), dt_s, limits, protocol.seed};
     out.markers.push_back({c.start_cycle, "phase " + p.name});
     out.phase_start_cycles.push_back(c.start_cycle);
     if (p.reset) {
@@ -223,8 +229,9 @@ TrialSchedule expand_protocol(const TrialProtocol& protocol, double dt_s, const 
   for (std::size_t i = 0; i < protocol.markers.size(); ++i) {
     const Marker& m = protocol.markers[i];
     if (!(m.time_s >= 0.0) || to_cycles(m.time_s, dt_s) > out.total_cycles) {
-      throw ProtocolError("marker[" + std::to_string(i) + "].time_s", num(m.time_s),
-                          "must be within the trial, [0, " + num(static_cast<double>(out.total_cycles) * dt_s) + "] s");
+      throw ProtocolError(
+          "marker[" + std::to_string(i) + "].time_s", num(m.time_s),
+          "must be within the trial, [0, " + num(static_cast<double>(out.total_cycles) * dt_s) + "] s");
     }
     out.markers.push_back({to_cycles(m.time_s, dt_s), m.name});
   }

@@ -21,8 +21,8 @@ constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 inline char* put(char* out, double v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
 inline char* put(char* out, std::uint64_t v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
 
-// O_EXCL first, so a file that appears meanwhile is never truncated; an existing non-regular file (a device, a FIFO)
-// is opened as it is.
+// O_EXCL first, so a file that appears meanwhile is never truncated; an existing non-regular file (a device,
+// a FIFO) is opened as it is.
 int open_output(const std::string& path, bool overwrite, int& err) {
   int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd >= 0 || errno != EEXIST) {
@@ -102,7 +102,8 @@ Result<void> CsvRecordWriter::open(const std::string& path, CsvOpenOptions optio
     fd_ = open_output(path, options.overwrite, err);
     if (fd_ < 0) {
       if (err == EEXIST) {
-        return Error{ErrorCode::kExists, path + " exists; recordings are never overwritten (use --force to replace it)"};
+        return Error{ErrorCode::kExists,
+                     path + " exists; recordings are never overwritten (use --force to replace it)"};
       }
       return Error{err == EACCES ? ErrorCode::kPermission : ErrorCode::kIo,
                    detail::errno_message("cannot create CSV file", path, err)};

@@ -1,6 +1,7 @@
 #include "bikesim/ipc/run_folder.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,7 +9,6 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
@@ -29,7 +29,8 @@ std::string shortest(double v) {
 Result<void> write_file(const std::string& path, const std::string& text, bool overwrite) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (overwrite ? O_TRUNC : O_EXCL), 0644);
   if (fd < 0) {
-    if (errno == EEXIST) return Error{ErrorCode::kExists, path + " exists; it is never overwritten (use --force)"};
+    if (errno == EEXIST)
+      return Error{ErrorCode::kExists, path + " exists; it is never overwritten (use --force)"};
     return Error{ErrorCode::kIo, detail::errno_message("cannot create", path, errno)};
   }
   std::size_t done = 0;
@@ -64,8 +65,8 @@ void EventTracker::observe(const core::CycleRecord& r, std::vector<RunEvent>& ou
     return std::string(core::to_string(static_cast<core::RunState>(s)));
   };
   if (first_ || r.state != state_) {
-    out.push_back({r.cycle, r.t_s, "state", state_name(r.state),
-                   first_ ? "initial" : "from=" + state_name(state_)});
+    out.push_back(
+        {r.cycle, r.t_s, "state", state_name(r.state), first_ ? "initial" : "from=" + state_name(state_)});
   }
   if ((first_ && r.fault_code != 0) || (!first_ && r.fault_code != fault_)) {
     out.push_back({r.cycle, r.t_s, "fault",
@@ -86,8 +87,9 @@ Result<RunFolder> RunFolder::create(const std::string& dir, bool overwrite) {
   std::error_code ec;
   if (dir.empty()) return Error{ErrorCode::kInvalidArgument, "the run folder needs a name (--out DIR)"};
   if (fs::exists(dir, ec) && !overwrite) {
-    return Error{ErrorCode::kExists,
-                 dir + " exists; a run folder is never overwritten (choose a new --out, or --force to replace it)"};
+    return Error{
+        ErrorCode::kExists,
+        dir + " exists; a run folder is never overwritten (choose a new --out, or --force to replace it)"};
   }
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
@@ -97,7 +99,8 @@ Result<RunFolder> RunFolder::create(const std::string& dir, bool overwrite) {
   RunFolder f;
   f.dir_ = dir;
   f.overwrite_ = overwrite;
-  if (auto r = f.cycles_.open((fs::path(dir) / kCycles).string(), CsvOpenOptions{overwrite}); !r) return r.error();
+  if (auto r = f.cycles_.open((fs::path(dir) / kCycles).string(), CsvOpenOptions{overwrite}); !r)
+    return r.error();
   return f;
 }
 

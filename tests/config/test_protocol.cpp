@@ -1,12 +1,13 @@
-// Trial protocols (docs/protocols.md): the shipped examples expand to the documented schedule, random pulses are
-// reproducible from the seed and keep their gaps, and every bad input is refused naming the file, the key and what is
-// allowed, before anything runs.
+// Trial protocols (docs/protocols.md): the shipped examples expand to the documented schedule, random pulses
+// are reproducible from the seed and keep their gaps, and every bad input is refused naming the file, the key
+// and what is allowed, before anything runs.
 #include <doctest/doctest.h>
 
 #include <set>
 #include <string>
 
 #include "bikesim/config/protocol_file.hpp"
+#include "bikesim/core/units.hpp"
 
 using namespace bikesim;
 
@@ -52,7 +53,7 @@ TEST_CASE("the shipped roll-perturbation protocol: 3 speeds, 5 random pulses eac
     CHECK(std::abs(p.amplitude_Nm) == 20.0);
     signs.insert(p.amplitude_Nm);
     const std::uint64_t phase_start = s.phase_start_cycles.at(p.phase);
-    CHECK(p.offset_cycle >= phase_start + 5000);   // window_s = [5, 29]
+    CHECK(p.offset_cycle >= phase_start + 5000);  // window_s = [5, 29]
     CHECK(p.offset_cycle <= phase_start + 29000);
     if (i > 0 && pulses[i - 1].phase == p.phase) {  // min_gap_s = 3 from the end of the previous pulse
       CHECK(p.offset_cycle >= pulses[i - 1].offset_cycle + 100 + 3000);
@@ -66,8 +67,9 @@ TEST_CASE("the shipped roll-perturbation protocol: 3 speeds, 5 random pulses eac
 }
 
 TEST_CASE("random pulses: the same seed gives the same cycles; another seed other cycles") {
-  const std::string text = std::string("[protocol]\nseed = 5\n") + kPhase +
-                           "[[phase.pulse]]\namplitude_Nm = 10\ncount = 3\nmin_gap_s = 1\nrandom_sign = true\n";
+  const std::string text =
+      std::string("[protocol]\nseed = 5\n") + kPhase +
+      "[[phase.pulse]]\namplitude_Nm = 10\ncount = 3\nmin_gap_s = 1\nrandom_sign = true\n";
   const auto a = schedule_of(text), b = schedule_of(text);
   auto other = config::parse_protocol(text, "p.toml");
   other.protocol.seed = 6;
@@ -109,7 +111,8 @@ TEST_CASE("fixed pulses, half-sine shape, a speed profile, reset and a gap betwe
   CHECK(speeds == std::vector<std::pair<std::uint64_t, double>>{{0, 3.0}, {500, 3.5}, {1000, 4.0}});
   CHECK(pulses == std::vector<std::uint64_t>{500, 1500});
   CHECK(core::pulse_factor(core::PulseShape::kHalfSine, 0, 50) > 0.0);
-  CHECK(core::pulse_factor(core::PulseShape::kHalfSine, 24, 50) == doctest::Approx(std::sin(3.14159265358979 * 24.5 / 50)));
+  CHECK(core::pulse_factor(core::PulseShape::kHalfSine, 24, 50) ==
+        doctest::Approx(std::sin(core::kPi * 24.5 / 50)));
   CHECK(core::pulse_factor(core::PulseShape::kRectangular, 7, 50) == 1.0);
 }
 
@@ -126,7 +129,8 @@ TEST_CASE("bad protocols are refused naming the file, the key and what is allowe
   check("[[phase]]\nspeed_mps = 3\n", {"phase[0].duration_s", "missing"});
   check(std::string(kPhase) + "[[phase]]\nstart_s = 5\nduration_s = 5\n",
         {"phase[1].start_s = 5", "overlaps phase[0]", "must be >= 10"});
-  check("[[phase]]\nduration_s = 5\nspeed_mps = 25\n", {"phase[0].speed_mps = 25", "[0, 10] m/s", "speed_max_mps"});
+  check("[[phase]]\nduration_s = 5\nspeed_mps = 25\n",
+        {"phase[0].speed_mps = 25", "[0, 10] m/s", "speed_max_mps"});
   check(std::string(kPhase) + "[[phase.pulse]]\namplitude_Nm = 500\ntimes_s = [1]\n",
         {"phase[0].pulse[0].amplitude_Nm = 500", "100 N m", "perturb_roll_max_Nm"});
   check(std::string(kPhase) + "[[phase.pulse]]\naxis = \"steer\"\namplitude_Nm = 20\ntimes_s = [1]\n",
@@ -142,7 +146,8 @@ TEST_CASE("bad protocols are refused naming the file, the key and what is allowe
   check(std::string(kPhase) + "[[phase.pulse]]\namplitude_Nm = 10\n", {"neither times_s nor count"});
   check(std::string(kPhase) + "[[phase.pulse]]\namplitude_Nm = 10\naxis = \"yaw\"\ntimes_s = [1]\n",
         {"phase[0].pulse[0].axis = \"yaw\"", "roll, steer"});
-  check(std::string(kPhase) + "[[marker]]\nname = \"late\"\ntime_s = 11\n", {"marker[0].time_s = 11", "[0, 10]"});
+  check(std::string(kPhase) + "[[marker]]\nname = \"late\"\ntime_s = 11\n",
+        {"marker[0].time_s = 11", "[0, 10]"});
   check("[protocol]\nname = \"x\"\n", {"no [[phase]]"});
   check("[[phase]\n", {"line 1"});
 }

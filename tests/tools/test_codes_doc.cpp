@@ -1,5 +1,5 @@
-// docs/codes.md is the one table of named codes: every state, fault and rig-health code of the code base has its row
-// with the same name, and the rig-health names have the bit values of hal::RigHealth.
+// docs/codes.md is the one table of named codes: every state, fault and rig-health code of the code base has
+// its row with the same name, and the rig-health names have the bit values of hal::RigHealth.
 #include <doctest/doctest.h>
 
 #include <fstream>
@@ -54,8 +54,8 @@ TEST_CASE("rig-health names: the bits of hal::RigHealth, each in docs/codes.md")
   CHECK(core::kRigHealthBits[8].first == hal::kSensorOutOfRange);
   for (std::size_t i = 0; i < core::kRigHealthBits.size(); ++i) {
     const auto& [bit, name] = core::kRigHealthBits[i];
-    const std::string row = "| `rig_health` | bit " + std::to_string(i) + " (" + std::to_string(bit) + ") | `" +
-                            std::string(name) + "` |";
+    const std::string row = "| `rig_health` | bit " + std::to_string(i) + " (" + std::to_string(bit) +
+                            ") | `" + std::string(name) + "` |";
     INFO(row);
     CHECK(doc.find(row) != std::string::npos);
   }

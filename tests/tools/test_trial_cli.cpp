@@ -1,13 +1,13 @@
-// Trials offline as a researcher runs them: `bikesim simulate --protocol` writes a run folder; the same seed gives the
-// same files; each pulse shows in cycles.csv at exactly its applied cycle for exactly its number of cycles; existing
-// outputs and bad protocols are refused (exit 2) before anything is written.
+// Trials offline as a researcher runs them: `bikesim simulate --protocol` writes a run folder; the same seed
+// gives the same files; each pulse shows in cycles.csv at exactly its applied cycle for exactly its number of
+// cycles; existing outputs and bad protocols are refused (exit 2) before anything is written.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <filesystem>
-#include <numbers>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "child_process.hpp"
 #include "csv_table.hpp"
@@ -41,8 +41,8 @@ std::string write_protocol(const std::string& text) {
   return path;
 }
 
-// 8 s at 3 and 3.5 m/s with a balance rider: 4 random roll pulses with random sign, a fixed half-sine roll pulse and
-// a fixed steer pulse.
+// 8 s at 3 and 3.5 m/s with a balance rider: 4 random roll pulses with random sign, a fixed half-sine roll
+// pulse and a fixed steer pulse.
 const char* kRandomTrial = R"([protocol]
 name = "test-random"
 seed = 11
@@ -78,7 +78,9 @@ name = "go"
 time_s = 1.5
 )";
 
-nlohmann::json run_json(const std::string& dir) { return nlohmann::json::parse(read_file(dir + "/run.json")); }
+nlohmann::json run_json(const std::string& dir) {
+  return nlohmann::json::parse(read_file(dir + "/run.json"));
+}
 
 nlohmann::json without_wall_clock(nlohmann::json j) {
   for (const char* k : {"start_utc", "end_utc", "wall_time_s"}) j.erase(k);
@@ -124,10 +126,12 @@ TEST_CASE("a random-perturbation protocol run offline twice with one seed gives 
   fs::remove(protocol);
 }
 
-TEST_CASE("offline: each perturbation is in cycles.csv at exactly its applied cycle, for exactly its cycles") {
+TEST_CASE(
+    "offline: each perturbation is in cycles.csv at exactly its applied cycle, for exactly its cycles") {
   const std::string protocol = write_protocol(kRandomTrial);
   const std::string dir = "/tmp/" + unique_name("trial-pulses");
-  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--quiet"}).status == 0);
+  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--quiet"}).status ==
+          0);
   const CsvTable t = read_csv(dir + "/cycles.csv");
   const nlohmann::json j = run_json(dir);
   const auto first = static_cast<std::uint64_t>(t.rows.front()[t.column("cycle")]);
@@ -145,8 +149,8 @@ TEST_CASE("offline: each perturbation is in cycles.csv at exactly its applied cy
       // T_phi is the pulse itself: 0 before and after, amplitude x shape factor in each of its n cycles.
       CHECK(t.rows[at - 1 - first][col] == 0.0);
       for (std::uint64_t k = at; k < at + n; ++k) {
-        const double f = c["shape"] == "half-sine" ? std::sin(std::numbers::pi * (double(k - at) + 0.5) / double(n))
-                                                   : 1.0;
+        const double f =
+            c["shape"] == "half-sine" ? std::sin(std::numbers::pi * (double(k - at) + 0.5) / double(n)) : 1.0;
         CHECK(t.rows[k - first][col] == amp * f);
       }
       CHECK(t.rows[at + n - first][col] == 0.0);
@@ -164,13 +168,15 @@ TEST_CASE("offline: each perturbation is in cycles.csv at exactly its applied cy
   CHECK(events.rfind("cycle,t_s,kind,name,detail\n", 0) == 0);
   CHECK(events.find(",marker,go,") != std::string::npos);
   CHECK(events.find(",marker,phase pulses,") != std::string::npos);
-  CHECK(events.find(",perturbation,steer,axis=steer;amplitude_Nm=1.5;duration_cycles=200;shape=rectangular") !=
-        std::string::npos);
+  CHECK(
+      events.find(",perturbation,steer,axis=steer;amplitude_Nm=1.5;duration_cycles=200;shape=rectangular") !=
+      std::string::npos);
   fs::remove_all(dir);
   fs::remove(protocol);
 }
 
-TEST_CASE("existing outputs are never overwritten without --force; bad protocols exit 2 before anything runs") {
+TEST_CASE(
+    "existing outputs are never overwritten without --force; bad protocols exit 2 before anything runs") {
   const std::string protocol = write_protocol(kRandomTrial);
   const std::string dir = "/tmp/" + unique_name("trial-exists");
   fs::create_directories(dir);
@@ -180,8 +186,8 @@ TEST_CASE("existing outputs are never overwritten without --force; bad protocols
   CHECK(r.output.find(dir + " exists") != std::string::npos);
   CHECK(read_file(dir + "/keep.txt") == "yesterday");
   CHECK(!fs::exists(dir + "/cycles.csv"));
-  CHECK(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--force", "--quiet"}).status ==
-        0);
+  CHECK(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--force", "--quiet"})
+            .status == 0);
   CHECK(fs::exists(dir + "/cycles.csv"));
 
   const std::string csv = "/tmp/" + unique_name("keep") + ".csv";
@@ -206,7 +212,8 @@ TEST_CASE("existing outputs are never overwritten without --force; bad protocols
   };
   refused("[[phase]]\nduration_s = 1\nspeed = 3\n", {"unknown key 'phase[0].speed'"});
   refused("[[phase]]\nduration_s = -1\n", {"phase[0].duration_s"});
-  refused("[[phase]]\nduration_s = 2\n[[phase]]\nstart_s = 1\nduration_s = 1\n", {"phase[1].start_s", "overlaps"});
+  refused("[[phase]]\nduration_s = 2\n[[phase]]\nstart_s = 1\nduration_s = 1\n",
+          {"phase[1].start_s", "overlaps"});
   refused("[[phase]]\nduration_s = 1\n[[phase.pulse]]\namplitude_Nm = 101\ntimes_s = [0]\n",
           {"phase[0].pulse[0].amplitude_Nm = 101", "safety.perturb_roll_max_Nm"});
   refused("[[phase]]\nduration_s = 1\nspeed_mps = 11\n", {"phase[0].speed_mps = 11", "[0, 10]"});
@@ -220,7 +227,8 @@ TEST_CASE("existing outputs are never overwritten without --force; bad protocols
 
 TEST_CASE("bikesim sweep: one run folder per grid point and a summary row each; every point checked first") {
   const std::string protocol = write_protocol(
-      "[[phase]]\nduration_s = 1\nspeed_mps = 3\n[[phase.pulse]]\namplitude_Nm = 10\ncount = 1\nrandom_sign = true\n");
+      "[[phase]]\nduration_s = 1\nspeed_mps = 3\n[[phase.pulse]]\namplitude_Nm = 10\ncount = 1\nrandom_sign "
+      "= true\n");
   const std::string dir = "/tmp/" + unique_name("sweep");
   const Run r = run({"sweep", "--protocol", protocol, "--speeds", "3,4.5", "--seeds", "1,2", "--riders",
                      "balance,hands-off", "--jobs", "2", "--out", dir, "--quiet"});

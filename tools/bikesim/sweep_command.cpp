@@ -10,14 +10,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bikesim/core/units.hpp"
 #include "bikesim/ipc/run_folder.hpp"
 #include "trial_simulate.hpp"
 
 namespace bikesim::tools {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 struct Point {
   TrialSimOptions options;
@@ -35,12 +34,14 @@ std::vector<std::optional<T>> axis(const std::vector<T>& values) {
 
 std::vector<Point> grid(const SweepOptions& o) {
   std::vector<Point> points;
-  const std::vector<std::string> configs = o.config_paths.empty() ? std::vector<std::string>{""} : o.config_paths;
+  const std::vector<std::string> configs =
+      o.config_paths.empty() ? std::vector<std::string>{""} : o.config_paths;
   for (const auto& config : configs)
     for (const auto& speed : axis(o.speeds_mps))
       for (const auto& seed : axis(o.seeds))
         for (const auto& rider : o.riders)
-          for (const auto& delay : rider == "balance" ? axis(o.rider_delays_s) : axis(std::vector<double>{})) {
+          for (const auto& delay :
+               rider == "balance" ? axis(o.rider_delays_s) : axis(std::vector<double>{})) {
             Point p{{}, speed, config, seed, delay};
             TrialSimOptions& t = p.options;
             t.protocol_path = o.protocol_path;
@@ -67,8 +68,8 @@ std::string summary_row(const Point& p, const TrialSimResult& r, std::size_t ind
                      p.seed ? std::to_string(*p.seed) : "", p.options.rider.rider,
                      p.delay ? fmt::format("{}", *p.delay) : "", r.final_state,
                      r.stats.fallen_at_s ? fmt::format("{}", *r.stats.fallen_at_s) : "", s.rows,
-                     std::sqrt(s.sum_phi2 / n) * kRadToDeg, s.max_abs_phi_rad * kRadToDeg,
-                     std::sqrt(s.sum_delta2 / n) * kRadToDeg);
+                     std::sqrt(s.sum_phi2 / n) * core::kDegPerRad, s.max_abs_phi_rad * core::kDegPerRad,
+                     std::sqrt(s.sum_delta2 / n) * core::kDegPerRad);
 }
 
 }  // namespace
@@ -79,8 +80,9 @@ int run_sweep(const SweepOptions& o) {
   std::vector<PreparedTrial> prepared;
   for (const Point& p : points) prepared.push_back(prepare_trial(p.options));  // every point checked first
   if (std::filesystem::exists(o.out_dir) && !o.force)
-    throw std::invalid_argument("--out " + o.out_dir +
-                                " exists; a sweep folder is never overwritten (choose a new --out, or --force)");
+    throw std::invalid_argument(
+        "--out " + o.out_dir +
+        " exists; a sweep folder is never overwritten (choose a new --out, or --force)");
   for (auto& p : points) p.options.force = o.force;
   std::filesystem::create_directories(o.out_dir);
 

@@ -2,12 +2,11 @@
 
 #include <fmt/format.h>
 
-#include "bikesim/core/units.hpp"
-
 #include <chrono>
 #include <stdexcept>
 
 #include "bikesim/config/protocol_file.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/ipc/command_table.hpp"
 #include "bikesim/trial/run_metadata.hpp"
@@ -16,7 +15,6 @@
 namespace bikesim::tools {
 
 namespace {
-
 
 ipc::ControlCommand to_command(const core::TrialAction& a, std::uint64_t seq, double dt_s) {
   ipc::ControlCommand c;
@@ -86,7 +84,8 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   auto rig = make_virtual_rig(cfg);
   auto folder = ipc::RunFolder::create(o.out_dir, o.force);
   if (!folder) {
-    if (folder.error().code == ipc::ErrorCode::kExists || folder.error().code == ipc::ErrorCode::kInvalidArgument)
+    if (folder.error().code == ipc::ErrorCode::kExists ||
+        folder.error().code == ipc::ErrorCode::kInvalidArgument)
       throw std::invalid_argument("--out " + folder.error().message);
     throw std::runtime_error(folder.error().message);
   }
@@ -94,20 +93,21 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   const std::uint64_t first_cycle = 1;  // cycle 0 is the initial state; the trial's first computed cycle is 1
   trial::TrialRecorder recorder(std::move(folder.value()), schedule, first_cycle, dt);
   const std::uint64_t start_ns = trial::realtime_now_ns();
-  nlohmann::json run{{"format", "bikesim run folder 1"},
-                     {"kind", "offline"},
-                     {"rig", "virtual"},
-                     {"subject", o.subject},
-                     {"build", trial::build_json()},
-                     {"start_utc", trial::utc_iso8601(start_ns)},
-                     {"start_cycle", first_cycle},
-                     {"time_base", "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
-                     {"rider", rider_json(cfg, o.rider)},
-                     {"config", trial::config_json(cfg)},
-                     {"parameters", trial::parameters_json(cfg.parameters)},
-                     {"protocol", trial::protocol_json(protocol, schedule, dt)},
-                     {"codes", trial::codes_json()},
-                     {"completed", false}};
+  nlohmann::json run{
+      {"format", "bikesim run folder 1"},
+      {"kind", "offline"},
+      {"rig", "virtual"},
+      {"subject", o.subject},
+      {"build", trial::build_json()},
+      {"start_utc", trial::utc_iso8601(start_ns)},
+      {"start_cycle", first_cycle},
+      {"time_base", "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
+      {"rider", rider_json(cfg, o.rider)},
+      {"config", trial::config_json(cfg)},
+      {"parameters", trial::parameters_json(cfg.parameters)},
+      {"protocol", trial::protocol_json(protocol, schedule, dt)},
+      {"codes", trial::codes_json()},
+      {"completed", false}};
   if (auto r = recorder.folder().write_run_json(run); !r) throw std::runtime_error(r.error().message);
 
   daemon::Controller controller(cfg, *rig);
@@ -129,8 +129,8 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
       }
       controller.apply(command);
       const bool applied = cell.verdict == ipc::Verdict::kApply;
-      recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt, applied ? "applied" : "no change",
-                        "", seq});
+      recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt,
+                        applied ? "applied" : "no change", "", seq});
     }
     daemon::CycleTiming t;
     t.cycle = cycle;
@@ -145,7 +145,9 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   TrialSimResult result{recorder.stats(), std::string(core::to_string(controller.state())), o.out_dir};
   if (auto r = recorder.finish(run, 0); !r) throw std::runtime_error(r.error().message);
   if (!o.quiet) {
-    std::fprintf(stderr, "bikesim simulate: protocol %s: %llu cycles (%.3f s of virtual time) in %s in %.3f s; final state %s\n",
+    std::fprintf(stderr,
+                 "bikesim simulate: protocol %s: %llu cycles (%.3f s of virtual time) in %s in %.3f s; final "
+                 "state %s\n",
                  protocol.protocol.name.c_str(), static_cast<unsigned long long>(result.stats.rows),
                  static_cast<double>(schedule.total_cycles) * dt, o.out_dir.c_str(), wall_s,
                  result.final_state.c_str());

@@ -1,6 +1,7 @@
 #pragma once
-// `bikesim simulate --protocol FILE --out DIR`: a trial protocol offline, on the virtual rig with a rider model, in
-// virtual time; the same run folder as `bikesimctl trial run` (docs/run-folder.md). Also one point of `bikesim sweep`.
+// `bikesim simulate --protocol FILE --out DIR`: a trial protocol offline, on the virtual rig with a rider
+// model, in virtual time; the same run folder as `bikesimctl trial run` (docs/run-folder.md). Also one point
+// of `bikesim sweep`.
 #include <array>
 #include <optional>
 #include <string>
@@ -13,12 +14,12 @@ namespace bikesim::tools {
 
 struct TrialSimOptions {
   std::string protocol_path;
-  std::string config_path;                  // base configuration (parameters, rig, limits); default built-in
+  std::string config_path;  // base configuration (parameters, rig, limits); default built-in
   std::string out_dir;
-  std::string subject = "virtual";          // subject id written to run.json
+  std::string subject = "virtual";  // subject id written to run.json
   RiderOptions rider;
   std::optional<std::uint64_t> protocol_seed;  // overrides [protocol].seed
-  std::optional<double> speed_mps;          // overrides every phase's speed (sweeps)
+  std::optional<double> speed_mps;             // overrides every phase's speed (sweeps)
   std::optional<std::array<double, 4>> x0_deg;
   bool force = false;
   bool quiet = false;

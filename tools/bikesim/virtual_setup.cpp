@@ -2,10 +2,9 @@
 
 #include <fmt/format.h>
 
-#include "bikesim/core/units.hpp"
-
 #include <stdexcept>
 
+#include "bikesim/core/units.hpp"
 #include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/rider.hpp"
 
@@ -29,7 +28,8 @@ void configure_virtual_rig(config::Config& cfg, const RiderOptions& o) {
         fmt::format("--rider '{}': must be hands-off, torque-script FILE or balance", o.rider));
   }
   if (o.balance_delay_s) {
-    if (rider.kind != K::kBalance) throw std::invalid_argument("--rider-delay-s is a setting of --rider balance");
+    if (rider.kind != K::kBalance)
+      throw std::invalid_argument("--rider-delay-s is a setting of --rider balance");
     rider.balance_delay_s = *o.balance_delay_s;
   }
   if (o.seed) cfg.virtual_rig.seed = *o.seed;

@@ -1,6 +1,6 @@
 #pragma once
-// The virtual rig of an offline run (bikesim simulate / sweep): the rider, its settings and the rig's noise seed
-// applied to a configuration, and the rig built from it.
+// The virtual rig of an offline run (bikesim simulate / sweep): the rider, its settings and the rig's noise
+// seed applied to a configuration, and the rig built from it.
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,14 +11,15 @@
 namespace bikesim::tools {
 
 struct RiderOptions {
-  std::string rider = "hands-off";  // hands-off | torque-script | balance
-  std::string torque_script;        // CSV for the torque-script rider
-  std::string torque_column;        // its column (default T_Nm, else T_delta_Nm)
-  std::optional<double> balance_delay_s;  // balance rider's delay (default: rig.virtual.rider)
+  std::string rider = "hands-off";         // hands-off | torque-script | balance
+  std::string torque_script;               // CSV for the torque-script rider
+  std::string torque_column;               // its column (default T_Nm, else T_delta_Nm)
+  std::optional<double> balance_delay_s;   // balance rider's delay (default: rig.virtual.rider)
   std::optional<unsigned long long> seed;  // virtual rig noise seed
 };
 
-// Sets rider, seed, initial handlebar state and a constant roller speed of cfg.run; throws std::invalid_argument.
+// Sets rider, seed, initial handlebar state and a constant roller speed of cfg.run; throws
+// std::invalid_argument.
 void configure_virtual_rig(config::Config& cfg, const RiderOptions& o);
 
 // A started and enabled VirtualRig for cfg.virtual_rig; throws std::invalid_argument / std::runtime_error.

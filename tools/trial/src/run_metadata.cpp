@@ -1,10 +1,10 @@
 #include "bikesim/trial/run_metadata.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <ctime>
-#include <fmt/format.h>
 
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
@@ -23,8 +23,8 @@ std::string utc_iso8601(std::uint64_t ns) {
   const std::time_t s = static_cast<std::time_t>(ns / 1000000000ull);
   std::tm tm{};
   gmtime_r(&s, &tm);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:06}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                     tm.tm_hour, tm.tm_min, tm.tm_sec, (ns % 1000000000ull) / 1000);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:06}Z", tm.tm_year + 1900, tm.tm_mon + 1,
+                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, (ns % 1000000000ull) / 1000);
 }
 
 std::string host_name() {
@@ -33,7 +33,9 @@ std::string host_name() {
   return buf;
 }
 
-json build_json() { return {{"version", bikesim_version()}, {"commit", bikesim_commit()}, {"host", host_name()}}; }
+json build_json() {
+  return {{"version", bikesim_version()}, {"commit", bikesim_commit()}, {"host", host_name()}};
+}
 
 json codes_json() {
   json states = json::object(), faults = json::object(), health = json::object();
@@ -66,7 +68,8 @@ json parameters_json(const core::BicycleParameters& p) {
 
 std::string action_detail(const core::TrialAction& a) {
   switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed: return fmt::format("speed_mps={}", a.speed_mps);
+    case core::TrialActionKind::kSetSpeed:
+      return fmt::format("speed_mps={}", a.speed_mps);
     case core::TrialActionKind::kReset:
       return a.has_x0 ? fmt::format("x0_deg={} {} {} {}", a.x0_deg[0], a.x0_deg[1], a.x0_deg[2], a.x0_deg[3])
                       : "x0_deg=configured";
@@ -80,7 +83,9 @@ std::string action_detail(const core::TrialAction& a) {
 json action_json(const core::TrialAction& a, double dt_s) {
   json j{{"cmd", core::to_string(a.kind)}, {"phase", a.phase}, {"offset_cycle", a.offset_cycle}};
   switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed: j["speed_mps"] = a.speed_mps; break;
+    case core::TrialActionKind::kSetSpeed:
+      j["speed_mps"] = a.speed_mps;
+      break;
     case core::TrialActionKind::kReset:
       if (a.has_x0) j["x0_deg"] = a.x0_deg;
       break;

@@ -1,7 +1,8 @@
 #include "bikesim/trial/trial_recorder.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/trial/run_metadata.hpp"
@@ -10,8 +11,8 @@ namespace bikesim::trial {
 
 using nlohmann::json;
 
-TrialRecorder::TrialRecorder(ipc::RunFolder folder, const core::TrialSchedule& schedule, std::uint64_t first_cycle,
-                             double dt_s)
+TrialRecorder::TrialRecorder(ipc::RunFolder folder, const core::TrialSchedule& schedule,
+                             std::uint64_t first_cycle, double dt_s)
     : folder_(std::move(folder)), schedule_(schedule), first_cycle_(first_cycle), dt_s_(dt_s) {}
 
 bool TrialRecorder::record(const core::CycleRecord& r) {
@@ -64,8 +65,8 @@ ipc::Result<void> TrialRecorder::finish(json run, std::uint64_t lost_samples) {
   for (const CommandOutcome& c : commands_) {
     const std::uint64_t cycle = c.applied_cycle.value_or(c.requested_cycle);
     const bool pulse = c.action.kind == core::TrialActionKind::kPerturb;
-    std::string detail = action_detail(c.action) + fmt::format(";requested_cycle={};outcome={}", c.requested_cycle,
-                                                               c.outcome);
+    std::string detail =
+        action_detail(c.action) + fmt::format(";requested_cycle={};outcome={}", c.requested_cycle, c.outcome);
     if (!c.reason.empty()) detail += ";reason=" + c.reason;
     folder_.add_event({cycle, core::cycle_time_s(cycle, dt_s_), pulse ? "perturbation" : "command",
                        pulse ? core::to_string(c.action.axis) : core::to_string(c.action.kind), detail});

@@ -1,7 +1,7 @@
 #pragma once
-// Trial protocol files (TOML, documented key by key in docs/protocols.md): read, validate against the safety limits
-// of a configuration, and expand into the run's schedule. Every problem is a ConfigError naming the file, the key and
-// what is allowed, raised before anything starts.
+// Trial protocol files (TOML, documented key by key in docs/protocols.md): read, validate against the safety
+// limits of a configuration, and expand into the run's schedule. Every problem is a ConfigError naming the
+// file, the key and what is allowed, raised before anything starts.
 #include <string>
 
 #include "bikesim/config/config.hpp"
@@ -9,7 +9,8 @@
 
 namespace bikesim::config {
 
-// A problem of a protocol file (a ConfigError: names the file, the key and what is allowed). Tools exit 2 on it.
+// A problem of a protocol file (a ConfigError: names the file, the key and what is allowed). Tools exit 2 on
+// it.
 class ProtocolFileError : public ConfigError {
  public:
   using ConfigError::ConfigError;
@@ -26,7 +27,8 @@ struct ProtocolFile {
 // Same from a text (tests); `source` names it in errors.
 [[nodiscard]] ProtocolFile parse_protocol(std::string_view toml_text, const std::string& source);
 
-// The limits a protocol must respect: speeds in [0, safety.speed_max_mps], pulses within the safety.perturb_* limits.
+// The limits a protocol must respect: speeds in [0, safety.speed_max_mps], pulses within the safety.perturb_*
+// limits.
 [[nodiscard]] core::TrialLimits trial_limits(const Config& cfg);
 
 // Expands the protocol at the loop period of `cfg`; a ProtocolError becomes a ConfigError naming the file.

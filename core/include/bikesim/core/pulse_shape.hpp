@@ -1,6 +1,6 @@
 #pragma once
-// The shape of a torque pulse over its n cycles (docs/protocols.md). Evaluated by the RT loop once per cycle: no
-// allocation, no branches beyond the switch.
+// The shape of a torque pulse over its n cycles (docs/protocols.md). Evaluated by the RT loop once per cycle:
+// no allocation, no branches beyond the switch.
 #include <cmath>
 #include <cstdint>
 #include <numbers>

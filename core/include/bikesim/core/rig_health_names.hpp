@@ -1,6 +1,7 @@
 #pragma once
-// Names of the rig-health bits of CycleRecord::rig_health (the values of hal::RigHealth, checked against it in
-// tests/tools/test_codes_doc.cpp) for status, watch, CSV metadata and run.json; one table in docs/codes.md.
+// Names of the rig-health bits of CycleRecord::rig_health (the values of hal::RigHealth, checked against it
+// in tests/tools/test_codes_doc.cpp) for status, watch, CSV metadata and run.json; one table in
+// docs/codes.md.
 #include <array>
 #include <cstdint>
 #include <string>

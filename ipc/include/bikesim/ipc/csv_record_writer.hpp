@@ -1,8 +1,9 @@
 #pragma once
-// Writes CycleRecords as CSV (docs/design.md §10): a header row of the X-macro column names, then one row per record;
-// doubles in the shortest form that round-trips (std::to_chars), integers as integers. Used by `bikesimctl record`,
-// `bikesim simulate` and the run folders. Rows are formatted into a 1 MiB buffer and written with write(2) in big
-// blocks. An existing regular file is never replaced unless `overwrite` is set. Not for the RT thread.
+// Writes CycleRecords as CSV (docs/design.md §10): a header row of the X-macro column names, then one row per
+// record; doubles in the shortest form that round-trips (std::to_chars), integers as integers. Used by
+// `bikesimctl record`, `bikesim simulate` and the run folders. Rows are formatted into a 1 MiB buffer and
+// written with write(2) in big blocks. An existing regular file is never replaced unless `overwrite` is set.
+// Not for the RT thread.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -13,7 +14,8 @@
 namespace bikesim::ipc {
 
 struct CsvOpenOptions {
-  bool overwrite = false;  // replace an existing regular file (--force); devices such as /dev/null are always fine
+  bool overwrite =
+      false;  // replace an existing regular file (--force); devices such as /dev/null are always fine
 };
 
 class CsvRecordWriter {
@@ -25,11 +27,14 @@ class CsvRecordWriter {
   CsvRecordWriter& operator=(CsvRecordWriter&& other) noexcept;
   ~CsvRecordWriter();  // closes (errors lost: call close() to see them)
 
-  // Creates `path` ("-" = stdout) and writes the header row. An existing regular file is an error (ErrorCode::kExists) naming
-  // the path, unless options.overwrite.
+  // Creates `path` ("-" = stdout) and writes the header row. An existing regular file is an error
+  // (ErrorCode::kExists) naming the path, unless options.overwrite.
   [[nodiscard]] Result<void> open(const std::string& path, CsvOpenOptions options = {});
   // A writer that formats nothing and writes nothing, but counts rows (benchmarks: the loop without the CSV).
-  void open_discard() noexcept { discard_ = true; rows_ = 0; }
+  void open_discard() noexcept {
+    discard_ = true;
+    rows_ = 0;
+  }
   // One row. False once a write failed (the error is reported by flush()/close()).
   bool write(const core::CycleRecord& record);
   [[nodiscard]] Result<void> flush();

@@ -1,8 +1,8 @@
 #pragma once
-// A run folder (docs/run-folder.md): cycles.csv (every cycle), events.csv (markers, perturbations, commands, state
-// changes, faults, by cycle) and run.json (what ran, where, when, and whether it completed). Written by `bikesim
-// simulate --protocol`, `bikesim sweep` and `bikesimctl trial run`. A folder that exists is refused unless
-// `overwrite` (--force). Not for the RT thread.
+// A run folder (docs/run-folder.md): cycles.csv (every cycle), events.csv (markers, perturbations, commands,
+// state changes, faults, by cycle) and run.json (what ran, where, when, and whether it completed). Written by
+// `bikesim simulate --protocol`, `bikesim sweep` and `bikesimctl trial run`. A folder that exists is refused
+// unless `overwrite` (--force). Not for the RT thread.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -17,13 +17,13 @@ namespace bikesim::ipc {
 struct RunEvent {
   std::uint64_t cycle = 0;
   double t_s = 0.0;
-  std::string kind;    // trial | marker | perturbation | command | state | fault | rig_health | lost
+  std::string kind;  // trial | marker | perturbation | command | state | fault | rig_health | lost
   std::string name;
   std::string detail;  // key=value pairs separated by ';'
 };
 
-// Turns changes in the cycle stream into events: state (name = the new state), fault (the fault's name; "none" when
-// cleared), rig_health (the names of the set bits).
+// Turns changes in the cycle stream into events: state (name = the new state), fault (the fault's name;
+// "none" when cleared), rig_health (the names of the set bits).
 class EventTracker {
  public:
   void observe(const core::CycleRecord& r, std::vector<RunEvent>& out);
@@ -47,7 +47,8 @@ class RunFolder {
   [[nodiscard]] std::vector<RunEvent>& events() { return events_; }
   // events.csv, sorted by cycle (stable: the order of add_event within a cycle).
   [[nodiscard]] Result<void> write_events();
-  // run.json, through a temporary file and rename (a reader never sees half a file). May be called more than once.
+  // run.json, through a temporary file and rename (a reader never sees half a file). May be called more than
+  // once.
   [[nodiscard]] Result<void> write_run_json(const nlohmann::json& run);
   [[nodiscard]] const std::string& dir() const { return dir_; }
 

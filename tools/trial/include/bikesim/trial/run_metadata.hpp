@@ -1,6 +1,6 @@
 #pragma once
-// The pieces of run.json (docs/run-folder.md): build, host and time, the named codes, the effective configuration and
-// model parameters, the protocol and its schedule.
+// The pieces of run.json (docs/run-folder.md): build, host and time, the named codes, the effective
+// configuration and model parameters, the protocol and its schedule.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,7 +12,8 @@
 namespace bikesim::trial {
 
 [[nodiscard]] const char* bikesim_version();
-[[nodiscard]] const char* bikesim_commit();  // git commit of the build's source tree ("-dirty" if it had changes)
+[[nodiscard]] const char*
+bikesim_commit();  // git commit of the build's source tree ("-dirty" if it had changes)
 
 // "2026-12-15T14:08:20.123456Z"
 [[nodiscard]] std::string utc_iso8601(std::uint64_t realtime_ns);
@@ -28,8 +29,8 @@ namespace bikesim::trial {
 // The 26 parameters of Meijaard 2007 Table 1 by name.
 [[nodiscard]] nlohmann::json parameters_json(const core::BicycleParameters& p);
 // {"path", "name", "description", "seed", "text", "total_cycles", "phases": [...]}.
-[[nodiscard]] nlohmann::json protocol_json(const config::ProtocolFile& file, const core::TrialSchedule& schedule,
-                                           double dt_s);
+[[nodiscard]] nlohmann::json protocol_json(const config::ProtocolFile& file,
+                                           const core::TrialSchedule& schedule, double dt_s);
 // The requested command (kind and parameters) of a schedule action.
 [[nodiscard]] nlohmann::json action_json(const core::TrialAction& a, double dt_s);
 // "amplitude_Nm=20;duration_cycles=100;..." for events.csv.

@@ -1,7 +1,8 @@
 #pragma once
-// Records one trial into its run folder: every cycle into cycles.csv, the commands with their requested and applied
-// cycles, markers and state changes into events.csv, and run.json at the end (docs/run-folder.md). The same code
-// serves the offline run (bikesim simulate --protocol) and the daemon run (bikesimctl trial run).
+// Records one trial into its run folder: every cycle into cycles.csv, the commands with their requested and
+// applied cycles, markers and state changes into events.csv, and run.json at the end (docs/run-folder.md).
+// The same code serves the offline run (bikesim simulate --protocol) and the daemon run (bikesimctl trial
+// run).
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -16,11 +17,11 @@ namespace bikesim::trial {
 
 struct CommandOutcome {
   core::TrialAction action;
-  std::uint64_t requested_cycle = 0;             // the trial's first cycle + the action's offset
-  std::optional<std::uint64_t> applied_cycle;    // the first cycle whose sample shows it
-  std::string outcome = "not sent";              // applied | rejected | no change | not sent
-  std::string reason;                            // why rejected / not sent
-  std::uint64_t seq = 0;                         // the daemon's sequence number (offline: our own count)
+  std::uint64_t requested_cycle = 0;           // the trial's first cycle + the action's offset
+  std::optional<std::uint64_t> applied_cycle;  // the first cycle whose sample shows it
+  std::string outcome = "not sent";            // applied | rejected | no change | not sent
+  std::string reason;                          // why rejected / not sent
+  std::uint64_t seq = 0;                       // the daemon's sequence number (offline: our own count)
 };
 
 // What the cycles showed (for the sweep's summary table).
@@ -33,7 +34,8 @@ struct RunStats {
 
 class TrialRecorder {
  public:
-  TrialRecorder(ipc::RunFolder folder, const core::TrialSchedule& schedule, std::uint64_t first_cycle, double dt_s);
+  TrialRecorder(ipc::RunFolder folder, const core::TrialSchedule& schedule, std::uint64_t first_cycle,
+                double dt_s);
 
   // One cycle's sample, in cycle order. False once cycles.csv cannot be written.
   bool record(const core::CycleRecord& r);
@@ -47,7 +49,8 @@ class TrialRecorder {
   [[nodiscard]] nlohmann::json commands_json() const;
   [[nodiscard]] nlohmann::json markers_json() const;
 
-  // Closes cycles.csv, writes events.csv and `run` (completed with "commands", "markers", "recording") as run.json.
+  // Closes cycles.csv, writes events.csv and `run` (completed with "commands", "markers", "recording") as
+  // run.json.
   [[nodiscard]] ipc::Result<void> finish(nlohmann::json run, std::uint64_t lost_samples);
 
  private:
