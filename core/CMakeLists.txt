@@ -11,4 +11,5 @@ bikesim_add_library(bikesim_core
     src/kinematics.cpp
     src/whipple_integrator.cpp
     src/simulator_step.cpp
+    src/torque_calibration.cpp
   DEPS Eigen3::Eigen)

@@ -1,10 +1,12 @@
 #include "bikesim/config/config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
+#include "bikesim/config/profiles.hpp"
 #include "bikesim/config/rig_sections.hpp"
 #include "bikesim/core/units.hpp"
 
@@ -14,12 +16,25 @@ namespace bikesim::config {
 
 namespace {
 
+core::HapticLaw read_haptic_law(TableReader& t) {
+  const std::string law = t.choice("haptic_law", "eq3", {"eq3", "torque-ratio", "kinematic-torque", "zero-input"});
+  if (law == "torque-ratio") return core::HapticLaw::kTorqueRatio;
+  if (law == "kinematic-torque") return core::HapticLaw::kKinematicTorque;
+  if (law == "zero-input") return core::HapticLaw::kZeroInput;
+  return core::HapticLaw::kEq3;
+}
+
 void read_simulator(TableReader t, core::SimulatorConfig& s, const LoopConfig& loop) {
   s.dt_s = 1.0 / loop.rate_hz;
+  s.haptic_law = read_haptic_law(t);
   s.upper_assembly_inertia_kgm2 = t.number("upper_assembly_inertia_kgm2", 0.0413, 0.0, 10.0);
+  s.full_assembly_inertia_kgm2 = t.number("full_assembly_inertia_kgm2", 0.0828, 1e-6, 10.0);
+  if (s.haptic_law == core::HapticLaw::kTorqueRatio && !(s.upper_assembly_inertia_kgm2 > 0.0))
+    t.fail("upper_assembly_inertia_kgm2", "0", "haptic_law = \"torque-ratio\" divides by it: must be > 0");
   s.noise.q = t.number("kalman_q", 1.0, 1e-9, 1e9);
   s.noise.r = t.number("kalman_r", 1e-3, 1e-12, 1e9);
   s.speed_epsilon_mps = t.number("speed_epsilon_mps", 0.0, 0.0, 1.0);
+  s.speed_quantum_mps = t.number("speed_quantum_mps", 0.0, 0.0, 1.0);
   s.prime_steps = static_cast<int>(t.number("kalman_prime_s", 3.0, 0.0, 60.0) * loop.rate_hz);
   t.finish();
 }
@@ -55,6 +70,7 @@ void read_limits_into_simulator(TableReader& t, core::SimulatorConfig& s) {
   s.max_steer_rate_radps = t.number("steer_rate_max_degps", 300.0, 1.0, 2000.0) * kRadPerDeg;
   s.max_steer_accel_radps2 =
       t.number("steer_accel_max_degps2", core::SimulatorConfig{}.max_steer_accel_radps2 / kRadPerDeg, 10.0, 1e7) * kRadPerDeg;
+  s.max_motor_torque_Nm = t.number("motor_torque_max_Nm", s.max_motor_torque_Nm, 0.01, 100.0);
 }
 
 RunConfig read_run(TableReader t, const SafetyConfig& safety) {
@@ -70,6 +86,8 @@ RunConfig read_run(TableReader t, const SafetyConfig& safety) {
     t.fail("initial_state_deg", fmt::format("{}", r.initial_state_deg[1]),
            fmt::format("the initial steer must be below safety.steer_angle_max_deg = {}", safety.steer_angle_max_deg));
   r.autostart = t.boolean("autostart", r.autostart);
+  r.start_from_measured_steer = t.boolean("start_from_measured_steer", r.start_from_measured_steer);
+  r.enable_drive = t.boolean("enable_drive", r.enable_drive);
   t.finish();
   return r;
 }
@@ -102,11 +120,13 @@ DdsConfig read_dds(TableReader t, const std::string& source) {
   return d;
 }
 
-Config build(const toml::table& root, const std::string& source) {
+// `source` is the main file (relative paths resolve against its folder); `shown` names it and its drop-ins in errors.
+Config build(const toml::table& root, const std::string& source, const std::string& shown) {
   Config c;
   c.source = source;
   EffectiveConfig effective;
-  TableReader top(&root, "", source, &effective);
+  TableReader top(&root, "", shown, &effective);
+  c.profile = top.choice("profile", "", {"", "icsc2017", "phobos-2017-09"});
 
   {
     TableReader model = top.sub("model");
@@ -139,6 +159,7 @@ Config build(const toml::table& root, const std::string& source) {
     rig.finish();
   }
   top.finish();
+  check_profile(c, shown);
   c.effective = effective.lines();
   return c;
 }
@@ -164,23 +185,69 @@ std::string resolve_relative(const std::string& source, const std::string& path)
   return (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
 }
 
-Config parse_config(std::string_view toml_text, const std::string& source) {
-  toml::table root;
+namespace {
+
+toml::table parse_table(std::string_view toml_text, const std::string& source) {
   try {
-    root = toml::parse(toml_text, source);
+    return toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw ConfigError(fmt::format("{}:{}:{}: not valid TOML: {}", source, where.line, where.column, e.description()));
   }
-  return build(root, source);
+}
+
+std::string read_file(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot read the {} (missing or not readable)", path, what));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A drop-in replaces values key by key; tables merge recursively (as systemd's drop-ins do for unit files).
+void merge_into(toml::table& base, const toml::table& over) {
+  for (const auto& [key, node] : over) {
+    auto* base_table = base[key].as_table();
+    if (base_table && node.is_table()) {
+      merge_into(*base_table, *node.as_table());
+    } else {
+      node.visit([&base, &key](const auto& value) { base.insert_or_assign(key, value); });
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> drop_in_files(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  std::error_code ec;
+  const fs::path dir = drop_in_dir(path);
+  if (!fs::is_directory(dir, ec)) return files;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".toml" && entry.is_regular_file(ec)) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string drop_in_dir(const std::string& path) { return path + ".d"; }
+
+Config parse_config(std::string_view toml_text, const std::string& source) {
+  return build(parse_table(toml_text, source), source, source);
 }
 
 Config load_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(fmt::format("{}: cannot read the config file (missing or not readable)", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), path);
+  toml::table root = parse_table(read_file(path, "config file"), path);
+  std::string shown = path;
+  const std::vector<std::string> drop_ins = drop_in_files(path);
+  for (const auto& file : drop_ins) {
+    merge_into(root, parse_table(read_file(file, "drop-in file"), file));
+    shown += (shown.size() == path.size() ? " + drop-ins " : ", ") + std::filesystem::path(file).filename().string();
+  }
+  Config c = build(root, path, shown);
+  c.drop_ins = drop_ins;
+  return c;
 }
 
 }  // namespace bikesim::config

@@ -50,6 +50,8 @@ void read_torque_sensor(TableReader t, sim::TorqueSensorConfig& s) {
   s.average_samples = static_cast<int>(t.integer("average_samples", s.average_samples, 1, 16));
   s.torque_noise_std_Nm = t.number("torque_noise_std_Nm", s.torque_noise_std_Nm, 0.0, 10.0);
   s.torque_offset_Nm = t.number("torque_offset_Nm", s.torque_offset_Nm, -43.0, 43.0);
+  s.sign = static_cast<int>(t.integer("sign", s.sign, -1, 1));
+  if (s.sign == 0) t.fail("sign", "0", "must be 1 (eq. 2's sign) or -1 (an inverted sensor)");
   t.finish();
 }
 
@@ -67,6 +69,8 @@ void read_encoders(TableReader steer, TableReader wheel, sim::VirtualRigConfig& 
   w.estimator = wheel.choice("estimator", "foaw", {"foaw", "difference"}) == "difference" ? E::kDifference : E::kFoaw;
   w.foaw_window_samples = static_cast<int>(wheel.integer("foaw_window_samples", w.foaw_window_samples, 2, 64));
   w.foaw_error_counts = wheel.number("foaw_error_counts", w.foaw_error_counts, 1e-3, 1000.0);
+  w.foaw_best_fit = wheel.choice("foaw_fit", "end", {"end", "best"}) == "best";
+  w.average_samples = static_cast<int>(wheel.integer("average_samples", w.average_samples, 1, 16));
   wheel.finish();
 }
 
@@ -115,7 +119,7 @@ void read_can(TableReader t, can::CanRigConfig& c) {
   c.state_transition_timeout_ms = int_key(t, "state_transition_timeout_ms", c.state_transition_timeout_ms, 1, 10'000);
   c.disable_timeout_ms = int_key(t, "disable_timeout_ms", c.disable_timeout_ms, 1, 10'000);
   c.stale_cycles_to_fault = int_key(t, "stale_cycles_to_fault", c.stale_cycles_to_fault, 1, 10'000);
-  c.drive_mode = t.choice("drive_mode", c.drive_mode, {"auto", "csv", "pv"});
+  c.drive_mode = t.choice("drive_mode", c.drive_mode, {"auto", "csv", "pv", "cst", "tq"});
   c.steer_encoder_counts_per_rev = t.number("steer_encoder_counts_per_rev", c.steer_encoder_counts_per_rev, 1.0, 1e9);
   c.velocity_units_per_count_per_s =
       t.number("velocity_units_per_count_per_s", c.velocity_units_per_count_per_s, 1e-9, 1e9);
@@ -135,6 +139,8 @@ void read_can(TableReader t, can::CanRigConfig& c) {
   c.rear_wheel_radius_m = t.number("rear_wheel_radius_m", c.rear_wheel_radius_m, 0.01, 2.0);
   c.speed_window_cycles = int_key(t, "speed_window_cycles", c.speed_window_cycles, 2, 64);
   c.speed_foaw_error_counts = t.number("speed_foaw_error_counts", c.speed_foaw_error_counts, 1e-3, 1000.0);
+  c.speed_foaw_fit = t.choice("speed_foaw_fit", c.speed_foaw_fit, {"end", "best"});
+  c.speed_average_samples = int_key(t, "speed_average_samples", c.speed_average_samples, 1, 16);
   if (const std::string problem = can::validate_can_rig_config(c); !problem.empty()) t.fail("", "this section", problem);
   t.finish();
 }
@@ -143,6 +149,8 @@ void read_can(TableReader t, can::CanRigConfig& c) {
 
 void read_rig_sections(TableReader& rig, Config& c) {
   auto& v = c.virtual_rig;
+  // The haptic law decides the drive's mode for every backend (velocity, or torque for kinematic-torque).
+  v.drive.torque_mode = c.can_rig.torque_mode = core::needs_torque_mode(c.simulator.haptic_law);
   TableReader vr = rig.sub("virtual");
   v.seed = static_cast<std::uint64_t>(vr.integer("seed", static_cast<std::int64_t>(v.seed), 0, INT64_MAX));
   v.sub_step_rate_hz = vr.number("sub_step_rate_hz", v.sub_step_rate_hz, 10000.0, 1e6);

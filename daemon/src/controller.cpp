@@ -18,7 +18,9 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
       pitch_solver_(core::MooreGeometry::from_benchmark(cfg.parameters), 3, 1e-12),
       speed_mps_(cfg.run.speed_mps),
       speed_measured_(cfg.run.speed_source == "measured"),
-      pitch_rad_(cfg.parameters.lambda) {
+      pitch_rad_(cfg.parameters.lambda),
+      torque_law_(core::needs_torque_mode(cfg.simulator.haptic_law)),
+      waiting_for_bars_(cfg.run.start_from_measured_steer) {
   x0_ << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
       cfg.run.initial_state_deg[2] * kRadPerDeg, cfg.run.initial_state_deg[3] * kRadPerDeg;
   // Priming the covariance (3 s of the Riccati recursion) happens here, before the loop, never in it.
@@ -26,7 +28,29 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
   state_ = core::RunState::kConfiguring;
 }
 
-void Controller::begin() { state_ = cfg_.run.autostart ? core::RunState::kRunning : core::RunState::kReady; }
+void Controller::begin() {
+  // With run.enable_drive = false the drive stays disabled (bars free, for calibration) and the run never starts.
+  const bool run = cfg_.run.autostart && cfg_.run.enable_drive;
+  state_ = run ? core::RunState::kRunning : core::RunState::kReady;
+}
+
+void Controller::start_from_bars(const hal::RigMeasurement& m) {
+  // The firmware starts from x0 = [0, 0, delta_measured, 0, 0] (rig-facts.md): x0's steer becomes the handlebars'
+  // angle, at rest, at the first fresh steer reading (RT-safe: the primed covariance is kept).
+  if (!waiting_for_bars_ || (m.health & hal::kSteerAngleStale) || !std::isfinite(m.steer_angle_rad)) return;
+  waiting_for_bars_ = false;
+  x0_(core::kSteer) = m.steer_angle_rad;
+  x0_(core::kSteerRate) = 0.0;
+  step_.reset_state(x0_, speed_mps_);
+}
+
+void Controller::command_rig(double steer_rate_radps, double motor_torque_Nm) {
+  if (torque_law_) {
+    rig_.command_torque(motor_torque_Nm);
+  } else {
+    rig_.command(steer_rate_radps);
+  }
+}
 
 void Controller::reset_model(const core::Vector5& x0_requested) {
   // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still), roll and
@@ -61,7 +85,9 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
 const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
   const hal::RigMeasurement m = rig_.read();
   if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
-  double command = 0.0;  // every state but RUNNING holds the handlebars still (or the drive is disabled)
+  start_from_bars(m);
+  // Every state but RUNNING holds the handlebars still (velocity 0), or applies no torque in torque mode.
+  double command = 0.0, motor_torque = 0.0;
 
   if (state_ != core::RunState::kFault) {
     if (const auto fault = check_faults(m); fault != core::FaultCode::kNone) enter_fault(fault);
@@ -72,6 +98,7 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     in.sensor_torque_Nm = m.steer_torque_Nm;
     in.steer_angle_rad = m.steer_angle_rad;
     in.speed_mps = speed_measured_ ? m.speed_mps : speed_mps_;
+    in.motor_torque_Nm = m.motor_torque_Nm;
     if (perturb_cycles_left_ > 0) {
       in.roll_torque_Nm = roll_torque_Nm_;
       in.steer_torque_offset_Nm = steer_torque_Nm_;
@@ -85,10 +112,11 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
       state_ = core::RunState::kFallen;  // handlebars held still until `reset`
     } else {
       command = out.steer_rate_command_radps;
+      motor_torque = out.motor_torque_command_Nm;
     }
   }
 
-  if (state_ != core::RunState::kFault) rig_.command(command);
+  if (state_ != core::RunState::kFault) command_rig(command, motor_torque);
   const core::Vector5& x = step_.last().x;
   rig_.present({x(core::kRoll), x(core::kRollRate), x(core::kSteer), x(core::kSteerRate), x(core::kYaw),
                 step_.last().speed_mps});
@@ -145,14 +173,15 @@ void Controller::apply(const ipc::ControlCommand& c) {
         core::Vector5 x0 = x0_;
         if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
         reset_model(x0);
-        state_ = cfg_.run.autostart ? RunState::kRunning : RunState::kReady;
+        state_ = cfg_.run.autostart && cfg_.run.enable_drive ? RunState::kRunning : RunState::kReady;
       }
       break;
     case CommandKind::kPause:
       if (state_ == RunState::kRunning) state_ = RunState::kPaused;
       break;
     case CommandKind::kResume:
-      if (state_ == RunState::kPaused || state_ == RunState::kReady) state_ = RunState::kRunning;
+      if ((state_ == RunState::kPaused || state_ == RunState::kReady) && cfg_.run.enable_drive)
+        state_ = RunState::kRunning;
       break;
     case CommandKind::kPerturb:
       roll_torque_Nm_ = c.perturb_axis == ipc::PerturbAxis::kRoll ? c.amplitude_Nm : 0.0;
@@ -161,7 +190,7 @@ void Controller::apply(const ipc::ControlCommand& c) {
       break;
     case CommandKind::kClearFault:
       if (state_ == RunState::kFault) {
-        if (rig_.enable()) {
+        if (!cfg_.run.enable_drive || rig_.enable()) {  // run.enable_drive = false: the drive stays disabled
           fault_ = core::FaultCode::kNone;
           stale_cycles_ = 0;
           reset_model(x0_);

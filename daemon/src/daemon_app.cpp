@@ -184,7 +184,9 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::shutdown();
     return kExitFailure;
   }
-  if (!rig->enable()) {
+  if (!cfg.run.enable_drive) {
+    spdlog::warn("run.enable_drive = false: the drive stays disabled (handlebars free, model idle in READY)");
+  } else if (!rig->enable()) {
     spdlog::critical("drive enable failed: {}", rig->error());
     server.stop();
     spdlog::shutdown();
@@ -231,7 +233,8 @@ int run_daemon(const DaemonOptions& options) {
   if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
   if (!kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
 
-  notifier.ready(fmt::format("running: rig {} enabled, {} Hz", cfg.rig_backend, cfg.loop.rate_hz));
+  notifier.ready(fmt::format("running: rig {} {}, {} Hz", cfg.rig_backend,
+                             cfg.run.enable_drive ? "enabled" : "with the drive disabled", cfg.loop.rate_hz));
   spdlog::info("ready: loop running at {} Hz", cfg.loop.rate_hz);
 
   // A shutdown command stops the loop from inside (the loop sees it); the callback only records it.

@@ -45,6 +45,8 @@ class SocketCanRig final : public hal::Rig {
   void fault() override { rig_->fault(); }
   hal::RigMeasurement read() override { return rig_->read(); }
   void command(double rate) override { rig_->command(rate); }
+  void command_torque(double torque_Nm) override { rig_->command_torque(torque_Nm); }
+  [[nodiscard]] bool torque_mode() const override { return rig_->torque_mode(); }
   void end_cycle(std::uint64_t period_ns) override { rig_->end_cycle(period_ns); }
   void present(const VirtualView& view) override { rig_->present(view); }
   [[nodiscard]] hal::RigStatus status() const override { return rig_->status(); }

@@ -1,1 +1,1 @@
-bikesim_add_test(test_config SOURCES test_config.cpp DEPS bikesim_config)
+bikesim_add_test(test_config SOURCES test_config.cpp test_profiles.cpp DEPS bikesim_config)

@@ -88,3 +88,34 @@ TEST_CASE("speed_quantum_mps: the model's speed changes only in steps of the qua
   in.speed_mps = 5.05;
   CHECK(every.step(in).speed_mps == 5.05);
 }
+
+#include "bikesim/core/torque_calibration.hpp"
+
+TEST_CASE("torque calibration math: the zero's mean and spread, and the sign from T_S = -I_m delta''") {
+  std::vector<double> torque, steer;
+  for (int i = 0; i < 1000; ++i) {
+    torque.push_back(0.3 + ((i % 2) ? 0.01 : -0.01));
+    steer.push_back(1e-4 * (i % 3));
+  }
+  const TorqueZeroEstimate z = estimate_torque_zero(torque, steer);
+  CHECK(z.mean_Nm == doctest::Approx(0.3));
+  CHECK(z.std_Nm == doctest::Approx(0.01).epsilon(0.01));
+  CHECK(z.steer_range_rad == doctest::Approx(2e-4));
+
+  // A twist delta = A sin(w t): delta'' = -A w^2 sin(w t); the free motor side gives T_S = -I_m delta''.
+  const double dt = 0.001, A = 0.2, w = 2.0 * 3.14159265358979323846 * 1.5, I_m = 0.0415;
+  std::vector<double> t_s, delta;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * dt;
+    delta.push_back(A * std::sin(w * t));
+    t_s.push_back(-I_m * (-A * w * w * std::sin(w * t)));
+  }
+  const TorqueSignEstimate good = estimate_torque_sign(t_s, delta, dt, 20);
+  CHECK(good.agrees_with_eq2());
+  CHECK(good.slope_kgm2 == doctest::Approx(-I_m).epsilon(0.02));
+  CHECK(good.correlation < -0.99);
+  for (double& v : t_s) v = -v;  // an inverted sensor
+  const TorqueSignEstimate inverted = estimate_torque_sign(t_s, delta, dt, 20);
+  CHECK_FALSE(inverted.agrees_with_eq2());
+  CHECK(inverted.slope_kgm2 == doctest::Approx(I_m).epsilon(0.02));
+}

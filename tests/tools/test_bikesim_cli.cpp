@@ -43,8 +43,6 @@ double rms_vs_log_deg(const CsvTable& ours, const std::string& column, const Csv
   return std::sqrt(sum / static_cast<double>(n));
 }
 
-}  // namespace
-
 TEST_CASE("bikesim model --json has the documented shape and the published critical speeds (g = 9.81)") {
   const Run r = run({"model", "--json", "--speeds", "0:10:0.5"});
   REQUIRE(r.status == 0);
@@ -83,25 +81,55 @@ TEST_CASE("bikesim simulate --rig none: the Whipple model alone from the Fig. 3 
   std::remove(out.c_str());
 }
 
-TEST_CASE("Fig. 3a: against the real rig's log, replaying its T_delta comes closer than hands-off") {
-  // tests/reference/fig3a-rig-log.csv: the paper's rig-in-the-loop run (oliverlee/phobos); a rider touched the bars.
+struct Fig3aRms {
+  double phi_deg, delta_deg;
+};
+
+// One 3 s Fig. 3a run of `bikesim simulate` (extra arguments: the config or x0), RMS against the rig's log.
+Fig3aRms fig3a_vs_log(const CsvTable& log, std::vector<std::string> extra, bool replay, const std::string& name) {
+  const std::string out = "/tmp/" + unique_name(name) + ".csv";
+  std::vector<std::string> args = {"simulate", "--duration", "3", "--out", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  if (replay) {
+    for (const char* a : {"--rider", "torque-script"}) args.emplace_back(a);
+    args.push_back(kRef + "/fig3a-rig-log.csv");
+    args.emplace_back("--torque-column");
+    args.emplace_back("T_delta_Nm");
+  }
+  const Run r = run(args);
+  REQUIRE(r.status == 0);
+  const CsvTable t = read_csv(out);
+  std::remove(out.c_str());
+  return {rms_vs_log_deg(t, "phi_rad", log, "phi_deg"), rms_vs_log_deg(t, "delta_rad", log, "delta_deg")};
+}
+
+}  // namespace
+
+TEST_CASE("Fig. 3a: against the real rig's log, default and icsc2017, hands-off and with the log's T_delta replayed") {
+  // tests/reference/fig3a-rig-log.csv: the paper's rig-in-the-loop run, made by the March 2017 firmware, which
+  // config/profiles/icsc2017.toml reproduces (rig-facts.md); a rider touched the bars (T_delta is not zero).
   const CsvTable log = read_csv(kRef + "/fig3a-rig-log.csv");
-  const std::string hands_off = "/tmp/" + unique_name("fig3a-handsoff") + ".csv";
-  const std::string replay = "/tmp/" + unique_name("fig3a-replay") + ".csv";
-  const std::string cfg = kRef + "/fig3a.toml";
-  REQUIRE(run({"simulate", "--rig", "virtual", "--config", cfg, "--duration", "3", "--out", hands_off}).status == 0);
-  REQUIRE(run({"simulate", "--rig", "virtual", "--config", cfg, "--duration", "3", "--rider", "torque-script",
-               kRef + "/fig3a-rig-log.csv", "--torque-column", "T_delta_Nm", "--out", replay})
-              .status == 0);
-  const CsvTable a = read_csv(hands_off), b = read_csv(replay);
-  const double a_phi = rms_vs_log_deg(a, "phi_rad", log, "phi_deg"), a_delta = rms_vs_log_deg(a, "delta_rad", log, "delta_deg");
-  const double b_phi = rms_vs_log_deg(b, "phi_rad", log, "phi_deg"), b_delta = rms_vs_log_deg(b, "delta_rad", log, "delta_deg");
-  MESSAGE("vs the rig log: hands-off RMS phi ", a_phi, " deg, delta ", a_delta, " deg; replayed T_delta RMS phi ", b_phi,
-          " deg, delta ", b_delta, " deg");
-  CHECK(b_phi + b_delta < a_phi + a_delta);
-  CHECK(a_phi < 3.0);  // similar damped oscillation, as the paper says of 3a vs 3b
-  std::remove(hands_off.c_str());
-  std::remove(replay.c_str());
+  const std::vector<std::string> defaults = {"--rig", "virtual", "--speed", "5", "--x0-deg",
+                                             "22.72302,13.15809,29.94748,42.86906"};
+  const std::vector<std::string> icsc = {"--rig", "virtual", "--config",
+                                         std::string(BIKESIM_SOURCE_DIR) + "/config/profiles/icsc2017.toml"};
+  const std::vector<std::string> whipple = {"--rig", "none", "--speed", "5", "--x0-deg",
+                                            "22.72302,13.15809,29.94748,42.86906"};
+  const Fig3aRms base = fig3a_vs_log(log, whipple, false, "fig3a-whipple");  // baseline: the model alone
+  const Fig3aRms d_off = fig3a_vs_log(log, defaults, false, "fig3a-default-off");
+  const Fig3aRms d_rep = fig3a_vs_log(log, defaults, true, "fig3a-default-replay");
+  const Fig3aRms i_off = fig3a_vs_log(log, icsc, false, "fig3a-icsc-off");
+  const Fig3aRms i_rep = fig3a_vs_log(log, icsc, true, "fig3a-icsc-replay");
+  MESSAGE("RMS vs the rig log [deg] phi/delta: Whipple alone ", base.phi_deg, "/", base.delta_deg, "; default hands-off ",
+          d_off.phi_deg, "/", d_off.delta_deg, ", replayed ", d_rep.phi_deg, "/", d_rep.delta_deg,
+          "; icsc2017 hands-off ", i_off.phi_deg, "/", i_off.delta_deg, ", replayed ", i_rep.phi_deg, "/",
+          i_rep.delta_deg);
+  // Replaying the rider's torque comes closer than hands-off, under both settings.
+  CHECK(d_rep.phi_deg + d_rep.delta_deg < d_off.phi_deg + d_off.delta_deg);
+  CHECK(i_rep.phi_deg + i_rep.delta_deg < i_off.phi_deg + i_off.delta_deg);
+  // The firmware's settings bring the steer closer to its own log than bikesim's defaults (hands-off: 1.20 -> 0.69).
+  CHECK(i_off.delta_deg < d_off.delta_deg);
+  CHECK(d_off.phi_deg < 3.0);  // similar damped oscillation, as the paper says of 3a vs 3b
 }
 
 TEST_CASE("bikesim simulate --rig virtual: hands-off at 3 m/s ends FALLEN") {

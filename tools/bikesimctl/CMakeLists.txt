@@ -10,8 +10,9 @@ add_executable(bikesimctl
   status_commands.cpp
   record_command.cpp
   control_commands.cpp
+  calibrate_command.cpp
   ${_bikesimctl_dds})
-target_link_libraries(bikesimctl PRIVATE bikesim_ipc CLI11::CLI11 fmt::fmt)
+target_link_libraries(bikesimctl PRIVATE bikesim_ipc bikesim_config CLI11::CLI11 fmt::fmt)
 if(TARGET bikesim_dds)
   target_link_libraries(bikesimctl PRIVATE bikesim_dds)
 endif()

@@ -14,6 +14,7 @@ namespace bikesim::ctl {
 void add_status_commands(CLI::App& app, CtlContext& ctx);   // status, watch, stats
 void add_record_command(CLI::App& app, CtlContext& ctx);    // record
 void add_control_commands(CLI::App& app, CtlContext& ctx);  // set-speed, reset, pause, resume, perturb, ...
+void add_calibrate_commands(CLI::App& app, CtlContext& ctx);  // calibrate torque-zero, calibrate torque-sign
 
 // Attaches to the ring; on failure prints a message for a human (to stderr) and sets ctx.exit_code.
 std::optional<ipc::StateRingReader> attach_or_explain(CtlContext& ctx, const ipc::RingReaderOptions& options);

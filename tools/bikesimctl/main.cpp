@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       "  bikesimctl record run1.csv --duration 30   every 1 kHz cycle for 30 s into a CSV file\n"
       "  bikesimctl set-speed 5.5               change the virtual bicycle's forward speed [m/s]\n"
       "  bikesimctl perturb --roll --amplitude-nm 20 --duration-s 0.1   a roll-torque push\n"
+      "  bikesimctl calibrate torque-zero --write   the torque sensor's zero into /etc/bikesim/rig.toml.d/\n"
       "\n"
       "Exit codes: 0 ok, 1 error, 2 bad command line, 3 bikesimd not running, 4 command rejected,\n"
       "5 record lost samples, 6 daemon restarted during record, 7 command not acknowledged by the loop.",
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   add_status_commands(app, ctx);
   add_record_command(app, ctx);
   add_control_commands(app, ctx);
+  add_calibrate_commands(app, ctx);
   add_dds_commands(app, ctx);  // extension point: tools/bikesimctl/dds_commands.cpp
 
   try {

@@ -26,18 +26,24 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       hb_producer_(config.master_node_id, std::uint64_t{config.master_heartbeat_period_ms} * kMs),
       drive_hb_(config.drive_node_id, std::uint64_t{config.node_heartbeat_timeout_ms} * kMs),
       sensor_hb_(config.sensor_node_id, std::uint64_t{config.node_heartbeat_timeout_ms} * kMs),
-      rpdo1_(drive_rpdo1_mapping()),
+      rpdo1_(drive_rpdo1_mapping(config.torque_mode)),
       dtpdo1_(drive_tpdo1_mapping()),
       dtpdo2_(drive_tpdo2_mapping()),
       stpdo1_(sensor_tpdo1_mapping()),
-      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts) {}
+      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts,
+             config.speed_foaw_fit == "best"),
+      speed_average_(static_cast<int>(config.speed_average_samples)) {}
 
 CanRig::~CanRig() = default;
 
-PdoMapping CanRig::drive_rpdo1_mapping() {
+PdoMapping CanRig::drive_rpdo1_mapping(bool torque_mode) {
   PdoMapping m;
   m.add({od402::kControlword, 0, 16, false});
-  m.add({od402::kTargetVelocity, 0, 32, true});
+  if (torque_mode) {
+    m.add({od402::kTargetTorque, 0, 16, true});  // CST / TQ: the motor torque, per mille of rated
+  } else {
+    m.add({od402::kTargetVelocity, 0, 32, true});
+  }
   return m;
 }
 PdoMapping CanRig::drive_tpdo1_mapping() {
@@ -74,6 +80,14 @@ std::int32_t CanRig::velocity_units_from_radps(double radps) const {
   if (r < -2147483648.0) return -2147483647 - 1;
   return static_cast<std::int32_t>(r);
 }
+std::int32_t CanRig::torque_units_from_Nm(double torque_Nm) const {
+  if (!std::isfinite(torque_Nm)) return 0;
+  // Never more than the rated torque (0x6071 is relative to it), and within int16.
+  const double lim = cfg_.rated_torque_Nm;
+  const double t = torque_Nm > lim ? lim : (torque_Nm < -lim ? -lim : torque_Nm);
+  const double r = std::round(t / cfg_.rated_torque_Nm * cfg_.torque_actual_units_per_rated);
+  return static_cast<std::int32_t>(r > 32767.0 ? 32767.0 : (r < -32768.0 ? -32768.0 : r));
+}
 double CanRig::radps_from_velocity_units(std::int64_t units) const {
   return static_cast<double>(units) / cfg_.velocity_units_per_count_per_s / cfg_.steer_encoder_counts_per_rev * kTwoPi;
 }
@@ -85,6 +99,35 @@ double CanRig::torque_Nm_from_units(std::int64_t units) const {
 }
 double CanRig::steer_torque_Nm_from_counts(std::int64_t counts) const {
   return static_cast<double>(counts - cfg_.steer_torque_zero_counts) * cfg_.steer_torque_Nm_per_count;
+}
+
+bool CanRig::choose_drive_mode() {
+  // The haptic law fixes the family: velocity (CSV 9, PV 3) or torque (CST 10, profile torque 4). "auto" prefers the
+  // cyclic synchronous mode when 0x6502 lists it or is absent (the 0x6060 write then tells).
+  const bool torque = cfg_.torque_mode;
+  const Cia402Mode cyclic = torque ? Cia402Mode::kCyclicSyncTorque : Cia402Mode::kCyclicSyncVelocity;
+  const Cia402Mode profile = torque ? Cia402Mode::kProfileTorque : Cia402Mode::kProfileVelocity;
+  if (cfg_.drive_mode != "auto") {
+    const bool want_cyclic = cfg_.drive_mode == "csv" || cfg_.drive_mode == "cst";
+    mode_ = want_cyclic ? cyclic : profile;
+    return true;
+  }
+  std::uint32_t modes = 0;
+  bool missing = false;
+  if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
+    const std::uint32_t cyclic_bit = torque ? kSupportsCst : kSupportsCsv;
+    const std::uint32_t profile_bit = torque ? kSupportsTq : kSupportsPv;
+    if (!(modes & (cyclic_bit | profile_bit))) {
+      return fail("start: drive node %u supports neither %s (0x6502 supported drive modes = 0x%08X)%s",
+                  cfg_.drive_node_id, torque ? "CST nor profile torque" : "CSV nor PV", modes,
+                  torque ? "; haptic_law = kinematic-torque needs a torque mode" : "");
+    }
+    mode_ = (modes & cyclic_bit) ? cyclic : profile;
+    return true;
+  }
+  if (!missing) return false;
+  mode_ = cyclic;  // no 0x6502: assume the cyclic mode, the 0x6060 write tells
+  return true;
 }
 
 BusLoad CanRig::bus_load(double period_s) const {
@@ -309,10 +352,11 @@ hal::RigMeasurement CanRig::read() {
   m.rear_wheel_angle_rad = static_cast<double>(wheel_counts_) / cfg_.rear_wheel_counts_per_rev * kTwoPi;
   if (fresh_s1_) {
     const double dt = last_speed_sample_ns_ ? static_cast<double>(now - last_speed_sample_ns_) * 1e-9 : 0.0;
-    speed_.update(static_cast<double>(wheel_counts_), dt);
+    speed_mps_ = speed_average_.update(speed_.update(static_cast<double>(wheel_counts_), dt) /
+                                       cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m);
     last_speed_sample_ns_ = now;
   }
-  m.speed_mps = speed_.velocity() / cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m;
+  m.speed_mps = speed_mps_;
   m.sample_time_ns = now;
   m.health = health;
   m.fault_code = fault_code_;
@@ -320,7 +364,17 @@ hal::RigMeasurement CanRig::read() {
   return m;
 }
 
+void CanRig::command_torque(double motor_torque_Nm) {
+  if (!cfg_.torque_mode) return;  // a velocity mode: 0x6071 is not mapped
+  if (status_ != hal::RigStatus::kEnabled || disabling_ || !std::isfinite(motor_torque_Nm)) {
+    target_units_ = 0;
+    return;
+  }
+  target_units_ = torque_units_from_Nm(motor_torque_Nm);
+}
+
 void CanRig::command(double steer_rate_radps) {
+  if (cfg_.torque_mode) return;  // the target is a torque (command_torque)
   if (status_ != hal::RigStatus::kEnabled || disabling_ || !std::isfinite(steer_rate_radps)) {
     target_units_ = 0;
     return;
@@ -437,6 +491,8 @@ bool CanRig::start() {
   seen_d1_ = seen_s1_ = false;
   statusword_ = 0;
   speed_.reset();
+  speed_average_.reset();
+  speed_mps_ = 0.0;
   last_speed_sample_ns_ = 0;
   drive_hb_.disarm();
   sensor_hb_.disarm();
@@ -458,24 +514,8 @@ bool CanRig::start() {
   if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
 
   // Drive: mode of operation (docs/design.md §6).
-  std::uint32_t modes = 0;
+  if (!choose_drive_mode()) return false;
   bool missing = false;
-  bool csv = cfg_.drive_mode == "csv";
-  if (cfg_.drive_mode == "auto") {
-    if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
-      if (modes & kSupportsCsv) {
-        csv = true;
-      } else if (!(modes & kSupportsPv)) {
-        return fail("start: drive node %u supports neither CSV nor PV (0x6502 supported drive modes = 0x%08X)",
-                    cfg_.drive_node_id, modes);
-      }
-    } else if (missing) {
-      csv = true;  // no 0x6502: assume the drive takes CSV, the 0x6060 write below tells
-    } else {
-      return false;
-    }
-  }
-  mode_ = csv ? Cia402Mode::kCyclicSyncVelocity : Cia402Mode::kProfileVelocity;
   if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;
   std::uint32_t display = 0;
   if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {

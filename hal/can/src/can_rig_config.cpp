@@ -43,6 +43,7 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
             {"disable_timeout_ms", double(c.disable_timeout_ms), 1, 10'000},
             {"stale_cycles_to_fault", double(c.stale_cycles_to_fault), 1, 10'000},
             {"speed_window_cycles", double(c.speed_window_cycles), 2, 64},
+            {"speed_average_samples", double(c.speed_average_samples), 1, 16},
             {"steer_torque_max_abs_counts", double(c.steer_torque_max_abs_counts), 1, 32767}};
   for (const auto& m : ms) {
     if (!in(m.v, m.lo, m.hi)) {
@@ -59,8 +60,19 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
     return range_error("node_heartbeat_timeout_ms", c.node_heartbeat_timeout_ms,
                        "a value greater than can.node_heartbeat_period_ms");
   }
-  if (c.drive_mode != "auto" && c.drive_mode != "csv" && c.drive_mode != "pv") {
-    return "can.drive_mode = \"" + c.drive_mode + "\": allowed \"auto\", \"csv\", \"pv\"";
+  if (c.drive_mode != "auto" && c.drive_mode != "csv" && c.drive_mode != "pv" && c.drive_mode != "cst" &&
+      c.drive_mode != "tq") {
+    return "can.drive_mode = \"" + c.drive_mode + "\": allowed \"auto\", \"csv\", \"pv\", \"cst\", \"tq\"";
+  }
+  if (c.speed_foaw_fit != "end" && c.speed_foaw_fit != "best") {
+    return "can.speed_foaw_fit = \"" + c.speed_foaw_fit + "\": allowed \"end\", \"best\"";
+  }
+  const bool torque_drive_mode = c.drive_mode == "cst" || c.drive_mode == "tq";
+  const bool velocity_drive_mode = c.drive_mode == "csv" || c.drive_mode == "pv";
+  if ((c.torque_mode && velocity_drive_mode) || (!c.torque_mode && torque_drive_mode)) {
+    return "can.drive_mode = \"" + c.drive_mode + "\": the haptic law (simulator.haptic_law) needs a " +
+           (c.torque_mode ? "torque mode: allowed \"auto\", \"cst\", \"tq\""
+                          : "velocity mode: allowed \"auto\", \"csv\", \"pv\"");
   }
   struct Pos {
     const char* key;

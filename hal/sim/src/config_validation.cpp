@@ -77,6 +77,7 @@ std::optional<std::string> validate(const VirtualRigConfig& c) {
   k.range("torque_sensor.average_samples", t.average_samples, 1, 16);
   k.range("torque_sensor.torque_noise_std_Nm", t.torque_noise_std_Nm, 0.0, 10.0);
   k.range("torque_sensor.torque_offset_Nm", t.torque_offset_Nm, -43.0, 43.0);
+  if (t.sign != 1 && t.sign != -1) k.fail("torque_sensor.sign = " + std::to_string(t.sign) + ": allowed -1, 1");
 
   k.range("steer_encoder.counts_per_rev", static_cast<double>(c.steer_encoder.counts_per_rev), 16.0, 1e9);
 
@@ -85,6 +86,7 @@ std::optional<std::string> validate(const VirtualRigConfig& c) {
   k.range("rear_wheel.wheel_radius_m", r.wheel_radius_m, 0.0, 2.0, true);
   k.range("rear_wheel.foaw_window_samples", r.foaw_window_samples, 2, static_cast<double>(kMaxFoawWindow));
   k.range("rear_wheel.foaw_error_counts", r.foaw_error_counts, 0.0, 1000.0, true);
+  k.range("rear_wheel.average_samples", r.average_samples, 1, 16);
 
   const auto& p = c.speed_profile;
   switch (p.kind) {

@@ -9,7 +9,7 @@ DriveVelocityLoop::DriveVelocityLoop(const DriveConfig& cfg) : cfg_(cfg) {}
 
 void DriveVelocityLoop::enable(double current_rate_radps) {
   mode_ = Mode::kEnabled;
-  command_ = 0.0;
+  command_ = torque_command_Nm_ = 0.0;
   filtered_ = std::clamp(current_rate_radps, -cfg_.max_velocity_radps, cfg_.max_velocity_radps);
   integral_Nm_ = 0.0;
   torque_ = 0.0;
@@ -18,7 +18,7 @@ void DriveVelocityLoop::enable(double current_rate_radps) {
 
 void DriveVelocityLoop::disable() {
   mode_ = Mode::kDisabled;
-  command_ = filtered_ = integral_Nm_ = torque_ = 0.0;
+  command_ = filtered_ = integral_Nm_ = torque_ = torque_command_Nm_ = 0.0;
   saturated_ = false;
 }
 
@@ -36,9 +36,20 @@ void DriveVelocityLoop::set_command(double rate_radps) {
   command_ = std::clamp(rate_radps, -cfg_.max_velocity_radps, cfg_.max_velocity_radps);
 }
 
+void DriveVelocityLoop::set_torque_command(double torque_Nm) {
+  if (mode_ != Mode::kEnabled || !cfg_.torque_mode) return;
+  if (!std::isfinite(torque_Nm)) torque_Nm = 0.0;
+  torque_command_Nm_ = std::clamp(torque_Nm, -cfg_.torque_limit_Nm, cfg_.torque_limit_Nm);
+}
+
 double DriveVelocityLoop::update(double measured_rate_radps, double h_s) {
   if (mode_ == Mode::kDisabled) {
     torque_ = 0.0;
+    return torque_;
+  }
+  if (mode_ == Mode::kEnabled && cfg_.torque_mode) {  // cyclic synchronous torque: the target, within the limit
+    torque_ = torque_command_Nm_;
+    saturated_ = false;
     return torque_;
   }
   if (mode_ == Mode::kQuickStop) {

@@ -14,8 +14,9 @@ std::int64_t SteerEncoder::counts(double angle_rad) const {
   return static_cast<std::int64_t>(std::floor(angle_rad / resolution_rad_));
 }
 
-FoawEstimator::FoawEstimator(int window_samples, double error_bound)
-    : capacity_(static_cast<std::size_t>(std::clamp(window_samples, 2, static_cast<int>(kMaxFoawWindow)))),
+FoawEstimator::FoawEstimator(int window_samples, double error_bound, bool best_fit)
+    : best_fit_(best_fit),
+      capacity_(static_cast<std::size_t>(std::clamp(window_samples, 2, static_cast<int>(kMaxFoawWindow)))),
       error_bound_(error_bound) {}
 
 void FoawEstimator::reset() {
@@ -40,6 +41,11 @@ double FoawEstimator::update(double position, double period_s) {
   }
   // Newest first, contiguous in the mirrored buffer.
   const double* newest = &buffer_[newest_ + capacity_];
+  velocity_ = best_fit_ ? best_fit(newest, period_s) : end_fit(newest, period_s);
+  return velocity_;
+}
+
+double FoawEstimator::end_fit(const double* newest, double period_s) {
   const auto y = [newest](std::size_t age) { return *(newest - age); };
   const double y0 = y(0);
   double best = (y0 - y(1)) / period_s;
@@ -57,18 +63,67 @@ double FoawEstimator::update(double position, double period_s) {
     best = slope_per_sample / period_s;
     best_n = static_cast<int>(n);
   }
-  velocity_ = best;
   last_window_ = best_n;
-  return velocity_;
+  return best;
+}
+
+double FoawEstimator::best_fit(const double* newest, double period_s) {
+  const auto y = [newest](std::size_t age) { return *(newest - age); };
+  double best = (y(0) - y(1)) / period_s;
+  int best_n = 1;
+  // Running sums over ages j = 0..n of j, j^2, y_j, j y_j give the least-squares line y_j = a - s j in O(1) per n;
+  // the check against all n + 1 samples makes the whole estimate O(N^2) (N <= 64).
+  double sj = 1.0, sjj = 1.0, sy = y(0) + y(1), sjy = y(1);
+  for (std::size_t n = 2; n < size_; ++n) {
+    const double jn = static_cast<double>(n);
+    sj += jn;
+    sjj += jn * jn;
+    sy += y(n);
+    sjy += jn * y(n);
+    const double m = jn + 1.0;
+    const double slope = -(sjy - sj * sy / m) / (sjj - sj * sj / m);  // per sample, positive forward in time
+    const double intercept = (sy + slope * sj) / m;
+    bool fits = true;
+    for (std::size_t j = 0; j <= n && fits; ++j)
+      fits = std::abs(y(j) - (intercept - slope * static_cast<double>(j))) <= error_bound_;
+    if (!fits) break;
+    best = slope / period_s;
+    best_n = static_cast<int>(n);
+  }
+  last_window_ = best_n;
+  return best;
+}
+
+MovingAverage::MovingAverage(int samples)
+    : size_(static_cast<std::size_t>(std::clamp(samples, 1, 16))) {}
+
+void MovingAverage::reset() {
+  window_.fill(0.0);
+  next_ = filled_ = 0;
+  sum_ = 0.0;
+}
+
+double MovingAverage::update(double value) {
+  if (filled_ == size_) {
+    sum_ -= window_[next_];
+  } else {
+    ++filled_;
+  }
+  window_[next_] = value;
+  sum_ += value;
+  next_ = (next_ + 1) % size_;
+  return sum_ / static_cast<double>(filled_);
 }
 
 RearWheelEncoder::RearWheelEncoder(const RearWheelEncoderConfig& cfg)
     : cfg_(cfg),
       resolution_rad_(2.0 * kPi / static_cast<double>(std::max<std::int64_t>(cfg.counts_per_rev, 1))),
-      foaw_(cfg.foaw_window_samples, cfg.foaw_error_counts) {}
+      foaw_(cfg.foaw_window_samples, cfg.foaw_error_counts, cfg.foaw_best_fit),
+      average_(cfg.average_samples) {}
 
 void RearWheelEncoder::reset() {
   foaw_.reset();
+  average_.reset();
   counts_ = previous_counts_ = 0;
   has_previous_ = false;
   speed_mps_ = 0.0;
@@ -84,7 +139,7 @@ void RearWheelEncoder::sample(double wheel_angle_rad, double period_s) {
   }
   previous_counts_ = counts_;
   has_previous_ = true;
-  speed_mps_ = counts_per_s * resolution_rad_ * cfg_.wheel_radius_m;
+  speed_mps_ = average_.update(counts_per_s * resolution_rad_ * cfg_.wheel_radius_m);
 }
 
 }  // namespace bikesim::sim

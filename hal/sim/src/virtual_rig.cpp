@@ -104,8 +104,13 @@ hal::RigMeasurement VirtualRig::read() {
 }
 
 void VirtualRig::command(double steer_rate_radps) {
-  if (status_ != hal::RigStatus::kEnabled) return;
+  if (status_ != hal::RigStatus::kEnabled || cfg_.drive.torque_mode) return;
   physics_.drive().set_command(steer_rate_radps);
+}
+
+void VirtualRig::command_torque(double motor_torque_Nm) {
+  if (status_ != hal::RigStatus::kEnabled) return;
+  physics_.drive().set_torque_command(motor_torque_Nm);
 }
 
 void VirtualRig::end_cycle(std::uint64_t period_ns) {

@@ -34,20 +34,29 @@ DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
   o.add_u32(od402::kVelocityActual, 0, OdAccess::kRo, 0);
   o.add_u16(od402::kTorqueActual, 0, OdAccess::kRo, 0);
   o.add_u32(od402::kTargetVelocity, 0, OdAccess::kRw, 0);
+  o.add_u16(od402::kTargetTorque, 0, OdAccess::kRw, 0);
   const RigEmulatorConfig& c = rig.config();
   o.add_u32(od402::kSupportedDriveModes, 0, OdAccess::kConst,
-            (c.supports_csv ? kSupportsCsv : 0u) | (c.supports_pv ? kSupportsPv : 0u));
+            (c.supports_csv ? kSupportsCsv : 0u) | (c.supports_pv ? kSupportsPv : 0u) |
+                (c.supports_cst ? kSupportsCst : 0u) | (c.supports_tq ? kSupportsTq : 0u));
   o.find(od402::kModesOfOperation, 0)->on_write = [this](const std::vector<std::uint8_t>& v) -> std::uint32_t {
     const auto mode = static_cast<std::int8_t>(v[0]);
-    const bool csv = mode == 9 && rig_.config().supports_csv;
-    const bool pv = mode == 3 && rig_.config().supports_pv;
-    if (!csv && !pv) return kSdoAbortInvalidValue;
+    const RigEmulatorConfig& cfg = rig_.config();
+    const bool ok = (mode == 9 && cfg.supports_csv) || (mode == 3 && cfg.supports_pv) ||
+                    (mode == 10 && cfg.supports_cst) || (mode == 4 && cfg.supports_tq);
+    if (!ok) return kSdoAbortInvalidValue;
     if (device_.state() == Cia402State::kOperationEnabled) return kSdoAbortDeviceState;
     return 0;
   };
   o.find(od402::kModesOfOperation, 0)->after_write = [this](const std::vector<std::uint8_t>& v) {
     od().set_u32(od402::kModesOfOperationDisplay, 0, v[0]);
-    this->log(std::string("mode of operation ") + (v[0] == 9 ? "9 (cyclic synchronous velocity)" : "3 (profile velocity)"));
+    const bool torque = v[0] == 10 || v[0] == 4;
+    rig_.plant().drive().set_torque_mode(torque);
+    const char* name = v[0] == 9    ? "9 (cyclic synchronous velocity)"
+                       : v[0] == 3  ? "3 (profile velocity)"
+                       : v[0] == 10 ? "10 (cyclic synchronous torque)"
+                                    : "4 (profile torque)";
+    this->log(std::string("mode of operation ") + name);
   };
 }
 
@@ -55,7 +64,9 @@ void DriveNode::on_reset_application() {
   device_.reset();
   od().set_u32(od402::kControlword, 0, 0);
   od().set_u32(od402::kTargetVelocity, 0, 0);
+  od().set_u32(od402::kTargetTorque, 0, 0);
   od().set_u32(od402::kModesOfOperation, 0, 0);
+  rig_.plant().drive().set_torque_mode(false);
   od().set_u32(od402::kModesOfOperationDisplay, 0, 0);
   od().set_u32(0x1001, 0, 0);
   rig_.plant().drive().disable();
@@ -68,6 +79,12 @@ double DriveNode::target_velocity_radps() const {
   return static_cast<double>(units) / c.velocity_units_per_count_per_s / c.steer_encoder_counts_per_rev * kTwoPi;
 }
 
+double DriveNode::target_torque_Nm() const {
+  const auto& c = rig_.config().can;
+  const auto units = static_cast<std::int16_t>(od().get_u32(od402::kTargetTorque, 0) & 0xFFFF);
+  return static_cast<double>(units) / c.torque_actual_units_per_rated * c.rated_torque_Nm;
+}
+
 void DriveNode::apply_power() {
   auto& drive = rig_.plant().drive();
   if (device_.state() != logged_state_) {
@@ -76,7 +93,11 @@ void DriveNode::apply_power() {
   }
   if (device_.operation_enabled()) {
     if (!drive.enabled()) drive.enable(rig_.plant().sensors().drive_rate_radps);
-    drive.set_command(target_velocity_radps());
+    if (drive.config().torque_mode) {
+      drive.set_torque_command(target_torque_Nm());
+    } else {
+      drive.set_command(target_velocity_radps());
+    }
   } else if (device_.braking()) {
     if (drive.enabled()) drive.quick_stop();
   } else {

@@ -29,6 +29,8 @@ struct RunConfig {
   std::string speed_source = "fixed";      // "fixed" (the paper's runs) or "measured" (rear-wheel encoder)
   std::array<double, 4> initial_state_deg{};  // x0 = [phi, delta, phidot, deltadot] in deg and deg/s
   bool autostart = true;                   // READY -> RUNNING as soon as the rig is enabled
+  bool start_from_measured_steer = false;  // the run starts with delta = the handlebars' angle, deltadot = 0 (firmware)
+  bool enable_drive = true;                // false: the drive stays disabled (bars free, model idle; calibration)
 };
 
 struct SafetyConfig {
@@ -61,6 +63,8 @@ struct LogConfig {
 
 struct Config {
   std::string source;                      // the file it was read from
+  std::vector<std::string> drop_ins;       // the drop-in files merged over it, in order (FILE.d/*.toml)
+  std::string profile;                     // "" or the firmware profile this file declares (profiles.hpp)
   core::BicycleParameters parameters = core::BicycleParameters::benchmark();
   core::SimulatorConfig simulator{};
   LoopConfig loop{};
@@ -75,8 +79,13 @@ struct Config {
   std::vector<std::string> effective;      // "key = value" lines, for --check-config
 };
 
-// Reads and validates a file; throws ConfigError naming the file, the key, the value and what is allowed.
+// Reads and validates a file and its drop-ins (every `*.toml` in the folder `path + ".d"`, in name order, each
+// replacing the values it names; tables merge); throws ConfigError naming the file, the key, the value and what
+// is allowed.
 [[nodiscard]] Config load_config(const std::string& path);
+// The drop-in folder of a config file (`/etc/bikesim/rig.toml` -> `/etc/bikesim/rig.toml.d`) and its files in order.
+[[nodiscard]] std::string drop_in_dir(const std::string& path);
+[[nodiscard]] std::vector<std::string> drop_in_files(const std::string& path);
 // Same for a TOML text (tests); `source` names it in errors.
 [[nodiscard]] Config parse_config(std::string_view toml_text, const std::string& source);
 

@@ -45,6 +45,8 @@ class Controller {
 
  private:
   void reset_model(const core::Vector5& x0);
+  void command_rig(double steer_rate_radps, double motor_torque_Nm);
+  void start_from_bars(const hal::RigMeasurement& m);
   core::FaultCode check_faults(const hal::RigMeasurement& m);
   void fill_record(const CycleTiming& t, const hal::RigMeasurement& m, double command);
 
@@ -60,6 +62,8 @@ class Controller {
   double pitch_rad_;
   int stale_cycles_ = 0;
   double last_measured_steer_rad_ = 0.0;
+  bool torque_law_;                  // haptic_law = kinematic-torque: the rig gets torque commands
+  bool waiting_for_bars_;            // run.start_from_measured_steer: the first fresh steer angle sets x0's steer
   bool shutdown_ = false;
   std::uint64_t command_ack_ = 0;
   // Active perturbation pulse.

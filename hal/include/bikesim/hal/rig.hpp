@@ -51,8 +51,14 @@ class Rig {
 
   // RT: the newest measurements (the values answered to the previous cycle's SYNC on CAN).
   virtual RigMeasurement read() = 0;
-  // RT: the steer-rate command for this cycle [rad/s]. Ignored unless enabled.
+  // RT: the steer-rate command for this cycle [rad/s]. Ignored unless enabled (and in a velocity mode).
   virtual void command(double steer_rate_radps) = 0;
+  // RT: the motor-torque command for this cycle [N m] (haptic_law = kinematic-torque). Ignored unless enabled and
+  // in a torque mode; a backend without a torque mode ignores it (torque_mode() = false).
+  virtual void command_torque(double /*motor_torque_Nm*/) {}
+  // Whether the drive was configured in a torque mode (CiA 402 mode 10 or 4). Fixed for the rig's life: the haptic
+  // law, and with it the mode, changes only with a restart.
+  [[nodiscard]] virtual bool torque_mode() const { return false; }
   // RT: called once per cycle after command(); backends that are driven by time (the simulation) advance here,
   // CAN sends RPDO + SYNC here. `period_ns` is the loop period.
   virtual void end_cycle(std::uint64_t period_ns) = 0;

@@ -47,6 +47,8 @@ class CanRig final : public hal::Rig, private FrameListener {
   void fault() override;
   hal::RigMeasurement read() override;
   void command(double steer_rate_radps) override;
+  void command_torque(double motor_torque_Nm) override;
+  [[nodiscard]] bool torque_mode() const override { return cfg_.torque_mode; }
   void end_cycle(std::uint64_t period_ns) override;
   [[nodiscard]] hal::RigStatus status() const override { return status_; }
   [[nodiscard]] const char* error() const override { return error_; }
@@ -75,12 +77,14 @@ class CanRig final : public hal::Rig, private FrameListener {
   [[nodiscard]] const CanRigConfig& config() const { return cfg_; }
   // Conversions (exposed for tests and tools).
   [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
+  [[nodiscard]] std::int32_t torque_units_from_Nm(double torque_Nm) const;
   [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
   [[nodiscard]] double rad_from_position_counts(std::int64_t counts) const;
   [[nodiscard]] double torque_Nm_from_units(std::int64_t units) const;
   [[nodiscard]] double steer_torque_Nm_from_counts(std::int64_t counts) const;
 
-  static PdoMapping drive_rpdo1_mapping();
+  static PdoMapping drive_rpdo1_mapping(bool torque_mode);
+  bool choose_drive_mode();  // 0x6502 / drive_mode / the haptic law -> mode_ (start(); false with error set)
   static PdoMapping drive_tpdo1_mapping();
   static PdoMapping drive_tpdo2_mapping();
   PdoMapping sensor_tpdo1_mapping() const;
@@ -109,6 +113,8 @@ class CanRig final : public hal::Rig, private FrameListener {
   PdoMapping rpdo1_, dtpdo1_, dtpdo2_, stpdo1_;
   // Rear-wheel speed: the firmware's end-fit FOAW estimator (rig-facts.md), shared with hal/sim.
   sim::FoawEstimator speed_;
+  sim::MovingAverage speed_average_;  // after the FOAW (speed_average_samples; 1 = none)
+  double speed_mps_ = 0.0;
   std::uint64_t last_speed_sample_ns_ = 0;
 
   hal::RigStatus status_ = hal::RigStatus::kDisabled;

@@ -31,8 +31,12 @@ struct CanRigConfig {
   std::uint32_t stale_cycles_to_fault = 10;                 // 1..10'000; consecutive cycles without fresh drive/sensor PDOs -> fault
 
   // --- drive (CiA 402) ---
-  // "auto": CSV (9) if 0x6502 says so (or 0x6502 is absent), else PV (3); "csv" / "pv" force one.
+  // "auto": with a velocity law, CSV (9) if 0x6502 says so (or 0x6502 is absent), else PV (3); with a torque law
+  // (kinematic-torque), CST (10) likewise, else profile torque (4). "csv" / "pv" / "cst" / "tq" force one.
   std::string drive_mode = "auto";
+  // Set by the config loader from [simulator] haptic_law (not a key): the drive runs a torque mode and command
+  // values are motor torques (0x6071 target torque) instead of steer rates (0x60FF).
+  bool torque_mode = false;
   // > 0; counts of the drive's position actual 0x6064 per steer-shaft revolution (motor encoder counts/rev x gear
   // ratio; rig-facts.md: 152000 on the original rig's steer encoder).
   double steer_encoder_counts_per_rev = 152000.0;
@@ -55,6 +59,8 @@ struct CanRigConfig {
   double rear_wheel_radius_m = 0.3;                 // > 0; v = r * wheel rate (benchmark bicycle rR)
   std::uint32_t speed_window_cycles = 32;           // 2..64; FOAW window of the speed estimate in samples (rig-facts.md: 32)
   double speed_foaw_error_counts = 3.0;             // > 0; FOAW error bound in counts (rig-facts.md: 3)
+  std::string speed_foaw_fit = "end";               // "end" | "best" (the firmware: best, rig-facts.md)
+  std::uint32_t speed_average_samples = 1;          // 1..16; moving average after the FOAW (1: none; firmware: 5)
 };
 
 // Empty string when valid, else a message naming the field and what is allowed ("can.drive_node_id = 0: allowed 1..127").

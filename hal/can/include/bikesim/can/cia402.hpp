@@ -16,13 +16,24 @@ inline constexpr std::uint16_t kPositionActual = 0x6064;
 inline constexpr std::uint16_t kVelocityActual = 0x606C;
 inline constexpr std::uint16_t kTorqueActual = 0x6077;
 inline constexpr std::uint16_t kTargetVelocity = 0x60FF;
+inline constexpr std::uint16_t kTargetTorque = 0x6071;  // int16, per mille of rated torque (0x6076)
 inline constexpr std::uint16_t kSupportedDriveModes = 0x6502;
 }  // namespace od402
 
-enum class Cia402Mode : std::int8_t { kProfileVelocity = 3, kCyclicSyncVelocity = 9 };
-// 0x6502 bits: bit 2 = pv, bit 8 = csv.
+enum class Cia402Mode : std::int8_t {
+  kProfileVelocity = 3,
+  kProfileTorque = 4,
+  kCyclicSyncVelocity = 9,
+  kCyclicSyncTorque = 10,
+};
+[[nodiscard]] constexpr bool is_torque_mode(Cia402Mode m) {
+  return m == Cia402Mode::kProfileTorque || m == Cia402Mode::kCyclicSyncTorque;
+}
+// 0x6502 bits: bit 2 = pv, bit 3 = tq, bit 8 = csv, bit 9 = cst.
 inline constexpr std::uint32_t kSupportsPv = 1u << 2;
+inline constexpr std::uint32_t kSupportsTq = 1u << 3;
 inline constexpr std::uint32_t kSupportsCsv = 1u << 8;
+inline constexpr std::uint32_t kSupportsCst = 1u << 9;
 
 enum class Cia402State : std::uint8_t {
   kNotReadyToSwitchOn,

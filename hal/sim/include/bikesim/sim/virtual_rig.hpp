@@ -50,6 +50,8 @@ class VirtualRig final : public hal::Rig {
 
   hal::RigMeasurement read() override;
   void command(double steer_rate_radps) override;
+  void command_torque(double motor_torque_Nm) override;
+  [[nodiscard]] bool torque_mode() const override { return cfg_.drive.torque_mode; }
   void end_cycle(std::uint64_t period_ns) override;
   void present(const VirtualView& view) override;
 

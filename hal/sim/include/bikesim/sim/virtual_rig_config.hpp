@@ -69,6 +69,9 @@ struct DriveConfig {
   double quick_stop_rate_threshold_radps = 0.01;
   double quick_stop_hold_s = 0.05;
   double quick_stop_timeout_s = 0.5;
+  // Set by the config loader from [simulator] haptic_law (not a key): torque mode (CiA 402 cyclic synchronous
+  // torque) applies the commanded torque, clamped to torque_limit_Nm, instead of running the velocity loop.
+  bool torque_mode = false;
 };
 
 // Inline steer torque sensor read by a 12-bit ADC: T = (adc - zero) * full_scale / 2^(bits-1) (rig-facts.md).
@@ -87,6 +90,8 @@ struct TorqueSensorConfig {
   double torque_noise_std_Nm = 0.02;
   // Constant offset of the reading (e.g. a zero that drifted). Range [-43, 43].
   double torque_offset_Nm = 0.0;
+  // +1: the reading is eq. 2's T_S; -1: the sensor is wired inverted (as the original rig's, rig-facts.md "Sign").
+  int sign = 1;
 };
 
 struct SteerEncoderConfig {
@@ -110,6 +115,10 @@ struct RearWheelEncoderConfig {
   // Ranges [2, 64], (0, 1000].
   int foaw_window_samples = 32;
   double foaw_error_counts = 3.0;
+  // "end" (the line through the newest and the oldest sample of the window) or "best" (least-squares slope, as the
+  // firmware's FOAW, rig-facts.md). Then a moving average over this many estimates (1: none; firmware 5). Range [1, 16].
+  bool foaw_best_fit = false;
+  int average_samples = 1;
 };
 
 inline constexpr std::size_t kMaxFoawWindow = 64;

@@ -24,6 +24,8 @@ struct RigEmulatorConfig {
   sim::VirtualRigConfig plant{};    // the physical rig (hal/sim)
   bool supports_csv = true;         // 0x6502 bit 8; false: PV only (exercises the master's fallback)
   bool supports_pv = true;          // 0x6502 bit 2
+  bool supports_cst = true;         // 0x6502 bit 9: cyclic synchronous torque (mode 10)
+  bool supports_tq = true;          // 0x6502 bit 3: profile torque (mode 4)
   double free_run_after_ms = 20.0;  // > 0; no SYNC for this long (at least 5 periods) -> the plant runs on the wall clock
 };
 
@@ -37,6 +39,7 @@ class DriveNode final : public EmulatedNode {
   // Plant side after each plant step: completes quick stop / fault reaction once the motor is at rest.
   void after_plant_step(std::uint64_t now_ns);
   [[nodiscard]] double target_velocity_radps() const;
+  [[nodiscard]] double target_torque_Nm() const;  // 0x6071 (torque modes 10 and 4)
 
  protected:
   void on_reset_application() override;
