@@ -12,6 +12,8 @@ bikesim_add_test(test_canopen_sdo SOURCES test_canopen_sdo.cpp DEPS bikesim_can)
 bikesim_add_test(test_cia402_state_machine SOURCES test_cia402_state_machine.cpp DEPS bikesim_can)
 bikesim_add_test(test_can_rig_inprocess SOURCES test_can_rig_inprocess.cpp
                  DEPS bikesim_can bikesim_rig_emulator bikesim_allocation_counter)
+bikesim_add_test(test_can_rig_torque_mode SOURCES test_can_rig_torque_mode.cpp
+                 DEPS bikesim_can bikesim_rig_emulator bikesim_allocation_counter)
 bikesim_add_test(test_rig_emulator_faults SOURCES test_rig_emulator_faults.cpp DEPS bikesim_rig_emulator)
 bikesim_add_test(test_canopen_candump SOURCES test_canopen_candump.cpp DEPS bikesim_rig_emulator)
 bikesim_add_test(test_canopen_config SOURCES test_canopen_config.cpp DEPS bikesim_rig_emulator)

@@ -22,3 +22,7 @@ add_test(NAME daemon.dds_pose
          COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/daemon_dds.sh
                  $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 140)
 set_tests_properties(daemon.dds_pose PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL ON)
+
+# bikesimctl calibrate against bikesimd on the virtual rig (real processes and ring).
+bikesim_add_test(test_daemon_calibrate SOURCES test_calibrate.cpp DEPS Threads::Threads bikesim_config)
+add_dependencies(test_daemon_calibrate bikesimd bikesimctl)

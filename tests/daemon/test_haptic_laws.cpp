@@ -3,6 +3,7 @@
 // drive, the start-up from the measured steer, and a run with the drive left disabled.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -113,22 +114,30 @@ TEST_CASE("haptic_law = zero-input on recorded cycles: T_delta = 0 while the rid
 }
 
 TEST_CASE("haptic_law = kinematic-torque: static torque from the measured steer, the drive in torque mode") {
-  Run run(kBase + "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
+  // At 9 m/s the static steer stiffness K11 - K01 K10 / K00 is positive (5.4 N m/rad at 8 m/s; negative below about
+  // 7 m/s, where the bars diverge without a rider): hands-off the bars oscillate about straight ahead.
+  Run run("[run]\nspeed_mps = 9.0\ninitial_state_deg = [0.0, 1.5, 0.0, 0.0]\n"
+          "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
   CHECK(run.rig->torque_mode());
   run.cycles(2000);
   const auto& m = core::StateSpace(run.cfg.parameters).matrices();
   const double g = run.cfg.parameters.g;
   std::vector<double> torque_err, roll_err, motor_err;
   double delta_max = 0.0;
+  const auto running = static_cast<std::uint64_t>(RunState::kRunning);
   for (std::size_t k = 0; k + 1 < run.records.size(); ++k) {
     const auto& r = run.records[k];
+    if (r.state != running || run.records[k + 1].state != running) continue;
     const core::Matrix2 K = g * m.K0 + r.v_mps * r.v_mps * m.K2;  // (g K0 + v^2 K2) [phi delta] = [0 T_delta]
     torque_err.push_back(r.T_delta_Nm - (K(1, 1) - K(0, 1) * K(1, 0) / K(0, 0)) * r.delta_meas_rad);
     roll_err.push_back(K(0, 0) * r.phi_rad + K(0, 1) * r.delta_meas_rad);
     // The drive applied -T_delta (torque mode) during the next period: its torque actual in the next record.
-    motor_err.push_back(run.records[k + 1].motor_torque_Nm + r.T_delta_Nm);
+    motor_err.push_back(run.records[k + 1].motor_torque_Nm + std::clamp(r.T_delta_Nm, -10.78, 10.78));
     delta_max = std::max(delta_max, std::abs(r.delta_meas_rad));
   }
+  MESSAGE("kinematic-torque: ", torque_err.size(), " RUNNING cycles, max |delta| ", delta_max / kDeg, " deg, final state ",
+          core::to_string(run.controller->state()));
+  REQUIRE(torque_err.size() > 500);
   CHECK(delta_max > 1.0 * kDeg);
   CHECK(max_abs(torque_err) < 1e-9);
   CHECK(max_abs(roll_err) < 1e-9);

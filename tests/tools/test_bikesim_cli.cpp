@@ -3,7 +3,11 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/core/state_space.hpp"
 
 #include "child_process.hpp"
 #include "csv_table.hpp"
@@ -86,21 +90,47 @@ struct Fig3aRms {
 };
 
 // One 3 s Fig. 3a run of `bikesim simulate` (extra arguments: the config or x0), RMS against the rig's log.
-Fig3aRms fig3a_vs_log(const CsvTable& log, std::vector<std::string> extra, bool replay, const std::string& name) {
+Fig3aRms fig3a_vs_log(const CsvTable& log, std::vector<std::string> extra, const std::string& replay,
+                      const std::string& name) {
   const std::string out = "/tmp/" + unique_name(name) + ".csv";
   std::vector<std::string> args = {"simulate", "--duration", "3", "--out", out};
   args.insert(args.end(), extra.begin(), extra.end());
-  if (replay) {
+  if (!replay.empty()) {  // "T_delta_Nm" of the log, or a rider_torque_csv() file
     for (const char* a : {"--rider", "torque-script"}) args.emplace_back(a);
-    args.push_back(kRef + "/fig3a-rig-log.csv");
+    args.push_back(replay == "T_delta_Nm" ? kRef + "/fig3a-rig-log.csv" : replay);
     args.emplace_back("--torque-column");
-    args.emplace_back("T_delta_Nm");
+    args.emplace_back(replay == "T_delta_Nm" ? "T_delta_Nm" : "T_Nm");
   }
   const Run r = run(args);
   REQUIRE(r.status == 0);
   const CsvTable t = read_csv(out);
   std::remove(out.c_str());
   return {rms_vs_log_deg(t, "phi_rad", log, "phi_deg"), rms_vs_log_deg(t, "delta_rad", log, "delta_deg")};
+}
+
+// The rider's own torque behind the log's T_delta. The March 2017 firmware computed T_delta = I_fw [A(v) x^-]_5 - T_S
+// with I_fw = 0.1314, while the bars' physical upper assembly is I_u = 0.0413 (eq. 2: T_S = I_u delta''_bars -
+// T_rider). With the bars following the model (delta''_bars = [A x^-]_5): T_rider = T_delta - (I_fw - I_u)[A x^-]_5.
+// Replaying T_delta itself under icsc2017 would count the extra inertia twice.
+std::string rider_torque_csv(const CsvTable& log, const std::string& profile) {
+  const bikesim::config::Config cfg = bikesim::config::load_config(profile);
+  const bikesim::core::StateSpace ss(cfg.parameters);
+  const auto A = ss.A(cfg.run.speed_mps);
+  const double extra_kgm2 = cfg.simulator.upper_assembly_inertia_kgm2 - cfg.virtual_rig.steering.upper_inertia_kgm2;
+  const std::string path = "/tmp/" + unique_name("fig3a-rider") + ".csv";
+  std::ofstream out(path);
+  out << "t_s,T_Nm\n";
+  bikesim::core::Vector5 prior = bikesim::core::Vector5::Zero();
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    bikesim::core::Vector5 x;
+    x << log.at(i, "yaw_deg"), log.at(i, "phi_deg"), log.at(i, "delta_deg"), log.at(i, "phidot_degps"),
+        log.at(i, "deltadot_degps");
+    x *= kDeg;
+    if (i == 0) prior = x;
+    out << log.at(i, "t_s") << "," << log.at(i, "T_delta_Nm") - extra_kgm2 * A.row(4).dot(prior) << "\n";
+    prior = x;
+  }
+  return path;
 }
 
 }  // namespace
@@ -111,20 +141,25 @@ TEST_CASE("Fig. 3a: against the real rig's log, default and icsc2017, hands-off 
   const CsvTable log = read_csv(kRef + "/fig3a-rig-log.csv");
   const std::vector<std::string> defaults = {"--rig", "virtual", "--speed", "5", "--x0-deg",
                                              "22.72302,13.15809,29.94748,42.86906"};
-  const std::vector<std::string> icsc = {"--rig", "virtual", "--config",
-                                         std::string(BIKESIM_SOURCE_DIR) + "/config/profiles/icsc2017.toml"};
+  const std::string profile = std::string(BIKESIM_SOURCE_DIR) + "/config/profiles/icsc2017.toml";
+  const std::vector<std::string> icsc = {"--rig", "virtual", "--config", profile};
+  const std::string rider = rider_torque_csv(log, profile);
   const std::vector<std::string> whipple = {"--rig", "none", "--speed", "5", "--x0-deg",
                                             "22.72302,13.15809,29.94748,42.86906"};
-  const Fig3aRms base = fig3a_vs_log(log, whipple, false, "fig3a-whipple");  // baseline: the model alone
-  const Fig3aRms d_off = fig3a_vs_log(log, defaults, false, "fig3a-default-off");
-  const Fig3aRms d_rep = fig3a_vs_log(log, defaults, true, "fig3a-default-replay");
-  const Fig3aRms i_off = fig3a_vs_log(log, icsc, false, "fig3a-icsc-off");
-  const Fig3aRms i_rep = fig3a_vs_log(log, icsc, true, "fig3a-icsc-replay");
+  const Fig3aRms base = fig3a_vs_log(log, whipple, "", "fig3a-whipple");  // baseline: the model alone
+  const Fig3aRms d_off = fig3a_vs_log(log, defaults, "", "fig3a-default-off");
+  const Fig3aRms d_rep = fig3a_vs_log(log, defaults, "T_delta_Nm", "fig3a-default-replay");
+  const Fig3aRms i_off = fig3a_vs_log(log, icsc, "", "fig3a-icsc-off");
+  const Fig3aRms i_raw = fig3a_vs_log(log, icsc, "T_delta_Nm", "fig3a-icsc-raw");
+  const Fig3aRms i_rep = fig3a_vs_log(log, icsc, rider, "fig3a-icsc-replay");
+  std::remove(rider.c_str());
   MESSAGE("RMS vs the rig log [deg] phi/delta: Whipple alone ", base.phi_deg, "/", base.delta_deg, "; default hands-off ",
           d_off.phi_deg, "/", d_off.delta_deg, ", replayed ", d_rep.phi_deg, "/", d_rep.delta_deg,
-          "; icsc2017 hands-off ", i_off.phi_deg, "/", i_off.delta_deg, ", replayed ", i_rep.phi_deg, "/",
-          i_rep.delta_deg);
-  // Replaying the rider's torque comes closer than hands-off, under both settings.
+          "; icsc2017 hands-off ", i_off.phi_deg, "/", i_off.delta_deg, ", T_delta replayed ", i_raw.phi_deg, "/",
+          i_raw.delta_deg, ", rider torque replayed ", i_rep.phi_deg, "/", i_rep.delta_deg);
+  // Replaying the rider's torque comes closer than hands-off, under both settings (under icsc2017 the rider's own
+  // torque; its raw T_delta counts the extra inertia twice and comes out worse).
+  CHECK(i_rep.phi_deg + i_rep.delta_deg < i_raw.phi_deg + i_raw.delta_deg);
   CHECK(d_rep.phi_deg + d_rep.delta_deg < d_off.phi_deg + d_off.delta_deg);
   CHECK(i_rep.phi_deg + i_rep.delta_deg < i_off.phi_deg + i_off.delta_deg);
   // The firmware's settings bring the steer closer to its own log than bikesim's defaults (hands-off: 1.20 -> 0.69).
