@@ -73,6 +73,7 @@ int run_daemon(const DaemonOptions& options) {
   }
   if (options.check_config) {
     std::printf("# %s: valid; effective configuration:\n", cfg.source.c_str());
+    for (const auto& drop_in : cfg.drop_ins) std::printf("# with the drop-in %s\n", drop_in.c_str());
     for (const auto& line : cfg.effective) std::printf("%s\n", line.c_str());
     return kExitOk;
   }

@@ -5,7 +5,9 @@
 #   2. the Fig. 3a check through CAN for 10 s: hands-off at 5 m/s from the paper's x0 (bars at rest), recorded with bikesimctl, against the Whipple model
 #      alone (bikesim simulate --rig none), same RMS bound as the virtual rig (1.5 deg);
 #   3. SIGTERM: exit 0, the drive quick-stopped and disabled (the emulator's log says so);
-#   4. kill -9 of the daemon: the emulated drive's heartbeat consumer stops the motor on its own.
+#   4. kill -9 of the daemon: the emulated drive's heartbeat consumer stops the motor on its own;
+#   5. haptic_law = kinematic-torque: the drive runs cyclic synchronous torque (mode 10), T_delta follows the static
+#      equations from the measured steer, and the drive's torque actual is the commanded -T_delta.
 # The guest runs under software emulation: the loop runs at 100 Hz (10 ms per SYNC, as in tests/can/can_rig_vcan.sh);
 # the same code runs at 1 kHz on a real bus.
 # Usage: daemon_vcan.sh BIKESIMD BIKESIMCTL BIKESIM BIKESIM_RIG WORK_DIR
@@ -111,6 +113,38 @@ check "kill -9: the drive detects the lost heartbeat of bikesimd (node 127)" \
 check "kill -9: the motor comes to rest unpowered" wait_for_log "$WORK/kill.rig.log" "motor at rest and unpowered" 60
 kill -TERM "$RIG_PID" 2> /dev/null
 wait "$RIG_PID" 2> /dev/null
+
+# 5: the torque mode through CAN (9 m/s, where the static steer stiffness is positive: the bars oscillate hands-off).
+TCFG=$WORK/torque.toml
+sed -e 's/^speed_mps = 5.0/speed_mps = 9.0/' -e 's/^initial_state_deg = .*/initial_state_deg = [0.0, 1.5, 0.0, 0.0]/' \
+  -e 's/^kalman_q = 1.0/haptic_law = "kinematic-torque"\nkalman_q = 1.0/' "$CFG" > "$TCFG"
+start_rig torque
+"$BIKESIMD" --config "$TCFG" > "$WORK/torque.daemon.log" 2>&1 &
+daemon=$!
+wait_for_log "$WORK/torque.daemon.log" "ready: loop running" 600
+timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/torque.csv" --duration 3 --wait 30 > "$WORK/trecord.log" 2>&1
+kill -TERM "$daemon"
+wait "$daemon" 2> /dev/null
+check "torque mode: the emulated drive runs mode 10" grep -q "mode of operation 10 (cyclic synchronous torque)" \
+  "$WORK/torque.rig.log"
+kill -TERM "$RIG_PID" 2> /dev/null
+wait "$RIG_PID" 2> /dev/null
+"$BIKESIM" model --json --config "$TCFG" --speeds 9:9:1 > "$WORK/model.json"
+check "torque mode: T_delta = (K11 - K01 K10 / K00) delta_meas and the drive applies -T_delta" python3 - \
+  "$WORK/torque.csv" "$WORK/model.json" <<'PY'
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if float(r["state"]) == 3]  # RUNNING
+m = json.load(open(sys.argv[2])); g = m["g"]; v = 9.0
+K = [[g * m["matrices"]["K0"][i][j] + v * v * m["matrices"]["K2"][i][j] for j in range(2)] for i in range(2)]
+k = K[1][1] - K[0][1] * K[1][0] / K[0][0]
+law = max(abs(float(r["T_delta_Nm"]) - k * float(r["delta_meas_rad"])) for r in rows)
+# The torque actual answers a later SYNC than the command: compare with the command 1..3 cycles before, per mille units.
+best = min(max(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for i in range(3, len(rows)))
+           for lag in (1, 2, 3))
+moving = max(abs(float(r["T_delta_Nm"])) for r in rows)
+print(f"{len(rows)} RUNNING rows, law error {law:.2e} N m, motor vs -T_delta {best:.4f} N m, max |T_delta| {moving:.3f}")
+sys.exit(0 if len(rows) > 200 and law < 1e-6 and best < 0.03 and moving > 0.05 else 1)
+PY
 
 if [ "$failures" -ne 0 ]; then
   for f in "$WORK"/*.log; do echo "--- $f"; tail -n 30 "$f"; done
