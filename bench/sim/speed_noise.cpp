@@ -1,8 +1,9 @@
 // bench_speed_noise: how the speed estimate's noise reaches the rider's torque T_delta (eq. 3-4 uses A(v^-)).
-// A steady 5 m/s run on the virtual rig (the daemon's Controller + VirtualRig, virtual time, the balance rider from a
-// 3 deg roll, seed 1, 10 s) with run.speed_source = "measured" under bikesim's default speed handling and under the
-// firmware's (best-fit FOAW + 5-sample average + 0.1 m/s re-discretization, rig-facts.md). Baseline in the same run:
-// the same run with the fixed speed. Prints a Markdown table; the figures are in the README.
+// A steady 5 m/s run on the virtual rig (the daemon's Controller + VirtualRig, virtual time, the balance
+// rider from a 3 deg roll, seed 1, 10 s) with run.speed_source = "measured" under bikesim's default speed
+// handling and under the firmware's (best-fit FOAW + 5-sample average + 0.1 m/s re-discretization,
+// rig-facts.md). Baseline in the same run: the same run with the fixed speed. Prints a Markdown table; the
+// figures are in the README.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,9 +34,9 @@ double std_of(const std::vector<double>& v) {
 }
 
 Result run(const std::string& extra_toml, double seconds) {
-  const std::string toml =
-      "[run]\nspeed_mps = 5.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n" + extra_toml +
-      "\n[rig.virtual.rider]\nkind = \"balance\"\n[rig.virtual.speed_profile]\nkind = \"constant\"\nconstant_mps = 5.0\n";
+  const std::string toml = "[run]\nspeed_mps = 5.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n" + extra_toml +
+                           "\n[rig.virtual.rider]\nkind = \"balance\"\n[rig.virtual.speed_profile]\nkind = "
+                           "\"constant\"\nconstant_mps = 5.0\n";
   const config::Config cfg = config::parse_config(toml, "bench_speed_noise");
   std::string error;
   sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
@@ -69,11 +70,13 @@ int main() {
   const Result fixed = run("speed_source = \"fixed\"\n", seconds);
   const Result measured_default = run("speed_source = \"measured\"\n", seconds);
   const Result measured_firmware = run("speed_source = \"measured\"\n" + firmware, seconds);
-  std::printf("| speed (virtual rig, 5 m/s, balance rider, %.0f s) | std T_delta [N m] | cycle-to-cycle std T_delta "
-              "[N m] | std v [m/s] |\n|---|---|---|---|\n",
-              seconds - 1.0);
+  std::printf(
+      "| speed (virtual rig, 5 m/s, balance rider, %.0f s) | std T_delta [N m] | cycle-to-cycle std T_delta "
+      "[N m] | std v [m/s] |\n|---|---|---|---|\n",
+      seconds - 1.0);
   const auto row = [](const char* name, const Result& r) {
-    std::printf("| %s | %.5f | %.5f | %.5f |\n", name, r.torque_std_Nm, r.torque_step_std_Nm, r.speed_std_mps);
+    std::printf("| %s | %.5f | %.5f | %.5f |\n", name, r.torque_std_Nm, r.torque_step_std_Nm,
+                r.speed_std_mps);
   };
   row("fixed 5 m/s (baseline)", fixed);
   row("measured, default (end-fit FOAW, no average, every change)", measured_default);

@@ -1,7 +1,8 @@
 #include "bikesim/config/profiles.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -15,7 +16,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct Pin {
   const char* key;
-  std::string wanted;                            // as written in the profile
+  std::string wanted;                             // as written in the profile
   std::function<std::string(const Config&)> got;  // the configured value, formatted like `wanted`
 };
 
@@ -23,24 +24,32 @@ std::string num(double v) { return fmt::format("{}", std::round(v * 1e9) / 1e9);
 std::string str(const std::string& v) { return "\"" + v + "\""; }
 std::string law_name(core::HapticLaw law) {
   switch (law) {
-    case core::HapticLaw::kTorqueRatio: return "torque-ratio";
-    case core::HapticLaw::kKinematicTorque: return "kinematic-torque";
-    case core::HapticLaw::kZeroInput: return "zero-input";
-    case core::HapticLaw::kEq3: break;
+    case core::HapticLaw::kTorqueRatio:
+      return "torque-ratio";
+    case core::HapticLaw::kKinematicTorque:
+      return "kinematic-torque";
+    case core::HapticLaw::kZeroInput:
+      return "zero-input";
+    case core::HapticLaw::kEq3:
+      break;
   }
   return "eq3";
 }
 
-// Shared by both eras (rig-facts.md): g = 9.80665, and the firmware's speed handling (best-fit FOAW of 32 samples and
-// 3 counts, a 5-sample moving average, re-discretization when v changed by 0.1 m/s).
+// Shared by both eras (rig-facts.md): g = 9.80665, and the firmware's speed handling (best-fit FOAW of 32
+// samples and 3 counts, a 5-sample moving average, re-discretization when v changed by 0.1 m/s).
 std::vector<Pin> firmware_pins() {
   return {
       {"model.parameters.g", num(9.80665), [](const Config& c) { return num(c.parameters.g); }},
-      {"simulator.speed_quantum_mps", num(0.1), [](const Config& c) { return num(c.simulator.speed_quantum_mps); }},
+      {"simulator.speed_quantum_mps", num(0.1),
+       [](const Config& c) { return num(c.simulator.speed_quantum_mps); }},
       {"rig.can.speed_foaw_fit", str("best"), [](const Config& c) { return str(c.can_rig.speed_foaw_fit); }},
-      {"rig.can.speed_window_cycles", num(32), [](const Config& c) { return num(c.can_rig.speed_window_cycles); }},
-      {"rig.can.speed_foaw_error_counts", num(3), [](const Config& c) { return num(c.can_rig.speed_foaw_error_counts); }},
-      {"rig.can.speed_average_samples", num(5), [](const Config& c) { return num(c.can_rig.speed_average_samples); }},
+      {"rig.can.speed_window_cycles", num(32),
+       [](const Config& c) { return num(c.can_rig.speed_window_cycles); }},
+      {"rig.can.speed_foaw_error_counts", num(3),
+       [](const Config& c) { return num(c.can_rig.speed_foaw_error_counts); }},
+      {"rig.can.speed_average_samples", num(5),
+       [](const Config& c) { return num(c.can_rig.speed_average_samples); }},
       {"rig.virtual.rear_wheel.foaw_fit", str("best"),
        [](const Config& c) { return str(c.virtual_rig.rear_wheel.foaw_best_fit ? "best" : "end"); }},
       {"rig.virtual.rear_wheel.average_samples", num(5),
@@ -57,8 +66,10 @@ std::vector<Pin> profile_pins(const std::string& profile) {
                   [](const Config& c) { return str(law_name(c.simulator.haptic_law)); }});
   pins.push_back({"simulator.upper_assembly_inertia_kgm2", num(march ? 0.1314 : 0.0413),
                   [](const Config& c) { return num(c.simulator.upper_assembly_inertia_kgm2); }});
-  pins.push_back({"simulator.kalman_q", num(march ? 1.0 : 10.0), [](const Config& c) { return num(c.simulator.noise.q); }});
-  pins.push_back({"simulator.kalman_r", num(march ? 1e-3 : 1.0), [](const Config& c) { return num(c.simulator.noise.r); }});
+  pins.push_back({"simulator.kalman_q", num(march ? 1.0 : 10.0),
+                  [](const Config& c) { return num(c.simulator.noise.q); }});
+  pins.push_back({"simulator.kalman_r", num(march ? 1e-3 : 1.0),
+                  [](const Config& c) { return num(c.simulator.noise.r); }});
   pins.push_back({"safety.steer_rate_max_degps", num(march ? 100.0 : 300.0),
                   [](const Config& c) { return num(c.simulator.max_steer_rate_radps / kDeg); }});
   if (!march) {
@@ -75,9 +86,10 @@ void check_profile(const Config& c, const std::string& shown_source) {
   for (const Pin& pin : profile_pins(c.profile)) {
     const std::string got = pin.got(c);
     if (got != pin.wanted)
-      throw ConfigError(fmt::format("{}: {} = {}: contradicts profile = \"{}\", which fixes it to {} (remove the "
-                                    "profile line to run a combination of your own)",
-                                    shown_source, pin.key, got, c.profile, pin.wanted));
+      throw ConfigError(
+          fmt::format("{}: {} = {}: contradicts profile = \"{}\", which fixes it to {} (remove the "
+                      "profile line to run a combination of your own)",
+                      shown_source, pin.key, got, c.profile, pin.wanted));
   }
 }
 

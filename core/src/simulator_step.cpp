@@ -46,8 +46,8 @@ void SimulatorStep::reset_state(const Vector5& x0, double v0_mps) {
 double SimulatorStep::rider_torque(const StepInput& in, const Vector5& x_prior) const {
   switch (cfg_.haptic_law) {
     case HapticLaw::kTorqueRatio:
-      return torque_ratio_steer_torque(in.sensor_torque_Nm, in.motor_torque_Nm, cfg_.full_assembly_inertia_kgm2,
-                                       cfg_.upper_assembly_inertia_kgm2);
+      return torque_ratio_steer_torque(in.sensor_torque_Nm, in.motor_torque_Nm,
+                                       cfg_.full_assembly_inertia_kgm2, cfg_.upper_assembly_inertia_kgm2);
     case HapticLaw::kZeroInput:
       return 0.0;
     case HapticLaw::kEq3:
@@ -86,7 +86,8 @@ const StepOutput& SimulatorStep::step_kinematic(const StepInput& in, double v) {
   out_.x = x;
   out_.u = Vector2(in.roll_torque_Nm, steer_torque);
   out_.speed_mps = v;
-  const double wanted = -steer_torque + in.steer_torque_offset_Nm;  // T_m = -T_delta, plus a perturbation pulse
+  const double wanted =
+      -steer_torque + in.steer_torque_offset_Nm;  // T_m = -T_delta, plus a perturbation pulse
   out_.motor_torque_command_Nm = std::clamp(wanted, -cfg_.max_motor_torque_Nm, cfg_.max_motor_torque_Nm);
   out_.steer_rate_command_radps = 0.0;
   out_.command_limited = out_.motor_torque_command_Nm != wanted;

@@ -5,7 +5,8 @@
 
 namespace bikesim::core {
 
-TorqueZeroEstimate estimate_torque_zero(const std::vector<double>& torque_Nm, const std::vector<double>& steer_rad) {
+TorqueZeroEstimate estimate_torque_zero(const std::vector<double>& torque_Nm,
+                                        const std::vector<double>& steer_rad) {
   TorqueZeroEstimate e;
   e.samples = std::min(torque_Nm.size(), steer_rad.size());
   if (e.samples == 0) return e;
@@ -15,13 +16,14 @@ TorqueZeroEstimate estimate_torque_zero(const std::vector<double>& torque_Nm, co
   double sq = 0.0;
   for (std::size_t i = 0; i < e.samples; ++i) sq += (torque_Nm[i] - e.mean_Nm) * (torque_Nm[i] - e.mean_Nm);
   e.std_Nm = e.samples > 1 ? std::sqrt(sq / static_cast<double>(e.samples - 1)) : 0.0;
-  const auto [lo, hi] = std::minmax_element(steer_rad.begin(), steer_rad.begin() + static_cast<long>(e.samples));
+  const auto [lo, hi] =
+      std::minmax_element(steer_rad.begin(), steer_rad.begin() + static_cast<long>(e.samples));
   e.steer_range_rad = *hi - *lo;
   return e;
 }
 
-TorqueSignEstimate estimate_torque_sign(const std::vector<double>& torque_Nm, const std::vector<double>& steer_rad,
-                                        double dt_s, int stride) {
+TorqueSignEstimate estimate_torque_sign(const std::vector<double>& torque_Nm,
+                                        const std::vector<double>& steer_rad, double dt_s, int stride) {
   TorqueSignEstimate e;
   const std::size_t n = std::min(torque_Nm.size(), steer_rad.size());
   const auto s = static_cast<std::size_t>(std::max(stride, 1));

@@ -1,7 +1,7 @@
-// CanRig in a torque mode (haptic_law = kinematic-torque) against the rig emulator over an in-process bus, in virtual
-// time: CST (mode 10) chosen from 0x6502, profile torque (4) as the fallback, a drive with neither refused at start,
-// RPDO1 mapping the target torque 0x6071, torque commands scaled to per mille of the rated torque and applied by the
-// emulated drive, velocity commands ignored.
+// CanRig in a torque mode (haptic_law = kinematic-torque) against the rig emulator over an in-process bus, in
+// virtual time: CST (mode 10) chosen from 0x6502, profile torque (4) as the fallback, a drive with neither
+// refused at start, RPDO1 mapping the target torque 0x6071, torque commands scaled to per mille of the rated
+// torque and applied by the emulated drive, velocity commands ignored.
 #include <doctest/doctest.h>
 
 #include <memory>
@@ -47,7 +47,8 @@ struct TorqueBench {
 };
 }  // namespace
 
-TEST_CASE("torque mode: CST (10) from 0x6502, RPDO1 maps 0x6071, a torque command reaches the emulated motor") {
+TEST_CASE(
+    "torque mode: CST (10) from 0x6502, RPDO1 maps 0x6071, a torque command reaches the emulated motor") {
   TorqueBench b;
   REQUIRE_MESSAGE(b.rig->start(), b.rig->error());
   REQUIRE_MESSAGE(b.rig->enable(), b.rig->error());
@@ -63,7 +64,7 @@ TEST_CASE("torque mode: CST (10) from 0x6502, RPDO1 maps 0x6071, a torque comman
   for (int k = 0; k < 200; ++k) m = b.cycle(0.5);
   CHECK(m.health == hal::kHealthOk);
   CHECK(m.motor_torque_Nm == doctest::Approx(0.5).epsilon(0.03));  // 46 per mille = 0.496 N m
-  CHECK(m.steer_rate_radps > 0.5);                                  // the free shaft accelerates
+  CHECK(m.steer_rate_radps > 0.5);                                 // the free shaft accelerates
   // A velocity command has no effect in torque mode; a zero torque leaves the motor unpowered in torque.
   b.rig->command(5.0);
   for (int k = 0; k < 20; ++k) m = b.cycle(0.0);
@@ -75,7 +76,8 @@ TEST_CASE("torque mode: CST (10) from 0x6502, RPDO1 maps 0x6071, a torque comman
   CHECK(b.rig->disable_blocking());
 }
 
-TEST_CASE("torque mode: a drive without CST runs profile torque (4); one without either is refused at start") {
+TEST_CASE(
+    "torque mode: a drive without CST runs profile torque (4); one without either is refused at start") {
   TorqueBench tq(false, true);
   REQUIRE_MESSAGE(tq.rig->start(), tq.rig->error());
   CHECK(tq.rig->drive_mode() == Cia402Mode::kProfileTorque);

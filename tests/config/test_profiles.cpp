@@ -1,10 +1,10 @@
 #include <doctest/doctest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "bikesim/config/config.hpp"
 
@@ -42,13 +42,16 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 
 // A config file and its drop-in folder under /tmp, removed at the end.
 struct TempConfig {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("bikesim-dropin-" + std::to_string(getpid()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("bikesim-dropin-" + std::to_string(getpid()));
   std::filesystem::path file = dir / "rig.toml";
   TempConfig(const std::string& main_text) {
     std::filesystem::create_directories(dir / "rig.toml.d");
     std::ofstream(file) << main_text;
   }
-  void drop_in(const std::string& name, const std::string& text) const { std::ofstream(dir / "rig.toml.d" / name) << text; }
+  void drop_in(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / "rig.toml.d" / name) << text;
+  }
   ~TempConfig() { std::filesystem::remove_all(dir); }
 };
 
@@ -109,15 +112,17 @@ TEST_CASE("a profile with a contradicting key is refused, naming the key, the va
   CHECK(contains(error_of("profile = \"phobos-2018\"\n"), "must be one of"));
 }
 
-TEST_CASE("drop-ins: FILE.d/*.toml in name order replace values; a contradiction of the profile names the drop-in") {
+TEST_CASE(
+    "drop-ins: FILE.d/*.toml in name order replace values; a contradiction of the profile names the "
+    "drop-in") {
   TempConfig t("[run]\nspeed_mps = 4.0\n[simulator]\nkalman_q = 2.0\n");
   t.drop_in("20-speed.toml", "[run]\nspeed_mps = 4.5\n");
   t.drop_in("10-speed.toml", "[run]\nspeed_mps = 3.0\nautostart = false\n");
   t.drop_in("notes.txt", "not toml, ignored");
   const Config c = load_config(t.file.string());
-  CHECK(c.run.speed_mps == 4.5);         // 20- after 10-
-  CHECK_FALSE(c.run.autostart);          // tables merge key by key
-  CHECK(c.simulator.noise.q == 2.0);     // untouched keys stay
+  CHECK(c.run.speed_mps == 4.5);      // 20- after 10-
+  CHECK_FALSE(c.run.autostart);       // tables merge key by key
+  CHECK(c.simulator.noise.q == 2.0);  // untouched keys stay
   REQUIRE(c.drop_ins.size() == 2);
   CHECK(contains(c.drop_ins[0], "10-speed.toml"));
 
@@ -130,12 +135,14 @@ TEST_CASE("drop-ins: FILE.d/*.toml in name order replace values; a contradiction
 }
 
 TEST_CASE("haptic law and drive mode: a law the configured drive mode cannot serve is refused") {
-  CHECK(contains(error_of("[simulator]\nhaptic_law = \"kinematic-torque\"\n[rig.can]\ndrive_mode = \"csv\"\n"),
-                 "needs a torque mode"));
+  CHECK(
+      contains(error_of("[simulator]\nhaptic_law = \"kinematic-torque\"\n[rig.can]\ndrive_mode = \"csv\"\n"),
+               "needs a torque mode"));
   CHECK(contains(error_of("[simulator]\nhaptic_law = \"eq3\"\n[rig.can]\ndrive_mode = \"cst\"\n"),
                  "needs a velocity mode"));
   CHECK(contains(error_of("[simulator]\nhaptic_law = \"spring\"\n"), "simulator.haptic_law"));
-  const Config k = parse_config("[simulator]\nhaptic_law = \"kinematic-torque\"\n[rig.can]\ndrive_mode = \"tq\"\n", "k");
+  const Config k =
+      parse_config("[simulator]\nhaptic_law = \"kinematic-torque\"\n[rig.can]\ndrive_mode = \"tq\"\n", "k");
   CHECK(k.can_rig.torque_mode);
   CHECK(k.virtual_rig.drive.torque_mode);
   const Config v = parse_config("[simulator]\nhaptic_law = \"zero-input\"\n", "v");
@@ -144,7 +151,8 @@ TEST_CASE("haptic law and drive mode: a law the configured drive mode cannot ser
 
 TEST_CASE("speed estimation keys and the sensor sign are read and checked") {
   const Config c = parse_config(
-      "[rig.virtual.rear_wheel]\nfoaw_fit = \"best\"\naverage_samples = 5\n[rig.virtual.torque_sensor]\nsign = -1\n"
+      "[rig.virtual.rear_wheel]\nfoaw_fit = \"best\"\naverage_samples = 5\n[rig.virtual.torque_sensor]\nsign "
+      "= -1\n"
       "[simulator]\nspeed_quantum_mps = 0.1\n",
       "s");
   CHECK(c.virtual_rig.rear_wheel.foaw_best_fit);

@@ -1,6 +1,6 @@
-// bikesimctl calibrate torque-zero / torque-sign against a real bikesimd on the virtual rig (processes, shared-memory
-// ring): the offset of a biased sensor, an inverted sensor detected, --write as a drop-in the loader reads back, and
-// the refusals (RUNNING, drive enabled) that change nothing.
+// bikesimctl calibrate torque-zero / torque-sign against a real bikesimd on the virtual rig (processes,
+// shared-memory ring): the offset of a biased sensor, an inverted sensor detected, --write as a drop-in the
+// loader reads back, and the refusals (RUNNING, drive enabled) that change nothing.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -46,7 +46,8 @@ std::string twist_script(const std::string& dir) {
   const std::string path = dir + "/twist.csv";
   std::ofstream out(path);
   out << "t_s,T_Nm\n";
-  for (int i = 0; i <= 12000; ++i) out << i * 0.01 << "," << std::cos(2.0 * 3.14159265358979323846 * 1.5 * i * 0.01) << "\n";
+  for (int i = 0; i <= 12000; ++i)
+    out << i * 0.01 << "," << std::cos(2.0 * 3.14159265358979323846 * 1.5 * i * 0.01) << "\n";
   return path;
 }
 
@@ -61,7 +62,7 @@ TEST_CASE("calibrate torque-zero: the offset of a biased sensor, --write into a 
   CHECK(printed.status == 0);
   CHECK(number_after(printed.output, "torque offset ") == doctest::Approx(0.4).epsilon(0.02));
   CHECK(std::abs(number_after(printed.output, "torque_offset_Nm = ")) < 0.01);  // 0.4 - 0.4 (+- the noise)
-  CHECK_FALSE(std::filesystem::exists(files.config + ".d"));  // printed only
+  CHECK_FALSE(std::filesystem::exists(files.config + ".d"));                    // printed only
 
   const Ctl written = calibrate(files, {"torque-zero", "--write"});
   INFO(written.output);
@@ -76,7 +77,8 @@ TEST_CASE("calibrate torque-zero: the offset of a biased sensor, --write into a 
   CHECK(std::filesystem::exists(drop_in + ".prev"));
 }
 
-TEST_CASE("calibrate: refused while RUNNING, and torque-sign refused with the drive enabled; nothing written") {
+TEST_CASE(
+    "calibrate: refused while RUNNING, and torque-sign refused with the drive enabled; nothing written") {
   DaemonFiles running;  // autostart: RUNNING
   ChildProcess d1({bikesimd_path(), "--config", running.config}, {}, running.dir + "/daemon.log");
   REQUIRE(wait_for_path(running.socket, 60s));
@@ -97,7 +99,8 @@ TEST_CASE("calibrate: refused while RUNNING, and torque-sign refused with the dr
   CHECK_FALSE(std::filesystem::exists(ready.config + ".d"));
 }
 
-TEST_CASE("calibrate torque-sign: with the drive disabled, a twist shows eq. 2's sign, and an inverted sensor") {
+TEST_CASE(
+    "calibrate torque-sign: with the drive disabled, a twist shows eq. 2's sign, and an inverted sensor") {
   for (const int sign : {1, -1}) {
     CAPTURE(sign);
     DaemonFiles files;

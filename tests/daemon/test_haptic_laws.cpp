@@ -1,6 +1,6 @@
-// The four haptic laws (core/haptic_law.hpp) through the daemon's cycle on the in-process VirtualRig: each law checked
-// against its equation on the recorded cycles (core::CycleRecord, the ring's sample), the torque mode of the virtual
-// drive, the start-up from the measured steer, and a run with the drive left disabled.
+// The four haptic laws (core/haptic_law.hpp) through the daemon's cycle on the in-process VirtualRig: each
+// law checked against its equation on the recorded cycles (core::CycleRecord, the ring's sample), the torque
+// mode of the virtual drive, the start-up from the measured steer, and a run with the drive left disabled.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -33,7 +33,8 @@ struct Run {
   std::unique_ptr<daemon::Controller> controller;
   std::vector<core::CycleRecord> records;
 
-  explicit Run(const std::string& toml, double bars_rad = NAN) : cfg(config::parse_config(toml, "test.toml")) {
+  explicit Run(const std::string& toml, double bars_rad = NAN)
+      : cfg(config::parse_config(toml, "test.toml")) {
     std::string error;
     auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
     REQUIRE(rider);
@@ -76,7 +77,8 @@ TEST_CASE("haptic_law = eq3 on recorded cycles: T_delta = I [A(v^-) x^-]_5 - T_S
   for (std::size_t k = 1; k < run.records.size(); ++k) {
     const auto& prev = run.records[k - 1];
     const auto& r = run.records[k];
-    const double expected = 0.0413 * ss.A(prev.v_mps).row(core::kSteerRate).dot(state_of(prev)) - r.T_sensor_Nm;
+    const double expected =
+        0.0413 * ss.A(prev.v_mps).row(core::kSteerRate).dot(state_of(prev)) - r.T_sensor_Nm;
     err.push_back(r.T_delta_Nm - expected);
     sensor_max = std::max(sensor_max, std::abs(r.T_sensor_Nm));
   }
@@ -84,7 +86,8 @@ TEST_CASE("haptic_law = eq3 on recorded cycles: T_delta = I [A(v^-) x^-]_5 - T_S
   CHECK(max_abs(err) < 1e-9);
 }
 
-TEST_CASE("haptic_law = torque-ratio on recorded cycles: T_delta = T_k + (0.0828/0.0413)(T_k - T_m), T_k = -T_S") {
+TEST_CASE(
+    "haptic_law = torque-ratio on recorded cycles: T_delta = T_k + (0.0828/0.0413)(T_k - T_m), T_k = -T_S") {
   Run run(kBase + "[simulator]\nhaptic_law = \"torque-ratio\"\n");
   run.cycles(2000);
   std::vector<double> err;
@@ -114,10 +117,11 @@ TEST_CASE("haptic_law = zero-input on recorded cycles: T_delta = 0 while the rid
 }
 
 TEST_CASE("haptic_law = kinematic-torque: static torque from the measured steer, the drive in torque mode") {
-  // At 9 m/s the static steer stiffness K11 - K01 K10 / K00 is positive (5.4 N m/rad at 8 m/s; negative below about
-  // 7 m/s, where the bars diverge without a rider): hands-off the bars oscillate about straight ahead.
-  Run run("[run]\nspeed_mps = 9.0\ninitial_state_deg = [0.0, 1.5, 0.0, 0.0]\n"
-          "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
+  // At 9 m/s the static steer stiffness K11 - K01 K10 / K00 is positive (5.4 N m/rad at 8 m/s; negative below
+  // about 7 m/s, where the bars diverge without a rider): hands-off the bars oscillate about straight ahead.
+  Run run(
+      "[run]\nspeed_mps = 9.0\ninitial_state_deg = [0.0, 1.5, 0.0, 0.0]\n"
+      "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
   CHECK(run.rig->torque_mode());
   run.cycles(2000);
   const auto& m = core::StateSpace(run.cfg.parameters).matrices();
@@ -135,8 +139,8 @@ TEST_CASE("haptic_law = kinematic-torque: static torque from the measured steer,
     motor_err.push_back(run.records[k + 1].motor_torque_Nm + std::clamp(r.T_delta_Nm, -10.78, 10.78));
     delta_max = std::max(delta_max, std::abs(r.delta_meas_rad));
   }
-  MESSAGE("kinematic-torque: ", torque_err.size(), " RUNNING cycles, max |delta| ", delta_max / kDeg, " deg, final state ",
-          core::to_string(run.controller->state()));
+  MESSAGE("kinematic-torque: ", torque_err.size(), " RUNNING cycles, max |delta| ", delta_max / kDeg,
+          " deg, final state ", core::to_string(run.controller->state()));
   REQUIRE(torque_err.size() > 500);
   CHECK(delta_max > 1.0 * kDeg);
   CHECK(max_abs(torque_err) < 1e-9);
@@ -153,7 +157,8 @@ TEST_CASE("run.start_from_measured_steer: the run starts with the handlebars' an
   from_x0.cycles(1);
   CHECK(std::abs(from_bars.records[0].delta_rad - bars) < 0.2 * kDeg);
   CHECK(from_bars.controller->initial_state()(core::kSteer) == doctest::Approx(bars).epsilon(1e-4));
-  CHECK(std::abs(from_x0.records[0].delta_rad - bars) > 3.0 * kDeg);  // x0's delta = 0, one update toward the bars
+  CHECK(std::abs(from_x0.records[0].delta_rad - bars) >
+        3.0 * kDeg);  // x0's delta = 0, one update toward the bars
 }
 
 TEST_CASE("run.enable_drive = false: READY with the drive disabled, resume refused, measurements go on") {

@@ -1,11 +1,12 @@
-// bikesimctl calibrate torque-zero | torque-sign: the steer torque sensor's zero and sign from the daemon's state ring
-// (the math: core/torque_calibration.hpp). Prints the config lines to use, or with --write puts them in a drop-in
-// file of the daemon's config (FILE.d/50-torque-*.toml), keeping the previous one as .prev.
+// bikesimctl calibrate torque-zero | torque-sign: the steer torque sensor's zero and sign from the daemon's
+// state ring (the math: core/torque_calibration.hpp). Prints the config lines to use, or with --write puts
+// them in a drop-in file of the daemon's config (FILE.d/50-torque-*.toml), keeping the previous one as .prev.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -40,8 +41,8 @@ int refuse(const std::string& why) {
   return kExitRejected;
 }
 
-// The states in which the handlebars are not moved by the model: calibrating while RUNNING would measure the rider
-// and the virtual bicycle, not the sensor.
+// The states in which the handlebars are not moved by the model: calibrating while RUNNING would measure the
+// rider and the virtual bicycle, not the sensor.
 std::string state_problem(std::uint64_t state) {
   const auto s = static_cast<core::RunState>(state);
   if (s == core::RunState::kRunning)
@@ -49,7 +50,8 @@ std::string state_problem(std::uint64_t state) {
   return {};
 }
 
-// Collects `duration_s` of consecutive cycles; a state change into RUNNING aborts (empty result, message in `error`).
+// Collects `duration_s` of consecutive cycles; a state change into RUNNING aborts (empty result, message in
+// `error`).
 std::optional<Samples> collect(CtlContext& ctx, const CalibrateOptions& opt, std::string& error) {
   auto reader = attach_or_explain(ctx, default_reader_options(ctx));
   if (!reader) return std::nullopt;
@@ -91,8 +93,8 @@ std::optional<Samples> collect(CtlContext& ctx, const CalibrateOptions& opt, std
   return s;
 }
 
-// Writes `text` as the drop-in `name` of the config, keeping an existing one as NAME.prev, and checks that the
-// config still loads with it (else the previous state is restored).
+// Writes `text` as the drop-in `name` of the config, keeping an existing one as NAME.prev, and checks that
+// the config still loads with it (else the previous state is restored).
 int write_drop_in(const std::string& config_path, const std::string& name, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path dir = config::drop_in_dir(config_path);
@@ -119,9 +121,14 @@ int write_drop_in(const std::string& config_path, const std::string& name, const
   try {
     (void)config::load_config(config_path);
   } catch (const std::exception& e) {
-    if (had) fs::copy_file(prev, file, fs::copy_options::overwrite_existing, ec); else fs::remove(file, ec);
-    std::fprintf(stderr, "bikesimctl calibrate: the config would not load with the new values (%s); restored, "
-                 "nothing changed\n", e.what());
+    if (had)
+      fs::copy_file(prev, file, fs::copy_options::overwrite_existing, ec);
+    else
+      fs::remove(file, ec);
+    std::fprintf(stderr,
+                 "bikesimctl calibrate: the config would not load with the new values (%s); restored, "
+                 "nothing changed\n",
+                 e.what());
     return kExitRejected;
   }
   std::printf("wrote %s%s; restart bikesimd to use it\n", file.c_str(),
@@ -141,15 +148,18 @@ int finish(const CalibrateOptions& opt, const std::string& name, const std::stri
 
 int run_torque_zero(CtlContext& ctx, const CalibrateOptions& opt, const config::Config& cfg) {
   std::string error;
-  std::fprintf(stderr, "bikesimctl calibrate torque-zero: hands off the handlebars for %.1f s...\n", opt.duration_s);
+  std::fprintf(stderr, "bikesimctl calibrate torque-zero: hands off the handlebars for %.1f s...\n",
+               opt.duration_s);
   const auto s = collect(ctx, opt, error);
   if (!s) return error.empty() ? ctx.exit_code : refuse(error);
   const core::TorqueZeroEstimate z = core::estimate_torque_zero(s->torque_Nm, s->steer_rad);
   if (z.steer_range_rad > opt.max_steer_motion_deg * kDeg)
-    return refuse(fmt::format("the handlebars moved by {:.2f} deg (allowed {:.2f}): hands off, and hold them still "
-                              "(READY or PAUSED) or let them rest", z.steer_range_rad / kDeg, opt.max_steer_motion_deg));
-  std::printf("torque offset %.4f N m, spread (std) %.4f N m over %zu samples; the bars moved %.3f deg\n", z.mean_Nm,
-              z.std_Nm, z.samples, z.steer_range_rad / kDeg);
+    return refuse(
+        fmt::format("the handlebars moved by {:.2f} deg (allowed {:.2f}): hands off, and hold them still "
+                    "(READY or PAUSED) or let them rest",
+                    z.steer_range_rad / kDeg, opt.max_steer_motion_deg));
+  std::printf("torque offset %.4f N m, spread (std) %.4f N m over %zu samples; the bars moved %.3f deg\n",
+              z.mean_Nm, z.std_Nm, z.samples, z.steer_range_rad / kDeg);
   if (cfg.rig_backend == "can") {
     const auto& c = cfg.can_rig;
     const long zero = c.steer_torque_zero_counts + std::lround(z.mean_Nm / c.steer_torque_Nm_per_count);
@@ -157,28 +167,33 @@ int run_torque_zero(CtlContext& ctx, const CalibrateOptions& opt, const config::
   }
   // The virtual rig has no separate reader calibration: its simulated sensor's offset is corrected instead.
   const double offset = cfg.virtual_rig.torque_sensor.torque_offset_Nm - z.mean_Nm;
-  return finish(opt, "torque-zero", fmt::format("[rig.virtual.torque_sensor]\ntorque_offset_Nm = {:.6f}\n", offset));
+  return finish(opt, "torque-zero",
+                fmt::format("[rig.virtual.torque_sensor]\ntorque_offset_Nm = {:.6f}\n", offset));
 }
 
 int run_torque_sign(CtlContext& ctx, const CalibrateOptions& opt, const config::Config& cfg) {
   std::string error;
-  std::fprintf(stderr, "bikesimctl calibrate torque-sign: twist the free handlebars back and forth for %.1f s...\n",
+  std::fprintf(stderr,
+               "bikesimctl calibrate torque-sign: twist the free handlebars back and forth for %.1f s...\n",
                opt.duration_s);
   const auto s = collect(ctx, opt, error);
   if (!s) return error.empty() ? ctx.exit_code : refuse(error);
   if (s->drive_enabled_seen)
-    return refuse("the drive is enabled: twisting the bars against the motor is unsafe and hides the sensor's "
-                  "relation to the steer acceleration; start bikesimd with run.enable_drive = false (e.g. a drop-in "
-                  "[run] enable_drive = false) and retry");
+    return refuse(
+        "the drive is enabled: twisting the bars against the motor is unsafe and hides the sensor's "
+        "relation to the steer acceleration; start bikesimd with run.enable_drive = false (e.g. a drop-in "
+        "[run] enable_drive = false) and retry");
   const core::TorqueSignEstimate e = core::estimate_torque_sign(s->torque_Nm, s->steer_rad, s->dt_s, 20);
   if (e.accel_std_radps2 < 1.0 || std::abs(e.correlation) < 0.5)
-    return refuse(fmt::format("no clear relation between T_S and the steer acceleration (std {:.2f} rad/s^2, "
-                              "correlation {:.2f}): twist the bars harder, about once a second",
-                              e.accel_std_radps2, e.correlation));
-  std::printf("T_S = %.4f kg m^2 x steer acceleration (correlation %.2f, %zu samples); eq. 2 with the drive free "
-              "expects a negative slope (minus the motor side's inertia): %s\n",
-              e.slope_kgm2, e.correlation, e.samples,
-              e.agrees_with_eq2() ? "the sign agrees" : "the sensor is INVERTED");
+    return refuse(
+        fmt::format("no clear relation between T_S and the steer acceleration (std {:.2f} rad/s^2, "
+                    "correlation {:.2f}): twist the bars harder, about once a second",
+                    e.accel_std_radps2, e.correlation));
+  std::printf(
+      "T_S = %.4f kg m^2 x steer acceleration (correlation %.2f, %zu samples); eq. 2 with the drive free "
+      "expects a negative slope (minus the motor side's inertia): %s\n",
+      e.slope_kgm2, e.correlation, e.samples,
+      e.agrees_with_eq2() ? "the sign agrees" : "the sensor is INVERTED");
   if (cfg.rig_backend == "can") {
     const double scale = cfg.can_rig.steer_torque_Nm_per_count * (e.agrees_with_eq2() ? 1.0 : -1.0);
     return finish(opt, "torque-sign", fmt::format("[rig.can]\nsteer_torque_Nm_per_count = {}\n", scale));
@@ -202,28 +217,33 @@ int run_calibration(CtlContext& ctx, const CalibrateOptions& opt, bool sign) {
 
 void add_calibrate_commands(CLI::App& app, CtlContext& ctx) {
   static CalibrateOptions opt;
-  auto* cal = app.add_subcommand("calibrate", "Calibrate the steer torque sensor from the daemon's state ring");
+  auto* cal =
+      app.add_subcommand("calibrate", "Calibrate the steer torque sensor from the daemon's state ring");
   cal->require_subcommand(1);
   const auto common = [](CLI::App* c) {
-    c->add_option("--config", opt.config, "The daemon's config file (its drop-ins go to FILE.d/)")->capture_default_str();
+    c->add_option("--config", opt.config, "The daemon's config file (its drop-ins go to FILE.d/)")
+        ->capture_default_str();
     c->add_option("--duration-s", opt.duration_s, "How long to measure [s]")
         ->capture_default_str()
         ->check(CLI::Range(0.5, 120.0));
-    c->add_flag("--write", opt.write, "Write the values into the drop-in FILE.d/50-<name>.toml (else print them)");
+    c->add_flag("--write", opt.write,
+                "Write the values into the drop-in FILE.d/50-<name>.toml (else print them)");
   };
-  auto* zero = cal->add_subcommand(
-      "torque-zero",
-      "Hands off: the sensor's offset and its spread; refused while RUNNING or if the bars move. Prints the config "
-      "line (rig.can.steer_torque_zero_counts, or the virtual sensor's offset)");
+  auto* zero = cal->add_subcommand("torque-zero",
+                                   "Hands off: the sensor's offset and its spread; refused while RUNNING or "
+                                   "if the bars move. Prints the config "
+                                   "line (rig.can.steer_torque_zero_counts, or the virtual sensor's offset)");
   common(zero);
-  zero->add_option("--max-steer-motion-deg", opt.max_steer_motion_deg, "Refuse if the bars move more than this")
+  zero->add_option("--max-steer-motion-deg", opt.max_steer_motion_deg,
+                   "Refuse if the bars move more than this")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   zero->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, false); });
   auto* sign = cal->add_subcommand(
       "torque-sign",
       "With the drive disabled (run.enable_drive = false), twist the bars: checks T_S against the steer "
-      "acceleration (eq. 2) and prints the scale sign to use; refused while RUNNING or with the drive enabled");
+      "acceleration (eq. 2) and prints the scale sign to use; refused while RUNNING or with the drive "
+      "enabled");
   common(sign);
   sign->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, true); });
 }

@@ -1,7 +1,7 @@
 #pragma once
-// Firmware profiles: `profile = "NAME"` at the top of a config file declares that it reproduces one firmware era of
-// the original rig (config/profiles/NAME.toml). The loader then refuses any value that contradicts the profile, so a
-// drop-in or an edit cannot silently turn it into a combination that never ran on the rig.
+// Firmware profiles: `profile = "NAME"` at the top of a config file declares that it reproduces one firmware
+// era of the original rig (config/profiles/NAME.toml). The loader then refuses any value that contradicts the
+// profile, so a drop-in or an edit cannot silently turn it into a combination that never ran on the rig.
 #include <string>
 
 namespace bikesim::config {
