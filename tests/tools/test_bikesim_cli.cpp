@@ -120,6 +120,9 @@ std::string rider_torque_csv(const CsvTable& log, const std::string& profile) {
   const std::string path = "/tmp/" + unique_name("fig3a-rider") + ".csv";
   std::ofstream out(path);
   out << "t_s,T_Nm\n";
+  // T_delta_Nm is the log's last column (its header line ends in CRLF, so the name carries a '\r').
+  const std::size_t torque_column = log.header.size() - 1;
+  REQUIRE(log.header.back().rfind("T_delta_Nm", 0) == 0);
   bikesim::core::Vector5 prior = bikesim::core::Vector5::Zero();
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
     bikesim::core::Vector5 x;
@@ -127,7 +130,7 @@ std::string rider_torque_csv(const CsvTable& log, const std::string& profile) {
         log.at(i, "deltadot_degps");
     x *= kDeg;
     if (i == 0) prior = x;
-    out << log.at(i, "t_s") << "," << log.at(i, "T_delta_Nm") - extra_kgm2 * A.row(4).dot(prior) << "\n";
+    out << log.at(i, "t_s") << "," << log.rows[i][torque_column] - extra_kgm2 * A.row(4).dot(prior) << "\n";
     prior = x;
   }
   return path;
