@@ -7,12 +7,13 @@
 #include <vector>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::config {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kRadPerDeg;
 
 struct Pin {
   const char* key;

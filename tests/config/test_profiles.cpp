@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/core/units.hpp"
 
 using bikesim::config::Config;
 using bikesim::config::ConfigError;
@@ -15,7 +16,7 @@ using bikesim::config::parse_config;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = bikesim::core::kRadPerDeg;
 const std::string kProfiles = std::string(BIKESIM_SOURCE_DIR) + "/config/profiles/";
 
 std::string error_of_file(const std::string& path) {

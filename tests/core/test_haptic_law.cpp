@@ -103,7 +103,7 @@ TEST_CASE("torque calibration math: the zero's mean and spread, and the sign fro
   CHECK(z.steer_range_rad == doctest::Approx(2e-4));
 
   // A twist delta = A sin(w t): delta'' = -A w^2 sin(w t); the free motor side gives T_S = -I_m delta''.
-  const double dt = 0.001, A = 0.2, w = 2.0 * 3.14159265358979323846 * 1.5, I_m = 0.0415;
+  const double dt = 0.001, A = 0.2, w = 2.0 * kPi * 1.5, I_m = 0.0415;
   std::vector<double> t_s, delta;
   for (int i = 0; i < 4000; ++i) {
     const double t = i * dt;

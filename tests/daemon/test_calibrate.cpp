@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/core/units.hpp"
 #include "daemon_fixture.hpp"
 
 using namespace bikesim::test;
@@ -47,7 +48,7 @@ std::string twist_script(const std::string& dir) {
   std::ofstream out(path);
   out << "t_s,T_Nm\n";
   for (int i = 0; i <= 12000; ++i)
-    out << i * 0.01 << "," << std::cos(2.0 * 3.14159265358979323846 * 1.5 * i * 0.01) << "\n";
+    out << i * 0.01 << "," << std::cos(2.0 * bikesim::core::kPi * 1.5 * i * 0.01) << "\n";
   return path;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/state_space.hpp"
 #include "bikesim/daemon/controller.hpp"
@@ -20,7 +21,7 @@ using core::RunState;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = bikesim::core::kRadPerDeg;
 
 // The balance rider keeps the bars moving and the sensor loaded, so that every term of each law is exercised.
 const std::string kBase =

@@ -14,6 +14,7 @@
 #include "bikesim/config/config.hpp"
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/core/torque_calibration.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/hal/rig.hpp"
 #include "commands.hpp"
 
@@ -21,7 +22,7 @@ namespace bikesim::ctl {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = core::kRadPerDeg;
 
 struct CalibrateOptions {
   std::string config = "/etc/bikesim/rig.toml";
