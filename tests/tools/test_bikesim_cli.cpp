@@ -128,7 +128,7 @@ std::string rider_torque_csv(const CsvTable& log, const std::string& profile) {
     bikesim::core::Vector5 x;
     x << log.at(i, "yaw_deg"), log.at(i, "phi_deg"), log.at(i, "delta_deg"), log.at(i, "phidot_degps"),
         log.at(i, "deltadot_degps");
-    x *= kDeg;
+    x *= kRadPerDeg;
     if (i == 0) prior = x;
     out << log.at(i, "t_s") << "," << log.rows[i][torque_column] - extra_kgm2 * A.row(4).dot(prior) << "\n";
     prior = x;
