@@ -15,6 +15,8 @@ option(BIKESIM_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 
 # Every target of the project gets the same warning set (see cmake/BikesimWarnings.cmake).
 include(cmake/BikesimWarnings.cmake)
+# bikesim_program(): the one call that makes an executable part of the product (install, man page, completion, unit).
+include(cmake/BikesimPrograms.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -28,7 +30,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Layers, dependencies pointing down only (docs/design.md §2).
-foreach(layer core config hal ipc daemon tools systemd)
+foreach(layer platform core config hal ipc daemon tools systemd packaging)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
@@ -41,5 +43,7 @@ if(BIKESIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bikesim
+# The shipped configs go to ${sysconfdir}/bikesim: /etc/bikesim with CMAKE_INSTALL_PREFIX=/usr (the presets'
+# prefix, as Debian builds), ${prefix}/etc/bikesim otherwise; the unit and the programs' defaults use the same folder.
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim
         FILES_MATCHING PATTERN "*.toml" PATTERN "*.xml")

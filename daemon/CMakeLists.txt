@@ -8,6 +8,6 @@ add_executable(bikesimd
   src/main.cpp src/daemon_app.cpp src/systemd_notify.cpp src/rig_factory.cpp src/supervisor.cpp
   src/pose_bridge.cpp)
 target_include_directories(bikesimd PRIVATE src)
-target_link_libraries(bikesimd PRIVATE bikesim_loop bikesim_sim bikesim_can bikesim_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
+target_link_libraries(bikesimd PRIVATE bikesim_platform bikesim_loop bikesim_sim bikesim_can bikesim_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
 bikesim_target_defaults(bikesimd)
-install(TARGETS bikesimd RUNTIME DESTINATION ${CMAKE_INSTALL_SBINDIR})
+bikesim_program(bikesimd SECTION 8 COMPLETION UNIT ${PROJECT_SOURCE_DIR}/systemd/bikesimd.service.in)

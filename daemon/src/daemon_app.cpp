@@ -1,7 +1,5 @@
 #include "daemon_app.hpp"
 
-#include <spdlog/async.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -21,6 +19,9 @@
 #include "bikesim/ipc/ring_status.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
+#include "bikesim/platform/journal.hpp"
+#include "bikesim/platform/log_setup.hpp"
+#include "bikesim/platform/version.hpp"
 #include "pose_bridge.hpp"
 #include "rig_factory.hpp"
 #include "supervisor.hpp"
@@ -29,18 +30,6 @@
 namespace bikesim::daemon {
 
 namespace {
-
-// Logging: an async logger (its own thread and a preallocated queue); the RT thread never logs.
-void setup_logging(const std::string& level) {
-  spdlog::init_thread_pool(8192, 1);
-  auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  auto logger = std::make_shared<spdlog::async_logger>("bikesimd", sink, spdlog::thread_pool(),
-                                                       spdlog::async_overflow_policy::overrun_oldest);
-  // Under systemd the journal adds the time stamp; keep lines short.
-  logger->set_pattern(std::getenv("JOURNAL_STREAM") ? "<%l> %v" : "%Y-%m-%d %H:%M:%S.%e %^%l%$ %v");
-  logger->set_level(spdlog::level::from_str(level));
-  spdlog::set_default_logger(logger);
-}
 
 ipc::ControlLimits control_limits(const config::Config& c) {
   ipc::ControlLimits l;
@@ -68,7 +57,7 @@ int run_daemon(const DaemonOptions& options) {
   try {
     cfg = config::load_config(options.config_path);
   } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "bikesimd: bad configuration: %s\n", e.what());
+    platform::print_error_line(std::string("bikesimd: bad configuration: ") + e.what());
     return config::kExitConfig;
   }
   if (options.check_config) {
@@ -78,10 +67,13 @@ int run_daemon(const DaemonOptions& options) {
     return kExitOk;
   }
 
-  setup_logging(cfg.log.level);
+  // The RT thread never logs: an async logger thread; "<N>" priorities and no time stamp under the journal.
+  platform::setup_service_logging("bikesimd", cfg.log.level);
   block_termination_signals();  // before any thread exists, so every thread inherits the mask
   SystemdNotifier notifier;
-  spdlog::info("bikesimd {} starting: config {}, rig {}, {} Hz, speed {} m/s ({})", "0.1.0", cfg.source,
+  spdlog::info("bikesimd {} (git {}{}) starting: config {}, rig {}, {} Hz, speed {} m/s ({})",
+               platform::build_info().version, platform::build_info().git_commit,
+               platform::build_info().git_dirty ? ", dirty" : "", cfg.source,
                cfg.rig_backend, cfg.loop.rate_hz, cfg.run.speed_mps, cfg.run.speed_source);
 
   const RtSetupResult memory = prepare_process_memory(cfg.loop);

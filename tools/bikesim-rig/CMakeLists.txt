@@ -5,15 +5,17 @@ bikesim_add_library(bikesim_rig_emulator
   DEPS bikesim_can bikesim_sim PRIVATE_DEPS bikesim_config)
 
 add_executable(bikesim-rig src/main.cpp)
-target_link_libraries(bikesim-rig PRIVATE bikesim_rig_emulator bikesim_can CLI11::CLI11)
+target_link_libraries(bikesim-rig PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can CLI11::CLI11)
 bikesim_target_defaults(bikesim-rig)
 
 add_executable(bikesim-can-master src/master_main.cpp)
-target_link_libraries(bikesim-can-master PRIVATE bikesim_rig_emulator bikesim_can bikesim_core CLI11::CLI11)
+target_link_libraries(bikesim-can-master PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can bikesim_core CLI11::CLI11)
 bikesim_target_defaults(bikesim-can-master)
 
 add_executable(bikesim-can-decode src/decode_main.cpp)
-target_link_libraries(bikesim-can-decode PRIVATE bikesim_rig_emulator CLI11::CLI11)
+target_link_libraries(bikesim-can-decode PRIVATE bikesim_platform bikesim_rig_emulator CLI11::CLI11)
 bikesim_target_defaults(bikesim-can-decode)
 
-install(TARGETS bikesim-rig bikesim-can-master bikesim-can-decode RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+bikesim_program(bikesim-rig SECTION 1 COMPLETION)
+bikesim_program(bikesim-can-master SECTION 1)
+bikesim_program(bikesim-can-decode SECTION 1)

@@ -7,6 +7,7 @@
 #include "bikesim/config/config_error.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
+#include "bikesim/platform/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"bikesim: the Whipple bicycle model of bikesim, offline.\n"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--out", sim.out_path, "output CSV file ('-' = stdout)")->required();
   sim_cmd->add_flag("--quiet", sim.quiet, "no summary line on stderr");
 
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesim"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,9 +12,9 @@ add_executable(bikesimctl
   control_commands.cpp
   calibrate_command.cpp
   ${_bikesimctl_dds})
-target_link_libraries(bikesimctl PRIVATE bikesim_ipc bikesim_config CLI11::CLI11 fmt::fmt)
+target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config CLI11::CLI11 fmt::fmt)
 if(TARGET bikesim_dds)
   target_link_libraries(bikesimctl PRIVATE bikesim_dds)
 endif()
 bikesim_target_defaults(bikesimctl)
-install(TARGETS bikesimctl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+bikesim_program(bikesimctl SECTION 1 COMPLETION)

@@ -18,8 +18,10 @@ enum ExitCode : int {
 };
 
 struct CtlContext {
-  std::string ring_path = "/dev/shm/bikesim-state";
-  std::string socket_path = "/run/bikesim/control.sock";
+  // Resolved before any subcommand runs (main.cpp, lookup order of config/daemon_paths.hpp).
+  std::string ring_path;
+  std::string socket_path;
+  std::string config_path;
   bool json = false;
   double max_heartbeat_age_s = 2.0;
   int exit_code = kExitOk;

@@ -6,8 +6,11 @@
 #include <csignal>
 #include <cstdio>
 
+#include "bikesim/config/config_error.hpp"
+#include "bikesim/config/daemon_paths.hpp"
 #include "commands.hpp"
 #include "dds_commands.hpp"
+#include "bikesim/platform/version.hpp"
 
 namespace bikesim::ctl {
 
@@ -40,17 +43,38 @@ std::optional<ipc::StateRingReader> attach_or_explain(CtlContext& ctx, const ipc
   std::fprintf(stderr, "bikesimctl: %s%s\n", not_running ? "bikesimd is not running: " : "",
                r.error().message.c_str());
   if (code == ipc::ErrorCode::kMissing) {
-    std::fprintf(stderr, "  (looked for the state ring at %s; use --ring PATH or BIKESIM_RING to change)\n",
+    std::fprintf(stderr, "  (looked for the state ring at %s; use --ring PATH, BIKESIM_RING or --config FILE to change)\n",
                  ctx.ring_path.c_str());
   }
   ctx.exit_code = not_running ? kExitNotRunning : kExitError;
   return std::nullopt;
 }
 
+namespace {
+
+// --ring/--socket (or their environment variables) win; else --config FILE's [ipc]; else the daemon's defaults.
+void resolve_daemon_paths(CtlContext& ctx, const CLI::Option& ring, const CLI::Option& socket) {
+  const config::DaemonPaths found = config::daemon_paths(ctx.config_path);
+  if (ring.count() == 0) ctx.ring_path = found.ring_path;
+  if (socket.count() == 0) ctx.socket_path = found.control_socket;
+}
+
+}  // namespace
+
+int run(int argc, char** argv);
+
 }  // namespace bikesim::ctl
 
 int main(int argc, char** argv) {
-  using namespace bikesim::ctl;
+  try {
+    return bikesim::ctl::run(argc, argv);
+  } catch (const bikesim::config::ConfigError& e) {
+    std::fprintf(stderr, "bikesimctl: bad configuration (--config): %s\n", e.what());
+    return 78;
+  }
+}
+
+int bikesim::ctl::run(int argc, char** argv) {
   CtlContext ctx;
   CLI::App app{
       "bikesimctl: watch and control a running bikesimd (the 1 kHz bicycle simulator daemon).\n"
@@ -67,16 +91,26 @@ int main(int argc, char** argv) {
       "  bikesimctl perturb --roll --amplitude-nm 20 --duration-s 0.1   a roll-torque push\n"
       "  bikesimctl calibrate torque-zero --write   the torque sensor's zero into /etc/bikesim/rig.toml.d/\n"
       "\n"
+      "Finding the daemon: --ring/--socket (or BIKESIM_RING/BIKESIM_SOCKET) if given; else the [ipc] keys of\n"
+      "--config FILE (or BIKESIM_CONFIG); else the defaults of bikesimd, /run/bikesim/state and\n"
+      "/run/bikesim/control.sock, which the installed service and tools/run-main use.\n"
+      "\n"
       "Exit codes: 0 ok, 1 error, 2 bad command line, 3 bikesimd not running, 4 command rejected,\n"
-      "5 record lost samples, 6 daemon restarted during record, 7 command not acknowledged by the loop.",
+      "5 record lost samples, 6 daemon restarted during record, 7 command not acknowledged by the loop,\n"
+      "78 the --config file is bad.",
       "bikesimctl"};
   app.require_subcommand(1);
-  app.add_option("--ring", ctx.ring_path, "State ring file of the daemon")
-      ->envname("BIKESIM_RING")
-      ->capture_default_str();
-  app.add_option("--socket", ctx.socket_path, "Control socket of the daemon")
-      ->envname("BIKESIM_SOCKET")
-      ->capture_default_str();
+  const config::DaemonPaths defaults = config::daemon_paths("");
+  auto* ring = app.add_option("--ring", ctx.ring_path, "State ring file of the daemon [default: from --config, else " +
+                                                           defaults.ring_path + "]")
+                   ->envname("BIKESIM_RING");
+  auto* socket = app.add_option("--socket", ctx.socket_path,
+                                "Control socket of the daemon [default: from --config, else " +
+                                    defaults.control_socket + "]")
+                     ->envname("BIKESIM_SOCKET");
+  app.add_option("--config", ctx.config_path, "The daemon's configuration file: take the ring and socket from [ipc]")
+      ->envname("BIKESIM_CONFIG");
+  app.parse_complete_callback([&ctx, ring, socket] { resolve_daemon_paths(ctx, *ring, *socket); });
   app.add_flag("--json", ctx.json, "Print machine-readable JSON instead of text");
   app.add_option("--max-heartbeat-age-s", ctx.max_heartbeat_age_s,
                  "Consider the daemon dead when its heartbeat is older than this [s] (0: never)")
@@ -89,6 +123,7 @@ int main(int argc, char** argv) {
   add_calibrate_commands(app, ctx);
   add_dds_commands(app, ctx);  // extension point: tools/bikesimctl/dds_commands.cpp
 
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesimctl"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

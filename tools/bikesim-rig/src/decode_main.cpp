@@ -7,6 +7,7 @@
 
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/candump_log.hpp"
+#include "bikesim/platform/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace bikesim;
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("log", path, "candump -L file")->required();
   app.add_option("--config", config_path, "TOML file with a [rig.can] table (node ids)");
   app.add_flag("--summary", summary, "print counts per frame kind only");
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesim-can-decode"));
   CLI11_PARSE(app, argc, argv);
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-decode");
   if (!loaded) return 2;

@@ -14,6 +14,7 @@
 #include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
+#include "bikesim/platform/version.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   app.add_flag("--pv-only", pv_only, "the drive supports profile velocity only (0x6502 without CSV)");
   app.add_option("--duration-s", duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
   auto* speed_opt = app.add_option("--speed-mps", speed_mps, "roller speed (constant; default: [rig.virtual] of --config, else 5)");
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesim-rig"));
   CLI11_PARSE(app, argc, argv);
   const bool speed_mps_given = speed_opt->count() > 0;
   g_t0 = g_clock.now_ns();

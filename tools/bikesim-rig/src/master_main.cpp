@@ -22,6 +22,7 @@
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/platform/version.hpp"
 
 using bikesim::core::kPi;
 
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_flag("--expect-fault", expect_fault, "success = a fault is detected and the drive ends disabled");
   app.add_flag("--expect-start-failure", expect_start_failure, "success = start() fails with an error");
   app.add_flag("--no-enable", no_enable, "start only, never enable");
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesim-can-master"));
   CLI11_PARSE(app, argc, argv);
 
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-master");

@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Writes the man page of a bikesim executable from its own --help and --version (help2man-like).
+
+  gen_manpage.py EXECUTABLE NAME SECTION OUT [--date YYYY-MM-DD] [--see-also name(N) ...]
+
+Every option, subcommand and paragraph of the page comes from the program's --help text (and that of each
+subcommand), so the page cannot drift from the program. Run at build time by packaging/CMakeLists.txt.
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cli_help  # noqa: E402
+from roff import esc, para, preformatted  # noqa: E402
+
+MANUALS = {"1": "User Commands", "5": "File Formats", "8": "System Administration"}
+
+
+def options_block(options):
+    out = []
+    for o in options:
+        names = ", ".join(f"\\fB{esc(n)}\\fR" for n in o.names)
+        value = f" \\fI{esc(o.value)}\\fR" if o.value else ""
+        out.append(".TP")
+        out.append(names + value)
+        out.append(esc(o.help) if o.help else "")
+    return out
+
+
+def description_block(paragraphs):
+    out = []
+    for p in paragraphs:
+        if all(line.startswith("  ") for line in p[1:]) and len(p) > 1 and p[0].rstrip().endswith(":"):
+            out.append(".PP")
+            out.append(esc(p[0].strip()))
+            out += preformatted([line[2:] for line in p[1:]])
+        elif all(line.startswith("  ") for line in p):
+            out += preformatted([line[2:] for line in p])
+        else:
+            out += para(" ".join(line.strip() for line in p))
+    return out
+
+
+def page(prog, section, version, date, see_also):
+    title = prog.name.upper()
+    out = [f'.TH "{esc(title)}" "{section}" "{date}" "bikesim {version}" "{MANUALS.get(section, "")}"',
+           ".SH NAME", f"{esc(prog.name)} \\- {esc(prog.summary)}",
+           ".SH SYNOPSIS", f"\\fB{esc(prog.name)}\\fR {esc(prog.usage.split(None, 1)[1] if ' ' in prog.usage else '')}"]
+    if prog.description:
+        out += [".SH DESCRIPTION"] + description_block(prog.description)
+    if prog.positionals:
+        out += [".SH ARGUMENTS"] + options_block(prog.positionals)
+    out += [".SH OPTIONS"] + options_block(prog.options)
+    if prog.subcommands:
+        out.append(".SH COMMANDS")
+        for name, help_text, sub in prog.subcommands:
+            out += [".SS", f"\\fB{esc(prog.name)} {esc(name)}\\fR {esc(sub.usage.split(None, 1)[1] if ' ' in sub.usage else '')}"]
+            out += para(help_text)
+            if sub.description:
+                out += description_block(sub.description)
+            args = sub.positionals + [o for o in sub.options if o.names != ["-h", "--help"]]
+            if args:
+                out += [".RS"] + options_block(args) + [".RE"]
+    if prog.footer:
+        out += [".SH NOTES"] + description_block(prog.footer)
+    if see_also:
+        out += [".SH SEE ALSO", ", ".join(f"\\fB{esc(s.split('(')[0])}\\fR({s.split('(')[1]}" for s in see_also)]
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("executable")
+    ap.add_argument("name")
+    ap.add_argument("section")
+    ap.add_argument("out")
+    ap.add_argument("--date", default="")
+    ap.add_argument("--see-also", nargs="*", default=[])
+    a = ap.parse_args()
+    prog = cli_help.read_program(a.executable, a.name)
+    version = cli_help.read_version(a.executable)
+    see_also = [s for s in a.see_also if not s.startswith(a.name + "(")]
+    with open(a.out, "w", encoding="utf-8") as f:
+        f.write(page(prog, a.section, version, a.date, see_also))
+
+
+if __name__ == "__main__":
+    main()

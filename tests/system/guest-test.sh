@@ -1,0 +1,160 @@
+#!/bin/bash
+# Runs inside the systemd-nspawn container (tests/system/run-nspawn), as root, with systemd as PID 1 and no network.
+# Does what README "Install on a rig" tells a technician, on the virtual rig, and checks each step:
+# package install from a clean rootfs, unit start at READY, bikesimctl for group members only, real-time under the
+# unit's limits, the watchdog, a clean stop, the journal, dpkg remove/purge/upgrade with an edited conffile.
+set -u
+cd "$(dirname "$0")"
+. ./checks.sh
+export DEBIAN_FRONTEND=noninteractive
+deb=${BIKESIM_DEB:?}
+t0=$(date +%s)
+step() { echo "--- $* (t=$(($(date +%s) - t0)) s)"; }
+contains() { grep -qE -- "$2" <<<"$1"; }
+unit_prop() { systemctl show -p "$1" --value bikesimd; }
+wait_for() {  # wait_for SECONDS CMD...: until CMD succeeds
+  local end=$(($(date +%s) + $1)); shift
+  until "$@"; do (($(date +%s) < end)) || return 1; sleep 0.2; done
+}
+
+step "install the package into a clean rootfs"
+check "clean rootfs: libfastrtps2.9 not installed yet" bash -c '! dpkg -s libfastrtps2.9 >/dev/null 2>&1'
+apt-get update -q >/dev/null 2>&1
+apt_out=$(apt-get install -y --no-install-recommends "$deb" 2>&1)
+check "apt-get install ./bikesim_*.deb succeeds" test $? -eq 0
+echo "$apt_out" | sed -n '/NEW packages/,/upgraded/p'
+for lib in $(dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed 's/[ (].*//; s/^ *//'); do
+  check "dependency $lib installed by apt" dpkg -s "$lib"
+done
+check "apt pulled Fast DDS from the archive" contains "$apt_out" "libfastrtps2\.9"
+check "user bikesim exists (sysusers.d)" getent passwd bikesim
+check "group bikesim exists (sysusers.d)" getent group bikesim
+check "/run/bikesim is 0750 bikesim:bikesim (tmpfiles.d)" test "$(stat -c '%a %U %G' /run/bikesim)" = "750 bikesim bikesim"
+check "conffiles registered" contains "$(dpkg-query -W -f='${Conffiles}' bikesim)" "/etc/bikesim/rig.toml"
+for page in man8/bikesimd.8 man1/bikesimctl.1 man1/bikesim.1 man1/bikesim-rig.1 man5/bikesim.toml.5; do
+  check "man page $page" test -s "/usr/share/man/$page.gz"
+done
+for c in bikesimctl bikesim bikesim-rig; do
+  check "bash completion of $c" test -s "/usr/share/bash-completion/completions/$c"
+done
+version=$(bikesimd --version)
+echo "$version"
+check "bikesimd --version names version, commit, build type, Fast DDS and Eigen" \
+  contains "$version" "^bikesimd [0-9]+\.[0-9]+\.[0-9]+.*git [0-9a-f]+.*build type .*Fast DDS [0-9.]+, Eigen [0-9.]+"
+
+step "a missing configuration: the unit fails and names the file"
+mv /etc/bikesim/rig.toml /etc/bikesim/rig.toml.away
+systemctl start bikesimd 2>/dev/null
+check "systemctl start fails without /etc/bikesim/rig.toml" test $? -ne 0
+status=$(systemctl status --no-pager -l bikesimd 2>&1)
+echo "$status" | tail -n 4
+check "systemctl status names the missing file" contains "$status" "/etc/bikesim/rig.toml"
+sleep 6
+check "no restart loop (RestartPreventExitStatus)" test "$(unit_prop NRestarts)" = 0
+check "unit is failed" systemctl is-failed --quiet bikesimd
+systemctl reset-failed bikesimd
+mv /etc/bikesim/rig.toml.away /etc/bikesim/rig.toml
+
+step "the virtual rig in /etc/bikesim/rig.toml (an edited conffile)"
+sed -e 's/^require_rt = false.*/require_rt = true/' /etc/bikesim/virtual.toml >/etc/bikesim/rig.toml
+echo "# edited by the system test" >>/etc/bikesim/rig.toml
+priority=$(sed -n 's/^priority = \([0-9]*\).*/\1/p' /etc/bikesim/rig.toml)
+check "bikesimd --check-config accepts it" bikesimd --config /etc/bikesim/rig.toml --check-config
+
+step "systemctl start returns at READY"
+check "systemctl start bikesimd" systemctl start bikesimd
+check "active (running) as soon as start returned" test "$(unit_prop SubState)" = running
+check "STATUS= set with READY=1 before start returned" contains "$(unit_prop StatusText)" "^(running|RUNNING)"
+status=$(systemctl status --no-pager bikesimd 2>&1)
+echo "$status" | sed -n '1,6p'
+check "systemctl status shows the STATUS text" contains "$status" 'Status: "'
+
+step "bikesimctl: members of group bikesim only"
+useradd -m -G bikesim alice
+useradd -m bob
+out=$(runuser -u alice -- bikesimctl status 2>&1)
+check "group member: bikesimctl status exits 0" test $? -eq 0
+echo "$out" | head -n 3
+check "group member: state RUNNING with no flags" contains "$out" "RUNNING"
+out=$(runuser -u bob -- bikesimctl status 2>&1)
+rc=$?
+echo "$out"
+check "non-member: status refused (exit $rc)" test $rc -ne 0
+check "non-member: the message names group bikesim" contains "$out" "group bikesim"
+out=$(runuser -u bob -- bikesimctl pause 2>&1)
+rc=$?
+echo "$out"
+check "non-member: pause refused (exit $rc)" test $rc -ne 0
+check "non-member: the socket refusal names group bikesim" contains "$out" "group bikesim"
+check "the daemon is still RUNNING (nothing was applied)" contains "$(runuser -u alice -- bikesimctl status)" "RUNNING"
+
+step "real time under the unit's limits, no capabilities"
+pid=$(unit_prop MainPID)
+fifo=""
+for task in /proc/"$pid"/task/*; do
+  line=$(chrt -p "${task##*/}" 2>/dev/null | tr '\n' ' ')
+  contains "$line" "SCHED_FIFO" && fifo+="${task##*/}:$(chrt -p "${task##*/}" | sed -n 's/.*priority: //p') "
+done
+echo "SCHED_FIFO threads: $fifo"
+check "exactly one SCHED_FIFO thread" test "$(wc -w <<<"$fifo")" -eq 1
+check "it runs at loop.priority = $priority" test "${fifo#*:}" = "$priority "
+check "no effective capabilities" test "$(awk '/^CapEff/ {print $2}' /proc/"$pid"/status)" = 0000000000000000
+check "LimitRTPRIO=95 from the unit" contains "$(grep 'Max realtime priority' /proc/"$pid"/limits)" " 95 +95 "
+check "LimitMEMLOCK=infinity from the unit" contains "$(grep 'Max locked memory' /proc/"$pid"/limits)" "unlimited +unlimited"
+check "memory locked (VmLck > 0)" test "$(awk '/^VmLck/ {print $2}' /proc/"$pid"/status)" -gt 0
+check "runs as user bikesim" test "$(stat -c %U /proc/"$pid")" = bikesim
+
+step "a second daemon on the same ring refuses"
+out=$(runuser -u bikesim -- bikesimd --config /etc/bikesim/rig.toml --duration 1 2>&1)
+rc=$?
+echo "$out" | tail -n 2
+check "second daemon exits non-zero (exit $rc)" test $rc -ne 0
+check "its message names the ring and the running daemon" contains "$out" "/run/bikesim/state.*$pid|$pid.*/run/bikesim/state"
+check "the first daemon is still RUNNING" contains "$(runuser -u alice -- bikesimctl status)" "RUNNING"
+
+step "SIGSTOP: the watchdog stops and restarts it"
+cursor=$(journalctl --show-cursor -n 0 -q | sed -n 's/^-- cursor: //p')
+kill -STOP "$pid"
+new_pid_running() { local p; p=$(unit_prop MainPID); [[ $p != 0 && $p != "$pid" && $(unit_prop SubState) == running ]]; }
+check "restarted within 30 s" wait_for 30 new_pid_running
+journal=$(journalctl -u bikesimd --after-cursor="$cursor" -o cat --no-pager)
+echo "$journal" | grep -E "atchdog|drive disabled|Scheduled restart|ready" | head -n 8
+check "journal: watchdog timeout" contains "$journal" "Watchdog timeout"
+check "journal: the stopped daemon ran its drive-disable path" contains "$journal" "motor stopped, drive disabled"
+check "journal: systemd scheduled a restart" contains "$journal" "Scheduled restart job"
+check "restart counter >= 1" test "$(unit_prop NRestarts)" -ge 1
+check "the restarted daemon is RUNNING" wait_for 10 bash -c 'runuser -u alice -- bikesimctl status | grep -q RUNNING'
+
+step "journal priorities"
+json=$(journalctl -u bikesimd _COMM=bikesimd -o json --no-pager)
+check "info lines carry PRIORITY 6" contains "$json" '"PRIORITY":"6".*"MESSAGE":"ready: loop running|"MESSAGE":"ready: loop running[^}]*"PRIORITY":"6"'
+check "no own time stamp in journal messages" bash -c '! journalctl -u bikesimd _COMM=bikesimd -o cat | grep -qE "^[0-9]{4}-[0-9]{2}-[0-9]{2} "'
+check "no '<info>'-style prefixes left" bash -c '! journalctl -u bikesimd -o cat | grep -qE "^<[a-z]+>"'
+errors=$(journalctl -u bikesimd -p err -o cat --no-pager)
+echo "journalctl -u bikesimd -p err:"; echo "$errors" | sed 's/^/  /'
+check "-p err has the watchdog error" contains "$errors" "atchdog"
+check "-p err has no info lines" bash -c '! grep -qE "ready: loop running|motor stopped, drive disabled|state ring /run" <<<"$1"' _ "$errors"
+
+step "systemctl stop"
+cursor=$(journalctl --show-cursor -n 0 -q | sed -n 's/^-- cursor: //p')
+check "systemctl stop bikesimd" systemctl stop bikesimd
+check "main process exited 0" test "$(unit_prop ExecMainStatus)" = 0
+check "journal: drive disabled" contains "$(journalctl -u bikesimd --after-cursor="$cursor" -o cat)" "drive disabled"
+out=$(runuser -u alice -- bikesimctl status 2>&1)
+check "bikesimctl says not running (exit 3)" test $? -eq 3
+
+step "dpkg: upgrade over itself, remove, purge"
+dpkg -i "$deb" </dev/null >/dev/null 2>&1
+check "upgrade over itself succeeds" test $? -eq 0
+check "upgrade kept the edited /etc/bikesim/rig.toml" grep -q "edited by the system test" /etc/bikesim/rig.toml
+dpkg -r bikesim >/dev/null 2>&1
+check "dpkg -r succeeds" test $? -eq 0
+check "dpkg -r removed the daemon" test ! -e /usr/sbin/bikesimd
+check "dpkg -r kept the edited conffile" grep -q "edited by the system test" /etc/bikesim/rig.toml
+check "dpkg -r kept the other conffiles" test -f /etc/bikesim/dds-local.xml
+dpkg -P bikesim >/dev/null 2>&1
+check "dpkg -P succeeds" test $? -eq 0
+check "dpkg -P removed the conffiles" test ! -e /etc/bikesim/rig.toml -a ! -e /etc/bikesim/dds-local.xml
+
+step "done: $failures failed check(s)"
+((failures == 0))
