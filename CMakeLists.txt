@@ -29,6 +29,11 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
+# The shipped configs go to ${sysconfdir}/bikesim: /etc/bikesim with CMAKE_INSTALL_PREFIX=/usr (the presets'
+# prefix, as Debian builds), ${prefix}/etc/bikesim otherwise; the unit and the programs' defaults use the same folder.
+file(GLOB BIKESIM_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/config/*.toml ${PROJECT_SOURCE_DIR}/config/*.xml)
+install(FILES ${BIKESIM_SHIPPED_CONFIGS} DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim)
+
 # Layers, dependencies pointing down only (docs/design.md §2).
 foreach(layer platform core config hal ipc daemon tools systemd packaging)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
@@ -43,7 +48,3 @@ if(BIKESIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# The shipped configs go to ${sysconfdir}/bikesim: /etc/bikesim with CMAKE_INSTALL_PREFIX=/usr (the presets'
-# prefix, as Debian builds), ${prefix}/etc/bikesim otherwise; the unit and the programs' defaults use the same folder.
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.xml")

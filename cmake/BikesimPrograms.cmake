@@ -23,6 +23,8 @@ function(bikesim_program target)
     set(dir ${CMAKE_INSTALL_BINDIR})
   endif()
   install(TARGETS ${target} RUNTIME DESTINATION ${dir})
+  # Debian's hardening (dpkg-buildflags): full RELRO and immediate binding; _FORTIFY_SOURCE in bikesim_target_defaults.
+  target_link_options(${target} PRIVATE -Wl,-z,relro,-z,now)
   add_dependencies(programs ${target})
   # build/<preset>/programs/<name>: every program in one folder (the test copies of the units point there).
   add_custom_command(TARGET ${target} POST_BUILD

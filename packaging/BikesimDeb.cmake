@@ -9,7 +9,6 @@ set(CPACK_PACKAGE_VENDOR "bikesim")
 set(CPACK_PACKAGE_CONTACT "bikesim maintainers <bikesim-maintainers@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "model-based haptic bicycle simulator daemon")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "model-based haptic bicycle simulator daemon\n"
     "bikesimd turns a fixed-base bicycle rig into a haptic bicycle simulator: every\n"
     "millisecond it reads the steer torque, steer angle and wheel speed, runs the\n"
     "linearized Whipple bicycle model with a Kalman filter and commands the steering\n"
@@ -36,11 +35,9 @@ set(CPACK_PROJECT_CONFIG_FILE ${CMAKE_CURRENT_SOURCE_DIR}/cpack_checks.cmake)
 
 # conffiles: every file installed under ${sysconfdir}/bikesim.
 set(conffiles_text "")
-file(GLOB shipped_configs RELATIVE ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/*.toml
-     ${PROJECT_SOURCE_DIR}/config/*.xml)
-list(SORT shipped_configs)
-foreach(c IN LISTS shipped_configs)
-  string(APPEND conffiles_text "${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim/${c}\n")
+foreach(c IN LISTS BIKESIM_SHIPPED_CONFIGS)  # the install(FILES) list of CMakeLists.txt
+  get_filename_component(name ${c} NAME)
+  string(APPEND conffiles_text "${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim/${name}\n")
 endforeach()
 set(control_dir ${PROJECT_BINARY_DIR}/packaging/control)
 file(WRITE ${control_dir}/conffiles "${conffiles_text}")

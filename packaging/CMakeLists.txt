@@ -72,6 +72,7 @@ add_custom_command(OUTPUT ${changelog_gz}
   COMMAND sh -c "gzip -9nc '${CMAKE_CURRENT_SOURCE_DIR}/debian/changelog' > '${changelog_gz}'"
   DEPENDS debian/changelog VERBATIM)
 add_custom_target(package_changelog ALL DEPENDS ${changelog_gz})
+add_dependencies(programs package_changelog)
 install(FILES ${changelog_gz} DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The changelog's latest entry names the version being built: a mismatch fails at configure time.

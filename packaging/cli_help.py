@@ -36,21 +36,20 @@ _OPTION = re.compile(r"^  (\S.*?)(?:\s{2,}(\S.*))?$")
 
 
 def _split_option(spec, text):
+    """'-c,--config TEXT:FILE REQUIRED' -> names, value text as --help shows it, choices; (Env:X) goes to the help."""
     spec = spec.strip()
-    m = re.match(r"^([^\s]+)\s*(.*)$", spec)
+    m = re.match(r"^([^\s{]+)(\{[^}]*\})?\s*(.*)$", spec)
     names = m.group(1).split(",")
-    rest = m.group(2)
-    value = ""
-    for word in rest.split():
-        if word in ("REQUIRED", "...", "Excludes:", "Needs:"):
-            continue
-        if re.match(r"^[A-Z]+(:.*)?$", word) or word.startswith("TEXT") or word.startswith("{"):
-            value = word if not value else value
+    rest = m.group(3)
+    env = re.search(r"\(Env:([^)]*)\)", rest)
+    rest = re.sub(r"\(Env:[^)]*\)", "", rest).replace("REQUIRED", "").strip()
+    if env:
+        text = f"{text} (environment variable {env.group(1)})".strip()
     choices = []
     brace = re.search(r"\{([^}]*)\}", rest)
     if brace:
         choices = [c.strip() for c in brace.group(1).split(",") if c.strip()]
-    return Option(names, value, text, choices)
+    return Option(names, rest, text, choices)
 
 
 def _sections(text):

@@ -24,7 +24,7 @@ def options_block(options):
         value = f" \\fI{esc(o.value)}\\fR" if o.value else ""
         out.append(".TP")
         out.append(names + value)
-        out.append(esc(o.help) if o.help else "")
+        out.append(esc(o.help) if o.help else "\\&")
     return out
 
 
@@ -42,11 +42,20 @@ def description_block(paragraphs):
     return out
 
 
+def usage_args(prog):
+    """The usage line without the program (and subcommand) name: '[OPTIONS] SUBCOMMAND'."""
+    words = prog.usage.split()
+    for w in prog.name.split():
+        if words and words[0] == w:
+            words.pop(0)
+    return " ".join(words)
+
+
 def page(prog, section, version, date, see_also):
     title = prog.name.upper()
     out = [f'.TH "{esc(title)}" "{section}" "{date}" "bikesim {version}" "{MANUALS.get(section, "")}"',
            ".SH NAME", f"{esc(prog.name)} \\- {esc(prog.summary)}",
-           ".SH SYNOPSIS", f"\\fB{esc(prog.name)}\\fR {esc(prog.usage.split(None, 1)[1] if ' ' in prog.usage else '')}"]
+           ".SH SYNOPSIS", f"\\fB{esc(prog.name)}\\fR {esc(usage_args(prog))}"]
     if prog.description:
         out += [".SH DESCRIPTION"] + description_block(prog.description)
     if prog.positionals:
@@ -55,7 +64,7 @@ def page(prog, section, version, date, see_also):
     if prog.subcommands:
         out.append(".SH COMMANDS")
         for name, help_text, sub in prog.subcommands:
-            out += [".SS", f"\\fB{esc(prog.name)} {esc(name)}\\fR {esc(sub.usage.split(None, 1)[1] if ' ' in sub.usage else '')}"]
+            out += [".SS", f"\\fB{esc(prog.name)} {esc(name)}\\fR {esc(usage_args(sub))}"]
             out += para(help_text)
             if sub.description:
                 out += description_block(sub.description)

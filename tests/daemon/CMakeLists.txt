@@ -3,9 +3,12 @@ bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp DEPS bikesim_loop 
 bikesim_add_test(test_daemon_process SOURCES test_daemon_process.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_process bikesimd)
 
-# The shipped unit file (paths pointed into the build tree) passes systemd's own checker.
+# The shipped units (paths pointed into the build tree) pass systemd's own checker, which also looks up the man pages
+# their Documentation= names (MANPATH: the ones generated in this build).
+get_property(unit_test_dir GLOBAL PROPERTY BIKESIM_UNIT_TEST_DIR)
 add_test(NAME systemd.verify_unit
-         COMMAND systemd-analyze verify ${PROJECT_BINARY_DIR}/systemd/test/bikesimd.service)
+         COMMAND ${CMAKE_COMMAND} -E env MANPATH=${PROJECT_BINARY_DIR}/man
+                 systemd-analyze verify ${unit_test_dir}/bikesimd.service)
 
 bikesim_add_test(test_daemon_e2e SOURCES test_daemon_e2e.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_e2e bikesimd bikesimctl)

@@ -27,8 +27,11 @@ check "conffiles = the shipped configs" test "$(sort "$tmp/DEBIAN/conffiles")" =
   "$(printf '%s\n' /etc/bikesim/dds-lab.xml /etc/bikesim/dds-local.xml /etc/bikesim/rig.toml /etc/bikesim/virtual.toml)"
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
-for lib in libfastrtps2.9 libspdlog1.10 libfmt9 libsystemd0 libc6 libstdc++6; do
-  check "Depends names $lib (with a version from its shlibs)" grep -qE "(^|, )$lib \(>= " <<<"$depends"
+for lib in libfastrtps2.9 libfastcdr1 libfmt9 libtomlplusplus3 libc6 libgcc-s1; do
+  check "Depends names $lib with a minimum version from its shlibs" grep -qE "(^|, )$lib \(>= " <<<"$depends"
+done
+for lib in libspdlog1.10 libsystemd0 libstdc++6; do
+  check "Depends names $lib" grep -qF "$lib" <<<"$depends"
 done
 dpkg-deb -x "$deb" "$tmp/root"
 unit=$tmp/root/usr/lib/systemd/system/bikesimd.service

@@ -23,10 +23,10 @@ apt-get update -q >/dev/null 2>&1
 apt_out=$(apt-get install -y --no-install-recommends "$deb" 2>&1)
 check "apt-get install ./bikesim_*.deb succeeds" test $? -eq 0
 echo "$apt_out" | sed -n '/NEW packages/,/upgraded/p'
-for lib in $(dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed 's/[ (].*//; s/^ *//'); do
-  check "dependency $lib installed by apt" dpkg -s "$lib"
+check "apt-get check: every dependency of the installed packages is satisfied" apt-get check -q
+for lib in libfastrtps2.9 libfastcdr1 libtomlplusplus3 libfmt9; do
+  check "apt pulled $lib from the archive" contains "$apt_out" "Setting up $lib"
 done
-check "apt pulled Fast DDS from the archive" contains "$apt_out" "libfastrtps2\.9"
 check "user bikesim exists (sysusers.d)" getent passwd bikesim
 check "group bikesim exists (sysusers.d)" getent group bikesim
 check "/run/bikesim is 0750 bikesim:bikesim (tmpfiles.d)" test "$(stat -c '%a %U %G' /run/bikesim)" = "750 bikesim bikesim"
@@ -105,8 +105,11 @@ check "memory locked (VmLck > 0)" test "$(awk '/^VmLck/ {print $2}' /proc/"$pid"
 check "runs as user bikesim" test "$(stat -c %U /proc/"$pid")" = bikesim
 
 step "a second daemon on the same ring refuses"
-out=$(runuser -u bikesim -- bikesimd --config /etc/bikesim/rig.toml --duration 1 2>&1)
+# Outside the unit user bikesim has no memlock/RT limits: best effort (require_rt = false), same ring and socket.
+sed 's/^require_rt = true/require_rt = false/' /etc/bikesim/rig.toml >/etc/bikesim/second.toml
+out=$(runuser -u bikesim -- bikesimd --config /etc/bikesim/second.toml --duration 1 2>&1)
 rc=$?
+rm -f /etc/bikesim/second.toml
 echo "$out" | tail -n 2
 check "second daemon exits non-zero (exit $rc)" test $rc -ne 0
 check "its message names the ring and the running daemon" contains "$out" "/run/bikesim/state.*$pid|$pid.*/run/bikesim/state"
