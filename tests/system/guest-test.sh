@@ -39,8 +39,10 @@ for c in bikesimctl bikesim bikesim-rig; do
 done
 version=$(bikesimd --version)
 echo "$version"
-check "bikesimd --version names version, commit, build type, Fast DDS and Eigen" \
-  contains "$version" "^bikesimd [0-9]+\.[0-9]+\.[0-9]+.*git [0-9a-f]+.*build type .*Fast DDS [0-9.]+, Eigen [0-9.]+"
+check "bikesimd --version: version" contains "$version" "^bikesimd [0-9]+\.[0-9]+\.[0-9]+$"
+check "bikesimd --version: git commit" contains "$version" "^git [0-9a-f]+"
+check "bikesimd --version: build type" contains "$version" "^build type [A-Za-z]+"
+check "bikesimd --version: Fast DDS and Eigen" contains "$version" "^Fast DDS [0-9.]+, Eigen [0-9.]+$"
 
 step "a missing configuration: the unit fails and names the file"
 mv /etc/bikesim/rig.toml /etc/bikesim/rig.toml.away
@@ -116,17 +118,21 @@ check "its message names the ring and the running daemon" contains "$out" "/run/
 check "the first daemon is still RUNNING" contains "$(runuser -u alice -- bikesimctl status)" "RUNNING"
 
 step "SIGSTOP: the watchdog stops and restarts it"
-cursor=$(journalctl --show-cursor -n 0 -q | sed -n 's/^-- cursor: //p')
-kill -STOP "$pid"
-new_pid_running() { local p; p=$(unit_prop MainPID); [[ $p != 0 && $p != "$pid" && $(unit_prop SubState) == running ]]; }
-check "restarted within 30 s" wait_for 30 new_pid_running
-journal=$(journalctl -u bikesimd --after-cursor="$cursor" -o cat --no-pager)
-echo "$journal" | grep -E "atchdog|drive disabled|Scheduled restart|ready" | head -n 8
-check "journal: watchdog timeout" contains "$journal" "Watchdog timeout"
-check "journal: the stopped daemon ran its drive-disable path" contains "$journal" "motor stopped, drive disabled"
-check "journal: systemd scheduled a restart" contains "$journal" "Scheduled restart job"
-check "restart counter >= 1" test "$(unit_prop NRestarts)" -ge 1
-check "the restarted daemon is RUNNING" wait_for 10 bash -c 'runuser -u alice -- bikesimctl status | grep -q RUNNING'
+if ((pid > 0)); then
+  cursor=$(journalctl --show-cursor -n 0 -q | sed -n 's/^-- cursor: //p')
+  kill -STOP "$pid"
+  new_pid_running() { local p; p=$(unit_prop MainPID); [[ $p != 0 && $p != "$pid" && $(unit_prop SubState) == running ]]; }
+  check "restarted within 30 s" wait_for 30 new_pid_running
+  journal=$(journalctl -u bikesimd --after-cursor="$cursor" -o cat --no-pager)
+  echo "$journal" | grep -E "atchdog|drive disabled|Scheduled restart|ready" | head -n 8
+  check "journal: watchdog timeout" contains "$journal" "Watchdog timeout"
+  check "journal: the stopped daemon ran its drive-disable path" contains "$journal" "motor stopped, drive disabled"
+  check "journal: systemd scheduled a restart" contains "$journal" "Scheduled restart job"
+  check "restart counter >= 1" test "$(unit_prop NRestarts)" -ge 1
+  check "the restarted daemon is RUNNING" wait_for 10 bash -c 'runuser -u alice -- bikesimctl status | grep -q RUNNING'
+else
+  bad "SIGSTOP: no running daemon to stop (MainPID 0)"
+fi
 
 step "journal priorities"
 json=$(journalctl -u bikesimd _COMM=bikesimd -o json --no-pager)
