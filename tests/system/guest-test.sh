@@ -64,7 +64,10 @@ priority=$(sed -n 's/^priority = \([0-9]*\).*/\1/p' /etc/bikesim/rig.toml)
 check "bikesimd --check-config accepts it" bikesimd --config /etc/bikesim/rig.toml --check-config
 
 step "systemctl start returns at READY"
-check "systemctl start bikesimd" systemctl start bikesimd
+systemctl start bikesimd
+start_rc=$?
+check "systemctl start bikesimd" test $start_rc -eq 0
+((start_rc == 0)) || journalctl -u bikesimd -n 25 -o cat --no-pager
 check "active (running) as soon as start returned" test "$(unit_prop SubState)" = running
 check "STATUS= set with READY=1 before start returned" contains "$(unit_prop StatusText)" "^(running|RUNNING)"
 status=$(systemctl status --no-pager bikesimd 2>&1)
