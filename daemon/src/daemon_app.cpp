@@ -67,9 +67,9 @@ int run_daemon(const DaemonOptions& options) {
     return kExitOk;
   }
 
+  block_termination_signals();  // before any thread exists (the logger's too), so every thread inherits the mask
   // The RT thread never logs: an async logger thread; "<N>" priorities and no time stamp under the journal.
   platform::setup_service_logging("bikesimd", cfg.log.level);
-  block_termination_signals();  // before any thread exists, so every thread inherits the mask
   SystemdNotifier notifier;
   spdlog::info("bikesimd {} (git {}{}) starting: config {}, rig {}, {} Hz, speed {} m/s ({})",
                platform::build_info().version, platform::build_info().git_commit,

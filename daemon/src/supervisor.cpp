@@ -16,9 +16,13 @@ namespace {
 sigset_t termination_set() {
   sigset_t set;
   sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGHUP);
+  // Every asynchronous signal whose default action ends the process goes through the clean stop.
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
+                  SIGIO, SIGPWR, SIGSTKFLT}) {
+    sigaddset(&set, sig);
+  }
+  // SIGRTMIN is above the real-time signals glibc keeps for itself (thread cancellation, setxid).
+  for (int sig = SIGRTMIN; sig <= SIGRTMAX; ++sig) sigaddset(&set, sig);
   return set;
 }
 
@@ -36,6 +40,7 @@ std::string status_line(const LoopProgress& p) {
 void block_termination_signals() {
   const sigset_t set = termination_set();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a write to a closed socket or pipe returns EPIPE instead of ending the daemon
 }
 
 SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {

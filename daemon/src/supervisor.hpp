@@ -16,7 +16,10 @@ struct SupervisorResult {
 // The caller must have blocked those signals in every thread (block_termination_signals()).
 SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier);
 
-// Blocks SIGTERM, SIGINT and SIGHUP in the calling thread; threads created afterwards inherit the mask.
+// Blocks every asynchronous terminating signal (TERM, INT, HUP, QUIT, USR1, USR2, ALRM, VTALRM, PROF, XCPU, XFSZ, IO,
+// PWR, STKFLT, the real-time signals) in the calling thread, so that supervise() takes each through the clean stop;
+// threads created afterwards inherit the mask, so call it before any thread exists. Ignores SIGPIPE. The synchronous
+// fault signals (SEGV, BUS, ILL, FPE, ABRT, SYS, TRAP) keep their default action.
 void block_termination_signals();
 
 }  // namespace bikesim::daemon
