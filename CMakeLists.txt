@@ -12,6 +12,7 @@ include(CTest)
 
 option(BIKESIM_WERROR "Treat warnings as errors" ON)
 option(BIKESIM_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(BIKESIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; preset fuzz, tools/fuzz) instead of the tests" OFF)
 
 # Every target of the project gets the same warning set (see cmake/BikesimWarnings.cmake).
 include(cmake/BikesimWarnings.cmake)
@@ -41,7 +42,9 @@ foreach(layer platform core config hal ipc daemon tools systemd packaging)
   endif()
 endforeach()
 
-if(BUILD_TESTING)
+if(BIKESIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 if(BIKESIM_BUILD_BENCH)

@@ -1,0 +1,7 @@
+# libFuzzer targets and their replay tests (cmake/BikesimFuzz.cmake; docs/testing.md "Fuzzing").
+# Adding a target: one bikesim_add_fuzz_target() line here, its source, and seeds in corpus/<name>/.
+include(${PROJECT_SOURCE_DIR}/cmake/BikesimFuzz.cmake)
+
+bikesim_add_fuzz_target(config SOURCES fuzz_config.cpp DEPS bikesim_config)
+bikesim_add_fuzz_target(torque_script SOURCES fuzz_torque_script.cpp DEPS bikesim_sim)
+bikesim_add_fuzz_target(can_master SOURCES fuzz_can_master.cpp DEPS bikesim_can bikesim_rig_emulator)
