@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
-#include <sstream>
 
 #include "bikesim/config/profiles.hpp"
 #include "bikesim/config/rig_sections.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/sim/input_file.hpp"
 
 using bikesim::core::kRadPerDeg;
 
@@ -73,18 +72,32 @@ void read_limits_into_simulator(TableReader& t, core::SimulatorConfig& s) {
   s.max_motor_torque_Nm = t.number("motor_torque_max_Nm", s.max_motor_torque_Nm, 0.01, 100.0);
 }
 
+}  // namespace
+
+std::string check_initial_state_deg(const std::array<double, 4>& x0_deg, const SafetyConfig& safety) {
+  for (double v : x0_deg) {
+    if (!std::isfinite(v) || std::abs(v) > kInitialStateMaxDeg)
+      return fmt::format("each value must be a finite number in [-{0}, {0}] (deg, deg/s)", kInitialStateMaxDeg);
+  }
+  if (std::abs(x0_deg[0]) >= safety.fall_roll_deg)
+    return fmt::format("the initial roll {} deg must be below safety.fall_roll_deg = {}", x0_deg[0],
+                       safety.fall_roll_deg);
+  if (std::abs(x0_deg[1]) >= safety.steer_angle_max_deg)
+    return fmt::format("the initial steer {} deg must be below safety.steer_angle_max_deg = {}", x0_deg[1],
+                       safety.steer_angle_max_deg);
+  return {};
+}
+
+namespace {
+
 RunConfig read_run(TableReader t, const SafetyConfig& safety) {
   RunConfig r;
   r.speed_mps = t.number("speed_mps", r.speed_mps, 0.0, safety.speed_max_mps);
   r.speed_source = t.choice("speed_source", r.speed_source, {"fixed", "measured"});
-  const auto x0 = t.numbers("initial_state_deg", {0.0, 0.0, 0.0, 0.0}, 4, -1000.0, 1000.0);
+  const auto x0 = t.numbers("initial_state_deg", {0.0, 0.0, 0.0, 0.0}, 4, -kInitialStateMaxDeg, kInitialStateMaxDeg);
   for (std::size_t i = 0; i < 4; ++i) r.initial_state_deg[i] = x0[i];
-  if (std::abs(r.initial_state_deg[0]) >= safety.fall_roll_deg)
-    t.fail("initial_state_deg", fmt::format("{}", r.initial_state_deg[0]),
-           fmt::format("the initial roll must be below safety.fall_roll_deg = {}", safety.fall_roll_deg));
-  if (std::abs(r.initial_state_deg[1]) >= safety.steer_angle_max_deg)
-    t.fail("initial_state_deg", fmt::format("{}", r.initial_state_deg[1]),
-           fmt::format("the initial steer must be below safety.steer_angle_max_deg = {}", safety.steer_angle_max_deg));
+  if (const std::string why = check_initial_state_deg(r.initial_state_deg, safety); !why.empty())
+    t.fail("initial_state_deg", fmt::format("[{}, {}, {}, {}]", x0[0], x0[1], x0[2], x0[3]), why);
   r.autostart = t.boolean("autostart", r.autostart);
   r.start_from_measured_steer = t.boolean("start_from_measured_steer", r.start_from_measured_steer);
   r.enable_drive = t.boolean("enable_drive", r.enable_drive);
@@ -196,12 +209,11 @@ toml::table parse_table(std::string_view toml_text, const std::string& source) {
   }
 }
 
+// A regular file only, opened without blocking, at most kConfigMaxBytes (sim/input_file.hpp).
 std::string read_file(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(fmt::format("{}: cannot read the {} (missing or not readable)", path, what));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  sim::InputFileResult file = sim::read_input_file(path, kConfigMaxBytes, what);
+  if (!file.text) throw ConfigError(file.error);
+  return std::move(*file.text);
 }
 
 // A drop-in replaces values key by key; tables merge recursively (as systemd's drop-ins do for unit files).

@@ -4,12 +4,17 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "bikesim/sim/input_file.hpp"
+
 namespace bikesim::config {
 
 namespace {
 
+// A string value as errors show it: shortened and with control characters escaped (never echoed whole).
+std::string quoted(std::string_view s) { return "\"" + sim::excerpt_for_message(s) + "\""; }
+
 std::string describe(const toml::node& node) {
-  if (const auto* s = node.as_string()) return fmt::format("\"{}\"", s->get());
+  if (const auto* s = node.as_string()) return quoted(s->get());
   if (const auto* i = node.as_integer()) return fmt::format("{}", i->get());
   if (const auto* f = node.as_floating_point()) return fmt::format("{}", f->get());
   if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
@@ -92,6 +97,8 @@ std::string TableReader::string(std::string_view key, std::string fallback) {
     const auto* s = node->as_string();
     if (!s) fail(key, describe(*node), "must be a string");
     value = s->get();
+    // A NUL would silently cut a path at the C API; refuse it.
+    if (value.find('\0') != std::string::npos) fail(key, describe(*node), "must be a string without NUL characters");
   }
   record(key, fmt::format("\"{}\"", value));
   return value;
@@ -104,7 +111,7 @@ std::string TableReader::choice(std::string_view key, std::string fallback,
   for (const auto a : allowed)
     if (a == value) return value;
   if (!present) return value;
-  fail(key, fmt::format("\"{}\"", value), fmt::format("must be one of {}", fmt::join(allowed, ", ")));
+  fail(key, quoted(value), fmt::format("must be one of {}", fmt::join(allowed, ", ")));
 }
 
 std::vector<double> TableReader::numbers(std::string_view key, std::vector<double> fallback, std::size_t length,
@@ -156,7 +163,8 @@ void TableReader::finish() const {
     if (!read_.contains(k.str())) {
       throw ConfigError(fmt::format("{}: unknown key '{}' (check the spelling; the keys of [{}] are documented in "
                                     "docs/configuration.md)",
-                                    source_, key_name(k.str()), path_.empty() ? "the top level" : path_));
+                                    source_, sim::excerpt_for_message(key_name(k.str())),
+                                    path_.empty() ? "the top level" : path_));
     }
   }
 }

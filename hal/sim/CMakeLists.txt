@@ -1,4 +1,4 @@
-# hal/sim: the physical rig as a simulation (no I/O except loading a rider torque script) and VirtualRig.
+# hal/sim: the physical rig as a simulation (no I/O except reading input files: a rider torque script, and the config through input_file.hpp) and VirtualRig.
 bikesim_add_library(bikesim_sim
   SOURCES
     src/config_names.cpp
@@ -6,6 +6,7 @@ bikesim_add_library(bikesim_sim
     src/drive_velocity_loop.cpp
     src/encoders.cpp
     src/gaussian_noise.cpp
+    src/input_file.cpp
     src/physical_rig.cpp
     src/riders.cpp
     src/rollers.cpp

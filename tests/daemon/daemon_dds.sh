@@ -4,7 +4,8 @@
 #   1. bikesimctl pose --count 1000: 1000 samples, cycles strictly increasing, 120 Hz +- 2 %, values equal to the
 #      state ring's samples of the same cycles (recorded in parallel with bikesimctl record);
 #   2. a late joiner (bikesimctl dds-status) gets the Status at once (TRANSIENT_LOCAL);
-#   3. a subscriber SIGSTOPped for 3 s does not disturb the RT loop: overruns no more than in the same run without DDS.
+#   3. a subscriber SIGSTOPped for 3 s does not disturb the RT loop: every cycle reaches the ring, no publisher write
+#      fails (checked by counts; the overrun comparison is the benchmark bench/dds/stalled-subscriber).
 # Usage: daemon_dds.sh BIKESIMD BIKESIMCTL SOURCE_DIR WORK_DIR DOMAIN
 set -u
 BIKESIMD=$1 CTL=$2 SRC=$3 DOMAIN=$5
@@ -28,7 +29,6 @@ domain_id = $DOMAIN
 profile_file = "$SRC/config/dds-local.xml"
 TOML
 }
-overruns_of() { sed -nE 's/.*stopped.*: [0-9]+ cycles, ([0-9]+) overruns.*/\1/p' "$1" | tail -1; }
 RING=/dev/shm/bikesim-dds-test-$$
 
 # 1 + 2: a 14 s run.
@@ -82,25 +82,46 @@ compare_status=$?
 check "pose samples: count, order, rate, equal to the ring ($(head -2 "$WORK/compare.txt" | tr '\n' ' '))" \
   test "$compare_status" -eq 0
 
-# 3: a stalled subscriber vs. the same run without DDS (5 s each).
-write_config "$WORK/nodds.toml" false
-"$BIKESIMD" --config "$WORK/nodds.toml" --duration 5 > "$WORK/nodds.daemon.log" 2>&1
-base=$(overruns_of "$WORK/nodds.daemon.log")
-"$BIKESIMD" --config "$WORK/dds.toml" --duration 5 > "$WORK/stall.daemon.log" 2>&1 &
+# 3: a subscriber SIGSTOPped for 3 s. Isolation is checked by structure and counts, never by timing (the overrun
+#    comparison with a run without DDS is a benchmark: bench/dds/stalled-subscriber): while the subscriber is stopped
+#    the ring gets every cycle (a parallel record loses nothing and has no gap), the loop stays RUNNING, the
+#    publisher's BEST_EFFORT writes never fail (its own count), and after SIGCONT the subscriber gets new samples.
+"$BIKESIMD" --config "$WORK/dds.toml" --duration 7 > "$WORK/stall.daemon.log" 2>&1 &
 daemon=$!
 for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
-"$CTL" --json pose --domain "$DOMAIN" --timeout-s 0 > /dev/null 2>&1 &
+"$CTL" --ring "$RING" record "$WORK/stall.csv" --wait 10 > "$WORK/stall.record.log" 2>&1 &
+record=$!
+"$CTL" --json pose --domain "$DOMAIN" --timeout-s 0 > "$WORK/stall.pose.jsonl" 2> "$WORK/stall.pose.err" &
 sub=$!
-sleep 1
+for _ in $(seq 100); do grep -q '"type":"pose"' "$WORK/stall.pose.jsonl" 2> /dev/null && break; sleep 0.1; done
 kill -STOP "$sub"
 sleep 3
+# The loop's cycle at the resume: pose samples of later cycles were certainly received after SIGCONT.
+resume_cycle=$("$CTL" --ring "$RING" --json status | python3 -c 'import json,sys; print(json.load(sys.stdin)["cycle"])')
 kill -CONT "$sub"
+sleep 1
 wait "$daemon"
+check "the daemon with a stalled subscriber exits 0" test $? -eq 0
+wait "$record"
+check "record during the stall lost nothing (exit 0)" test $? -eq 0
 kill "$sub" 2> /dev/null
 wait "$sub" 2> /dev/null
-stalled=$(overruns_of "$WORK/stall.daemon.log")
-# The loop never touches DDS; both counts are this shared machine's noise. Allowed: twice the baseline + 20.
-check "stalled subscriber: $stalled overruns vs $base without DDS" test "${stalled:-999999}" -le $((2 * ${base:-0} + 20))
+python3 - "$WORK/stall.csv" > "$WORK/stall.check" 2>&1 <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+cycles = [int(r["cycle"]) for r in rows]
+gaps = sum(1 for a, b in zip(cycles, cycles[1:]) if b != a + 1)
+states = {r["state"] for r in rows}
+print(f"{len(rows)} cycles recorded, {gaps} gaps, states {sorted(states)}")
+sys.exit(0 if rows and gaps == 0 and states == {"3"} else 1)
+PY
+check "every cycle reached the ring during the stall, all RUNNING ($(cat "$WORK/stall.check"))" test $? -eq 0
+failures_logged=$(sed -nE 's/.*dds: .* ([0-9]+) write failures.*/\1/p' "$WORK/stall.daemon.log" | tail -1)
+check "the publisher's own count: ${failures_logged:-no} write failures" test "${failures_logged:-x}" = 0
+after=$(python3 -c 'import json,sys
+print(sum(1 for l in open(sys.argv[1]) if l.startswith("{") and json.loads(l).get("type") == "pose"
+          and json.loads(l)["cycle"] > int(sys.argv[2])))' "$WORK/stall.pose.jsonl" "${resume_cycle:-999999999}")
+check "the subscriber got $after samples of cycles after the resume (cycle ${resume_cycle:-?})" test "$after" -gt 0
 
 if [ "$failures" -ne 0 ]; then
   for f in "$WORK"/*.log "$WORK"/*.err "$WORK"/compare.txt; do echo "--- $f"; tail -n 20 "$f"; done

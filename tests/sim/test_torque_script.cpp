@@ -81,7 +81,7 @@ TEST_CASE("torque script errors name file, line, column and what is allowed") {
   auto missing = load_torque_script("/nonexistent/dir/x.csv");
   CHECK_FALSE(missing.script.has_value());
   CHECK(contains(missing.error, "/nonexistent/dir/x.csv"));
-  CHECK(contains(missing.error, "cannot open"));
+  CHECK(contains(missing.error, "does not exist"));
 }
 
 TEST_CASE("make_rider: torque-script errors come back as messages, no exception") {

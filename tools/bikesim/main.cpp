@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "bikesim/config/config_error.hpp"
+#include "bikesim/tools/stdout_check.hpp"
 #include "model_command.hpp"
 #include "simulate_command.hpp"
 #include "bikesim/platform/version.hpp"
@@ -19,8 +20,7 @@ int main(int argc, char** argv) {
 
   bikesim::tools::ModelOptions model;
   auto* model_cmd = app.add_subcommand("model", "print M, C1, K0, K2, the eigenvalues per speed, v_weave and v_capsize");
-  model_cmd->add_option("--config", model.config_path, "TOML file with a [model.parameters] table (default: benchmark)")
-      ->check(CLI::ExistingFile);
+  model_cmd->add_option("--config", model.config_path, "TOML file with a [model.parameters] table (default: benchmark)");
   model_cmd->add_option("--speeds", model.speeds, "speed range A:B:STEP in m/s")->capture_default_str();
   model_cmd->add_flag("--json", model.json, "machine-readable output");
 
@@ -37,11 +37,10 @@ int main(int argc, char** argv) {
       "--duration 3 --out fig3b.csv");
   sim_cmd->add_option("--rig", sim.rig, "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")
       ->capture_default_str();
-  sim_cmd->add_option("--rider", rider, "virtual rig only: hands-off | torque-script FILE | balance")
+  auto* rider_opt = sim_cmd->add_option("--rider", rider, "virtual rig only: hands-off | torque-script FILE | balance")
       ->expected(1, 2);
-  sim_cmd->add_option("--torque-column", sim.torque_column, "torque-script column (default T_Nm, else T_delta_Nm)");
-  sim_cmd->add_option("--config", sim.config_path, "base TOML configuration (parameters, rig, limits)")
-      ->check(CLI::ExistingFile);
+  auto* column_opt = sim_cmd->add_option("--torque-column", sim.torque_column, "torque-script column (default T_Nm, else T_delta_Nm)");
+  sim_cmd->add_option("--config", sim.config_path, "base TOML configuration (parameters, rig, limits)");
   auto* speed_opt = sim_cmd->add_option("--speed", speed, "forward speed v in m/s (default: run.speed_mps = 5)");
   auto* x0_opt = sim_cmd->add_option("--x0-deg", x0_text,
                                      "initial PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s (default: run.initial_state_deg)");
@@ -55,17 +54,20 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return bikesim::tools::finish_stdout("bikesim", app.exit(e) == 0 ? 0 : 2);
   }
   try {
-    if (*model_cmd) return bikesim::tools::run_model(model);
+    if (*model_cmd) return bikesim::tools::finish_stdout("bikesim", bikesim::tools::run_model(model));
     if (*x0_opt) sim.x0_deg = bikesim::tools::parse_x0_deg(x0_text);
     if (*speed_opt) sim.speed_mps = speed;
     sim.rider = rider.at(0);
     if (rider.size() > 1) sim.torque_script = rider[1];
     if (*dt_opt) sim.dt_s = dt;
     if (*seed_opt) sim.seed = seed;
-    return bikesim::tools::run_simulate(sim);
+    if (*rider_opt) sim.virtual_only_given.push_back("--rider");
+    if (*column_opt) sim.virtual_only_given.push_back("--torque-column");
+    if (*seed_opt) sim.virtual_only_given.push_back("--seed");
+    return bikesim::tools::finish_stdout("bikesim", bikesim::tools::run_simulate(sim));
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "bikesim: %s\n", e.what());
     return 2;

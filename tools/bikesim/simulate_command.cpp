@@ -24,6 +24,8 @@ namespace bikesim::tools {
 
 namespace {
 
+constexpr double kMaxDuration_s = 86400.0;
+
 config::Config base_config(const SimulateOptions& o) {
   config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
   const double speed = o.speed_mps.value_or(cfg.run.speed_mps);
@@ -31,17 +33,19 @@ config::Config base_config(const SimulateOptions& o) {
     throw std::invalid_argument(
         fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)", speed, cfg.safety.speed_max_mps));
   const std::array<double, 4> x0 = o.x0_deg.value_or(cfg.run.initial_state_deg);
-  if (!std::isfinite(o.duration_s) || !(o.duration_s > 0.0) || o.duration_s > 86400.0)
-    throw std::invalid_argument(fmt::format("--duration {}: must be in (0, 86400] s", o.duration_s));
   if (o.dt_s) {
     if (!std::isfinite(*o.dt_s) || *o.dt_s < 1e-5 || *o.dt_s > 0.1)
       throw std::invalid_argument(fmt::format("--dt {}: must be in [1e-5, 0.1] s", *o.dt_s));
     cfg.simulator.dt_s = *o.dt_s;
     cfg.simulator.prime_steps = static_cast<int>(3.0 / *o.dt_s);
   }
-  if (std::abs(x0[0]) >= cfg.safety.fall_roll_deg)
-    throw std::invalid_argument(fmt::format("--x0-deg: roll {} deg must be below safety.fall_roll_deg = {}", x0[0],
-                                            cfg.safety.fall_roll_deg));
+  // At least one step, at most a day of virtual time.
+  if (!std::isfinite(o.duration_s) || o.duration_s < cfg.simulator.dt_s || o.duration_s > kMaxDuration_s)
+    throw std::invalid_argument(fmt::format("--duration {}: must be in [{} (one step), {}] s", o.duration_s,
+                                            cfg.simulator.dt_s, kMaxDuration_s));
+  // The same check as run.initial_state_deg of the config, for --rig none and --rig virtual alike.
+  if (const std::string why = config::check_initial_state_deg(x0, cfg.safety); !why.empty())
+    throw std::invalid_argument(fmt::format("--x0-deg {},{},{},{}: {}", x0[0], x0[1], x0[2], x0[3], why));
   cfg.run.speed_mps = speed;
   cfg.run.speed_source = "fixed";
   cfg.run.initial_state_deg = x0;
@@ -69,8 +73,9 @@ core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t
   return r;
 }
 
-// --rig none: x_{k+1} = Ad x_k with zero input (Fig. 3b).
-std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc::CsvRecordWriter& csv) {
+// --rig none: x_{k+1} = Ad x_k with zero input (Fig. 3b), until |phi| reaches safety.fall_roll_deg (FALLEN).
+std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc::CsvRecordWriter& csv,
+                             std::string& final_state) {
   const double dt = cfg.simulator.dt_s;
   core::Vector5 x0;
   x0 << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
@@ -78,11 +83,20 @@ std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc
   core::WhippleIntegrator whipple(cfg.parameters, cfg.run.speed_mps, dt, x0);
   const core::PitchSolver pitch_solver(core::MooreGeometry::from_benchmark(cfg.parameters), 8, 1e-12);
   double pitch = cfg.parameters.lambda;
+  const double fall_roll_rad = cfg.safety.fall_roll_deg * kRadPerDeg;
   for (std::uint64_t k = 0; k <= steps; ++k) {
     if (k > 0) whipple.step();
     const auto p = pitch_solver.solve(whipple.x()(core::kRoll), whipple.x()(core::kSteer), pitch);
     if (p.converged) pitch = p.pitch_rad;
-    if (!csv.write(whipple_record(whipple, k, dt, pitch))) break;
+    core::CycleRecord r = whipple_record(whipple, k, dt, pitch);
+    // As the loop does (safety.fall_roll_deg): beyond it the linearized model means nothing, so the run ends FALLEN.
+    const bool fallen = !(std::abs(r.phi_rad) < fall_roll_rad);
+    if (fallen) r.state = static_cast<std::uint64_t>(core::RunState::kFallen);
+    if (!csv.write(r)) break;
+    if (fallen) {
+      final_state = "FALLEN";
+      break;
+    }
   }
   return csv.rows();
 }
@@ -163,6 +177,10 @@ int run_simulate(const SimulateOptions& o) {
   if (o.rig != "none" && o.rig != "virtual")
     throw std::invalid_argument(fmt::format("--rig '{}': must be none or virtual", o.rig));
   if (o.out_path.empty()) throw std::invalid_argument("--out FILE.csv is required");
+  if (o.rig == "none" && !o.virtual_only_given.empty())
+    throw std::invalid_argument(fmt::format("{}: only with --rig virtual (--rig none runs the Whipple model alone, "
+                                            "without a rig or a rider)",
+                                            o.virtual_only_given.front()));
   config::Config cfg = base_config(o);
   const auto steps = static_cast<std::uint64_t>(std::llround(o.duration_s / cfg.simulator.dt_s));
 
@@ -171,15 +189,16 @@ int run_simulate(const SimulateOptions& o) {
   const auto started = std::chrono::steady_clock::now();
   std::string final_state = "RUNNING";
   const std::size_t rows =
-      o.rig == "none" ? simulate_whipple(cfg, steps, csv) : simulate_virtual(cfg, o, steps, csv, final_state);
+      o.rig == "none" ? simulate_whipple(cfg, steps, csv, final_state) : simulate_virtual(cfg, o, steps, csv, final_state);
   if (auto closed = csv.close(); !closed) throw std::runtime_error(closed.error().message);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!o.quiet) {
     std::fprintf(stderr,
                  "bikesim simulate: %zu samples (%.3f s of virtual time, rig %s) written to %s in %.3f s "
                  "(%.0fx real time); final state %s\n",
-                 rows, static_cast<double>(steps) * cfg.simulator.dt_s, o.rig.c_str(), o.out_path.c_str(), wall_s,
-                 static_cast<double>(steps) * cfg.simulator.dt_s / std::max(wall_s, 1e-9), final_state.c_str());
+                 rows, static_cast<double>(rows > 0 ? rows - 1 : 0) * cfg.simulator.dt_s, o.rig.c_str(), o.out_path.c_str(), wall_s,
+                 static_cast<double>(rows > 0 ? rows - 1 : 0) * cfg.simulator.dt_s / std::max(wall_s, 1e-9),
+                 final_state.c_str());
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace bikesim::tools {
 
@@ -20,6 +21,9 @@ struct SimulateOptions {
   std::optional<unsigned long long> seed; // virtual rig noise seed
   std::string out_path;
   bool quiet = false;
+  // Options of the virtual rig given on the command line (--rider, --torque-column, --seed): refused with --rig none,
+  // which has no rig and no rider.
+  std::vector<std::string> virtual_only_given;
 };
 
 // Throws std::invalid_argument for bad options (the caller exits 2).

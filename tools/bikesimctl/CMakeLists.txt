@@ -16,5 +16,6 @@ target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_co
 if(TARGET bikesim_dds)
   target_link_libraries(bikesimctl PRIVATE bikesim_dds)
 endif()
+target_link_libraries(bikesimctl PRIVATE bikesim_tool_common)
 bikesim_target_defaults(bikesimctl)
 bikesim_program(bikesimctl SECTION 1 COMPLETION)

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -78,12 +79,28 @@ int send_command(CtlContext& ctx, const json& request, bool wait_for_ack) {
 
 }  // namespace
 
+constexpr double kMaxAckTimeout_s = 3600.0;
+
+// A number in (lo, hi] or [lo, hi]; unlike CLI::Range it refuses NaN and infinities.
+CLI::Validator finite_in_range(double lo, bool lo_inclusive, double hi) {
+  const std::string allowed = (lo_inclusive ? "[" : "(") + fmt::format("{}, {}]", lo, hi);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        const bool parsed = CLI::detail::lexical_cast(text, v);
+        if (!parsed || !std::isfinite(v) || v < lo || (!lo_inclusive && v == lo) || v > hi)
+          return fmt::format("{} is not allowed; allowed: a finite number in {}", text, allowed);
+        return {};
+      },
+      "NUMBER in " + allowed);
+}
+
 void add_control_commands(CLI::App& app, CtlContext& ctx) {
   auto add_wait_options = [](CLI::App* sub) {
     sub->add_flag("--no-wait", g_ack.no_wait, "Do not wait for the loop to acknowledge the command");
-    sub->add_option("--ack-timeout-s", g_ack.ack_timeout_s, "How long to wait for the acknowledgement [s]")
+    sub->add_option("--ack-timeout-s", g_ack.ack_timeout_s, "How long to wait for the acknowledgement (0, 3600] [s]")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check(finite_in_range(0.0, false, kMaxAckTimeout_s));
   };
 
   static double speed_mps = 0.0;

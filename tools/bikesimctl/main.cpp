@@ -8,6 +8,7 @@
 
 #include "bikesim/config/config_error.hpp"
 #include "bikesim/config/daemon_paths.hpp"
+#include "bikesim/tools/stdout_check.hpp"
 #include "commands.hpp"
 #include "dds_commands.hpp"
 #include "bikesim/platform/version.hpp"
@@ -128,7 +129,7 @@ int bikesim::ctl::run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : kExitUsage;
+    return bikesim::tools::finish_stdout("bikesimctl", rc == 0 ? 0 : kExitUsage);
   }
-  return ctx.exit_code;
+  return bikesim::tools::finish_stdout("bikesimctl", ctx.exit_code);
 }

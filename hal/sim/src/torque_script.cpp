@@ -2,8 +2,9 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
+
+#include "bikesim/sim/input_file.hpp"
 
 namespace bikesim::sim {
 namespace {
@@ -37,11 +38,11 @@ TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t c
 }
 
 // Built with append: GCC 12 at -O3 reports a false -Wrestrict on `"'" + std::string(s) + "'"` (GCC bug 105651).
+// Shortened (excerpt_for_message): a huge field is never echoed whole.
 std::string quoted(std::string_view s) {
   std::string out;
-  out.reserve(s.size() + 2);
   out.push_back('\'');
-  out.append(s);
+  out.append(excerpt_for_message(s));
   out.push_back('\'');
   return out;
 }
@@ -57,6 +58,8 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
   script.source = std::string(source);
   std::size_t line_no = 0;
   std::size_t pos = 0;
+  // A UTF-8 byte order mark (spreadsheet exports) is not part of the first column's name.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
     const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
@@ -94,6 +97,7 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
           if (!names.empty()) names.push_back(',');
           names.append(f);
         }
+        names = excerpt_for_message(names, 200);
         return fail(source, line_no, 0,
                     "header has no torque column " + quoted(want) + " (header: " + names +
                         "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");
@@ -141,15 +145,13 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
 }
 
 TorqueScriptResult load_torque_script(const std::string& path, std::string_view column) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  InputFileResult file = read_input_file(path, kTorqueScriptMaxBytes, "torque script");
+  if (!file.text) {
     TorqueScriptResult r;
-    r.error = path + ": cannot open the torque script for reading; allowed: a readable CSV file";
+    r.error = std::move(file.error);
     return r;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_torque_script(buffer.str(), path, column);
+  return parse_torque_script(*file.text, path, column);
 }
 
 }  // namespace bikesim::sim

@@ -39,7 +39,7 @@ std::optional<can::CanRigConfig> can_rig_config_for_tool(const std::string& path
   if (path.empty()) return can::CanRigConfig{};
   std::string err;
   auto c = load_can_rig_config(path, err);
-  if (!c) std::fprintf(stderr, "%s: %s\n", tool, err.c_str());
+  if (!c) std::fprintf(stderr, "%s: bad configuration: %s\n", tool, err.c_str());
   return c;
 }
 

@@ -18,9 +18,13 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "TOML file with a [rig.can] table (node ids)");
   app.add_flag("--summary", summary, "print counts per frame kind only");
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-can-decode"));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+  }
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-decode");
-  if (!loaded) return 2;
+  if (!loaded) return rig::kExitBadConfig;
   can::CanRigConfig cfg = *loaded;
   std::ifstream in(path);
   if (!in) {

@@ -7,14 +7,13 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include "bikesim/can/clock.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "bikesim/platform/version.hpp"
+#include "bikesim/sim/input_file.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -45,7 +44,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
   auto* speed_opt = app.add_option("--speed-mps", speed_mps, "roller speed (constant; default: [rig.virtual] of --config, else 5)");
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-rig"));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+  }
   const bool speed_mps_given = speed_opt->count() > 0;
   g_t0 = g_clock.now_ns();
 
@@ -54,8 +57,8 @@ int main(int argc, char** argv) {
     std::string err;
     auto c = rig::load_rig_tool_config(config_path, err);
     if (!c) {
-      std::fprintf(stderr, "bikesim-rig: %s\n", err.c_str());
-      return 2;
+      std::fprintf(stderr, "bikesim-rig: bad configuration: %s\n", err.c_str());
+      return rig::kExitBadConfig;
     }
     cfg.can = c->can;
     cfg.plant = c->plant;  // [rig.virtual]: the same plant as the daemon's virtual rig
@@ -93,14 +96,12 @@ int main(int argc, char** argv) {
   }
   std::vector<rig::FaultEvent> events;
   if (!fault_script.empty()) {
-    std::ifstream in(fault_script);
-    if (!in) {
-      std::fprintf(stderr, "bikesim-rig: %s: cannot open the fault script\n", fault_script.c_str());
-      return 2;
+    const sim::InputFileResult file = sim::read_input_file(fault_script, std::size_t{1} << 20, "fault script");
+    if (!file.text) {
+      std::fprintf(stderr, "bikesim-rig: %s\n", file.error.c_str());
+      return rig::kExitUsage;
     }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    auto ev = rig::parse_fault_script(ss.str(), fault_script, err);
+    auto ev = rig::parse_fault_script(*file.text, fault_script, err);
     if (!ev) {
       std::fprintf(stderr, "bikesim-rig: %s\n", err.c_str());
       return 2;

@@ -62,10 +62,14 @@ int main(int argc, char** argv) {
   app.add_flag("--expect-start-failure", expect_start_failure, "success = start() fails with an error");
   app.add_flag("--no-enable", no_enable, "start only, never enable");
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-can-master"));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+  }
 
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-master");
-  if (!loaded) return 2;
+  if (!loaded) return rig::kExitBadConfig;
   can::CanRigConfig cfg = *loaded;
   cfg.interface = iface;
   can::SocketCanBus bus;

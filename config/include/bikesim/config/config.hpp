@@ -2,6 +2,7 @@
 // The daemon's typed configuration (TOML, toml++). Every key carries its unit in its name, has a default and an
 // allowed range; unknown keys are errors. Documented key by key in docs/configuration.md.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -79,9 +80,12 @@ struct Config {
   std::vector<std::string> effective;      // "key = value" lines, for --check-config
 };
 
-// Reads and validates a file and its drop-ins (every `*.toml` in the folder `path + ".d"`, in name order, each
-// replacing the values it names; tables merge); throws ConfigError naming the file, the key, the value and what
-// is allowed.
+// The largest config file (or drop-in) read (the shipped ones are a few kB).
+inline constexpr std::size_t kConfigMaxBytes = std::size_t{1} << 20;
+
+// Reads (regular files only, without blocking, at most kConfigMaxBytes each) and validates a file and its drop-ins
+// (every `*.toml` in the folder `path + ".d"`, in name order, each replacing the values it names; tables merge);
+// throws ConfigError naming the file, the key, the value and what is allowed.
 [[nodiscard]] Config load_config(const std::string& path);
 // The drop-in folder of a config file (`/etc/bikesim/rig.toml` -> `/etc/bikesim/rig.toml.d`) and its files in order.
 [[nodiscard]] std::string drop_in_dir(const std::string& path);
@@ -91,6 +95,12 @@ struct Config {
 
 // The [model.parameters] table: all 26 keys required (named as in Meijaard 2007, Table 1), each finite and physical.
 [[nodiscard]] core::BicycleParameters read_bicycle_parameters(TableReader& table);
+
+// The initial state x0 = [phi, delta, phidot, deltadot] (deg, deg/s) every path accepts (run.initial_state_deg,
+// bikesim simulate --x0-deg, the reset command): each value finite and within +-kInitialStateMaxDeg, |phi| below
+// safety.fall_roll_deg, |delta| below safety.steer_angle_max_deg. Returns "" when allowed, else what is allowed.
+inline constexpr double kInitialStateMaxDeg = 1000.0;
+[[nodiscard]] std::string check_initial_state_deg(const std::array<double, 4>& x0_deg, const SafetyConfig& safety);
 
 // Resolves `path` relative to the folder of the config file `source` (absolute paths pass through).
 [[nodiscard]] std::string resolve_relative(const std::string& source, const std::string& path);

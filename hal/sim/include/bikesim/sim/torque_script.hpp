@@ -5,6 +5,8 @@
 // [s, strictly increasing]; the torque column is chosen by name (default: `T_Nm` if present, else `T_delta_Nm`, the
 // column of the fig3a log format `t_s,yaw_deg,phi_deg,...,T_phi_Nm,T_delta_Nm`). Every row must have as many fields as
 // the header and every field must be a finite number. Empty lines at the end are ignored; '#' lines are comments.
+// A leading UTF-8 byte order mark is skipped. Values quoted in errors are shortened (never echoed whole).
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -27,7 +29,11 @@ struct TorqueScriptResult {
 // Parses CSV text; `source` names it in errors; `column` empty = default choice (see above).
 [[nodiscard]] TorqueScriptResult parse_torque_script(std::string_view text, std::string_view source,
                                                      std::string_view column = {});
-// Reads and parses a file.
+// The largest torque script read: 256 MiB (an hour at 1 kHz of a 27-column recording is about 1.4 GB, of two
+// columns about 70 MB; a script is normally seconds to minutes long).
+inline constexpr std::size_t kTorqueScriptMaxBytes = std::size_t{256} << 20;
+
+// Reads (a regular file only, without blocking, at most kTorqueScriptMaxBytes; see input_file.hpp) and parses a file.
 [[nodiscard]] TorqueScriptResult load_torque_script(const std::string& path, std::string_view column = {});
 
 }  // namespace bikesim::sim

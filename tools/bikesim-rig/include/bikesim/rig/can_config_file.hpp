@@ -10,6 +10,11 @@
 
 namespace bikesim::rig {
 
+// Exit code of the tools on a bad --config: EX_CONFIG, as bikesimd and bikesim (config::kExitConfig).
+inline constexpr int kExitBadConfig = 78;
+// Exit code on a bad command line (as every bikesim tool).
+inline constexpr int kExitUsage = 2;
+
 struct RigToolConfig {
   can::CanRigConfig can{};
   sim::VirtualRigConfig plant{};
@@ -21,7 +26,7 @@ std::optional<RigToolConfig> parse_rig_tool_config(const std::string& toml_text,
 // [rig.can] only.
 std::optional<can::CanRigConfig> load_can_rig_config(const std::string& path, std::string& error);
 // A tool's --config: the defaults when `path` is empty, else the file's [rig.can]. On an error prints
-// "<tool>: <error>" to stderr and returns nothing (the tool then exits 2).
+// "<tool>: bad configuration: <error>" to stderr and returns nothing (the tool then exits kExitBadConfig).
 std::optional<can::CanRigConfig> can_rig_config_for_tool(const std::string& path, const char* tool);
 
 }  // namespace bikesim::rig

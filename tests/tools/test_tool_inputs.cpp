@@ -1,0 +1,249 @@
+// Every tool against bad inputs, as real processes on real files (issue 10, items 9-12): bounded reads (devices,
+// FIFOs, directories, oversized files), the same input checks on every path, write errors on stdout reported, and
+// the exit codes and messages of the README (2 bad command line, 78 bad configuration, the input always named).
+// A hang would show as a process still running after the wait below (a hang detector, not a timing assertion).
+#include <doctest/doctest.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../daemon/daemon_fixture.hpp"
+#include "child_process.hpp"
+#include "csv_table.hpp"
+
+using namespace bikesim::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kBin = BIKESIM_BINARY_DIR;
+const std::string kBikesim = kBin + "/tools/bikesim/bikesim";
+const std::string kBikesimd = kBin + "/daemon/bikesimd";
+const std::string kCtl = kBin + "/tools/bikesimctl/bikesimctl";
+const std::string kRig = kBin + "/tools/bikesim-rig/bikesim-rig";
+const std::string kMaster = kBin + "/tools/bikesim-rig/bikesim-can-master";
+
+struct Run {
+  int status;  // -1: still running after 30 s (killed)
+  std::string output;  // stdout + stderr
+};
+
+Run run(const std::vector<std::string>& argv) {
+  const std::string log = "/tmp/" + unique_name("tool-inputs") + ".log";
+  ChildProcess p(argv, {}, log);
+  const auto status = p.wait_for(30s);
+  Run r{status.value_or(-1), read_file(log)};
+  std::remove(log.c_str());
+  return r;
+}
+
+// Runs `argv` with stdout sent to `stdout_path` (e.g. /dev/full); the output is stderr only.
+Run run_with_stdout(std::vector<std::string> argv, const std::string& stdout_path) {
+  std::vector<std::string> sh = {"/bin/sh", "-c", "exec \"$@\" > " + stdout_path, "sh"};
+  sh.insert(sh.end(), argv.begin(), argv.end());
+  return run(sh);
+}
+
+bool has(const Run& r, const std::string& what) { return r.output.find(what) != std::string::npos; }
+
+// A scratch folder with a FIFO, a directory and files, removed at the end.
+struct Scratch {
+  std::string dir = "/tmp/" + unique_name("tool-inputs");
+  Scratch() { std::filesystem::create_directories(dir + "/a-directory"); }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  std::string fifo() const {
+    const std::string p = dir + "/a-fifo";
+    if (!std::filesystem::exists(p)) REQUIRE(::mkfifo(p.c_str(), 0600) == 0);
+    return p;
+  }
+  std::string file(const std::string& name, const std::string& text) const {
+    const std::string p = dir + "/" + name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  std::string directory() const { return dir + "/a-directory"; }
+};
+
+const std::vector<std::string> kSimVirtual = {kBikesim, "simulate", "--rig", "virtual", "--duration", "0.05",
+                                              "--out", "/dev/null", "--quiet"};
+std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
+}  // namespace
+
+TEST_CASE("a config that is a device, a FIFO, a directory, missing or too large: exit 78 at once, the file named") {
+  Scratch s;
+  const std::string big = s.dir + "/big.toml";
+  { std::ofstream(big) << "# nothing\n"; }
+  std::filesystem::resize_file(big, (1u << 20) + 1);  // sparse: one byte above the limit
+  struct Case {
+    std::string path, why;
+  };
+  const std::vector<Case> cases = {{"/dev/zero", "is a character device"},
+                                   {s.fifo(), "is a FIFO"},
+                                   {s.directory(), "is a directory"},
+                                   {s.dir + "/missing.toml", "does not exist"},
+                                   {big, "is too large"}};
+  for (const auto& c : cases) {
+    CAPTURE(c.path);
+    for (const auto& argv : {std::vector<std::string>{kBikesimd, "--config", c.path, "--check-config"},
+                             std::vector<std::string>{kBikesim, "model", "--config", c.path},
+                             with(kSimVirtual, {"--config", c.path}),
+                             std::vector<std::string>{kRig, "--can", "vcan-none", "--config", c.path},
+                             std::vector<std::string>{kMaster, "--can", "vcan-none", "--config", c.path}}) {
+      CAPTURE(argv[0]);
+      const Run r = run(argv);
+      CHECK(r.status == 78);
+      CHECK(has(r, c.path + ": config file " + c.why));
+      CHECK(has(r, "allowed: a regular file of at most 1048576 bytes"));
+    }
+  }
+}
+
+TEST_CASE("a torque script that is a device, a FIFO or a directory is refused at once and named as such") {
+  Scratch s;
+  for (const auto& [path, why] : std::vector<std::pair<std::string, std::string>>{
+           {"/dev/zero", "is a character device"}, {s.fifo(), "is a FIFO"}, {s.directory(), "is a directory"}}) {
+    CAPTURE(path);
+    const Run r = run(with(kSimVirtual, {"--rider", "torque-script", path}));
+    CHECK(r.status == 2);
+    CHECK(has(r, path + ": torque script " + why));
+    const Run rig = run({kRig, "--can", "vcan-none", "--rider", "torque-script", path});
+    CHECK(rig.status == 2);
+    CHECK(has(rig, path + ": torque script " + why));
+  }
+}
+
+TEST_CASE("a torque script with a UTF-8 byte order mark is read; a 10 MB field is not echoed whole") {
+  Scratch s;
+  const std::string bom = s.file("bom.csv", "\xEF\xBB\xBFt_s,T_Nm\n0,0.5\n1,0.5\n");
+  const Run ok = run(with(kSimVirtual, {"--rider", "torque-script", bom}));
+  CHECK_MESSAGE(ok.status == 0, ok.output);
+  const std::string huge = s.file("huge.csv", "t_s,T_Nm\n0," + std::string(10u << 20, '7') + "x\n");
+  const Run bad = run(with(kSimVirtual, {"--rider", "torque-script", huge}));
+  CHECK(bad.status == 2);
+  CHECK(has(bad, huge + ":2:2: column 'T_Nm'"));
+  CHECK(has(bad, "(10485761 bytes)"));
+  CHECK(bad.output.size() < 2000);
+}
+
+TEST_CASE("a huge string value in the config is not echoed whole; a NUL inside a string is refused") {
+  Scratch s;
+  const std::string huge = s.file("huge.toml", "[log]\nlevel = \"" + std::string(900000, 'x') + "\"\n");
+  const Run r = run({kBikesimd, "--config", huge, "--check-config"});
+  CHECK(r.status == 78);
+  CHECK(has(r, huge + ": log.level = \"xxxx"));
+  CHECK(has(r, "(900000 bytes)\": must be one of"));
+  CHECK(r.output.size() < 2000);
+  const std::string nul = s.file("nul.toml", "[ipc]\nring_path = \"/dev/shm/bikesim-a\\u0000b\"\n");
+  const Run n = run({kBikesimd, "--config", nul, "--check-config"});
+  CHECK(n.status == 78);
+  CHECK(has(n, nul + ": ipc.ring_path = \"/dev/shm/bikesim-a\\x00b\": must be a string without NUL characters"));
+}
+
+TEST_CASE("bikesim simulate --rig none checks the initial state and the duration as --rig virtual does") {
+  for (const std::string rig : {"none", "virtual"}) {
+    CAPTURE(rig);
+    const std::vector<std::string> base = {kBikesim, "simulate", "--rig", rig, "--out", "/dev/null", "--quiet"};
+    const Run huge = run(with(base, {"--x0-deg", "0,1e300,0,0", "--duration", "0.1"}));
+    CHECK(huge.status == 2);
+    CHECK(has(huge, "--x0-deg 0,1e+300,0,0: each value must be a finite number in [-1000, 1000]"));
+    const Run steer = run(with(base, {"--x0-deg", "0,100,0,0", "--duration", "0.1"}));
+    CHECK(steer.status == 2);
+    CHECK(has(steer, "the initial steer 100 deg must be below safety.steer_angle_max_deg = 45"));
+    for (const std::string d : {"nan", "1e-9", "1e308", "-1", "inf"}) {
+      CAPTURE(d);
+      const Run r = run(with(base, {"--duration", d}));
+      CHECK(r.status == 2);
+      CHECK(has(r, "--duration"));
+      CHECK(has(r, "must be in [0.001 (one step), 86400] s"));
+    }
+  }
+}
+
+TEST_CASE("bikesim simulate --rig none ends FALLEN when the roll reaches safety.fall_roll_deg") {
+  Scratch s;
+  const std::string out = s.dir + "/fall.csv";
+  // 3 m/s is below the weave speed: the uncontrolled bicycle falls (README: FALLEN after 1.8 s on the virtual rig).
+  const Run r = run({kBikesim, "simulate", "--rig", "none", "--speed", "3", "--x0-deg", "5,0,0,0", "--duration",
+                     "60", "--out", out});
+  REQUIRE(r.status == 0);
+  CHECK(has(r, "final state FALLEN"));
+  const CsvTable t = read_csv(out);
+  REQUIRE(t.rows.size() > 2);
+  CHECK(t.rows.size() < 60001);
+  const std::size_t last = t.rows.size() - 1;
+  CHECK(t.at(last, "state") == 5.0);  // core::RunState::kFallen
+  CHECK(t.at(last - 1, "state") == 3.0);
+  CHECK(std::abs(t.at(last, "phi_rad")) >= 30.0 * 3.14159265358979323846 / 180.0);
+  CHECK(std::abs(t.at(last - 1, "phi_rad")) < 30.0 * 3.14159265358979323846 / 180.0);
+}
+
+TEST_CASE("options of the virtual rig with --rig none are refused, not ignored") {
+  for (const auto& extra : {std::vector<std::string>{"--rider", "balance"},
+                            std::vector<std::string>{"--torque-column", "T_Nm"},
+                            std::vector<std::string>{"--seed", "7"}}) {
+    CAPTURE(extra[0]);
+    const Run r = run(with({kBikesim, "simulate", "--rig", "none", "--duration", "0.1", "--out", "/dev/null"}, extra));
+    CHECK(r.status == 2);
+    CHECK(has(r, extra[0] + ": only with --rig virtual"));
+  }
+}
+
+TEST_CASE("bikesim-rig and bikesim-can-master: no arguments exit 2 with the usage, a bad config 78") {
+  for (const auto& exe : {kRig, kMaster}) {
+    CAPTURE(exe);
+    const Run r = run({exe});
+    CHECK(r.status == 2);
+    CHECK(has(r, "--can is required"));
+    CHECK(has(r, "Usage"));
+    Scratch s;
+    const std::string bad = s.file("bad.toml", "[rig.can]\ndrive_node_id = 500\n");
+    const Run b = run({exe, "--can", "vcan-none", "--config", bad});
+    CHECK(b.status == 78);
+    CHECK(has(b, "bad configuration: " + bad + ": rig.can.drive_node_id = 500"));
+  }
+}
+
+TEST_CASE("bikesimctl --ack-timeout-s: NaN, infinities and huge values are refused with the range") {
+  for (const std::string v : {"nan", "inf", "1e300", "0", "-1"}) {
+    CAPTURE(v);
+    const Run r = run({kCtl, "--socket", "/nonexistent/socket", "pause", "--ack-timeout-s", v});
+    CHECK(r.status == 2);
+    CHECK(has(r, "--ack-timeout-s"));
+    CHECK(has(r, "allowed: a finite number in (0, 3600]"));
+  }
+}
+
+TEST_CASE("output that cannot be written is an error: bikesim model, bikesimctl status and stats to /dev/full") {
+  const Run model = run_with_stdout({kBikesim, "model"}, "/dev/full");
+  CHECK(model.status == 1);
+  CHECK(has(model, "bikesim: cannot write the output to stdout: No space left on device"));
+  const Run json = run_with_stdout({kBikesim, "model", "--json"}, "/dev/full");
+  CHECK(json.status == 1);
+
+  DaemonFiles files;
+  ChildProcess daemon({kBikesimd, "--config", files.config}, {}, files.log);
+  REQUIRE(wait_for_path(files.ring, 20s));
+  for (const std::string cmd : {"status", "stats"}) {
+    CAPTURE(cmd);
+    const std::vector<std::string> argv = {kCtl, "--ring", files.ring, cmd};
+    const Run ok = run_with_stdout(argv, "/dev/null");
+    CHECK_MESSAGE(ok.status == 0, ok.output);
+    const Run full = run_with_stdout(argv, "/dev/full");
+    CHECK(full.status == 1);
+    CHECK(has(full, "bikesimctl: cannot write the output to stdout: No space left on device"));
+  }
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_for(20s) == 0);
+}
