@@ -24,8 +24,7 @@ int main(int argc, char** argv) {
       "only while the 1 kHz loop makes progress, and logs with sd-daemon priorities (journalctl -u bikesimd -p err).");
   bikesim::daemon::DaemonOptions options;
   app.add_option("--config,-c", options.config_path, "TOML configuration file (e.g. config/virtual.toml)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   app.add_flag("--check-config", options.check_config, "validate the configuration, print it, and exit");
   app.add_option("--duration", options.duration_s, "stop after this many seconds (default: run until SIGTERM)")
       ->check(CLI::NonNegativeNumber);
