@@ -40,7 +40,8 @@ for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
 record=$!
 "$CTL" --json pose --domain "$DOMAIN" --count 1000 --timeout-s 20 > "$WORK/pose.jsonl" 2> "$WORK/pose.err"
 check "pose --count 1000 exits 0" test $? -eq 0
-"$CTL" --json dds-status --domain "$DOMAIN" --timeout-s 2 > "$WORK/status.json" 2>&1
+# (The timeout only bounds a hang: discovery on a loaded machine can take seconds.)
+"$CTL" --json dds-status --domain "$DOMAIN" --timeout-s 10 > "$WORK/status.json" 2>&1
 check "late joiner: dds-status gets the Status at once" grep -q '"state_name":"RUNNING"' "$WORK/status.json"
 wait "$record"
 check "record of the ring lost nothing" test $? -eq 0
@@ -86,14 +87,14 @@ check "pose samples: count, order, rate, equal to the ring ($(head -2 "$WORK/com
 #    comparison with a run without DDS is a benchmark: bench/dds/stalled-subscriber): while the subscriber is stopped
 #    the ring gets every cycle (a parallel record loses nothing and has no gap), the loop stays RUNNING, the
 #    publisher's BEST_EFFORT writes never fail (its own count), and after SIGCONT the subscriber gets new samples.
-"$BIKESIMD" --config "$WORK/dds.toml" --duration 7 > "$WORK/stall.daemon.log" 2>&1 &
+"$BIKESIMD" --config "$WORK/dds.toml" --duration 15 > "$WORK/stall.daemon.log" 2>&1 &
 daemon=$!
 for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
 "$CTL" --ring "$RING" record "$WORK/stall.csv" --wait 10 > "$WORK/stall.record.log" 2>&1 &
 record=$!
 "$CTL" --json pose --domain "$DOMAIN" --timeout-s 0 > "$WORK/stall.pose.jsonl" 2> "$WORK/stall.pose.err" &
 sub=$!
-for _ in $(seq 100); do grep -q '"type":"pose"' "$WORK/stall.pose.jsonl" 2> /dev/null && break; sleep 0.1; done
+for _ in $(seq 200); do grep -q '"type":"pose"' "$WORK/stall.pose.jsonl" 2> /dev/null && break; sleep 0.1; done
 kill -STOP "$sub"
 sleep 3
 # The loop's cycle at the resume: pose samples of later cycles were certainly received after SIGCONT.

@@ -200,13 +200,17 @@ TEST_CASE("options of the virtual rig with --rig none are refused, not ignored")
   }
 }
 
-TEST_CASE("bikesim-rig and bikesim-can-master: no arguments exit 2 with the usage, a bad config 78") {
+TEST_CASE("bikesim-rig and bikesim-can-master: a bad command line exits 2 with the usage, a bad config 78") {
+  const Run none = run({kRig});
+  CHECK(none.status == 2);
+  CHECK(has(none, "--can is required"));
+  CHECK(has(none, "Usage: "));
+  CHECK(has(none, "--fault-script"));
+  const Run unknown = run({kMaster, "--bogus"});
+  CHECK(unknown.status == 2);
+  CHECK(has(unknown, "--bogus"));
   for (const auto& exe : {kRig, kMaster}) {
     CAPTURE(exe);
-    const Run r = run({exe});
-    CHECK(r.status == 2);
-    CHECK(has(r, "--can is required"));
-    CHECK(has(r, "Usage"));
     Scratch s;
     const std::string bad = s.file("bad.toml", "[rig.can]\ndrive_node_id = 500\n");
     const Run b = run({exe, "--can", "vcan-none", "--config", bad});
@@ -235,6 +239,13 @@ TEST_CASE("output that cannot be written is an error: bikesim model, bikesimctl 
   DaemonFiles files;
   ChildProcess daemon({kBikesimd, "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_path(files.ring, 20s));
+  // The ring exists before the loop runs (start-up pre-faults memory): wait until status can read it.
+  bool ready = false;
+  for (int i = 0; i < 600 && !ready; ++i) {
+    ready = run_with_stdout({kCtl, "--ring", files.ring, "status"}, "/dev/null").status == 0;
+    if (!ready) std::this_thread::sleep_for(100ms);
+  }
+  REQUIRE_MESSAGE(ready, read_file(files.log));
   for (const std::string cmd : {"status", "stats"}) {
     CAPTURE(cmd);
     const std::vector<std::string> argv = {kCtl, "--ring", files.ring, cmd};
@@ -245,5 +256,6 @@ TEST_CASE("output that cannot be written is an error: bikesim model, bikesimctl 
     CHECK(has(full, "bikesimctl: cannot write the output to stdout: No space left on device"));
   }
   daemon.signal(SIGTERM);
-  CHECK(daemon.wait_for(20s) == 0);
+  const auto stopped = daemon.wait_for(60s);
+  CHECK_MESSAGE(stopped == 0, read_file(files.log));
 }

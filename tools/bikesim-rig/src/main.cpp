@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+    if (app.exit(e) == 0) return 0;
+    std::fputs(app.help().c_str(), stderr);  // the usage, after CLI11's message naming the problem
+    return rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
   }
   const bool speed_mps_given = speed_opt->count() > 0;
   g_t0 = g_clock.now_ns();
