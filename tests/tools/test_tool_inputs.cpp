@@ -239,10 +239,12 @@ TEST_CASE("output that cannot be written is an error: bikesim model, bikesimctl 
   DaemonFiles files;
   ChildProcess daemon({kBikesimd, "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_path(files.ring, 20s));
-  // The ring exists before the loop runs (start-up pre-faults memory): wait until status can read it.
+  // The ring exists before the loop runs (start-up pre-faults memory): wait until status shows it RUNNING.
+  const std::string status_file = files.dir + "/status.txt";
   bool ready = false;
   for (int i = 0; i < 600 && !ready; ++i) {
-    ready = run_with_stdout({kCtl, "--ring", files.ring, "status"}, "/dev/null").status == 0;
+    ready = run_with_stdout({kCtl, "--ring", files.ring, "status"}, status_file).status == 0 &&
+            read_file(status_file).find("RUNNING") != std::string::npos;
     if (!ready) std::this_thread::sleep_for(100ms);
   }
   REQUIRE_MESSAGE(ready, read_file(files.log));
