@@ -1,11 +1,12 @@
 // Fuzz target: CAN input to the master. CanRig (with its SDO clients) boots against the rig emulator over the
-// in-process loopback bus, in virtual time; a third endpoint on the same bus sends the fuzzer's frames, during the
-// boot (SDO transfers, boot-up waits) or between the 1 kHz cycles of the running rig. Besides crashes and sanitizer
-// reports, a finding is a master that commands a non-zero velocity while not enabled, one beyond the configured
-// steer-rate limit, or one that still drives after disable().
+// in-process loopback bus, in virtual time; a third endpoint on the same bus sends the fuzzer's frames,
+// during the boot (SDO transfers, boot-up waits) or between the 1 kHz cycles of the running rig. Besides
+// crashes and sanitizer reports, a finding is a master that commands a non-zero velocity while not enabled,
+// one beyond the configured steer-rate limit, or one that still drives after disable().
 //
 // Input: byte 0 = options (bit 0: inject during the boot); then records of
-//   [id: 2 bytes LE; bit 15 set = one of the ids the master listens to] [len: bits 0-3 dlc (mod 9), bit 4 RTR,
+//   [id: 2 bytes LE; bit 15 set = one of the ids the master listens to] [len: bits 0-3 dlc (mod 9), bit 4
+//   RTR,
 //    bits 5-7 cycles to run before the frame] [dlc data bytes].
 #include <cstddef>
 #include <cstdint>
@@ -13,11 +14,11 @@
 #include <memory>
 #include <string>
 
+#include "../can/test_canopen_support.hpp"
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/loopback_bus.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "fuzz_check.hpp"
-#include "../can/test_canopen_support.hpp"
 
 using namespace bikesim;
 

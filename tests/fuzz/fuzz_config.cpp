@@ -1,6 +1,6 @@
-// Fuzz target: the TOML config loader (config/src). Any input either loads into a configuration whose values lie in
-// their documented ranges or is refused with a ConfigError; anything else (another exception, a crash, a sanitizer
-// report, an unbounded error message) is a finding.
+// Fuzz target: the TOML config loader (config/src). Any input either loads into a configuration whose values
+// lie in their documented ranges or is refused with a ConfigError; anything else (another exception, a crash,
+// a sanitizer report, an unbounded error message) is a finding.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
-// Fuzz target: the rider torque-script CSV parser (hal/sim/src/torque_script.cpp). The first byte picks the torque
-// column option (default choice, `T_delta_Nm`, `T_Nm`), the rest is the file. Either a script comes out whose
-// invariants hold (equal lengths, at least one row, t_s strictly increasing, every value finite) or an error that
-// names the input and stays bounded.
+// Fuzz target: the rider torque-script CSV parser (hal/sim/src/torque_script.cpp). The first byte picks the
+// torque column option (default choice, `T_delta_Nm`, `T_Nm`), the rest is the file. Either a script comes
+// out whose invariants hold (equal lengths, at least one row, t_s strictly increasing, every value finite) or
+// an error that names the input and stays bounded.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

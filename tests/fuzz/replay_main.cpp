@@ -1,7 +1,8 @@
-// Replays fuzz inputs through a libFuzzer target built with the normal compiler (no libFuzzer): every regular file
-// of the folders (or files) named on the command line is passed once to LLVMFuzzerTestOneInput. Used by the ctest
-// entries fuzz_replay.<target> so that the seed corpus and every past finding (tests/fuzz/crashes/<target>/) run as
-// regression tests in every preset. A finding aborts (assert, sanitizer, uncaught exception); exit 0 = all passed.
+// Replays fuzz inputs through a libFuzzer target built with the normal compiler (no libFuzzer): every regular
+// file of the folders (or files) named on the command line is passed once to LLVMFuzzerTestOneInput. Used by
+// the ctest entries fuzz_replay.<target> so that the seed corpus and every past finding
+// (tests/fuzz/crashes/<target>/) run as regression tests in every preset. A finding aborts (assert,
+// sanitizer, uncaught exception); exit 0 = all passed.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,8 @@
-// Every tool against bad inputs, as real processes on real files (issue 10, items 9-12): bounded reads (devices,
-// FIFOs, directories, oversized files), the same input checks on every path, write errors on stdout reported, and
-// the exit codes and messages of the README (2 bad command line, 78 bad configuration, the input always named).
-// A hang would show as a process still running after the wait below (a hang detector, not a timing assertion).
+// Every tool against bad inputs, as real processes on real files (issue 10, items 9-12): bounded reads
+// (devices, FIFOs, directories, oversized files), the same input checks on every path, write errors on stdout
+// reported, and the exit codes and messages of the README (2 bad command line, 78 bad configuration, the
+// input always named). A hang would show as a process still running after the wait below (a hang detector,
+// not a timing assertion).
 #include <doctest/doctest.h>
 #include <sys/stat.h>
 
@@ -29,7 +30,7 @@ const std::string kRig = kBin + "/tools/bikesim-rig/bikesim-rig";
 const std::string kMaster = kBin + "/tools/bikesim-rig/bikesim-can-master";
 
 struct Run {
-  int status;  // -1: still running after 30 s (killed)
+  int status;          // -1: still running after 30 s (killed)
   std::string output;  // stdout + stderr
 };
 
@@ -72,8 +73,8 @@ struct Scratch {
   std::string directory() const { return dir + "/a-directory"; }
 };
 
-const std::vector<std::string> kSimVirtual = {kBikesim, "simulate", "--rig", "virtual", "--duration", "0.05",
-                                              "--out", "/dev/null", "--quiet"};
+const std::vector<std::string> kSimVirtual = {kBikesim, "simulate", "--rig",     "virtual", "--duration",
+                                              "0.05",   "--out",    "/dev/null", "--quiet"};
 std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
   base.insert(base.end(), more.begin(), more.end());
   return base;
@@ -81,7 +82,8 @@ std::vector<std::string> with(std::vector<std::string> base, const std::vector<s
 
 }  // namespace
 
-TEST_CASE("a config that is a device, a FIFO, a directory, missing or too large: exit 78 at once, the file named") {
+TEST_CASE(
+    "a config that is a device, a FIFO, a directory, missing or too large: exit 78 at once, the file named") {
   Scratch s;
   const std::string big = s.dir + "/big.toml";
   { std::ofstream(big) << "# nothing\n"; }
@@ -112,8 +114,10 @@ TEST_CASE("a config that is a device, a FIFO, a directory, missing or too large:
 
 TEST_CASE("a torque script that is a device, a FIFO or a directory is refused at once and named as such") {
   Scratch s;
-  for (const auto& [path, why] : std::vector<std::pair<std::string, std::string>>{
-           {"/dev/zero", "is a character device"}, {s.fifo(), "is a FIFO"}, {s.directory(), "is a directory"}}) {
+  for (const auto& [path, why] :
+       std::vector<std::pair<std::string, std::string>>{{"/dev/zero", "is a character device"},
+                                                        {s.fifo(), "is a FIFO"},
+                                                        {s.directory(), "is a directory"}}) {
     CAPTURE(path);
     const Run r = run(with(kSimVirtual, {"--rider", "torque-script", path}));
     CHECK(r.status == 2);
@@ -148,13 +152,15 @@ TEST_CASE("a huge string value in the config is not echoed whole; a NUL inside a
   const std::string nul = s.file("nul.toml", "[ipc]\nring_path = \"/dev/shm/bikesim-a\\u0000b\"\n");
   const Run n = run({kBikesimd, "--config", nul, "--check-config"});
   CHECK(n.status == 78);
-  CHECK(has(n, nul + ": ipc.ring_path = \"/dev/shm/bikesim-a\\x00b\": must be a string without NUL characters"));
+  CHECK(has(n,
+            nul + ": ipc.ring_path = \"/dev/shm/bikesim-a\\x00b\": must be a string without NUL characters"));
 }
 
 TEST_CASE("bikesim simulate --rig none checks the initial state and the duration as --rig virtual does") {
   for (const std::string rig : {"none", "virtual"}) {
     CAPTURE(rig);
-    const std::vector<std::string> base = {kBikesim, "simulate", "--rig", rig, "--out", "/dev/null", "--quiet"};
+    const std::vector<std::string> base = {kBikesim, "simulate",  "--rig",  rig,
+                                           "--out",  "/dev/null", "--quiet"};
     const Run huge = run(with(base, {"--x0-deg", "0,1e300,0,0", "--duration", "0.1"}));
     CHECK(huge.status == 2);
     CHECK(has(huge, "--x0-deg 0,1e+300,0,0: each value must be a finite number in [-1000, 1000]"));
@@ -174,9 +180,10 @@ TEST_CASE("bikesim simulate --rig none checks the initial state and the duration
 TEST_CASE("bikesim simulate --rig none ends FALLEN when the roll reaches safety.fall_roll_deg") {
   Scratch s;
   const std::string out = s.dir + "/fall.csv";
-  // 3 m/s is below the weave speed: the uncontrolled bicycle falls (README: FALLEN after 1.8 s on the virtual rig).
-  const Run r = run({kBikesim, "simulate", "--rig", "none", "--speed", "3", "--x0-deg", "5,0,0,0", "--duration",
-                     "60", "--out", out});
+  // 3 m/s is below the weave speed: the uncontrolled bicycle falls (README: FALLEN after 1.8 s on the virtual
+  // rig).
+  const Run r = run({kBikesim, "simulate", "--rig", "none", "--speed", "3", "--x0-deg", "5,0,0,0",
+                     "--duration", "60", "--out", out});
   REQUIRE(r.status == 0);
   CHECK(has(r, "final state FALLEN"));
   const CsvTable t = read_csv(out);
@@ -190,11 +197,12 @@ TEST_CASE("bikesim simulate --rig none ends FALLEN when the roll reaches safety.
 }
 
 TEST_CASE("options of the virtual rig with --rig none are refused, not ignored") {
-  for (const auto& extra : {std::vector<std::string>{"--rider", "balance"},
-                            std::vector<std::string>{"--torque-column", "T_Nm"},
-                            std::vector<std::string>{"--seed", "7"}}) {
+  for (const auto& extra :
+       {std::vector<std::string>{"--rider", "balance"}, std::vector<std::string>{"--torque-column", "T_Nm"},
+        std::vector<std::string>{"--seed", "7"}}) {
     CAPTURE(extra[0]);
-    const Run r = run(with({kBikesim, "simulate", "--rig", "none", "--duration", "0.1", "--out", "/dev/null"}, extra));
+    const Run r =
+        run(with({kBikesim, "simulate", "--rig", "none", "--duration", "0.1", "--out", "/dev/null"}, extra));
     CHECK(r.status == 2);
     CHECK(has(r, extra[0] + ": only with --rig virtual"));
   }
@@ -229,7 +237,8 @@ TEST_CASE("bikesimctl --ack-timeout-s: NaN, infinities and huge values are refus
   }
 }
 
-TEST_CASE("output that cannot be written is an error: bikesim model, bikesimctl status and stats to /dev/full") {
+TEST_CASE(
+    "output that cannot be written is an error: bikesim model, bikesimctl status and stats to /dev/full") {
   const Run model = run_with_stdout({kBikesim, "model"}, "/dev/full");
   CHECK(model.status == 1);
   CHECK(has(model, "bikesim: cannot write the output to stdout: No space left on device"));

@@ -20,7 +20,8 @@ const char* kind_of(mode_t mode) {
   return "not a regular file";
 }
 
-InputFileResult failure(const std::string& path, std::string_view what, const std::string& why, std::size_t max) {
+InputFileResult failure(const std::string& path, std::string_view what, const std::string& why,
+                        std::size_t max) {
   InputFileResult r;
   r.error = path + ": " + std::string(what) + " " + why + "; allowed: a regular file of at most " +
             std::to_string(max) + " bytes";
@@ -30,13 +31,16 @@ InputFileResult failure(const std::string& path, std::string_view what, const st
 }  // namespace
 
 InputFileResult read_input_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
-  if (path.find('\0') != std::string::npos) return failure("(path)", what, "path contains a NUL byte", max_bytes);
+  if (path.find('\0') != std::string::npos)
+    return failure("(path)", what, "path contains a NUL byte", max_bytes);
   // O_NONBLOCK: opening a FIFO for reading must not wait for a writer; the type check below then refuses it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (fd < 0) {
     const int e = errno;
-    return failure(path, what, e == ENOENT ? "does not exist" : std::string("cannot be opened (") + std::strerror(e) + ")",
-                   max_bytes);
+    return failure(
+        path, what,
+        e == ENOENT ? "does not exist" : std::string("cannot be opened (") + std::strerror(e) + ")",
+        max_bytes);
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0) {

@@ -1,7 +1,7 @@
 #pragma once
-// Bounded reading of an input file given by the user (the config, a torque script): only a regular file, opened
-// without blocking (a FIFO or a device never makes the caller wait), at most `max_bytes` read, never more memory than
-// that. Errors name the file and say what is allowed.
+// Bounded reading of an input file given by the user (the config, a torque script): only a regular file,
+// opened without blocking (a FIFO or a device never makes the caller wait), at most `max_bytes` read, never
+// more memory than that. Errors name the file and say what is allowed.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -15,10 +15,11 @@ struct InputFileResult {
 };
 
 // `what` names the input in errors ("config file", "torque script").
-[[nodiscard]] InputFileResult read_input_file(const std::string& path, std::size_t max_bytes, std::string_view what);
+[[nodiscard]] InputFileResult read_input_file(const std::string& path, std::size_t max_bytes,
+                                              std::string_view what);
 
-// A value from an input file as it may appear in an error message: at most `max_chars` bytes (then "..." and the
-// full size), control characters as \xNN, so a huge or binary value is never echoed whole.
+// A value from an input file as it may appear in an error message: at most `max_chars` bytes (then "..." and
+// the full size), control characters as \xNN, so a huge or binary value is never echoed whole.
 [[nodiscard]] std::string excerpt_for_message(std::string_view value, std::size_t max_chars = 80);
 
 }  // namespace bikesim::sim

@@ -1,6 +1,6 @@
 #pragma once
-// The end of a command-line tool's main(): stdout is flushed and checked, so that output that could not be written
-// (a full disk, /dev/full, a closed pipe) is an error with a message, not a silent exit 0.
+// The end of a command-line tool's main(): stdout is flushed and checked, so that output that could not be
+// written (a full disk, /dev/full, a closed pipe) is an error with a message, not a silent exit 0.
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
