@@ -109,7 +109,7 @@ BENCHMARK(BM_MasterCycle_CanRig);
 // Floor: the same frames in and out, decoded and encoded by hand (no health checks, no state machine).
 void BM_MasterCycle_BaselineByHand(benchmark::State& state) {
   can::LoopbackMedium m(2);
-  const can::PdoMapping rp = can::CanRig::drive_rpdo1_mapping(), t1 = can::CanRig::drive_tpdo1_mapping(),
+  const can::PdoMapping rp = can::CanRig::drive_rpdo1_mapping(false), t1 = can::CanRig::drive_tpdo1_mapping(),
                         t2 = can::CanRig::drive_tpdo2_mapping();
   can::CanFrame answers[3];
   std::int64_t d1[2] = {0x0237, 1000}, d2[2] = {24192, 50}, sv[2] = {12, 4567};

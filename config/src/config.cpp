@@ -223,7 +223,8 @@ void merge_into(toml::table& base, const toml::table& over) {
     if (base_table && node.is_table()) {
       merge_into(*base_table, *node.as_table());
     } else {
-      node.visit([&base, &key](const auto& value) { base.insert_or_assign(key, value); });
+      const auto& name = key;  // clang 14 (the fuzz build) cannot capture a structured binding
+      node.visit([&base, &name](const auto& value) { base.insert_or_assign(name, value); });
     }
   }
 }

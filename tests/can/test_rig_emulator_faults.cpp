@@ -83,9 +83,9 @@ TEST_CASE("emulated nodes boot, answer SDO and refuse invalid PDO mappings") {
   // Device name: a segmented upload.
   REQUIRE(can::sdo_upload_blocking(sdo, bus, clock, 0x1008, 0) == can::SdoStatus::kDone);
   CHECK(std::string(reinterpret_cast<const char*>(sdo.data()), sdo.size()) == "bikesim-rig drive node 1");
-  // 0x6502: CSV and PV.
+  // 0x6502: CSV and PV (velocity), CST and PT (torque, for haptic_law = kinematic-torque).
   REQUIRE(can::sdo_upload_blocking(sdo, bus, clock, 0x6502, 0) == can::SdoStatus::kDone);
-  CHECK(sdo.value_u32() == ((1u << 8) | (1u << 2)));
+  CHECK(sdo.value_u32() == ((1u << 9) | (1u << 8) | (1u << 3) | (1u << 2)));
   // Mode 7 (interpolated position) is not supported.
   CHECK(can::sdo_write_blocking(sdo, bus, clock, 0x6060, 0, 7, 1) == can::SdoStatus::kAborted);
   CHECK(sdo.abort_code() == can::kSdoAbortInvalidValue);

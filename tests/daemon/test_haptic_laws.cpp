@@ -125,7 +125,8 @@ TEST_CASE("haptic_law = kinematic-torque: static torque from the measured steer,
       "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
   CHECK(run.rig->torque_mode());
   run.cycles(2000);
-  const auto& m = core::StateSpace(run.cfg.parameters).matrices();
+  const core::StateSpace model(run.cfg.parameters);  // named: matrices() refers into it
+  const auto& m = model.matrices();
   const double g = run.cfg.parameters.g;
   std::vector<double> torque_err, roll_err, motor_err;
   double delta_max = 0.0;
