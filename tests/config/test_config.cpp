@@ -3,27 +3,14 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "config_test_support.hpp"
 
 using bikesim::config::Config;
 using bikesim::config::ConfigError;
 using bikesim::config::parse_config;
+using bikesim::config::testing::contains;
+using bikesim::config::testing::error_of;
 
-namespace {
-
-// The error message for a config text (fails the test when the text is accepted).
-std::string error_of(const std::string& text) {
-  try {
-    (void)parse_config(text, "test.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  FAIL("accepted: " << text);
-  return {};
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-}  // namespace
 
 TEST_CASE("defaults: an empty file is the benchmark bicycle on the virtual rig at 5 m/s, 1 kHz") {
   const Config c = parse_config("", "empty.toml");

@@ -7,12 +7,15 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "config_test_support.hpp"
 #include "bikesim/core/units.hpp"
 
 using bikesim::config::Config;
 using bikesim::config::ConfigError;
 using bikesim::config::load_config;
 using bikesim::config::parse_config;
+using bikesim::config::testing::contains;
+using bikesim::config::testing::error_of;
 
 namespace {
 
@@ -28,18 +31,6 @@ std::string error_of_file(const std::string& path) {
   FAIL("accepted: " << path);
   return {};
 }
-
-std::string error_of(const std::string& text) {
-  try {
-    (void)parse_config(text, "test.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  FAIL("accepted: " << text);
-  return {};
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // A config file and its drop-in folder under /tmp, removed at the end.
 struct TempConfig {

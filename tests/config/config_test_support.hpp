@@ -1,0 +1,26 @@
+#pragma once
+// Helpers shared by the config tests (test_config.cpp, test_profiles.cpp).
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "bikesim/config/config.hpp"
+
+namespace bikesim::config::testing {
+
+// The error message for a config text (fails the test when the text is accepted).
+inline std::string error_of(const std::string& text) {
+  try {
+    (void)parse_config(text, "test.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  FAIL("accepted: " << text);
+  return {};
+}
+
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+}  // namespace bikesim::config::testing
