@@ -12,4 +12,5 @@ bikesim_add_library(bikesim_core
     src/whipple_integrator.cpp
     src/simulator_step.cpp
     src/trial_protocol.cpp
+    src/torque_calibration.cpp
   DEPS Eigen3::Eigen)

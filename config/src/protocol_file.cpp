@@ -2,11 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "bikesim/sim/input_file.hpp"
 
 namespace bikesim::config {
 
@@ -149,15 +147,11 @@ ProtocolFile parse_protocol(std::string_view toml_text, const std::string& sourc
   }
 }
 
+// A regular file only, opened without blocking, at most kProtocolMaxBytes (sim/input_file.hpp), as the config.
 ProtocolFile load_protocol(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ProtocolFileError(fmt::format("{}: cannot read the protocol file: {}", path, std::strerror(errno)));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (text.str().size() > (1u << 20))
-    throw ProtocolFileError(path + ": the protocol file is larger than 1 MiB");
-  return parse_protocol(text.str(), path);
+  sim::InputFileResult file = sim::read_input_file(path, kProtocolMaxBytes, "protocol file");
+  if (!file.text) throw ProtocolFileError(file.error);
+  return parse_protocol(*file.text, path);
 }
 
 core::TrialLimits trial_limits(const Config& cfg) {

@@ -57,7 +57,7 @@ def main(argv=None):
         elif a.eigenvalues:
             if a.inputs:
                 p.error("--eigenvalues takes its JSON file itself; no other input")
-            with open(a.eigenvalues) as f:
+            with io.open_input(a.eigenvalues, "eigenvalue file (JSON)", io.MAX_JSON_BYTES) as f:
                 fig = plot.eigenvalues(json.load(f), **kw)
         else:
             if len(a.inputs) != 1:

@@ -2,6 +2,7 @@
 
 import json
 import os
+import stat
 
 import numpy as np
 import pandas as pd
@@ -41,6 +42,34 @@ COLUMNS = [
 INTEGER_COLUMNS = [name for name, t in COLUMNS if t == "std::uint64_t"]
 
 
+# Size limits of the inputs (as the C++ tools bound theirs): an hour at 1 kHz is about 1 GiB of cycles.csv.
+MAX_CSV_BYTES = 4 << 30
+MAX_EVENTS_BYTES = 256 << 20
+MAX_JSON_BYTES = 64 << 20
+
+
+def open_input(path, what, max_bytes, mode="r"):
+    """Opens a user's input file the way bikesim's tools do: a regular file only, opened without blocking (a FIFO or
+    a device never makes the caller wait), at most max_bytes. Raises ValueError naming the file and what is allowed
+    (FileNotFoundError / PermissionError as they are)."""
+    allowed = f"allowed: a regular file of at most {max_bytes} bytes"
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC | os.O_NOCTTY)
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = "a directory" if stat.S_ISDIR(st.st_mode) else "a FIFO" if stat.S_ISFIFO(st.st_mode) else \
+                "a device" if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode) else "not a regular file"
+            raise ValueError(f"{path}: {what} is {kind}; {allowed}")
+        if st.st_size > max_bytes:
+            raise ValueError(f"{path}: {what} is too large ({st.st_size} bytes); {allowed}")
+        os.set_blocking(fd, True)
+        f = os.fdopen(fd, mode, newline="" if "b" not in mode else None)
+    except BaseException:
+        os.close(fd)
+        raise
+    return f
+
+
 def _dtypes(header):
     return {name: (np.uint64 if name in INTEGER_COLUMNS else np.float64) for name in header}
 
@@ -63,24 +92,27 @@ def _add_names(df, codes=None):
     return df
 
 
-def read_csv(path, codes=None):
+def read_csv(path, codes=None, max_bytes=MAX_CSV_BYTES):
     """A recording as a DataFrame: the file's columns with their exact values (floats round-trip, integer columns as
-    uint64), plus categorical state_name and fault_name columns (docs/codes.md)."""
-    with open(path, newline="") as f:
-        header = f.readline().strip().split(",")
-    if not header or header[0] != "t_s":
-        raise ValueError(f"{path}: not a bikesim recording (the header must start with t_s; got {header[:3]})")
-    unknown = [h for h in header if h not in dict(COLUMNS)]
-    dtypes = {k: v for k, v in _dtypes(header).items() if k not in unknown}
-    # round_trip: pandas' default float parser can be 1 ulp off; the files hold the shortest round-trip form.
-    df = pd.read_csv(path, dtype=dtypes, float_precision="round_trip")
+    uint64), plus categorical state_name and fault_name columns (docs/codes.md). A regular file of at most max_bytes
+    only (open_input)."""
+    with open_input(path, "recording (CSV)", max_bytes) as f:
+        header = f.readline(64 << 10).strip().split(",")
+        if not header or header[0] != "t_s":
+            raise ValueError(f"{path}: not a bikesim recording (the header must start with t_s; got {header[:3]})")
+        unknown = [h for h in header if h not in dict(COLUMNS)]
+        dtypes = {k: v for k, v in _dtypes(header).items() if k not in unknown}
+        f.seek(0)
+        # round_trip: pandas' default float parser can be 1 ulp off; the files hold the shortest round-trip form.
+        df = pd.read_csv(f, dtype=dtypes, float_precision="round_trip")
     return _add_names(df, codes)
 
 
 def read_events(path):
     """events.csv of a run folder: cycle, t_s, kind, name, detail (docs/run-folder.md)."""
-    ev = pd.read_csv(path, dtype={"cycle": np.uint64, "t_s": np.float64, "kind": str, "name": str, "detail": str},
-                     keep_default_na=False, float_precision="round_trip")
+    with open_input(path, "events file (CSV)", MAX_EVENTS_BYTES) as f:
+        ev = pd.read_csv(f, dtype={"cycle": np.uint64, "t_s": np.float64, "kind": str, "name": str, "detail": str},
+                         keep_default_na=False, float_precision="round_trip")
     ev["kind"] = ev["kind"].astype("category")
     return ev
 
@@ -89,13 +121,13 @@ def read_run(path):
     """A run folder (bikesim simulate --protocol, bikesim sweep, bikesimctl trial run) as the DataFrame of
     cycles.csv; df.attrs["run"] is run.json, df.attrs["events"] the DataFrame of events.csv."""
     run_json = os.path.join(path, "run.json")
-    if not os.path.isfile(run_json):
+    if not os.path.exists(run_json):
         raise FileNotFoundError(f"{path}: not a run folder (no run.json)")
-    with open(run_json) as f:
+    with open_input(run_json, "run.json", MAX_JSON_BYTES) as f:
         run = json.load(f)
     df = read_csv(os.path.join(path, "cycles.csv"), codes=run.get("codes"))
     events_csv = os.path.join(path, "events.csv")
     df.attrs["run"] = run
-    df.attrs["events"] = read_events(events_csv) if os.path.isfile(events_csv) else None
+    df.attrs["events"] = read_events(events_csv) if os.path.exists(events_csv) else None
     df.attrs["path"] = os.path.abspath(path)
     return df

@@ -1,6 +1,7 @@
 """read_run / read_csv: every column round-trips exactly, names of codes, metadata, clear errors."""
 
 import csv
+import os
 
 import numpy as np
 import pandas as pd
@@ -76,4 +77,27 @@ def test_errors_name_the_input(tmp_path):
     with pytest.raises(ValueError, match="bad.csv: not a bikesim recording"):
         bikesim.read_csv(bad)
     with pytest.raises(FileNotFoundError, match="not a run folder"):
+        bikesim.read_run(tmp_path)
+
+
+def test_inputs_are_bounded_regular_files(tmp_path, fig3_runs):
+    # A FIFO is refused at once (opened without blocking), not waited on; so are a directory and a device.
+    fifo = tmp_path / "cycles.fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match=r"cycles.fifo: recording \(CSV\) is a FIFO; allowed: a regular file"):
+        bikesim.read_csv(fifo)
+    with pytest.raises(ValueError, match="is a directory"):
+        bikesim.read_csv(tmp_path)
+    with pytest.raises(ValueError, match="/dev/zero: recording \\(CSV\\) is a device"):
+        bikesim.read_csv("/dev/zero")
+    # Beyond the size limit: refused before anything is parsed, naming the size and the limit.
+    size = os.path.getsize(fig3_runs["none"])
+    with pytest.raises(ValueError, match=f"too large \\({size} bytes\\); allowed: a regular file of at most 1000 bytes"):
+        bikesim.read_csv(fig3_runs["none"], max_bytes=1000)
+    assert len(bikesim.read_csv(fig3_runs["none"], max_bytes=size)) == 3001
+
+
+def test_run_folder_with_a_fifo_run_json_is_refused(tmp_path):
+    os.mkfifo(tmp_path / "run.json")
+    with pytest.raises(ValueError, match="run.json: run.json is a FIFO"):
         bikesim.read_run(tmp_path)

@@ -1,11 +1,14 @@
-bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp DEPS bikesim_loop bikesim_sim)
+bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp test_haptic_laws.cpp DEPS bikesim_loop bikesim_sim)
 bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp DEPS bikesim_loop bikesim_sim bikesim_allocation_counter)
 bikesim_add_test(test_daemon_process SOURCES test_daemon_process.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_process bikesimd)
 
-# The shipped unit file (paths pointed into the build tree) passes systemd's own checker.
+# The shipped units (paths pointed into the build tree) pass systemd's own checker, which also looks up the man pages
+# their Documentation= names (MANPATH: the ones generated in this build).
+get_property(unit_test_dir GLOBAL PROPERTY BIKESIM_UNIT_TEST_DIR)
 add_test(NAME systemd.verify_unit
-         COMMAND systemd-analyze verify ${PROJECT_BINARY_DIR}/systemd/test/bikesimd.service)
+         COMMAND ${CMAKE_COMMAND} -E env MANPATH=${PROJECT_BINARY_DIR}/man
+                 systemd-analyze verify ${unit_test_dir}/bikesimd.service)
 
 bikesim_add_test(test_daemon_e2e SOURCES test_daemon_e2e.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_e2e bikesimd bikesimctl)
@@ -22,3 +25,7 @@ add_test(NAME daemon.dds_pose
          COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/daemon_dds.sh
                  $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 140)
 set_tests_properties(daemon.dds_pose PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SERIAL ON)
+
+# bikesimctl calibrate against bikesimd on the virtual rig (real processes and ring).
+bikesim_add_test(test_daemon_calibrate SOURCES test_calibrate.cpp DEPS Threads::Threads bikesim_config)
+add_dependencies(test_daemon_calibrate bikesimd bikesimctl)

@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bikesim/config/config.hpp"
 
@@ -24,6 +25,9 @@ struct SimulateOptions {
   bool quiet = false;
   bool force = false;                     // replace an existing --out file
   bool no_csv = false;                    // run without writing (benchmarks)
+  // Options of the virtual rig given on the command line (--rider, --torque-column, --seed): refused with --rig none,
+  // which has no rig and no rider.
+  std::vector<std::string> virtual_only_given;
 };
 
 

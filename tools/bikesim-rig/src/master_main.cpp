@@ -22,6 +22,7 @@
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/platform/version.hpp"
 
 using bikesim::core::kPi;
 
@@ -60,10 +61,15 @@ int main(int argc, char** argv) {
   app.add_flag("--expect-fault", expect_fault, "success = a fault is detected and the drive ends disabled");
   app.add_flag("--expect-start-failure", expect_start_failure, "success = start() fails with an error");
   app.add_flag("--no-enable", no_enable, "start only, never enable");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", bikesim::platform::version_text("bikesim-can-master"));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+  }
 
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-master");
-  if (!loaded) return 2;
+  if (!loaded) return rig::kExitBadConfig;
   can::CanRigConfig cfg = *loaded;
   cfg.interface = iface;
   can::SocketCanBus bus;

@@ -8,6 +8,7 @@
 
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
+#include "bikesim/platform/version.hpp"
 
 namespace bikesim::trial {
 
@@ -33,8 +34,11 @@ std::string host_name() {
   return buf;
 }
 
+// The same build information as --version (platform/version.hpp).
 json build_json() {
-  return {{"version", bikesim_version()}, {"commit", bikesim_commit()}, {"host", host_name()}};
+  const platform::BuildInfo& b = platform::build_info();
+  const std::string commit = std::string(b.git_commit) + (b.git_dirty ? "-dirty" : "");
+  return {{"version", b.version}, {"commit", commit}, {"host", host_name()}};
 }
 
 json codes_json() {

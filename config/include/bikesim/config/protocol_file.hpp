@@ -2,6 +2,7 @@
 // Trial protocol files (TOML, documented key by key in docs/protocols.md): read, validate against the safety
 // limits of a configuration, and expand into the run's schedule. Every problem is a ConfigError naming the
 // file, the key and what is allowed, raised before anything starts.
+#include <cstddef>
 #include <string>
 
 #include "bikesim/config/config.hpp"
@@ -22,7 +23,9 @@ struct ProtocolFile {
   core::TrialProtocol protocol;
 };
 
-// Reads and type-checks a protocol file (unknown keys, wrong types, missing keys).
+inline constexpr std::size_t kProtocolMaxBytes = std::size_t{1} << 20;
+
+// Reads (a regular file only, without blocking, at most kProtocolMaxBytes) and type-checks a protocol file (unknown keys, wrong types, missing keys).
 [[nodiscard]] ProtocolFile load_protocol(const std::string& path);
 // Same from a text (tests); `source` names it in errors.
 [[nodiscard]] ProtocolFile parse_protocol(std::string_view toml_text, const std::string& source);

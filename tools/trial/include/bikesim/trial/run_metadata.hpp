@@ -11,16 +11,12 @@
 
 namespace bikesim::trial {
 
-[[nodiscard]] const char* bikesim_version();
-[[nodiscard]] const char*
-bikesim_commit();  // git commit of the build's source tree ("-dirty" if it had changes)
-
 // "2026-12-15T14:08:20.123456Z"
 [[nodiscard]] std::string utc_iso8601(std::uint64_t realtime_ns);
 [[nodiscard]] std::uint64_t realtime_now_ns();
 [[nodiscard]] std::string host_name();
 
-// {"version", "commit", "host"}.
+// {"version", "commit", "host"}: commit is the short hash of --version, "-dirty" if the tree had changes.
 [[nodiscard]] nlohmann::json build_json();
 // Every state, fault and rig-health code with its name (docs/codes.md).
 [[nodiscard]] nlohmann::json codes_json();
