@@ -28,7 +28,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Layers, dependencies pointing down only (docs/design.md §2).
-foreach(layer core config hal ipc daemon tools systemd)
+foreach(layer core config hal ipc daemon tools systemd web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -11,7 +11,7 @@ add_library(bikesim_allocation_counter STATIC support/allocation_counter.cpp)
 target_include_directories(bikesim_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # One folder of tests per layer; each owns its CMakeLists.txt.
-foreach(dir core config hal sim ipc dds can daemon tools vm)
+foreach(dir core config hal sim ipc dds can daemon tools vm bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

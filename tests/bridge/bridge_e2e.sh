@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# bikesimd on the virtual rig + bikesim-bridge --source ring, in ONE network namespace with only lo (ctest runs this
+# through tests/support/netns-run), and Node clients against it:
+#   protocol: @foxglove/ws-protocol's client checks every channel's messages against its schema; then bad input
+#             (web/test/bad_input.mjs); then the same conformance check again: the bridge stayed up.
+#   browser:  Debian's chromium via puppeteer-core (web/test/browser.mjs): HUD, roll +-20 deg on pixels,
+#             screenshots, replay of tests/reference/fig3a-rig-log.csv.
+# Usage: bridge_e2e.sh protocol|browser BIKESIMD BIKESIMCTL BRIDGE SOURCE_DIR WORK_DIR WEB_ROOT
+set -u
+PART=$1 BIKESIMD=$2 CTL=$3 BRIDGE=$4 SRC=$5 WEB_ROOT=$7
+WORK=$6/bridge_e2e_$PART.work
+rm -rf "$WORK"
+mkdir -p "$WORK"
+. "$SRC/tests/support/checks.sh"
+RING=/dev/shm/bikesim-bridge-test-$$
+DOMAIN=$([ "$PART" = protocol ] && echo 140 || echo 141)
+cat > "$WORK/daemon.toml" <<TOML
+[loop]
+require_rt = false
+max_consecutive_overruns = 100000
+[ipc]
+ring_path = "$RING"
+control_socket = "$WORK/control.sock"
+[dds]
+enabled = true
+domain_id = $DOMAIN
+profile_file = "$SRC/config/dds-local.xml"
+TOML
+cleanup() {
+  kill "$bridge" "$daemon" 2>/dev/null
+  wait 2>/dev/null
+  rm -f "$RING"
+}
+trap cleanup EXIT
+
+if [ "$PART" = protocol ]; then
+  # Small TCP buffers (this namespace only), so that a client that stops reading fills them within a second.
+  sysctl -qw net.ipv4.tcp_wmem="4096 16384 65536" net.ipv4.tcp_rmem="4096 16384 65536"
+fi
+"$BIKESIMD" --config "$WORK/daemon.toml" > "$WORK/daemon.log" 2>&1 &
+daemon=$!
+"$BRIDGE" --source ring --ring "$RING" --rig-id test-rig --stall-timeout-s 3 --client-queue 256 \
+  --web-root "$WEB_ROOT" > "$WORK/bridge.out" 2> "$WORK/bridge.err" &
+bridge=$!
+for _ in $(seq 100); do grep -q "viewer http" "$WORK/bridge.out" 2>/dev/null && break; sleep 0.1; done
+check "the bridge listens on 127.0.0.1:8765" grep -q "viewer http://127.0.0.1:8765/" "$WORK/bridge.out"
+for _ in $(seq 100); do [ -e "$RING" ] && break; sleep 0.1; done
+sleep 1
+cd "$SRC/web"
+if [ "$PART" = protocol ]; then
+  node test/conformance.mjs ws://127.0.0.1:8765 3 > "$WORK/conformance1.txt" 2>&1
+  check "conformance: @foxglove/ws-protocol client, every channel vs its schema" test $? -eq 0
+  cat "$WORK/conformance1.txt"
+  node test/bad_input.mjs 8765 > "$WORK/bad_input.txt" 2>&1
+  check "bad input: status messages or closed, as each case asks" test $? -eq 0
+  cat "$WORK/bad_input.txt"
+  check "the bridge is still running" kill -0 "$bridge"
+  node test/conformance.mjs ws://127.0.0.1:8765 2 > "$WORK/conformance2.txt" 2>&1
+  check "conformance again after the bad input" test $? -eq 0
+else
+  node test/browser.mjs http://127.0.0.1:8765/ "$CTL" "$WORK/control.sock" "$WORK/shots" \
+    "$SRC/tests/reference/fig3a-rig-log.csv" > "$WORK/browser.txt" 2>&1
+  check "browser: HUD, roll +-20 on pixels, camera switch, replay to the last row, no console errors" test $? -eq 0
+  cat "$WORK/browser.txt"
+fi
+check "the daemon is still running" kill -0 "$daemon"
+echo "bridge stderr:"; tail -5 "$WORK/bridge.err"
+[ "$failures" -eq 0 ] && echo "PASS: bridge_e2e $PART" || echo "FAIL: bridge_e2e $PART ($failures)"
+[ "$failures" -eq 0 ]

@@ -1,0 +1,58 @@
+// Strip charts over the last 10 s: roll phi and steer delta [deg]; steer torque T_delta [N m] and the
+// steer-rate command [rad/s] (these two come from bikesim/cycle, i.e. with the bridge reading the ring, or a replay).
+import uPlot from "uplot";
+import type { ChartPoint } from "./types";
+
+const kWindow_s = 10;
+const kDeg = 180 / Math.PI;
+
+export class StripCharts {
+  private points: ChartPoint[] = [];
+  private angles: uPlot;
+  private torques: uPlot;
+
+  constructor(container: HTMLElement) {
+    const width = Math.min(560, container.clientWidth || 560);
+    const axes = [{ stroke: "#ddd", grid: { stroke: "#444" } }, { stroke: "#ddd", grid: { stroke: "#444" } }];
+    this.angles = new uPlot(
+      {
+        title: "roll φ, steer δ [deg]",
+        width, height: 150, axes, legend: { show: true },
+        scales: { x: { time: false } },
+        series: [{ label: "t [s]" }, { label: "φ", stroke: "#ff6b6b", width: 2 }, { label: "δ", stroke: "#4dabf7", width: 2 }],
+      },
+      [[], [], []],
+      container,
+    );
+    this.torques = new uPlot(
+      {
+        title: "steer torque T_δ [N·m], steer-rate command [rad/s]",
+        width, height: 150, axes, legend: { show: true },
+        scales: { x: { time: false } },
+        series: [{ label: "t [s]" }, { label: "T_δ", stroke: "#ffd43b", width: 2 }, { label: "δ̇ cmd", stroke: "#69db7c", width: 2 }],
+      },
+      [[], [], []],
+      container,
+    );
+  }
+
+  clear(): void {
+    this.points = [];
+  }
+
+  add(p: ChartPoint): void {
+    if (this.points.length && p.t_s <= this.points[this.points.length - 1].t_s) {
+      if (p.t_s < this.points[this.points.length - 1].t_s - 1) this.points = []; // time went back: new run
+      else return;
+    }
+    this.points.push(p);
+    const start = p.t_s - kWindow_s;
+    while (this.points.length && this.points[0].t_s < start) this.points.shift();
+  }
+
+  redraw(): void {
+    const t = this.points.map((p) => p.t_s);
+    this.angles.setData([t, this.points.map((p) => p.phi_rad * kDeg), this.points.map((p) => p.delta_rad * kDeg)]);
+    this.torques.setData([t, this.points.map((p) => p.T_delta_Nm), this.points.map((p) => p.deltadot_cmd_radps)]);
+  }
+}
