@@ -21,5 +21,5 @@ foreach(part protocol browser)
   add_test(NAME bridge_e2e_${part}
            COMMAND ${netns} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_e2e.sh ${part} ${bin} ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR}/web/dist)
-  set_tests_properties(bridge_e2e_${part} PROPERTIES LABELS "bridge;dds" TIMEOUT 240 RUN_SERIAL TRUE)
+  set_tests_properties(bridge_e2e_${part} PROPERTIES LABELS "bridge;dds" TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()

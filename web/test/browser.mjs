@@ -18,7 +18,7 @@ const ctlRun = (...args) => execFileSync(ctl, ["--socket", socket, ...args], { e
 const browser = await puppeteer.launch({
   executablePath: process.env.BIKESIM_CHROMIUM ?? "/usr/bin/chromium",
   headless: true,
-  args: ["--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+  args: ["--no-sandbox", "--no-proxy-server", "--disable-background-networking", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
     "--window-size=1280,720"],
 });
 const consoleErrors = [];
@@ -27,9 +27,11 @@ try {
   await page.setViewport({ width: 1280, height: 720 });
   page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
   page.on("pageerror", (e) => consoleErrors.push(String(e)));
-  await page.goto(url, { waitUntil: "load" });
+  // A loaded 2-core machine can take a minute to start the renderer: generous timeouts, no timing asserted.
+  page.setDefaultTimeout(180000);
+  await page.goto(url, { waitUntil: "load", timeout: 180000 });
   const text = (id) => page.$eval(`#${id}`, (e) => e.textContent);
-  const waitFor = async (what, fn, timeout_ms = 15000) => {
+  const waitFor = async (what, fn, timeout_ms = 60000) => {
     const end = Date.now() + timeout_ms;
     while (Date.now() < end) { if (await fn()) return true; await sleep(100); }
     return false;

@@ -9,7 +9,8 @@ const { FoxgloveClient } = wsProtocol;
 
 const url = process.argv[2];
 const seconds = Number(process.argv[3] ?? 3);
-const expectChannels = Number(process.argv[process.argv.indexOf("--expect-channels") + 1] || 3);
+const expectIndex = process.argv.indexOf("--expect-channels");
+const expectChannels = expectIndex > 0 ? Number(process.argv[expectIndex + 1]) : 3;
 const client = new FoxgloveClient({ ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
 const decoder = new TextDecoder();
 const channels = new Map(); // subscription id -> {topic, schema, count, problems}

@@ -11,7 +11,10 @@ export function rawConnect(port, { protocol = "foxglove.websocket.v1", host = "1
     let upgraded = false;
     const conn = { socket, frames: [], closed: false, bytes: 0, onFrame: null };
     socket.on("error", () => (conn.closed = true));
-    socket.on("close", () => (conn.closed = true));
+    socket.on("close", () => {
+      conn.closed = true;
+      if (!upgraded) reject(new Error("closed during the handshake"));
+    });
     socket.on("data", (chunk) => {
       conn.bytes += chunk.length;
       buffer = Buffer.concat([buffer, chunk]);
