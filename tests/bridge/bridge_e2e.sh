@@ -7,7 +7,7 @@
 #             screenshots, replay of tests/reference/fig3a-rig-log.csv.
 # Usage: bridge_e2e.sh protocol|browser BIKESIMD BIKESIMCTL BRIDGE SOURCE_DIR WORK_DIR WEB_ROOT
 set -u
-PART=$1 BIKESIMD=$2 CTL=$3 BRIDGE=$4 SRC=$5 WEB_ROOT=$7
+PART=$1 BIKESIMD=$(realpath "$2") CTL=$(realpath "$3") BRIDGE=$(realpath "$4") SRC=$(realpath "$5") WEB_ROOT=$7
 WORK=$6/bridge_e2e_$PART.work
 rm -rf "$WORK"
 mkdir -p "$WORK"

@@ -12,12 +12,12 @@ export class StripCharts {
   private torques: uPlot;
 
   constructor(container: HTMLElement) {
-    const width = Math.min(560, container.clientWidth || 560);
+    const width = 520; // the panel sizes itself to the charts
     const axes = [{ stroke: "#ddd", grid: { stroke: "#444" } }, { stroke: "#ddd", grid: { stroke: "#444" } }];
     this.angles = new uPlot(
       {
         title: "roll φ, steer δ [deg]",
-        width, height: 150, axes, legend: { show: true },
+        width, height: 130, axes, legend: { show: true },
         scales: { x: { time: false } },
         series: [{ label: "t [s]" }, { label: "φ", stroke: "#ff6b6b", width: 2 }, { label: "δ", stroke: "#4dabf7", width: 2 }],
       },
@@ -27,7 +27,7 @@ export class StripCharts {
     this.torques = new uPlot(
       {
         title: "steer torque T_δ [N·m], steer-rate command [rad/s]",
-        width, height: 150, axes, legend: { show: true },
+        width, height: 130, axes, legend: { show: true },
         scales: { x: { time: false } },
         series: [{ label: "t [s]" }, { label: "T_δ", stroke: "#ffd43b", width: 2 }, { label: "δ̇ cmd", stroke: "#69db7c", width: 2 }],
       },

@@ -128,8 +128,14 @@ function connect(): void {
   });
 }
 
-function placeCamera(bike: Bicycle, pose: Pose): void {
+function placeCamera(bike: Bicycle | undefined, pose: Pose | undefined): void {
   modelSpace.updateMatrixWorld(true);
+  if (!bike || !pose) {
+    camera.up.set(0, 1, 0);
+    camera.position.set(-4.2, 1.7, 0);
+    camera.lookAt(2, 0.7, 0);
+    return;
+  }
   if (cameraMode === "rider") {
     const eye = bike.riderEye.getWorldPosition(new THREE.Vector3());
     const q = bike.riderEye.getWorldQuaternion(new THREE.Quaternion());
@@ -176,6 +182,7 @@ function frame(): void {
     }
   }
   if (shown && shownBike) placeCamera(shownBike, shown);
+  else if (stats.frames === 0) placeCamera(undefined, undefined); // nothing yet: look down the road
   renderer.render(scene, camera);
   recordLatency(now);
   stats.frames++;
