@@ -18,6 +18,8 @@ cat > "$WORK/daemon.toml" <<TOML
 [loop]
 require_rt = false
 max_consecutive_overruns = 100000
+[run]
+autostart = false   # the browser part holds the bicycle at a roll: reset --x0-deg then stays in READY
 [ipc]
 ring_path = "$RING"
 control_socket = "$WORK/control.sock"
@@ -39,13 +41,17 @@ if [ "$PART" = protocol ]; then
 fi
 "$BIKESIMD" --config "$WORK/daemon.toml" > "$WORK/daemon.log" 2>&1 &
 daemon=$!
-"$BRIDGE" --source ring --ring "$RING" --rig-id test-rig --stall-timeout-s 3 --client-queue 256 \
+# The protocol part's stuck client is closed after 3 s; the browser part tolerates a page that a loaded machine
+# renders at 1 frame per second.
+stall=$([ "$PART" = protocol ] && echo 3 || echo 300)
+"$BRIDGE" --source ring --ring "$RING" --rig-id test-rig --stall-timeout-s "$stall" --client-queue 256 \
   --web-root "$WEB_ROOT" > "$WORK/bridge.out" 2> "$WORK/bridge.err" &
 bridge=$!
 for _ in $(seq 100); do grep -q "viewer http" "$WORK/bridge.out" 2>/dev/null && break; sleep 0.1; done
 check "the bridge listens on 127.0.0.1:8765" grep -q "viewer http://127.0.0.1:8765/" "$WORK/bridge.out"
 for _ in $(seq 100); do [ -e "$RING" ] && break; sleep 0.1; done
 sleep 1
+"$CTL" --socket "$WORK/control.sock" resume > /dev/null
 cd "$SRC/web"
 if [ "$PART" = protocol ]; then
   node test/conformance.mjs ws://127.0.0.1:8765 3 > "$WORK/conformance1.txt" 2>&1

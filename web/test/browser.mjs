@@ -1,6 +1,6 @@
 // The viewer in Debian's chromium (headless, SwiftShader WebGL) through puppeteer-core, against the bridge and a
 // daemon on the virtual rig: no console errors; the HUD shows RUNNING and the speed; the daemon held at roll +20°
-// and -20° (reset --x0-deg, then pause) gives screenshots whose frame-coloured pixels move right and left;
+// and -20° (reset --x0-deg with run.autostart = false: the model waits in READY at x0) gives screenshots whose frame-coloured pixels move right and left;
 // chase and rider screenshots; replay of a CSV to its last row.
 // Usage: node browser.mjs URL BIKESIMCTL SOCKET OUT_DIR REPLAY_CSV [expected speed m/s]
 import puppeteer from "puppeteer-core";
@@ -60,9 +60,12 @@ try {
 
   const holdAt = async (rollDeg) => {
     ctlRun("reset", "--x0-deg", `${rollDeg},0,0,0`);
-    ctlRun("pause");
-    const ok = await waitFor(`roll ${rollDeg}`, async () => Math.abs(parseFloat(await text("hud-roll")) - rollDeg) < 1.5);
-    check(`held at roll ${rollDeg}°: HUD roll ${await text("hud-roll")}, state ${await text("hud-state")}`, ok);
+    let shown = "";
+    const ok = await waitFor(`roll ${rollDeg}`, async () => {
+      shown = `HUD roll ${await text("hud-roll")}, state ${await text("hud-state")}`;
+      return Math.abs(parseFloat(await text("hud-roll")) - rollDeg) < 1.5 && (await text("hud-state")) === "READY";
+    });
+    check(`held at roll ${rollDeg}°: ${shown}`, ok);
     await sleep(500); // the interpolation and the chase camera settle
     await page.evaluate(() => document.querySelectorAll(".panel").forEach((p) => (p.style.visibility = "hidden")));
     const png = await page.screenshot({ type: "png" });
