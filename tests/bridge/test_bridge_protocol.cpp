@@ -1,5 +1,5 @@
-// The bridge's protocol pieces without sockets: Foxglove v1 messages, client ops, frames, schemas vs payloads,
-// and the slow-client queue.
+// The bridge's protocol pieces without sockets: Foxglove v1 messages, client ops, frames, schemas vs
+// payloads, and the slow-client queue.
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
@@ -15,7 +15,8 @@ using nlohmann::json;
 namespace {
 std::uint64_t le(const std::string& s, std::size_t at, int bytes) {
   std::uint64_t v = 0;
-  for (int i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
+  for (int i = 0; i < bytes; ++i)
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(s[at + i])) << (8 * i);
   return v;
 }
 
@@ -65,7 +66,8 @@ TEST_CASE("messageData and time frames are little-endian with the given timestam
 }
 
 TEST_CASE("client ops: subscribe, unsubscribe, and every kind of bad input") {
-  const auto s = parse_client_text(R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3},{"id":1,"channelId":1}]})");
+  const auto s = parse_client_text(
+      R"({"op":"subscribe","subscriptions":[{"id":0,"channelId":3},{"id":1,"channelId":1}]})");
   REQUIRE(s.kind == ClientOp::Kind::kSubscribe);
   REQUIRE(s.subscriptions.size() == 2);
   CHECK(s.subscriptions[0].channel_id == 3);

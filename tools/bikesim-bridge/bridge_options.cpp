@@ -1,8 +1,8 @@
 #include "bridge_options.hpp"
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,15 +26,16 @@ bool split_listen(const std::string& text, std::string& address, int& port) {
   if (colon == std::string::npos || colon == 0) return false;
   address = text.substr(0, colon);
   const std::string digits = text.substr(colon + 1);
-  if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+  if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos)
+    return false;
   port = std::stoi(digits);
   return port <= 65535;
 }
 
 // The model's geometry for the viewer (serverInfo metadata; Meijaard 2007 Table 1 names, SI units).
 std::string geometry_json(const core::BicycleParameters& p) {
-  return nlohmann::json{{"w", p.w}, {"c", p.c}, {"lambda", p.lambda}, {"rR", p.rR}, {"rF", p.rF},
-                        {"xB", p.xB}, {"zB", p.zB}, {"xH", p.xH},     {"zH", p.zH}}
+  return nlohmann::json{{"w", p.w},   {"c", p.c},   {"lambda", p.lambda}, {"rR", p.rR}, {"rF", p.rF},
+                        {"xB", p.xB}, {"zB", p.zB}, {"xH", p.xH},         {"zH", p.zH}}
       .dump();
 }
 
@@ -43,11 +44,13 @@ void add_dds_options(CLI::App& app, dds::ParticipantOptions& p) {
       ->envname("BIKESIM_DDS_DOMAIN")
       ->capture_default_str()
       ->check(CLI::Range(0, 232));
-  app.add_option("--dds-profile-file", p.profile_file,
-                 "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
+  app.add_option(
+      "--dds-profile-file", p.profile_file,
+      "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
   app.add_option("--dds-profile", p.profile_name, "Participant profile in that file")->capture_default_str();
-  app.add_flag("--allow-remote{false}", p.confine_to_host,
-               "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
+  app.add_flag(
+      "--allow-remote{false}", p.confine_to_host,
+      "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
 }
 
 }  // namespace
@@ -60,8 +63,10 @@ std::string default_web_root() {
 
 int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
   CLI::App app{
-      "bikesim-bridge: bikesimd's pose (120 Hz), status and cycle records over the Foxglove WebSocket protocol v1\n"
-      "(subprotocol foxglove.websocket.v1, JSON with a JSON Schema per channel), and the bikesim viewer over HTTP,\n"
+      "bikesim-bridge: bikesimd's pose (120 Hz), status and cycle records over the Foxglove WebSocket "
+      "protocol v1\n"
+      "(subprotocol foxglove.websocket.v1, JSON with a JSON Schema per channel), and the bikesim viewer over "
+      "HTTP,\n"
       "on one port. Read-only: nothing a client sends reaches the daemon.\n"
       "Open http://127.0.0.1:8765/ in a browser, or connect Foxglove to ws://127.0.0.1:8765.",
       "bikesim-bridge"};
@@ -71,16 +76,20 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
   std::string rig_id;
   std::string web_root = default_web_root();
   int max_clients = 8;
-  app.add_option("--source", o.source, "Where samples come from: dds (any host) or ring (the local state ring)")
+  app.add_option("--source", o.source,
+                 "Where samples come from: dds (any host) or ring (the local state ring)")
       ->capture_default_str()
       ->check(CLI::IsMember({"dds", "ring"}));
-  app.add_option("--listen", listen, "ADDR:PORT to serve on (0.0.0.0 = every interface; port 0 = any free port)")
+  app.add_option("--listen", listen,
+                 "ADDR:PORT to serve on (0.0.0.0 = every interface; port 0 = any free port)")
       ->capture_default_str();
-  app.add_option("--config", config_file, "bikesimd config file: bicycle geometry, ring path, DDS domain, rig id")
+  app.add_option("--config", config_file,
+                 "bikesimd config file: bicycle geometry, ring path, DDS domain, rig id")
       ->check(CLI::ExistingFile);
   app.add_option("--ring", ring_path, "State ring path (--source ring; default: the config's ipc.ring_path)")
       ->envname("BIKESIM_RING");
-  app.add_option("--rig-id", rig_id, "Rig id for samples that carry none (default: the config's, else the host name)");
+  app.add_option("--rig-id", rig_id,
+                 "Rig id for samples that carry none (default: the config's, else the host name)");
   app.add_option("--web-root", web_root, "Folder of the viewer's files")->capture_default_str();
   app.add_option("--max-clients", max_clients, "WebSocket clients served at once")
       ->capture_default_str()
@@ -106,7 +115,8 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (!split_listen(listen, o.server.address, o.server.port)) {
-    std::fprintf(stderr, "bikesim-bridge: --listen %s: expected ADDR:PORT, e.g. 127.0.0.1:8765\n", listen.c_str());
+    std::fprintf(stderr, "bikesim-bridge: --listen %s: expected ADDR:PORT, e.g. 127.0.0.1:8765\n",
+                 listen.c_str());
     return 2;
   }
   core::BicycleParameters parameters = core::BicycleParameters::benchmark();

@@ -73,8 +73,8 @@ std::vector<ChannelInfo> channel_table(bool with_cycle) {
       {static_cast<std::uint32_t>(ChannelId::kPose), kPoseChannel, "bikesim.Pose", pose_schema()},
       {static_cast<std::uint32_t>(ChannelId::kStatus), kStatusChannel, "bikesim.Status", status_schema()}};
   if (with_cycle) {
-    channels.push_back(
-        {static_cast<std::uint32_t>(ChannelId::kCycle), kCycleChannel, "bikesim.CycleRecord", cycle_schema()});
+    channels.push_back({static_cast<std::uint32_t>(ChannelId::kCycle), kCycleChannel, "bikesim.CycleRecord",
+                        cycle_schema()});
   }
   return channels;
 }
@@ -124,8 +124,9 @@ std::string add_link_fields(const std::string& status, std::uint64_t dropped, st
                             std::size_t clients) {
   if (status.empty() || status.back() != '}') return status;
   std::string out = status.substr(0, status.size() - 1);
-  out += ",\"bridge_dropped_messages\":" + std::to_string(dropped) + ",\"bridge_sent_messages\":" +
-         std::to_string(sent) + ",\"bridge_clients\":" + std::to_string(clients) + "}";
+  out += ",\"bridge_dropped_messages\":" + std::to_string(dropped) +
+         ",\"bridge_sent_messages\":" + std::to_string(sent) +
+         ",\"bridge_clients\":" + std::to_string(clients) + "}";
   return out;
 }
 

@@ -7,7 +7,8 @@ namespace bikesim::bridge {
 bool ClientQueue::push(Frame frame) {
   if (frames_.size() >= max_frames_) {
     // A frame leaves the queue only once lws_write() has taken it whole, so any queued data frame can go.
-    const auto oldest = std::find_if(frames_.begin(), frames_.end(), [](const Frame& f) { return f.droppable; });
+    const auto oldest =
+        std::find_if(frames_.begin(), frames_.end(), [](const Frame& f) { return f.droppable; });
     if (oldest != frames_.end()) {
       frames_.erase(oldest);
       ++dropped_;

@@ -1,7 +1,7 @@
 #pragma once
 // What the server still has to send to one client. Bounded: when a client reads too slowly, its oldest data
-// frames (messageData, time) are dropped and counted; control frames (serverInfo, advertise, status) are kept.
-// Only that client loses anything: the others and the source never wait for it.
+// frames (messageData, time) are dropped and counted; control frames (serverInfo, advertise, status) are
+// kept. Only that client loses anything: the others and the source never wait for it.
 #include <cstddef>
 #include <cstdint>
 #include <deque>

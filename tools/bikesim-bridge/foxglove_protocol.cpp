@@ -47,7 +47,8 @@ ClientOp parse_subscribe(const json& msg) {
     Subscription sub;
     if (!s.is_object() || !s.contains("id") || !s.contains("channelId") || !as_uint32(s["id"], sub.id) ||
         !as_uint32(s["channelId"], sub.channel_id)) {
-      return error_op("subscribe", "subscribe: each subscription must be {id, channelId} with integers in [0, 2^32)");
+      return error_op("subscribe",
+                      "subscribe: each subscription must be {id, channelId} with integers in [0, 2^32)");
     }
     r.subscriptions.push_back(sub);
   }
@@ -64,17 +65,25 @@ ClientOp parse_unsubscribe(const json& msg) {
   r.op = "unsubscribe";
   for (const auto& v : *it) {
     std::uint32_t id = 0;
-    if (!as_uint32(v, id)) return error_op("unsubscribe", "unsubscribe: subscription ids must be integers in [0, 2^32)");
+    if (!as_uint32(v, id))
+      return error_op("unsubscribe", "unsubscribe: subscription ids must be integers in [0, 2^32)");
     r.subscription_ids.push_back(id);
   }
   return r;
 }
 
 // Client ops of the spec that need a capability this read-only server does not declare.
-constexpr std::array<std::string_view, 11> kCapabilityOps = {
-    "advertise",        "unadvertise",         "getParameters",          "setParameters",
-    "subscribeParameterUpdates", "unsubscribeParameterUpdates", "subscribeConnectionGraph",
-    "unsubscribeConnectionGraph", "fetchAsset",   "callService",            "serviceCallRequest"};
+constexpr std::array<std::string_view, 11> kCapabilityOps = {"advertise",
+                                                             "unadvertise",
+                                                             "getParameters",
+                                                             "setParameters",
+                                                             "subscribeParameterUpdates",
+                                                             "unsubscribeParameterUpdates",
+                                                             "subscribeConnectionGraph",
+                                                             "unsubscribeConnectionGraph",
+                                                             "fetchAsset",
+                                                             "callService",
+                                                             "serviceCallRequest"};
 
 }  // namespace
 
@@ -104,8 +113,8 @@ std::string status_json(StatusLevel level, std::string_view message) {
   return json{{"op", "status"}, {"level", static_cast<int>(level)}, {"message", std::string(message)}}.dump();
 }
 
-std::string message_data_frame(std::uint32_t subscription_id, std::uint64_t timestamp_ns, std::string_view payload,
-                               std::size_t headroom) {
+std::string message_data_frame(std::uint32_t subscription_id, std::uint64_t timestamp_ns,
+                               std::string_view payload, std::size_t headroom) {
   std::string out(headroom, '\0');
   out.reserve(headroom + 13 + payload.size());
   out.push_back(0x01);
@@ -127,7 +136,8 @@ ClientOp parse_client_text(std::string_view text) {
   if (msg.is_discarded()) return error_op("", "not a JSON text message (the protocol expects {\"op\": ...})");
   if (!msg.is_object()) return error_op("", "a text message must be a JSON object with an 'op' field");
   const auto op_it = msg.find("op");
-  if (op_it == msg.end() || !op_it->is_string()) return error_op("", "a text message needs a string field 'op'");
+  if (op_it == msg.end() || !op_it->is_string())
+    return error_op("", "a text message needs a string field 'op'");
   const auto op = op_it->get<std::string>();
   if (op == "subscribe") return parse_subscribe(msg);
   if (op == "unsubscribe") return parse_unsubscribe(msg);
@@ -136,7 +146,8 @@ ClientOp parse_client_text(std::string_view text) {
       ClientOp r;
       r.kind = ClientOp::Kind::kUnsupported;
       r.op = op;
-      r.error = "op '" + op + "' is not supported: this bridge is read-only and declares only the 'time' capability";
+      r.error = "op '" + op +
+                "' is not supported: this bridge is read-only and declares only the 'time' capability";
       return r;
     }
   }

@@ -1,7 +1,7 @@
 #pragma once
-// The hand-over from the source threads (ring or DDS) to the server thread. A source never waits for the server:
-// push() takes a short mutex and, when the inbox is full (the server thread is stalled), drops the oldest sample
-// and counts it. The server thread drains everything at once.
+// The hand-over from the source threads (ring or DDS) to the server thread. A source never waits for the
+// server: push() takes a short mutex and, when the inbox is full (the server thread is stalled), drops the
+// oldest sample and counts it. The server thread drains everything at once.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>

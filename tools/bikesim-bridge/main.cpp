@@ -1,11 +1,11 @@
-// bikesim-bridge: the pose, status and cycle records of bikesimd for browsers and robotics viewers, over the Foxglove
-// WebSocket protocol v1, plus the bikesim viewer's files over HTTP, on one port (default 127.0.0.1:8765).
-// Read-only: nothing a client sends reaches the daemon.
-#include <CLI/CLI.hpp>
+// bikesim-bridge: the pose, status and cycle records of bikesimd for browsers and robotics viewers, over the
+// Foxglove WebSocket protocol v1, plus the bikesim viewer's files over HTTP, on one port (default
+// 127.0.0.1:8765). Read-only: nothing a client sends reaches the daemon.
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -51,9 +51,10 @@ int serve(const BridgeOptions& o, WsServer& server, Hub& hub) {
       run_ring_source(o.ring, hub, stop);
     }
   });
-  std::printf("bikesim-bridge: viewer http://%s:%d/  Foxglove ws://%s:%d (foxglove.websocket.v1), source %s\n",
-              o.server.address.c_str(), server.port(), o.server.address.c_str(), server.port(),
-              o.source == "dds" ? "DDS" : ("ring " + o.ring.ring_path).c_str());
+  std::printf(
+      "bikesim-bridge: viewer http://%s:%d/  Foxglove ws://%s:%d (foxglove.websocket.v1), source %s\n",
+      o.server.address.c_str(), server.port(), o.server.address.c_str(), server.port(),
+      o.source == "dds" ? "DDS" : ("ring " + o.ring.ring_path).c_str());
   std::fflush(stdout);
   server.run(stop);
   const bool by_signal = stop.exchange(true);

@@ -26,7 +26,8 @@ Clock::duration period_of(double rate_hz) {
 }
 
 // Waits (200 ms steps) until a live ring can be attached, or stop.
-std::optional<ipc::StateRingReader> attach_when_ready(const std::string& path, const std::atomic<bool>& stop) {
+std::optional<ipc::StateRingReader> attach_when_ready(const std::string& path,
+                                                      const std::atomic<bool>& stop) {
   std::string last_error;
   while (!stop.load()) {
     auto r = ipc::StateRingReader::attach(path);
@@ -83,7 +84,8 @@ struct RingPump {
     if (!have_newest) return;
     const auto counters = reader.counters();
     const std::string fault =
-        newest.fault_code != 0 ? std::string(core::to_string(static_cast<core::FaultCode>(newest.fault_code))) : "";
+        newest.fault_code != 0 ? std::string(core::to_string(static_cast<core::FaultCode>(newest.fault_code)))
+                               : "";
     const auto now = realtime_ns();
     hub.push({ChannelId::kStatus, now,
               status_payload(options.rig_id, dds::status_from(&newest, &counters, fault, now), "ring")});
@@ -94,8 +96,8 @@ struct RingPump {
 void pump_ring(ipc::StateRingReader& reader, RingPump& pump, const std::atomic<bool>& stop) {
   const auto period_ns = reader.period_ns() > 0 ? reader.period_ns() : 1'000'000ull;
   const double loop_rate_hz = 1e9 / static_cast<double>(period_ns);
-  pump.cycle_stride = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(
-                                                     loop_rate_hz / pump.options.cycle_rate_hz)));
+  pump.cycle_stride = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(loop_rate_hz / pump.options.cycle_rate_hz)));
   reader.seek_to_newest();
   auto next_pose = Clock::now();
   auto next_status = Clock::now();

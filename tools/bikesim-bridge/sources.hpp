@@ -18,7 +18,8 @@ struct RingSourceOptions {
   double status_rate_hz = 10.0;
 };
 
-// Reads the ring (read-only), waits for a daemon and re-attaches when it restarts. Returns when `stop` is set.
+// Reads the ring (read-only), waits for a daemon and re-attaches when it restarts. Returns when `stop` is
+// set.
 void run_ring_source(const RingSourceOptions& options, Hub& hub, const std::atomic<bool>& stop);
 
 struct DdsSourceOptions {

@@ -30,7 +30,8 @@ int lws_entry(lws* wsi, lws_callback_reasons reason, void* user, void* in, std::
   return server->on_event(wsi, static_cast<int>(reason), user, in, len);
 }
 
-// protocols[0] serves both: WebSocket connections that asked for foxglove.websocket.v1, and plain HTTP (files).
+// protocols[0] serves both: WebSocket connections that asked for foxglove.websocket.v1, and plain HTTP
+// (files).
 const lws_protocols kProtocols[] = {
     {kSubprotocol, lws_entry, 0, 4096, 0, nullptr, 0},
     {nullptr, nullptr, 0, 0, 0, nullptr, 0},
@@ -157,8 +158,9 @@ int WsServer::on_receive(lws* wsi, const void* in, std::size_t len) {
   std::string message;
   message.swap(c.rx);
   if (c.rx_binary) {
-    queue_status(c, StatusLevel::kError,
-                 "binary client messages (clientPublish, service calls) are not supported: this bridge is read-only");
+    queue_status(
+        c, StatusLevel::kError,
+        "binary client messages (clientPublish, service calls) are not supported: this bridge is read-only");
   } else {
     handle_text(c, message);
   }
@@ -173,7 +175,8 @@ int WsServer::on_writeable(lws* wsi) {
     Frame& f = c.queue.front();
     const std::size_t n = f.bytes.size() - LWS_PRE;
     auto* data = reinterpret_cast<unsigned char*>(f.bytes.data()) + LWS_PRE;
-    if (lws_write(wsi, data, n, f.binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT) < static_cast<int>(n)) return -1;
+    if (lws_write(wsi, data, n, f.binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT) < static_cast<int>(n))
+      return -1;
     c.queue.pop();
     c.last_progress_ns = monotonic_ns();
   }

@@ -1,6 +1,6 @@
 #pragma once
-// The bridge's server on one port (libwebsockets): the Foxglove WebSocket protocol v1 for clients that ask for the
-// subprotocol "foxglove.websocket.v1", and the viewer's static files over HTTP for everything else.
+// The bridge's server on one port (libwebsockets): the Foxglove WebSocket protocol v1 for clients that ask
+// for the subprotocol "foxglove.websocket.v1", and the viewer's static files over HTTP for everything else.
 // Runs on the calling thread (run()); the sources hand samples over through the Hub.
 #include <atomic>
 #include <cstddef>
@@ -8,11 +8,10 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "client_queue.hpp"
 #include "foxglove_protocol.hpp"
@@ -25,8 +24,8 @@ namespace bikesim::bridge {
 
 struct ServerOptions {
   std::string address = "127.0.0.1";  // "0.0.0.0" listens on every interface
-  int port = 8765;                     // 0: any free port (see port())
-  std::string web_root;                // folder with index.html; empty: no HTTP files (404)
+  int port = 8765;                    // 0: any free port (see port())
+  std::string web_root;               // folder with index.html; empty: no HTTP files (404)
   std::size_t max_clients = 8;
   std::size_t client_queue_frames = 512;
   double stall_timeout_s = 10.0;  // a client that has taken nothing for this long with data waiting is closed

@@ -39,10 +39,16 @@ void WsServer::queue_status(ClientState& c, StatusLevel level, const std::string
 void WsServer::handle_text(ClientState& c, const std::string& text) {
   const ClientOp op = parse_client_text(text);
   switch (op.kind) {
-    case ClientOp::Kind::kSubscribe: handle_subscribe(c, op); break;
-    case ClientOp::Kind::kUnsubscribe: handle_unsubscribe(c, op); break;
+    case ClientOp::Kind::kSubscribe:
+      handle_subscribe(c, op);
+      break;
+    case ClientOp::Kind::kUnsubscribe:
+      handle_unsubscribe(c, op);
+      break;
     case ClientOp::Kind::kUnsupported:
-    case ClientOp::Kind::kError: queue_status(c, StatusLevel::kError, op.error); break;
+    case ClientOp::Kind::kError:
+      queue_status(c, StatusLevel::kError, op.error);
+      break;
   }
 }
 
@@ -52,13 +58,16 @@ void WsServer::handle_subscribe(ClientState& c, const ClientOp& op) {
     for (const auto& ch : channels_) known = known || ch.id == s.channel_id;
     if (!known) {
       std::string ids;
-      for (const auto& ch : channels_) ids += (ids.empty() ? "" : ", ") + std::to_string(ch.id) + " " + ch.topic;
-      queue_status(c, StatusLevel::kError,
-                   "subscribe: no channel with id " + std::to_string(s.channel_id) + " (advertised: " + ids + ")");
+      for (const auto& ch : channels_)
+        ids += (ids.empty() ? "" : ", ") + std::to_string(ch.id) + " " + ch.topic;
+      queue_status(
+          c, StatusLevel::kError,
+          "subscribe: no channel with id " + std::to_string(s.channel_id) + " (advertised: " + ids + ")");
       continue;
     }
     if (c.channel_of_subscription.count(s.id) != 0) {
-      queue_status(c, StatusLevel::kError, "subscribe: subscription id " + std::to_string(s.id) + " is in use");
+      queue_status(c, StatusLevel::kError,
+                   "subscribe: subscription id " + std::to_string(s.id) + " is in use");
       continue;
     }
     bool already = false;
@@ -92,10 +101,10 @@ void WsServer::dispatch(const Sample& sample) {
       f.binary = true;
       f.droppable = true;
       f.bytes = sample.channel == ChannelId::kStatus
-                    ? message_data_frame(sub_id, sample.stamp_ns,
-                                         add_link_fields(sample.payload, c.queue.dropped(), c.queue.sent(),
-                                                         clients_.size()),
-                                         LWS_PRE)
+                    ? message_data_frame(
+                          sub_id, sample.stamp_ns,
+                          add_link_fields(sample.payload, c.queue.dropped(), c.queue.sent(), clients_.size()),
+                          LWS_PRE)
                     : message_data_frame(sub_id, sample.stamp_ns, sample.payload, LWS_PRE);
       c.queue.push(std::move(f));
       lws_callback_on_writable(wsi);
@@ -126,7 +135,8 @@ void WsServer::tick(std::uint64_t now_ns) {
     if (c.queue.dropped() > c.dropped_reported && now_ns - c.last_drop_report_ns >= kDropReportPeriodNs) {
       queue_status(c, StatusLevel::kWarning,
                    "this client reads too slowly: " + std::to_string(c.queue.dropped() - c.dropped_reported) +
-                       " messages dropped for it (" + std::to_string(c.queue.dropped()) + " since it connected)");
+                       " messages dropped for it (" + std::to_string(c.queue.dropped()) +
+                       " since it connected)");
       c.dropped_reported = c.queue.dropped();
       c.last_drop_report_ns = now_ns;
     }
