@@ -36,7 +36,7 @@ file(GLOB BIKESIM_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/config/*.toml ${PROJECT_
 install(FILES ${BIKESIM_SHIPPED_CONFIGS} DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim)
 
 # Layers, dependencies pointing down only (docs/design.md §2).
-foreach(layer platform core config hal ipc daemon tools systemd packaging)
+foreach(layer platform core config hal ipc daemon tools web systemd packaging)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
