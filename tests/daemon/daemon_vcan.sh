@@ -45,8 +45,8 @@ backend = "can"
 TOML
 cat "$(dirname "$0")/../support/vcan-rig-can.toml" >> "$CFG"
 
-start_rig() {
-  "$RIG" --can vcan0 --config "$CFG" --rider hands-off 2> "$WORK/$1.rig.log" &
+start_rig() {  # name [config]: the emulator reads the daemon's config (its bars start at that config's x0 steer)
+  "$RIG" --can vcan0 --config "${2:-$CFG}" --rider hands-off 2> "$WORK/$1.rig.log" &
   RIG_PID=$!
   for _ in $(seq 200); do
     grep -q "emulating drive node" "$WORK/$1.rig.log" 2> /dev/null && return 0
@@ -118,11 +118,17 @@ wait "$RIG_PID" 2> /dev/null
 TCFG=$WORK/torque.toml
 sed -e 's/^speed_mps = 5.0/speed_mps = 9.0/' -e 's/^initial_state_deg = .*/initial_state_deg = [0.0, 1.5, 0.0, 0.0]/' \
   -e 's/^kalman_q = 1.0/haptic_law = "kinematic-torque"\nkalman_q = 1.0/' "$CFG" > "$TCFG"
-start_rig torque
+# Hands-off, the static steer torque is an undamped spring on the bars, and the torque answers one to three SYNCs late,
+# which feeds energy in: the emulated bars get the damping a rider's hands would give (read by bikesim-rig only).
+cat >> "$TCFG" <<'TOML'
+[rig.virtual.steering]
+bearing_friction_Nms_per_rad = 1.0
+TOML
+start_rig torque "$TCFG"
 "$BIKESIMD" --config "$TCFG" > "$WORK/torque.daemon.log" 2>&1 &
 daemon=$!
 wait_for_log "$WORK/torque.daemon.log" "ready: loop running" 600
-timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/torque.csv" --duration 3 --wait 30 > "$WORK/trecord.log" 2>&1
+timeout 120 "$CTL" --ring /dev/shm/bikesim-vcan record "$WORK/torque.csv" --duration 3 --from-oldest --wait 30 > "$WORK/trecord.log" 2>&1
 kill -TERM "$daemon"
 wait "$daemon" 2> /dev/null
 check "torque mode: the emulated drive runs mode 10" grep -q "mode of operation 10 (cyclic synchronous torque)" \
@@ -134,6 +140,8 @@ check "torque mode: T_delta = (K11 - K01 K10 / K00) delta_meas and the drive app
   "$WORK/torque.csv" "$WORK/model.json" <<'PY'
 import csv, json, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1])) if float(r["state"]) == 3]  # RUNNING
+if len(rows) < 200:
+    sys.exit(f"only {len(rows)} RUNNING rows in {sys.argv[1]} (need 200)")
 m = json.load(open(sys.argv[2])); g = m["g"]; v = 9.0
 K = [[g * m["matrices"]["K0"][i][j] + v * v * m["matrices"]["K2"][i][j] for j in range(2)] for i in range(2)]
 k = K[1][1] - K[0][1] * K[1][0] / K[0][0]
