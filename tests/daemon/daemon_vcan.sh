@@ -146,12 +146,15 @@ m = json.load(open(sys.argv[2])); g = m["g"]; v = 9.0
 K = [[g * m["matrices"]["K0"][i][j] + v * v * m["matrices"]["K2"][i][j] for j in range(2)] for i in range(2)]
 k = K[1][1] - K[0][1] * K[1][0] / K[0][0]
 law = max(abs(float(r["T_delta_Nm"]) - k * float(r["delta_meas_rad"])) for r in rows)
-# The torque actual answers a later SYNC than the command: compare with the command 1..3 cycles before, per mille units.
-best = min(max(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for i in range(3, len(rows)))
-           for lag in (1, 2, 3))
+# The torque actual answers a later SYNC than its command: one to three SYNCs at 100 Hz, more when the emulated guest
+# stalls (its SYNCs come late and the emulated drive runs on the wall clock). Each row's torque actual must be -T_delta
+# of one of the five commands before it, within 0.03 N m (three per-mille steps of the rated torque).
+best = max(min(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for lag in range(1, 6))
+           for i in range(5, len(rows)))
 moving = max(abs(float(r["T_delta_Nm"])) for r in rows)
-print(f"{len(rows)} RUNNING rows, law error {law:.2e} N m, motor vs -T_delta {best:.4f} N m, max |T_delta| {moving:.3f}")
-sys.exit(0 if len(rows) > 200 and law < 1e-6 and best < 0.03 and moving > 0.05 else 1)
+motor = max(abs(float(r["motor_torque_Nm"])) for r in rows)
+print(f"{len(rows)} RUNNING rows, law error {law:.2e} N m, motor vs -T_delta {best:.4f} N m, max |T_delta| {moving:.3f}, max |motor| {motor:.3f}")
+sys.exit(0 if len(rows) > 200 and law < 1e-6 and best < 0.03 and moving > 0.05 and motor > 0.05 else 1)
 PY
 
 if [ "$failures" -ne 0 ]; then

@@ -1,9 +1,9 @@
 # Label `system`: systemd as PID 1 with the Debian package installed (tests/system/run-nspawn, README "Install on a
 # rig"). The package comes from this build tree (fixture package.build in tests/package). Not in sanitizer builds:
 # their programs need the sanitizer runtimes, which the container's archive does not hold.
-# Off by default until its first complete green run on the CI machine: `-DBIKESIM_SYSTEM_TESTS=ON`, then
-# `ctest --preset dev -L system` (root).
-option(BIKESIM_SYSTEM_TESTS "Register the systemd-nspawn system test (label system; root, tests/system/prepare)" OFF)
+# On by default (CI runs it: tools/bootstrap prepares the rootfs); it skips (exit 125) when not root or without the
+# cached rootfs. `-DBIKESIM_SYSTEM_TESTS=OFF` leaves it out.
+option(BIKESIM_SYSTEM_TESTS "Register the systemd-nspawn system test (label system; root, tests/system/prepare)" ON)
 if(NOT BIKESIM_SYSTEM_TESTS OR CMAKE_CXX_FLAGS MATCHES "sanitize")
   return()
 endif()
