@@ -11,28 +11,41 @@ MooreGeometry MooreGeometry::from_benchmark(const BicycleParameters& p) {
   MooreGeometry g{};
   g.rR = p.rR;
   g.rF = p.rF;
-  g.d1 = (p.w + p.c) * cl - p.rR * sl;     // cR
-  g.d2 = p.w * sl + (p.rR - p.rF) * cl;    // ls... with the benchmark set: 0.26764
-  g.d3 = -(p.c * cl - p.rF * sl);          // cF
+  g.d1 = (p.w + p.c) * cl - p.rR * sl;   // cR
+  g.d2 = p.w * sl + (p.rR - p.rF) * cl;  // ls... with the benchmark set: 0.26764
+  g.d3 = -(p.c * cl - p.rF * sl);        // cF
   return g;
 }
 
 namespace {
 
 // f(pitch; roll, steer): vertical (N.z) component of rear contact -> front contact (oliverlee/bicycle
-// python/pitch_constraint.py, dtk pitch_from_roll_and_steer). Templated so that it can be evaluated with a complex
-// step for an exact derivative.
+// python/pitch_constraint.py, dtk pitch_from_roll_and_steer). Templated so that it can be evaluated with a
+// complex step for an exact derivative. cos and sin of roll and steer, computed once per solve (they do not
+// change over its iterations).
+struct RollSteerTrig {
+  double cr, sr, cs, ss;
+  RollSteerTrig(double roll, double steer)
+      : cr(std::cos(roll)), sr(std::sin(roll)), cs(std::cos(steer)), ss(std::sin(steer)) {}
+};
+
 template <typename T>
-T front_contact_height(const MooreGeometry& g, T pitch, double roll, double steer) {
+T front_contact_height(const MooreGeometry& g, T pitch, const RollSteerTrig& t) {
   using std::cos;
   using std::sin;
   using std::sqrt;
-  const double cr = std::cos(roll), sr = std::sin(roll), cs = std::cos(steer), ss = std::sin(steer);
+  const double cr = t.cr, sr = t.sr, cs = t.cs, ss = t.ss;
   const T cp = cos(pitch), sp = sin(pitch);
   const T s = sr * ss - sp * cr * cs;
   const T n = sqrt(cr * cr * cp * cp + s * s);
   return g.d2 * cr * cp + g.rF * cr * cr * cp * cp / n + s * (g.d3 + g.rF * s / n) - g.rR * cr -
          g.d1 * sp * cr;
+}
+
+// Complex-step derivative: f'(x) = Im f(x + ih) / h, exact to rounding for analytic f (Squire & Trapp 1998).
+double front_contact_slope(const MooreGeometry& g, double pitch, const RollSteerTrig& t) {
+  constexpr double h = 1e-30;
+  return std::imag(front_contact_height(g, std::complex<double>(pitch, h), t)) / h;
 }
 
 }  // namespace
@@ -41,24 +54,23 @@ PitchSolver::PitchSolver(const MooreGeometry& g, int max_iterations, double tole
     : g_(g), max_iterations_(max_iterations), tolerance_(tolerance) {}
 
 double PitchSolver::constraint(double pitch, double roll, double steer) const {
-  return front_contact_height(g_, pitch, roll, steer);
+  return front_contact_height(g_, pitch, RollSteerTrig(roll, steer));
 }
 
 double PitchSolver::constraint_derivative(double pitch, double roll, double steer) const {
-  // Complex-step derivative: f'(x) = Im f(x + ih) / h, exact to rounding for analytic f (Squire & Trapp 1998).
-  constexpr double h = 1e-30;
-  return std::imag(front_contact_height(g_, std::complex<double>(pitch, h), roll, steer)) / h;
+  return front_contact_slope(g_, pitch, RollSteerTrig(roll, steer));
 }
 
 PitchSolver::Result PitchSolver::solve(double roll, double steer, double guess) const {
+  const RollSteerTrig trig(roll, steer);
   double pitch = guess;
   for (int i = 1; i <= max_iterations_; ++i) {
-    const double step = constraint(pitch, roll, steer) / constraint_derivative(pitch, roll, steer);
+    const double step = front_contact_height(g_, pitch, trig) / front_contact_slope(g_, pitch, trig);
     pitch -= step;
     if (!std::isfinite(pitch)) return {guess, i, false};
     if (std::abs(step) <= tolerance_) return {pitch, i, true};
   }
-  return {pitch, max_iterations_, std::abs(constraint(pitch, roll, steer)) <= 1e-12};
+  return {pitch, max_iterations_, std::abs(front_contact_height(g_, pitch, trig)) <= 1e-12};
 }
 
 }  // namespace bikesim::core

@@ -39,7 +39,39 @@ int open_output(const std::string& path, bool overwrite, int& err) {
   return fd;
 }
 
+// A double through the cache: the previous text when the bits are the same (so -0.0, 0.0 and every NaN keep
+// their own text), else to_chars and remember it.
+inline char* put_cached(char* out, double v, std::size_t column,
+                        CsvRecordWriter::ColumnCache& cache) noexcept {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  const std::size_t n = cache.length[column];
+  if (n != 0 && cache.bits[column] == bits) {
+    std::memcpy(out, cache.text[column], CsvRecordWriter::ColumnCache::kTextBytes);  // fixed size: one move
+    return out + n;
+  }
+  char* end = put(out, v);
+  cache.bits[column] = bits;
+  cache.length[column] = static_cast<unsigned char>(end - out);
+  std::memcpy(cache.text[column], out, static_cast<std::size_t>(end - out));
+  return end;
+}
+inline char* put_cached(char* out, std::uint64_t v, std::size_t, CsvRecordWriter::ColumnCache&) noexcept {
+  return put(out, v);
+}
+
 }  // namespace
+
+char* CsvRecordWriter::format_row_cached(char* out, const core::CycleRecord& r, ColumnCache& cache) noexcept {
+  std::size_t column = 0;
+#define BIKESIM_CSV_FIELD(type, name, column_name) \
+  out = put_cached(out, r.name, column++, cache);  \
+  *out++ = ',';
+  BIKESIM_CYCLE_RECORD_FIELDS(BIKESIM_CSV_FIELD)
+#undef BIKESIM_CSV_FIELD
+  out[-1] = '\n';
+  return out;
+}
 
 char* CsvRecordWriter::format_row(char* out, const core::CycleRecord& r) noexcept {
 #define BIKESIM_CSV_FIELD(type, name, column) \
@@ -81,6 +113,7 @@ CsvRecordWriter& CsvRecordWriter::operator=(CsvRecordWriter&& other) noexcept {
     buffer_ = std::move(other.buffer_);
     used_ = std::exchange(other.used_, 0);
     path_ = std::move(other.path_);
+    cache_ = other.cache_;
   }
   return *this;
 }
@@ -94,6 +127,7 @@ Result<void> CsvRecordWriter::open(const std::string& path, CsvOpenOptions optio
   error_ = 0;
   rows_ = 0;
   used_ = 0;
+  cache_ = ColumnCache{};
   if (path == "-") {
     fd_ = STDOUT_FILENO;
     owns_fd_ = false;
@@ -140,7 +174,8 @@ bool CsvRecordWriter::write(const core::CycleRecord& record) {
   }
   if (fd_ < 0 || failed_) return false;
   if (buffer_.size() - used_ < kMaxRowBytes && !drain()) return false;
-  used_ = static_cast<std::size_t>(format_row(buffer_.data() + used_, record) - buffer_.data());
+  used_ =
+      static_cast<std::size_t>(format_row_cached(buffer_.data() + used_, record, cache_) - buffer_.data());
   ++rows_;
   return true;
 }

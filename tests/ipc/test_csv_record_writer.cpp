@@ -127,3 +127,40 @@ TEST_CASE("CSV: t_s from the cycle is written as the exact decimal (shortest rou
     REQUIRE(t_cell(c, 0.001) == trimmed);
   }
 }
+
+TEST_CASE("CSV: the per-column cache writes the same bytes as format_row, row after row") {
+  // Values that repeat, change, and differ only in bits that compare equal (0.0 and -0.0) or never compare equal
+  // (NaN): each row must be exactly CsvRecordWriter::row() of its record.
+  const std::string path = test::unique_shm_path("csv-cache") + ".csv";
+  const std::vector<double> values = {0.0, 0.0, -0.0, -0.0, 1.5, 1.5, std::nan(""), std::nan(""), 0.1 + 0.2,
+                                      -1.0 / 3.0, -1.0 / 3.0, 1e-300, HUGE_VAL, -HUGE_VAL, 123456789.125, 0.0};
+  std::vector<std::string> expected;
+  {
+    CsvRecordWriter w;
+    REQUIRE(w.open(path).ok());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      core::CycleRecord r;
+      r.t_s = static_cast<double>(i) * 0.001;
+      r.cycle = i;
+      r.phi_rad = values[i];
+      r.v_mps = 5.0;                             // constant: from the cache after row 0
+      r.T_delta_Nm = values[values.size() - 1 - i];  // another column, another order
+      r.pitch_rad = i % 3 == 0 ? 0.3 : -0.0;
+      expected.push_back(CsvRecordWriter::row(r));
+      REQUIRE(w.write(r));
+    }
+    REQUIRE(w.close().ok());
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line);
+  REQUIRE(rows.size() == expected.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    CAPTURE(i);
+    CHECK(rows[i] == expected[i]);
+  }
+  CHECK(rows[2].find(",-0,") != std::string::npos);  // -0.0 keeps its sign after a cached 0
+  unlink(path.c_str());
+}

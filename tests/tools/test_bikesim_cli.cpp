@@ -212,3 +212,19 @@ TEST_CASE("a refused rider or torque script leaves no output file (the rig is bu
   }
   std::remove(out.c_str());
 }
+
+TEST_CASE("bikesim simulate --rig virtual: every cycle once, in order, across the writer thread's batches") {
+  // 10 s = 10 001 rows: more than two batches of the CSV pipeline (4096 records) and a partial last one.
+  const std::string out = "/tmp/" + unique_name("batches") + ".csv";
+  const Run r = run({"simulate", "--rig", "virtual", "--speed", "5", "--duration", "10", "--out", out, "--quiet"});
+  REQUIRE(r.status == 0);
+  const CsvTable t = read_csv(out);
+  REQUIRE(t.rows.size() == 10001);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    if (t.at(i, "cycle") != static_cast<double>(i)) {
+      FAIL_CHECK("row " << i << " has cycle " << t.at(i, "cycle"));
+      break;
+    }
+  }
+  std::remove(out.c_str());
+}

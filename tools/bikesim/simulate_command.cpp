@@ -1,5 +1,6 @@
 #include "simulate_command.hpp"
 
+#include "csv_pipeline.hpp"
 #include "virtual_setup.hpp"
 
 #include <fmt/format.h>
@@ -81,8 +82,7 @@ core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t
 }
 
 // --rig none: x_{k+1} = Ad x_k with zero input (Fig. 3b), until |phi| reaches safety.fall_roll_deg (FALLEN).
-std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc::CsvRecordWriter& csv,
-                             std::string& final_state) {
+void simulate_whipple(const config::Config& cfg, std::uint64_t steps, CsvPipeline& csv, std::string& final_state) {
   const double dt = cfg.simulator.dt_s;
   core::Vector5 x0;
   x0 << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
@@ -105,7 +105,6 @@ std::size_t simulate_whipple(const config::Config& cfg, std::uint64_t steps, ipc
       break;
     }
   }
-  return csv.rows();
 }
 
 // --rig virtual: the daemon's Controller against the VirtualRig, one cycle per dt of virtual time.
@@ -120,8 +119,8 @@ std::unique_ptr<sim::VirtualRig> prepare_virtual_rig(config::Config& cfg, const 
   return make_virtual_rig(cfg);
 }
 
-std::size_t simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint64_t steps,
-                             ipc::CsvRecordWriter& csv, std::string& final_state) {
+void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint64_t steps, CsvPipeline& csv,
+                      std::string& final_state) {
 
   daemon::Controller controller(cfg, rig);
   controller.begin();
@@ -146,7 +145,6 @@ std::size_t simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, st
   final_state = std::string(core::to_string(controller.state()));
   if (controller.state() == core::RunState::kFault)
     final_state += fmt::format(" ({})", core::to_string(controller.fault_code()));
-  return csv.rows();
 }
 
 }  // namespace
@@ -186,9 +184,14 @@ int run_simulate(const SimulateOptions& o) {
   }
   const auto started = std::chrono::steady_clock::now();
   std::string final_state = "RUNNING";
-  const std::size_t rows =
-      rig ? simulate_virtual(cfg, *rig, steps, csv, final_state) : simulate_whipple(cfg, steps, csv, final_state);
-  if (auto closed = csv.close(); !closed) throw std::runtime_error(closed.error().message);
+  CsvPipeline pipeline(std::move(csv));
+  if (rig) {
+    simulate_virtual(cfg, *rig, steps, pipeline, final_state);
+  } else {
+    simulate_whipple(cfg, steps, pipeline, final_state);
+  }
+  if (auto closed = pipeline.finish(); !closed) throw std::runtime_error(closed.error().message);
+  const std::size_t rows = pipeline.rows();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!o.quiet) {
     std::fprintf(stderr,

@@ -5,6 +5,7 @@
 // written with write(2) in big blocks. An existing regular file is never replaced unless `overwrite` is set.
 // Not for the RT thread.
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,7 @@ class CsvRecordWriter {
   [[nodiscard]] Result<void> close();
 
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0 || discard_; }
+  [[nodiscard]] bool discards() const noexcept { return discard_; }
   [[nodiscard]] std::size_t rows() const noexcept { return rows_; }
 
   // "t_s,cycle,...,stamp_ns" (no newline).
@@ -50,6 +52,18 @@ class CsvRecordWriter {
   // Appends one row and its newline at `out` (at least kMaxRowBytes free); returns the end.
   static char* format_row(char* out, const core::CycleRecord& record) noexcept;
   static constexpr std::size_t kMaxRowBytes = 32 * core::kCycleRecordWords;
+
+  // The text of each double column of the previous row, reused while its bits do not change (most columns of
+  // a recording are constant for long stretches: speed, the perturbation torques, the codes). The output is
+  // the same bytes as format_row.
+  struct ColumnCache {
+    static constexpr std::size_t kTextBytes = 32;
+    std::uint64_t bits[core::kCycleRecordWords] = {};
+    char text[core::kCycleRecordWords][kTextBytes] = {};
+    unsigned char length[core::kCycleRecordWords] = {};  // 0: nothing cached
+  };
+  // As format_row, with `cache` (the previous row of the same writer).
+  static char* format_row_cached(char* out, const core::CycleRecord& record, ColumnCache& cache) noexcept;
 
  private:
   bool drain() noexcept;
@@ -63,6 +77,7 @@ class CsvRecordWriter {
   std::vector<char> buffer_;
   std::size_t used_ = 0;
   std::string path_;
+  ColumnCache cache_;
 };
 
 }  // namespace bikesim::ipc
