@@ -76,8 +76,8 @@ void BM_MasterCycle_CanRig(benchmark::State& state) {
   clock.emu = &emu;
   emu.power_on(clock.t);
   can::CanRig rig(m.endpoint(0), clock, cfg.can);
-  if (!rig.start() || !rig.enable()) {
-    state.SkipWithError(rig.error());
+  if (!rig.start() || !rig.enable_blocking()) {
+    state.SkipWithError(rig.error().c_str());
     return;
   }
   clock.emu = nullptr;
@@ -102,7 +102,7 @@ void BM_MasterCycle_CanRig(benchmark::State& state) {
     while (m.endpoint(1).receive(drain)) {
     }
   }
-  if (rig.status() != hal::RigStatus::kEnabled) state.SkipWithError(rig.error());
+  if (rig.status() != hal::RigStatus::kEnabled) state.SkipWithError(rig.error().c_str());
 }
 BENCHMARK(BM_MasterCycle_CanRig);
 

@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
   }
   can::MonotonicClock clock;
   can::CanRig rig(master, clock, cfg);
-  if (!rig.start() || !rig.enable()) {
-    std::fprintf(stderr, "rig: %s\n", rig.error());
+  if (!rig.start() || !rig.enable_blocking()) {
+    std::fprintf(stderr, "rig: %s\n", rig.error().c_str());
     return 1;
   }
   const std::uint64_t period = std::uint64_t{cfg.cycle_period_us} * 1000;

@@ -70,7 +70,7 @@ void BM_VirtualRigClosedLoopCycle(benchmark::State& state) {
   cfg.rider.kind = RiderConfig::Kind::kBalance;
   VirtualRig rig(cfg, std::make_unique<BalanceRider>(cfg.rider));
   rig.start();
-  rig.enable();
+  rig.enable_now();
   core::SimulatorStep step(core::BicycleParameters::benchmark(), core::SimulatorConfig{});
   step.reset(x0(), 3.0);
   for (auto _ : state) {

@@ -47,6 +47,7 @@ SafetyConfig read_safety(TableReader t) {
   s.perturb_roll_max_Nm = t.number("perturb_roll_max_Nm", s.perturb_roll_max_Nm, 0.1, 1000.0);
   s.perturb_steer_max_Nm = t.number("perturb_steer_max_Nm", s.perturb_steer_max_Nm, 0.1, 50.0);
   s.perturb_duration_max_s = t.number("perturb_duration_max_s", s.perturb_duration_max_s, 0.001, 10.0);
+  s.homing_rate_deg_s = t.number("homing_rate_deg_s", s.homing_rate_deg_s, 1.0, 90.0);
   t.finish();
   return s;
 }

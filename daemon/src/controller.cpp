@@ -1,13 +1,18 @@
 #include "bikesim/daemon/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include "bikesim/core/units.hpp"
 
 using bikesim::core::kRadPerDeg;
 
+#include "bikesim/ipc/command_table.hpp"
+
 namespace bikesim::daemon {
 
 namespace {
+constexpr double kHomingGain_per_s = 5.0;      // P gain of the move to x0 (rate = gain x error, clamped)
+constexpr double kHomingTolerance_rad = 0.5 * kRadPerDeg;  // arrived: |delta_meas - delta0| below this
 constexpr std::uint32_t kStaleBits = hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale;
 }  // namespace
 
@@ -26,7 +31,44 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
   state_ = core::RunState::kConfiguring;
 }
 
-void Controller::begin() { state_ = cfg_.run.autostart ? core::RunState::kRunning : core::RunState::kReady; }
+void Controller::begin() {
+  state_ = core::RunState::kConfiguring;
+  rig_.request_enable();
+}
+
+// reset / clear_fault: hold the state READY and move the handlebars to x0's steer angle at a bounded rate; the
+// model restarts exactly at x0 when they arrive (docs/design.md §15). The end-stop check pauses while they move
+// towards x0, a timeout counted in cycles bounds the move.
+void Controller::start_homing(const core::Vector5& x0) {
+  homing_ = true;
+  homing_x0_ = x0;
+  const double max_travel_rad = 4.0 * cfg_.safety.steer_angle_max_deg * kRadPerDeg;
+  const double seconds = max_travel_rad / (cfg_.safety.homing_rate_deg_s * kRadPerDeg) + 1.0;
+  homing_cycles_left_ = static_cast<std::uint64_t>(std::llround(seconds / cfg_.simulator.dt_s));
+  reset_model(x0);
+  state_ = core::RunState::kReady;
+}
+
+double Controller::homing_command(const hal::RigMeasurement& m) {
+  const double error_rad = homing_x0_(core::kSteer) - m.steer_angle_rad;
+  if (std::abs(error_rad) < kHomingTolerance_rad) {
+    homing_ = false;
+    reset_model(homing_x0_);  // the steer from the handlebars, now at delta0
+    state_ = after_restart();
+    return 0.0;
+  }
+  if (homing_cycles_left_-- == 0) {
+    homing_ = false;
+    enter_fault(core::FaultCode::kSteerEndStop);
+    return 0.0;
+  }
+  const double max_rate = cfg_.safety.homing_rate_deg_s * kRadPerDeg;
+  return std::clamp(kHomingGain_per_s * error_rad, -max_rate, max_rate);
+}
+
+core::RunState Controller::after_restart() const {
+  return cfg_.run.autostart ? core::RunState::kRunning : core::RunState::kReady;
+}
 
 void Controller::reset_model(const core::Vector5& x0_requested) {
   // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still), roll and
@@ -40,10 +82,45 @@ void Controller::reset_model(const core::Vector5& x0_requested) {
 }
 
 void Controller::enter_fault(core::FaultCode code) {
-  if (state_ == core::RunState::kFault) return;
+  if (state_ == core::RunState::kFault && clear_seq_ == 0) return;
+  if (clear_seq_ != 0) resolve_clear(ipc::OutcomeKind::kRejected, ipc::RejectReason::kEnableFailed);
   state_ = core::RunState::kFault;
   fault_ = code;
-  rig_.fault();  // quick stop, then disable the drive
+  rig_.request_disable(true);  // quick stop, then disable the drive
+}
+
+// The drive's enable is a per-cycle machine in the rig: follow it (boot: CONFIGURING; clear_fault: pending).
+void Controller::advance_enabling() {
+  const hal::RigStatus rig = rig_.status();
+  if (state_ == core::RunState::kConfiguring) {
+    if (rig == hal::RigStatus::kEnabled) state_ = after_restart();
+    if (rig == hal::RigStatus::kFault) enter_fault(core::FaultCode::kEnableFailed);
+    return;
+  }
+  if (clear_seq_ == 0 || rig == hal::RigStatus::kEnabling) return;
+  if (rig == hal::RigStatus::kEnabled) {
+    fault_ = core::FaultCode::kNone;
+    stale_cycles_ = 0;
+    start_homing(x0_);
+    resolve_clear(ipc::OutcomeKind::kApplied, ipc::RejectReason::kNone);
+  } else {
+    fault_ = core::FaultCode::kEnableFailed;
+    resolve_clear(ipc::OutcomeKind::kRejected, ipc::RejectReason::kEnableFailed);
+  }
+}
+
+void Controller::resolve_clear(ipc::OutcomeKind kind, ipc::RejectReason reason) {
+  resolved_ = {clear_seq_, next_cycle_, kind, reason};
+  has_resolved_ = true;
+  command_ack_ = std::max(command_ack_, clear_seq_);
+  clear_seq_ = 0;
+}
+
+bool Controller::take_resolved(ipc::CommandOutcome& outcome) {
+  if (!has_resolved_) return false;
+  outcome = resolved_;
+  has_resolved_ = false;
+  return true;
 }
 
 core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
@@ -54,16 +131,23 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
   if (rig_.status() == hal::RigStatus::kFault) return core::FaultCode::kRigFault;
   if (!std::isfinite(m.steer_angle_rad) || !std::isfinite(m.steer_torque_Nm) || !std::isfinite(m.speed_mps))
     return core::FaultCode::kNonFiniteState;
-  if (std::abs(m.steer_angle_rad) > cfg_.safety.steer_angle_max_deg * kRadPerDeg) return core::FaultCode::kSteerEndStop;
+  // While homing the bars move towards x0 (from beyond the limit, after an end-stop fault); the move's own timeout
+  // guards it.
+  if (!homing_ && std::abs(m.steer_angle_rad) > cfg_.safety.steer_angle_max_deg * kRadPerDeg) {
+    return core::FaultCode::kSteerEndStop;
+  }
   return core::FaultCode::kNone;
 }
 
 const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
+  next_cycle_ = timing.cycle;
   const hal::RigMeasurement m = rig_.read();
+  last_measurement_ = m;
   if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
   double command = 0.0;  // every state but RUNNING holds the handlebars still (or the drive is disabled)
 
-  if (state_ != core::RunState::kFault) {
+  advance_enabling();
+  if (state_ != core::RunState::kFault && state_ != core::RunState::kConfiguring) {
     if (const auto fault = check_faults(m); fault != core::FaultCode::kNone) enter_fault(fault);
   }
 
@@ -86,6 +170,8 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     } else {
       command = out.steer_rate_command_radps;
     }
+  } else if (homing_ && state_ == core::RunState::kReady) {
+    command = homing_command(m);
   }
 
   if (state_ != core::RunState::kFault) rig_.command(command);
@@ -94,6 +180,7 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
                 step_.last().speed_mps});
   rig_.end_cycle(static_cast<std::uint64_t>(std::llround(cfg_.simulator.dt_s * 1e9)));
   fill_record(timing, m, command);
+  next_cycle_ = timing.cycle + 1;
   return record_;
 }
 
@@ -132,52 +219,84 @@ void Controller::fill_record(const CycleTiming& t, const hal::RigMeasurement& m,
   r.stamp_ns = t.stamp_realtime_ns;
 }
 
-void Controller::apply(const ipc::ControlCommand& c) {
+ipc::CommandOutcome Controller::apply(const ipc::ControlCommand& c) {
+  ipc::CommandOutcome o{c.seq, next_cycle_, ipc::OutcomeKind::kApplied, ipc::RejectReason::kNone};
+  const ipc::TableCell cell = ipc::allowed(state_, c.kind);
+  if (cell.verdict == ipc::Verdict::kReject) {
+    o.kind = ipc::OutcomeKind::kRejected;
+    o.reason = cell.reason;
+  } else if (cell.verdict == ipc::Verdict::kNoChange) {
+    o.kind = ipc::OutcomeKind::kNoChange;
+  } else {
+    o = act(c, o);
+  }
+  if (o.kind != ipc::OutcomeKind::kPending) command_ack_ = std::max(command_ack_, c.seq);
+  return o;
+}
+
+// The "apply" cells of the state table.
+ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOutcome o) {
   using ipc::CommandKind;
   using core::RunState;
   switch (c.kind) {
     case CommandKind::kSetSpeed:
+      if (!speed_measured_ && speed_mps_ == c.speed_mps) o.kind = ipc::OutcomeKind::kNoChange;
       speed_mps_ = c.speed_mps;
       speed_measured_ = false;  // an explicit speed overrides the rear-wheel measurement
       break;
-    case CommandKind::kReset:
-      if (state_ != RunState::kFault) {
-        core::Vector5 x0 = x0_;
-        if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
-        reset_model(x0);
-        state_ = cfg_.run.autostart ? RunState::kRunning : RunState::kReady;
-      }
+    case CommandKind::kReset: {
+      core::Vector5 x0 = x0_;
+      if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
+      start_homing(x0);
       break;
+    }
     case CommandKind::kPause:
-      if (state_ == RunState::kRunning) state_ = RunState::kPaused;
+      homing_ = false;  // the bars stop where they are
+      state_ = RunState::kPaused;
       break;
     case CommandKind::kResume:
-      if (state_ == RunState::kPaused || state_ == RunState::kReady) state_ = RunState::kRunning;
+      if (homing_) {
+        o.kind = ipc::OutcomeKind::kRejected;
+        o.reason = ipc::RejectReason::kHoming;
+      } else {
+        state_ = RunState::kRunning;
+      }
       break;
     case CommandKind::kPerturb:
       roll_torque_Nm_ = c.perturb_axis == ipc::PerturbAxis::kRoll ? c.amplitude_Nm : 0.0;
       steer_torque_Nm_ = c.perturb_axis == ipc::PerturbAxis::kSteer ? c.amplitude_Nm : 0.0;
       perturb_cycles_left_ = static_cast<std::uint64_t>(std::llround(c.duration_s / cfg_.simulator.dt_s));
       break;
-    case CommandKind::kClearFault:
-      if (state_ == RunState::kFault) {
-        if (rig_.enable()) {
-          fault_ = core::FaultCode::kNone;
-          stale_cycles_ = 0;
-          reset_model(x0_);
-          state_ = cfg_.run.autostart ? RunState::kRunning : RunState::kReady;
-        } else {
-          fault_ = core::FaultCode::kEnableFailed;
-        }
-      }
-      break;
-    case CommandKind::kShutdown:
-      shutdown_ = true;
-      break;
-    case CommandKind::kNone:
-      break;
+    case CommandKind::kClearFault: return clear_fault(o);
+    case CommandKind::kShutdown: shutdown_ = true; break;
+    case CommandKind::kNone: break;
   }
-  command_ack_ = c.seq;
+  return o;
+}
+
+// FAULT + clear_fault: the drive is asked to enable (CiA 402 fault reset first); the outcome is pending until the
+// rig reports enabled (applied) or a fault (rejected). A cause that still holds is rejected at once.
+ipc::CommandOutcome Controller::clear_fault(ipc::CommandOutcome o) {
+  if (clear_seq_ != 0) {
+    o.kind = ipc::OutcomeKind::kRejected;
+    o.reason = ipc::RejectReason::kBusy;
+    return o;
+  }
+  if (fault_cause_persists()) {
+    o.kind = ipc::OutcomeKind::kRejected;
+    o.reason = ipc::RejectReason::kStillFaulty;
+    return o;
+  }
+  clear_seq_ = o.seq;
+  rig_.request_enable();
+  o.kind = ipc::OutcomeKind::kPending;
+  return o;
+}
+
+// Measurements that no enable can cure (the handlebars beyond the end-stop are cured by the move to x0).
+bool Controller::fault_cause_persists() const {
+  const hal::RigMeasurement& m = last_measurement_;
+  return !std::isfinite(m.steer_angle_rad) || !std::isfinite(m.steer_torque_Nm);
 }
 
 }  // namespace bikesim::daemon

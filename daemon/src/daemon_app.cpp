@@ -77,8 +77,8 @@ int run_daemon(const DaemonOptions& options) {
     return kExitOk;
   }
 
+  block_termination_signals();  // before any thread exists (the logger's too), so every thread inherits the mask
   setup_logging(cfg.log.level);
-  block_termination_signals();  // before any thread exists, so every thread inherits the mask
   SystemdNotifier notifier;
   spdlog::info("bikesimd {} starting: config {}, rig {}, {} Hz, speed {} m/s ({})", "0.1.0", cfg.source,
                cfg.rig_backend, cfg.loop.rate_hz, cfg.run.speed_mps, cfg.run.speed_source);
@@ -101,10 +101,11 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::shutdown();
     return kExitFailure;
   }
-  // From here on every exit path disables the drive (RAII guard, also on exceptions).
+  // From here on every exit path stops the motor and disables the drive (RAII guard, also on exceptions). Only the
+  // supervisor (this) thread makes the rig's lifecycle calls, and only while the RT thread is not running.
   struct DisableOnExit {
     hal::Rig& rig;
-    ~DisableOnExit() { rig.disable(); }
+    ~DisableOnExit() { rig.stop(); }
   } disable_on_exit{*rig};
 
   ipc::RingWriterOptions ring_options;
@@ -184,13 +185,7 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::shutdown();
     return kExitFailure;
   }
-  if (!rig->enable()) {
-    spdlog::critical("drive enable failed: {}", rig->error());
-    server.stop();
-    spdlog::shutdown();
-    return kExitFailure;
-  }
-  controller.begin();
+  controller.begin();  // requests the drive's enable: the loop's first cycles carry it out (CONFIGURING)
 
   LoopOptions loop_options;
   loop_options.period_ns = ring_options.period_ns;
@@ -231,14 +226,29 @@ int run_daemon(const DaemonOptions& options) {
   if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
   if (!kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
 
+  int boot_signal = 0;
+  if (const auto boot = await_enabled(loop, boot_signal); boot == core::RunState::kFault ||
+                                                          boot == core::RunState::kStopped) {
+    loop.stop();
+    rt_thread.join();
+    rig->stop();
+    if (boot == core::RunState::kFault) {
+      spdlog::critical("drive enable failed: {}", rig->describe(loop.progress().rig_fault()));
+    }
+    spdlog::info("motor stopped, drive disabled");
+    server.stop();
+    spdlog::shutdown();
+    return boot_signal != 0 ? kExitOk : kExitFailure;
+  }
+
   notifier.ready(fmt::format("running: rig {} enabled, {} Hz", cfg.rig_backend, cfg.loop.rate_hz));
   spdlog::info("ready: loop running at {} Hz", cfg.loop.rate_hz);
 
   // A shutdown command stops the loop from inside (the loop sees it); the callback only records it.
-  const SupervisorResult sup = supervise(loop, notifier);
+  const SupervisorResult sup = supervise(loop, notifier, *rig);
   rt_thread.join();
   notifier.stopping("stopping: motor stopped, drive disabled");
-  rig->disable();
+  rig->stop();
   spdlog::info("motor stopped, drive disabled");
   if (pose_bridge) pose_bridge->stop();
   server.stop();

@@ -40,15 +40,17 @@ class SocketCanRig final : public hal::Rig {
                  100.0 * load.load_fraction, cfg_bitrate_);
     return true;
   }
-  bool enable() override { return rig_->enable(); }
-  void disable() override { rig_->disable(); }
-  void fault() override { rig_->fault(); }
+  void stop() override { rig_->stop(); }
+  [[nodiscard]] std::string error() const override { return rig_->error(); }
+  [[nodiscard]] std::string describe(const hal::RigFault& f) const override { return rig_->describe(f); }
   hal::RigMeasurement read() override { return rig_->read(); }
   void command(double rate) override { rig_->command(rate); }
   void end_cycle(std::uint64_t period_ns) override { rig_->end_cycle(period_ns); }
+  void request_enable() override { rig_->request_enable(); }
+  void request_disable(bool fault) override { rig_->request_disable(fault); }
   void present(const VirtualView& view) override { rig_->present(view); }
   [[nodiscard]] hal::RigStatus status() const override { return rig_->status(); }
-  [[nodiscard]] const char* error() const override { return rig_->error(); }
+  [[nodiscard]] hal::RigFault fault() const override { return rig_->fault(); }
 
  private:
   std::uint32_t cfg_bitrate_;

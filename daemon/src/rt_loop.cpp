@@ -26,8 +26,26 @@ timespec to_timespec(std::uint64_t ns) {
 }  // namespace
 
 RtLoop::RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring,
-               ipc::CommandQueue* commands)
-    : controller_(controller), options_(options), ring_(ring), commands_(commands) {}
+               ipc::CommandQueue* commands, ipc::OutcomeQueue* outcomes)
+    : controller_(controller), options_(options), ring_(ring), commands_(commands), outcomes_(outcomes) {}
+
+void RtLoop::publish_outcome(const ipc::CommandOutcome& outcome) {
+  if (outcome.kind == ipc::OutcomeKind::kPending || outcomes_ == nullptr) return;
+  if (!outcomes_->try_push(outcome)) ++outcomes_dropped_;
+}
+
+void RtLoop::publish_progress(const hal::RigFault& f) {
+  progress_.cycles.store(counters_.cycles, std::memory_order_relaxed);
+  progress_.overruns.store(counters_.overruns, std::memory_order_relaxed);
+  progress_.rig_fault_kind.store(static_cast<std::uint8_t>(f.kind), std::memory_order_relaxed);
+  progress_.rig_fault_a.store(f.a, std::memory_order_relaxed);
+  progress_.rig_fault_b.store(f.b, std::memory_order_relaxed);
+  progress_.rig_fault_c.store(f.c, std::memory_order_relaxed);
+  progress_.outcomes_dropped.store(outcomes_dropped_, std::memory_order_relaxed);
+  progress_.fault.store(static_cast<std::uint8_t>(controller_.fault_code()), std::memory_order_relaxed);
+  // The state last, with release: a reader that sees FAULT also sees its fault details.
+  progress_.state.store(static_cast<std::uint8_t>(controller_.state()), std::memory_order_release);
+}
 
 void RtLoop::record_latency(std::uint64_t latency_ns) {
   const std::uint64_t bin = std::min<std::uint64_t>(latency_ns / 1000, core::kLatencyHistogramBins - 1);
@@ -53,7 +71,7 @@ void RtLoop::run() {
 
     // Commands first so that an acknowledged command is visible in this cycle's sample.
     ipc::ControlCommand command;
-    while (commands_ != nullptr && commands_->try_pop(command)) controller_.apply(command);
+    while (commands_ != nullptr && commands_->try_pop(command)) publish_outcome(controller_.apply(command));
 
     CycleTiming timing;
     timing.cycle = k;
@@ -61,6 +79,7 @@ void RtLoop::run() {
     timing.overruns_total = counters_.overruns;
     timing.stamp_realtime_ns = now_ns(CLOCK_REALTIME);
     controller_.cycle(timing);
+    if (ipc::CommandOutcome resolved; controller_.take_resolved(resolved)) publish_outcome(resolved);
     if (hook_ != nullptr) hook_(hook_context_, k);
 
     const std::uint64_t done = now_ns(CLOCK_MONOTONIC);
@@ -89,10 +108,7 @@ void RtLoop::run() {
       ring_->update_counters(counters_);
       ring_->heartbeat(done, timing.stamp_realtime_ns);
     }
-    progress_.cycles.store(counters_.cycles, std::memory_order_relaxed);
-    progress_.overruns.store(counters_.overruns, std::memory_order_relaxed);
-    progress_.state.store(static_cast<std::uint8_t>(controller_.state()), std::memory_order_relaxed);
-    progress_.fault.store(static_cast<std::uint8_t>(controller_.fault_code()), std::memory_order_relaxed);
+    publish_progress(controller_.rig_fault());
     if (controller_.shutdown_requested()) break;
   }
   if (ring_ != nullptr) ring_->update_counters_full(counters_);

@@ -16,10 +16,25 @@ namespace {
 sigset_t termination_set() {
   sigset_t set;
   sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGHUP);
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
+                  SIGIO, SIGPWR, SIGSTKFLT}) {
+    sigaddset(&set, sig);
+  }
+  // SIGRTMIN is above the real-time signals glibc keeps for itself (thread cancellation, setxid).
+  for (int sig = SIGRTMIN; sig <= SIGRTMAX; ++sig) sigaddset(&set, sig);
   return set;
+}
+
+void log_state(core::RunState state, core::FaultCode fault, const std::string& rig_fault) {
+  if (state == core::RunState::kFault) {
+    spdlog::error("state {} ({}{}{}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
+                  core::to_string(state), core::to_string(fault), rig_fault.empty() ? "" : ": ", rig_fault);
+  } else if (state == core::RunState::kFallen) {
+    spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
+                 "`bikesimctl reset` to restart");
+  } else {
+    spdlog::info("state {}", core::to_string(state));
+  }
 }
 
 std::string status_line(const LoopProgress& p) {
@@ -36,9 +51,27 @@ std::string status_line(const LoopProgress& p) {
 void block_termination_signals() {
   const sigset_t set = termination_set();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  signal(SIGPIPE, SIG_IGN);
 }
 
-SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {
+core::RunState await_enabled(const RtLoop& loop, int& signal) {
+  const sigset_t set = termination_set();
+  const LoopProgress& progress = loop.progress();
+  signal = 0;
+  while (!progress.finished.load(std::memory_order_acquire)) {
+    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_acquire));
+    if (state != core::RunState::kConfiguring && state != core::RunState::kInit) return state;
+    const timespec wait{0, 5'000'000};
+    if (const int sig = sigtimedwait(&set, nullptr, &wait); sig > 0) {
+      signal = sig;
+      spdlog::info("received signal {} ({}) while the drive enabled: stopping", sig, strsignal(sig));
+      return core::RunState::kStopped;
+    }
+  }
+  return core::RunState::kStopped;
+}
+
+SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier, const hal::Rig& rig) {
   using Clock = std::chrono::steady_clock;
   const sigset_t set = termination_set();
   const LoopProgress& progress = loop.progress();
@@ -62,18 +95,11 @@ SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {
       spdlog::info("received signal {} ({}): stopping", sig, strsignal(sig));
       loop.stop();
     }
-    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_relaxed));
+    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_acquire));
     const auto fault = static_cast<core::FaultCode>(progress.fault.load(std::memory_order_relaxed));
     if (state != last_state || fault != last_fault) {
-      if (state == core::RunState::kFault) {
-        spdlog::error("state {} ({}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
-                      core::to_string(state), core::to_string(fault));
-      } else if (state == core::RunState::kFallen) {
-        spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
-                     "`bikesimctl reset` to restart");
-      } else {
-        spdlog::info("state {}", core::to_string(state));
-      }
+      const hal::RigFault rig_fault = progress.rig_fault();
+      log_state(state, fault, rig_fault.kind == hal::RigFaultKind::kNone ? std::string() : rig.describe(rig_fault));
       last_state = state;
       last_fault = fault;
     }

@@ -50,7 +50,7 @@ TEST_CASE("closed loop through CAN matches the closed loop through VirtualRig") 
 
   sim::VirtualRig virt(plant);
   REQUIRE(virt.start());
-  REQUIRE(virt.enable());
+  REQUIRE(virt.enable_now());
   const std::vector<double> roll_virtual = run(virt, [] {});
 
   can::LoopbackMedium medium(2);
@@ -61,8 +61,8 @@ TEST_CASE("closed loop through CAN matches the closed loop through VirtualRig") 
   clock.pump = [&](std::uint64_t t) { emu.poll(t); };
   emu.power_on(clock.now_ns());
   can::CanRig canrig(medium.endpoint(0), clock, ecfg.can);
-  REQUIRE_MESSAGE(canrig.start(), canrig.error());
-  REQUIRE_MESSAGE(canrig.enable(), canrig.error());
+  REQUIRE_MESSAGE(canrig.start(), canrig.error().c_str());
+  REQUIRE_MESSAGE(canrig.enable_blocking(), canrig.error().c_str());
   const std::vector<double> roll_can = run(canrig, [&] { clock.sleep_for_ns(1'000'000); });
   CHECK(canrig.status() == hal::RigStatus::kEnabled);
   CHECK(canrig.counters().stale_cycles == 0);

@@ -59,7 +59,7 @@ struct Bench {
   }
   void boot_and_enable() {
     REQUIRE_MESSAGE(rig->start(), rig->error());
-    REQUIRE_MESSAGE(rig->enable(), rig->error());
+    REQUIRE_MESSAGE(rig->enable_blocking(), rig->error());
   }
   // Runs until the rig reports a fault (max `limit` cycles); returns the cycles it took, -1 if none.
   int cycles_to_fault(double rate, int limit) {
@@ -217,8 +217,9 @@ TEST_CASE("every injected fault ends in FAULT with zero command and the drive di
     b.boot_and_enable();
     const int to_fault = b.cycles_to_fault(1.0, 1000);
     REQUIRE(to_fault > 0);
-    CHECK(std::string(b.rig->error()).find(c.error_part) != std::string::npos);
-    MESSAGE(std::string(c.name), ": fault after ", to_fault, " cycles: ", std::string(b.rig->error()));
+    const std::string text = b.rig->describe(b.rig->fault());
+    CHECK(text.find(c.error_part) != std::string::npos);
+    MESSAGE(std::string(c.name), ": fault after ", to_fault, " cycles: ", text);
     // The command is zero from the fault on.
     b.rig->command(2.0);
     CHECK(b.rig->target_velocity_units() == 0);
@@ -241,7 +242,8 @@ TEST_CASE("an SDO abort during boot fails start() with the index and the abort n
   CHECK(e.find("0x06090030") != std::string::npos);
   CHECK(e.find("Invalid value for parameter") != std::string::npos);
   CHECK(b.rig->status() != hal::RigStatus::kEnabled);
-  CHECK_FALSE(b.rig->enable());
+  CHECK_FALSE(b.rig->enable_blocking());
+  CHECK(b.rig->fault().kind == hal::RigFaultKind::kNotStarted);
   CHECK_FALSE(b.emu->motor_powered());
 }
 
@@ -252,30 +254,52 @@ TEST_CASE("a missing node fails start() naming it") {
   CHECK(std::string(b.rig->error()).find("no boot-up message from sensor node 2") != std::string::npos);
 }
 
-TEST_CASE("enable() from a drive fault resets it first (0 -> 0x80 edge)") {
+TEST_CASE("the enable machine from a drive fault resets it first (0 -> 0x80 edge)") {
   Bench b({{100, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
   b.boot_and_enable();
   REQUIRE(b.cycles_to_fault(0.0, 500) > 0);
   b.cycles_to_disabled(600);
   REQUIRE(b.emu->drive_state() == Cia402State::kFault);
-  CHECK_MESSAGE(b.rig->enable(), b.rig->error());
+  CHECK_MESSAGE(b.rig->enable_blocking(), b.rig->error());
   CHECK(b.emu->drive_state() == Cia402State::kOperationEnabled);
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
 }
 
-TEST_CASE("a 402 transition that does not happen times out naming the statusword") {
+TEST_CASE("a drive that never answers: the enable machine faults on the stale PDOs, within stale_cycles_to_fault") {
   Bench b;
+  REQUIRE(b.rig->start());
+  b.emu->drive().set_tpdo_dropped(true);
+  int cycles = 0;
+  b.rig->request_enable();
+  while (b.rig->status() == hal::RigStatus::kEnabling && cycles < 1000) {
+    b.cycle(1.0);
+    ++cycles;
+  }
+  CHECK(b.rig->status() == hal::RigStatus::kFault);
+  CHECK(cycles <= static_cast<int>(b.ecfg.can.stale_cycles_to_fault) + 1);
+  CHECK(b.rig->describe(b.rig->fault()).find("no fresh PDO") != std::string::npos);
+  CHECK(b.rig->target_velocity_units() == 0);
+}
+
+TEST_CASE("a 402 transition that does not happen times out (counted in cycles) naming the statusword") {
+  Bench b;
+  b.rig = std::make_unique<CanRig>(b.medium.endpoint(0), b.clock, [&] {
+    CanRigConfig c = b.ecfg.can;
+    c.stale_cycles_to_fault = 10000;  // let the transition's own timeout speak
+    return c;
+  }());
   REQUIRE(b.rig->start());
   // The drive's answers stop: the master never sees it leave Switch on disabled.
   b.emu->drive().set_tpdo_dropped(true);
   const std::uint64_t t0 = b.clock.now_ns();
-  CHECK_FALSE(b.rig->enable());
+  CHECK_FALSE(b.rig->enable_blocking());
   const std::string e = b.rig->error();
   CAPTURE(e);
   CHECK(e.find("still in Switch on disabled after 500 ms of controlword 0x0006") != std::string::npos);
   CHECK(e.find("statusword 0x0240 = Switch on disabled") != std::string::npos);
   CHECK(b.clock.now_ns() - t0 >= 500'000'000);
-  CHECK(b.rig->status() == hal::RigStatus::kDisabled);
+  CHECK(b.rig->status() == hal::RigStatus::kFault);
+  CHECK(b.rig->fault().kind == hal::RigFaultKind::kEnableTimeout);
   b.emu->drive().set_tpdo_dropped(false);
   for (int k = 0; k < 20; ++k) b.cycle(1.0);
   CHECK(b.rig->controlword() == cw::kDisableVoltage);
@@ -323,10 +347,41 @@ TEST_CASE("read, command and end_cycle do not allocate") {
     b.clock.sleep_for_ns(kPeriod);  // the emulator (which may allocate) runs outside the counted scope
   }
   CHECK(allocations == 0);
-  {
-    bikesim::test::AllocationCounter counter;
-    b.rig->fault();
-    b.rig->disable();
-    CHECK(counter.allocations() == 0);
-  }
+}
+
+// The cycle calls in every state: enabled, loop-declared fault, clear (the enable machine with its fault reset),
+// a drive fault (EMCY), disabling, and a drive that never answers while enabling. The emulator (which may allocate)
+// runs outside the counted scopes.
+TEST_CASE("no allocation in any state: fault, clear-fault, drive fault, disable, a drive that never answers") {
+  Bench b({{400, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
+  b.boot_and_enable();
+  std::uint64_t allocations = 0;
+  int seen_states = 0;
+  auto counted_cycle = [&](int k) {
+    {
+      bikesim::test::AllocationCounter counter;
+      if (k == 100) b.rig->request_disable(true);  // the loop declares a fault
+      if (k == 200) b.rig->request_enable();       // clear-fault
+      if (k == 600) b.rig->request_enable();       // clear the EMCY's drive fault (fault reset first)
+      if (k == 800) b.rig->request_disable(false);
+      if (k == 900) {
+        b.emu->drive().set_tpdo_dropped(true);  // the drive stops answering
+        b.rig->request_enable();
+      }
+      b.rig->read();
+      b.rig->command(0.5);
+      b.rig->end_cycle(kPeriod);
+      (void)b.rig->status();
+      (void)b.rig->fault();
+      allocations += counter.allocations();
+    }
+    seen_states |= 1 << static_cast<int>(b.rig->status());
+    b.clock.sleep_for_ns(kPeriod);
+  };
+  for (int k = 0; k < 1200; ++k) counted_cycle(k);
+  CHECK(allocations == 0);
+  // Every RigStatus was visited.
+  CHECK(seen_states == 0b11111);
+  CHECK(b.rig->status() == hal::RigStatus::kFault);
+  CHECK(b.rig->fault().kind == hal::RigFaultKind::kStalePdo);
 }

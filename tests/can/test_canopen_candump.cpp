@@ -45,7 +45,7 @@ TEST_CASE("a recorded in-process run replays through the parser and the decoder"
   emu.power_on(clock.now_ns());
   can::CanRig rig(medium.endpoint(0), clock, cfg.can);
   REQUIRE(rig.start());
-  REQUIRE(rig.enable());
+  REQUIRE(rig.enable_blocking());
   for (int k = 0; k < 100; ++k) {
     rig.read();
     rig.command(0.5);

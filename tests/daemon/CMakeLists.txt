@@ -1,5 +1,6 @@
 bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp DEPS bikesim_loop bikesim_sim)
 bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp DEPS bikesim_loop bikesim_sim bikesim_allocation_counter)
+bikesim_add_test(test_daemon_rt_contract SOURCES test_rt_contract.cpp DEPS bikesim_loop bikesim_sim bikesim_allocation_counter)
 bikesim_add_test(test_daemon_process SOURCES test_daemon_process.cpp DEPS Threads::Threads)
 add_dependencies(test_daemon_process bikesimd)
 

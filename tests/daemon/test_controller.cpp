@@ -33,7 +33,6 @@ struct Bench {
     REQUIRE(rider);
     rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
     REQUIRE(rig->start());
-    REQUIRE(rig->enable());
     controller = std::make_unique<daemon::Controller>(cfg, *rig);
     controller->begin();
   }
@@ -45,11 +44,28 @@ struct Bench {
   void run(int cycles) {
     for (int i = 0; i < cycles; ++i) cycle();
   }
-  void command(ipc::CommandKind kind, std::uint64_t seq) {
+  ipc::CommandOutcome command(ipc::CommandKind kind, std::uint64_t seq) {
     ipc::ControlCommand c;
     c.kind = kind;
     c.seq = seq;
-    controller->apply(c);
+    return controller->apply(c);
+  }
+  // Cycles until the state is `s` (at most `limit`); false if it never was.
+  bool run_until(RunState s, int limit) {
+    for (int i = 0; i < limit; ++i) {
+      if (controller->state() == s) return true;
+      cycle();
+    }
+    return controller->state() == s;
+  }
+  // The final outcome of a pending command, resolved in one of the next `limit` cycles.
+  ipc::CommandOutcome resolve(int limit) {
+    ipc::CommandOutcome o;
+    for (int i = 0; i < limit; ++i) {
+      cycle();
+      if (controller->take_resolved(o)) return o;
+    }
+    return o;
   }
 };
 
@@ -86,7 +102,7 @@ TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whi
 TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN, handlebars held") {
   Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
   int cycles = 0;
-  while (b.controller->state() == RunState::kRunning && cycles < 20000) {
+  while (b.controller->state() != RunState::kFallen && cycles < 20000) {
     b.cycle();
     ++cycles;
   }
@@ -101,10 +117,16 @@ TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN,
   }
   CHECK(std::abs(b.controller->record().delta_meas_rad - held) < 0.2 * kRadPerDeg);
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
-  // reset brings it back to RUNNING from x0.
-  b.command(ipc::CommandKind::kReset, 1);
-  CHECK(b.controller->state() == RunState::kRunning);
-  CHECK(b.cycle().command_ack == 1);
+  // resume is refused while FALLEN; reset moves the handlebars back to delta0 = 0 (READY), then RUNNING from x0.
+  CHECK(b.command(ipc::CommandKind::kResume, 1).reason == ipc::RejectReason::kFallen);
+  const ipc::CommandOutcome reset = b.command(ipc::CommandKind::kReset, 2);
+  CHECK(reset.kind == ipc::OutcomeKind::kApplied);
+  CHECK(b.controller->state() == RunState::kReady);
+  CHECK(b.controller->homing());
+  CHECK(b.cycle().command_ack == 2);
+  REQUIRE(b.run_until(RunState::kRunning, 10000));
+  CHECK(std::abs(b.controller->record().delta_meas_rad) < 0.5 * kRadPerDeg);
+  b.cycle();
   CHECK(std::abs(b.controller->record().phi_rad - 2.0 * kRadPerDeg) < 0.1 * kRadPerDeg);
 }
 
@@ -129,11 +151,15 @@ TEST_CASE("faults: stale sensor data, drive fault and end-stop each end in FAULT
     CHECK(b.controller->fault_code() == core::FaultCode::kStaleRigData);
     CHECK(b.rig->status() != hal::RigStatus::kEnabled);
     CHECK(b.cycle().deltadot_cmd_radps == 0.0);
-    // clear_fault fails while the cause persists? The encoder injection does not block enable, so clear it first.
+    // The encoder injection does not block the enable; clear it first so that the fault does not come back.
     b.rig->inject(sim::FaultInjection{});
-    b.command(ipc::CommandKind::kClearFault, 5);
-    CHECK(b.controller->state() == RunState::kRunning);
-    CHECK(b.cycle().command_ack == 5);
+    CHECK(b.command(ipc::CommandKind::kReset, 4).reason == ipc::RejectReason::kFaultLatched);
+    CHECK(b.command(ipc::CommandKind::kClearFault, 5).kind == ipc::OutcomeKind::kPending);
+    const ipc::CommandOutcome cleared = b.resolve(10);
+    CHECK(cleared.seq == 5);
+    CHECK(cleared.kind == ipc::OutcomeKind::kApplied);
+    CHECK(b.controller->record().command_ack == 5);
+    CHECK(b.run_until(RunState::kRunning, 5000));  // after the handlebars are back at delta0
   }
   SUBCASE("drive fault") {
     Bench b(kFig3);
@@ -145,8 +171,12 @@ TEST_CASE("faults: stale sensor data, drive fault and end-stop each end in FAULT
     CHECK(b.controller->state() == RunState::kFault);
     CHECK(b.controller->fault_code() == core::FaultCode::kDriveFault);
     b.command(ipc::CommandKind::kClearFault, 2);  // the drive refuses enable while faulted
+    const ipc::CommandOutcome refused = b.resolve(10);
+    CHECK(refused.kind == ipc::OutcomeKind::kRejected);
+    CHECK(refused.reason == ipc::RejectReason::kEnableFailed);
     CHECK(b.controller->state() == RunState::kFault);
     CHECK(b.controller->fault_code() == core::FaultCode::kEnableFailed);
+    CHECK(b.rig->fault().kind == hal::RigFaultKind::kInjectedDriveFault);
   }
   SUBCASE("steer beyond the end-stop") {
     Bench b("[safety]\nsteer_angle_max_deg = 10.0\n[run]\ninitial_state_deg = [5.0, 9.0, 0.0, 200.0]\n");
@@ -178,4 +208,79 @@ TEST_CASE("pause freezes the virtual bicycle, resume continues, a roll perturbat
   int pushed = 0;
   for (int i = 0; i < 200; ++i) pushed += b.cycle().T_phi_Nm == 20.0 ? 1 : 0;
   CHECK(pushed == 50);
+}
+
+namespace {
+ipc::ControlCommand roll_pulse(double amplitude_Nm, double duration_s, std::uint64_t seq) {
+  ipc::ControlCommand c;
+  c.kind = ipc::CommandKind::kPerturb;
+  c.perturb_axis = ipc::PerturbAxis::kRoll;
+  c.amplitude_Nm = amplitude_Nm;
+  c.duration_s = duration_s;
+  c.seq = seq;
+  return c;
+}
+
+// clear-fault (FAULT only), then reset, then resume: each outcome as the state table says, ending RUNNING.
+void recover(Bench& b, std::uint64_t seq, bool autostart) {
+  if (b.controller->state() == RunState::kFault) {
+    CHECK(b.command(ipc::CommandKind::kResume, seq).reason == ipc::RejectReason::kFaultLatched);
+    CHECK(b.command(ipc::CommandKind::kClearFault, seq + 1).kind == ipc::OutcomeKind::kPending);
+    CHECK(b.resolve(100).kind == ipc::OutcomeKind::kApplied);
+    CHECK(b.controller->state() == RunState::kReady);
+    REQUIRE(b.run_until(autostart ? RunState::kRunning : RunState::kReady, 10000));
+  }
+  const ipc::CommandOutcome reset = b.command(ipc::CommandKind::kReset, seq + 2);
+  CHECK(reset.kind == ipc::OutcomeKind::kApplied);
+  CHECK(b.command(ipc::CommandKind::kResume, seq + 3).reason == ipc::RejectReason::kHoming);
+  for (int i = 0; i < 10000 && b.controller->homing(); ++i) b.cycle();
+  CHECK_FALSE(b.controller->homing());
+  CHECK(std::abs(b.controller->record().delta_meas_rad) < 0.5 * kRadPerDeg);
+  const ipc::CommandOutcome resume = b.command(ipc::CommandKind::kResume, seq + 4);
+  CHECK(resume.kind == (autostart ? ipc::OutcomeKind::kNoChange : ipc::OutcomeKind::kApplied));
+  CHECK(b.controller->state() == RunState::kRunning);
+  b.run(100);
+  CHECK(b.controller->state() == RunState::kRunning);
+}
+}  // namespace
+
+TEST_CASE("fault recovery: 3 m/s, a 10 N m 0.1 s roll pulse -> FAULT (end-stop); clear-fault, reset, resume -> RUNNING") {
+  for (bool autostart : {true, false}) {
+    CAPTURE(autostart);
+    Bench b(std::string("[run]\nspeed_mps = 5.0\nautostart = ") + (autostart ? "true" : "false") + "\n");
+    if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 1).kind == ipc::OutcomeKind::kRejected);  // starting
+    b.run(10);
+    if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 2).kind == ipc::OutcomeKind::kApplied);
+    ipc::ControlCommand speed;
+    speed.kind = ipc::CommandKind::kSetSpeed;
+    speed.speed_mps = 3.0;
+    speed.seq = 3;
+    CHECK(b.controller->apply(speed).kind == ipc::OutcomeKind::kApplied);
+    CHECK(b.controller->apply(speed).kind == ipc::OutcomeKind::kNoChange);
+    b.run(900);
+    CHECK(b.controller->apply(roll_pulse(10.0, 0.1, 4)).kind == ipc::OutcomeKind::kApplied);
+    REQUIRE(b.run_until(RunState::kFault, 20000));
+    CHECK(b.controller->fault_code() == core::FaultCode::kSteerEndStop);
+    b.run(1000);  // the drive is disabled: the handlebars stay where they stopped
+    CHECK(b.rig->status() != hal::RigStatus::kEnabled);
+    recover(b, 10, autostart);
+    // In RUNNING, clear-fault and resume are no change, not applied.
+    CHECK(b.command(ipc::CommandKind::kClearFault, 20).kind == ipc::OutcomeKind::kNoChange);
+    CHECK(b.command(ipc::CommandKind::kResume, 21).kind == ipc::OutcomeKind::kNoChange);
+    CHECK(b.cycle().command_ack == 21);
+  }
+}
+
+TEST_CASE("fall recovery: FALLEN at 3 m/s; reset, resume -> RUNNING") {
+  for (bool autostart : {true, false}) {
+    CAPTURE(autostart);
+    Bench b(std::string("[run]\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\nautostart = ") +
+            (autostart ? "true" : "false") + "\n");
+    b.run(2);
+    if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 1).kind == ipc::OutcomeKind::kApplied);
+    REQUIRE(b.run_until(RunState::kFallen, 20000));
+    CHECK(b.command(ipc::CommandKind::kClearFault, 2).kind == ipc::OutcomeKind::kNoChange);
+    CHECK(b.command(ipc::CommandKind::kPerturb, 3).reason == ipc::RejectReason::kNotRunning);
+    recover(b, 10, autostart);
+  }
 }

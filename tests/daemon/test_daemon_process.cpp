@@ -116,3 +116,50 @@ TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs, no WATCHDOG=1 
     d.signal(SIGKILL);
   }
 }
+
+namespace {
+// Starts bikesimd and waits for READY=1 (the rig enabled, the loop running).
+bool start_until_ready(ChildProcess& d, NotifySocket& notify) {
+  for (int i = 0; i < 300; ++i)
+    for (const auto& m : notify.collect(100ms))
+      if (contains(m.text, "READY=1")) return true;
+  (void)d;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("every terminating signal goes through the clean stop: exit 0, drive disabled, ring and socket removed") {
+  for (int sig : {SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGRTMIN + 3}) {
+    CAPTURE(sig);
+    DaemonFiles files;
+    NotifySocket notify(files.dir + "/notify.sock");
+    ChildProcess d({bikesimd_path(), "--config", files.config}, {"NOTIFY_SOCKET=" + files.dir + "/notify.sock"},
+                   files.log);
+    REQUIRE(start_until_ready(d, notify));
+    d.signal(sig);
+    const auto status = d.wait_for(10s);
+    REQUIRE(status.has_value());
+    CHECK(*status == 0);
+    const std::string log = read_file(files.log);
+    CHECK(contains(log, "stopped by signal " + std::to_string(sig)));
+    CHECK(contains(log, "motor stopped, drive disabled"));
+    CHECK_FALSE(std::filesystem::exists(files.ring));
+    CHECK_FALSE(std::filesystem::exists(files.socket));
+  }
+}
+
+TEST_CASE("SIGPIPE is ignored (a write to a closed peer returns EPIPE); the daemon keeps running") {
+  DaemonFiles files;
+  NotifySocket notify(files.dir + "/notify.sock");
+  ChildProcess d({bikesimd_path(), "--config", files.config}, {"NOTIFY_SOCKET=" + files.dir + "/notify.sock"},
+                 files.log);
+  REQUIRE(start_until_ready(d, notify));
+  d.signal(SIGPIPE);
+  CHECK_FALSE(d.wait_for(1s).has_value());  // still running
+  CHECK(std::filesystem::exists(files.ring));
+  d.signal(SIGTERM);
+  const auto status = d.wait_for(10s);
+  REQUIRE(status.has_value());
+  CHECK(*status == 0);
+  CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
+}

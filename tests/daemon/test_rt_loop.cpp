@@ -18,13 +18,13 @@ using namespace bikesim;
 
 namespace {
 
-// Starts and enables the rig (throws, failing the test, when it cannot); returns `cfg` for the next member.
+// Starts the rig (the controller enables it; throws, failing the test, when it cannot); returns `cfg` for the next member.
 const config::Config& enable_rig(sim::VirtualRig& rig, const config::Config& cfg) {
-  if (!rig.start() || !rig.enable()) throw std::runtime_error(std::string("virtual rig: ") + rig.error());
+  if (!rig.start()) throw std::runtime_error("virtual rig: " + rig.error());
   return cfg;
 }
 
-// A controller on the in-process virtual rig, started and enabled.
+// A controller on the in-process virtual rig, started (the first cycle enables the drive).
 struct VirtualLoopFixture {
   config::Config cfg;
   std::string error;

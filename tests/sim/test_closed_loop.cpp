@@ -36,7 +36,7 @@ Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::V
   VirtualRig rig(cfg, std::move(rider));
   REQUIRE(rig.start());
   rig.set_steer_state(x0[core::kSteer], x0[core::kSteerRate]);  // the handlebar starts where the model does
-  REQUIRE(rig.enable());
+  REQUIRE(rig.enable_now());
   core::SimulatorStep step(core::BicycleParameters::benchmark(), sc);
   step.reset(x0, v);
   test::ClosedLoopOptions o;

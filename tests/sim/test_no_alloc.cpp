@@ -39,7 +39,7 @@ TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind a
     }
     VirtualRig rig(cfg, std::move(rider));
     REQUIRE(rig.start());
-    REQUIRE(rig.enable());
+    REQUIRE(rig.enable_now());
     core::SimulatorStep step(core::BicycleParameters::benchmark(), core::SimulatorConfig{});
     core::Vector5 x0;
     x0 << 0, 0.1, 0.05, 0, 0;
@@ -51,10 +51,12 @@ TEST_CASE("no allocation in VirtualRig's per-cycle calls, for every rider kind a
       rig.command(out.steer_rate_command_radps);
       rig.present(sim::test::view_of(out.x, out.speed_mps));
       rig.end_cycle(1'000'000);
-      if (k == 1000) rig.fault();  // the fault path (quick stop) is RT too
-      if (k == 1500) rig.disable();
+      if (k == 1000) rig.request_disable(true);  // the fault path (quick stop) is RT too
+      if (k == 1200) rig.request_enable();       // clear-fault
+      if (k == 1500) rig.request_disable(false);
+      if (k == 1700) rig.request_enable();
       (void)rig.status();
-      (void)rig.error();
+      (void)rig.fault();
     }
     CHECK(counter.allocations() == 0);
   }

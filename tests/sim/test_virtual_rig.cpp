@@ -31,7 +31,7 @@ std::vector<double> trace(std::uint64_t seed, int cycles) {
   cfg.rider.kind = RiderConfig::Kind::kBalance;
   VirtualRig rig(cfg, std::make_unique<BalanceRider>(cfg.rider));
   REQUIRE(rig.start());
-  REQUIRE(rig.enable());
+  REQUIRE(rig.enable_now());
   std::vector<double> out;
   for (int k = 0; k < cycles; ++k) {
     const auto m = rig.read();
@@ -61,8 +61,9 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
   VirtualRigConfig cfg;
   cfg.torque_sensor.torque_noise_std_Nm = 0.0;
   VirtualRig rig(cfg);
-  CHECK_FALSE(rig.enable());  // before start
-  CHECK(std::string(rig.error()).find("before start") != std::string::npos);
+  CHECK_FALSE(rig.enable_now());  // before start
+  CHECK(rig.fault().kind == hal::RigFaultKind::kNotStarted);
+  CHECK(rig.describe(rig.fault()).find("before start") != std::string::npos);
   REQUIRE(rig.start());
   CHECK(rig.status() == hal::RigStatus::kDisabled);
   CHECK((rig.read().health & hal::kDriveNotEnabled) != 0);
@@ -71,7 +72,7 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
   for (int k = 0; k < 50; ++k) rig.end_cycle(kMs);
   CHECK(rig.read().steer_rate_radps == 0.0);
 
-  REQUIRE(rig.enable());
+  REQUIRE(rig.enable_now());
   CHECK(rig.status() == hal::RigStatus::kEnabled);
   for (int k = 0; k < 100; ++k) {
     rig.command(1.0);
@@ -83,8 +84,8 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
   CHECK(m.sample_time_ns == 150 * kMs);
 
   SUBCASE("disable: quick stop, then the drive is disabled") {
-    rig.disable();
-    CHECK(rig.status() == hal::RigStatus::kDisabled);
+    rig.request_disable(false);
+    CHECK(rig.status() == hal::RigStatus::kDisabling);
     for (int k = 0; k < 100; ++k) {
       rig.command(1.0);  // ignored
       rig.end_cycle(kMs);
@@ -93,17 +94,21 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
     CHECK(std::abs(m.steer_rate_radps) < 0.02);
     CHECK(m.motor_torque_Nm == 0.0);
     CHECK((m.health & hal::kDriveNotEnabled) != 0);
+    CHECK(rig.status() == hal::RigStatus::kDisabled);  // the quick stop has ended
   }
-  SUBCASE("fault from the loop: stop, disable, keep measuring; enable() acknowledges") {
-    rig.fault();
+  SUBCASE("fault from the loop: stop, disable, keep measuring; request_enable() acknowledges") {
+    rig.request_disable(true);
     CHECK(rig.status() == hal::RigStatus::kFault);
     for (int k = 0; k < 100; ++k) rig.end_cycle(kMs);
     m = rig.read();
     CHECK(std::abs(m.steer_rate_radps) < 0.02);
     CHECK(m.sample_time_ns == 250 * kMs);  // still measuring
-    rig.disable();  // safe in any state, keeps the fault
+    rig.request_disable(false);  // safe in any state, keeps the fault
     CHECK(rig.status() == hal::RigStatus::kFault);
-    CHECK(rig.enable());
+    rig.request_enable();
+    CHECK(rig.status() == hal::RigStatus::kEnabling);  // carried out at the next read()
+    (void)rig.read();
+    CHECK(rig.status() == hal::RigStatus::kEnabled);
     CHECK(rig.status() == hal::RigStatus::kEnabled);
   }
   SUBCASE("injected drive fault: quick stop, kDriveFault + EMCY code, enable refused until cleared") {
@@ -120,10 +125,11 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
     CHECK((m.health & hal::kDriveFault) != 0);
     CHECK(m.fault_code == 0x2310);
     CHECK(std::abs(m.steer_rate_radps) < 0.02);
-    CHECK_FALSE(rig.enable());
-    CHECK(std::string(rig.error()).find("fault") != std::string::npos);
+    CHECK_FALSE(rig.enable_now());
+    CHECK(rig.fault().kind == hal::RigFaultKind::kInjectedDriveFault);
+    CHECK(rig.describe(rig.fault()).find("0x2310") != std::string::npos);
     rig.inject(FaultInjection{});
-    CHECK(rig.enable());
+    CHECK(rig.enable_now());
     CHECK(rig.read().fault_code == 0);
   }
   SUBCASE("stale sensors repeat their last value and set their health bit") {
@@ -179,14 +185,14 @@ TEST_CASE("virtual rig: invalid config or injected start failure -> start() fals
   f.fail_enable = true;
   rig.inject(f);
   CHECK(rig.start());
-  CHECK_FALSE(rig.enable());
+  CHECK_FALSE(rig.enable_now());
 }
 
 TEST_CASE("torque sensor saturation sets kSensorOutOfRange") {
   VirtualRigConfig cfg;
   VirtualRig rig(cfg, std::make_unique<FunctionRider>([](double) { return 120.0; }));
   REQUIRE(rig.start());
-  REQUIRE(rig.enable());
+  REQUIRE(rig.enable_now());
   for (int k = 0; k < 20; ++k) {
     rig.command(0.0);
     rig.end_cycle(kMs);
@@ -203,7 +209,7 @@ TEST_CASE("quasi-static: T_delta = I_u delta'' - T_S recovers the rider's torque
     cfg.steering.coupling = coupling;
     VirtualRig rig(cfg, std::make_unique<FunctionRider>([](double t) { return 3.0 * std::sin(2.0 * kPi * 0.3 * t); }));
     REQUIRE(rig.start());
-    REQUIRE(rig.enable());
+    REQUIRE(rig.enable_now());
     const double I_u = cfg.steering.upper_inertia_kgm2;
     double sum2 = 0.0, max_err = 0.0;
     int n = 0;

@@ -117,13 +117,13 @@ std::size_t simulate_virtual(config::Config& cfg, const SimulateOptions& o, std:
   auto rider_model = sim::make_rider(rider, error);
   if (!rider_model) throw std::invalid_argument(error);
   sim::VirtualRig rig(cfg.virtual_rig, std::move(rider_model));
-  if (!rig.start() || !rig.enable()) throw std::runtime_error(std::string("virtual rig: ") + rig.error());
+  if (!rig.start()) throw std::runtime_error("virtual rig: " + rig.error());
 
   daemon::Controller controller(cfg, rig);
-  controller.begin();
+  controller.begin();  // the virtual drive enables at the first cycle's read()
   // Row 0 is the initial state, as in --rig none; then one row per cycle.
   core::CycleRecord first = controller.record();
-  first.state = static_cast<std::uint64_t>(controller.state());
+  first.state = static_cast<std::uint64_t>(cfg.run.autostart ? core::RunState::kRunning : core::RunState::kReady);
   const core::Vector5& x0 = controller.initial_state();
   first.phi_rad = x0(core::kRoll);
   first.delta_rad = x0(core::kSteer);
@@ -138,7 +138,7 @@ std::size_t simulate_virtual(config::Config& cfg, const SimulateOptions& o, std:
     // Recording goes on after FALLEN/FAULT: the held handlebars after a fall are part of the experiment.
     if (!csv.write(controller.cycle(t))) break;
   }
-  rig.disable();
+  rig.stop();
   final_state = std::string(core::to_string(controller.state()));
   if (controller.state() == core::RunState::kFault)
     final_state += fmt::format(" ({})", core::to_string(controller.fault_code()));

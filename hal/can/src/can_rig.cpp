@@ -1,20 +1,11 @@
 #include "bikesim/can/can_rig.hpp"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
-
-#include "bikesim/can/sdo_abort.hpp"
 
 namespace bikesim::can {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
 constexpr std::uint64_t kMs = 1'000'000;
-
-bool drive_powered(Cia402State s) {
-  return s == Cia402State::kOperationEnabled || s == Cia402State::kQuickStopActive ||
-         s == Cia402State::kFaultReactionActive;
-}
 }  // namespace
 
 CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
@@ -30,7 +21,8 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       dtpdo1_(drive_tpdo1_mapping()),
       dtpdo2_(drive_tpdo2_mapping()),
       stpdo1_(sensor_tpdo1_mapping()),
-      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts) {}
+      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts),
+      period_ns_(std::uint64_t{config.cycle_period_us} * 1000) {}
 
 CanRig::~CanRig() = default;
 
@@ -100,18 +92,10 @@ BusLoad CanRig::bus_load(double period_s) const {
   return c.result(cfg_.bitrate_bps, period_s);
 }
 
-// --- errors ---
-bool CanRig::fail(const char* fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(error_, sizeof error_, fmt, ap);
-  va_end(ap);
-  return false;
-}
-
-void CanRig::enter_fault(const char* what) {
+// --- faults and the enable/disable machine (RT) ---
+void CanRig::latch_fault(const hal::RigFault& fault) {
   if (status_ != hal::RigStatus::kFault) {
-    std::snprintf(error_, sizeof error_, "%s", what);
+    fault_ = fault;
     status_ = hal::RigStatus::kFault;
   }
   set_disabling();
@@ -121,7 +105,81 @@ void CanRig::set_disabling() {
   target_units_ = 0;
   if (!disabling_) {
     disabling_ = true;
-    disable_since_ns_ = clock_.now_ns();
+    disable_cycles_ = 0;
+  }
+}
+
+std::uint32_t CanRig::cycles_for_ms(std::uint32_t ms) const {
+  const std::uint64_t period = period_ns_ ? period_ns_ : kMs;
+  return static_cast<std::uint32_t>((std::uint64_t{ms} * kMs + period - 1) / period);
+}
+
+void CanRig::request_enable() {
+  if (status_ == hal::RigStatus::kEnabled || status_ == hal::RigStatus::kEnabling) return;
+  if (!started_) {
+    latch_fault({hal::RigFaultKind::kNotStarted});
+    return;
+  }
+  for (const HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
+    if (hb->lost()) {
+      latch_fault({hal::RigFaultKind::kHeartbeatLost, hb->node_id()});
+      return;
+    }
+  }
+  status_ = hal::RigStatus::kEnabling;
+  fault_ = {};
+  disabling_ = false;
+  target_units_ = 0;
+  fault_code_ = 0;
+  stale_run_ = 0;
+  controlword_ = cw::kDisableVoltage;
+  enable_last_state_ = drive_state();
+  enable_step_cycles_ = 0;
+}
+
+void CanRig::request_disable(bool fault) {
+  if (fault) {
+    latch_fault({});  // kind kNone: the loop knows its own reason
+    return;
+  }
+  if (status_ != hal::RigStatus::kFault) status_ = hal::RigStatus::kDisabling;
+  set_disabling();
+}
+
+// One CiA 402 step per cycle towards "operation enabled" (cia402.hpp); each state may last
+// state_transition_timeout_ms, counted in cycles of the loop's period.
+void CanRig::step_enable() {
+  const Cia402State st = drive_state();
+  if (st == Cia402State::kOperationEnabled && controlword_ == cw::kEnableOperation) {
+    status_ = hal::RigStatus::kEnabled;
+    return;
+  }
+  if (st != enable_last_state_) {
+    enable_last_state_ = st;
+    enable_step_cycles_ = 0;
+  }
+  if (++enable_step_cycles_ > cycles_for_ms(cfg_.state_transition_timeout_ms)) {
+    latch_fault({hal::RigFaultKind::kEnableTimeout, cfg_.drive_node_id, static_cast<std::uint32_t>(st),
+                 (std::uint32_t{statusword_} << 16) | controlword_});
+    return;
+  }
+  std::uint16_t next = controlword_towards_enabled(st);
+  if (next == cw::kFaultReset && !(controlword_ & cw::kFaultReset) && controlword_ != cw::kDisableVoltage) {
+    next = cw::kDisableVoltage;  // the reset acts on the 0 -> 1 edge of bit 7
+  }
+  controlword_ = next;
+}
+
+// Quick stop brakes the motor actively; once the drive has left the powered states (or disable_timeout_ms is up),
+// disable voltage removes power (docs/design.md §5).
+void CanRig::step_disable() {
+  const Cia402State st = drive_state();
+  const bool in_time = disable_cycles_ < cycles_for_ms(cfg_.disable_timeout_ms);
+  controlword_ = (cia402_powered(st) && in_time) ? cw::kQuickStop : cw::kDisableVoltage;
+  target_units_ = 0;
+  if (disable_cycles_ < 0xFFFFFFFFu) ++disable_cycles_;
+  if (status_ == hal::RigStatus::kDisabling && controlword_ == cw::kDisableVoltage && !cia402_powered(st)) {
+    status_ = hal::RigStatus::kDisabled;
   }
 }
 
@@ -131,98 +189,83 @@ void CanRig::drain(std::uint64_t now_ns) {
   while (bus_.receive(f)) on_frame(f, now_ns);
 }
 
+void CanRig::on_heartbeat(HeartbeatConsumer& hb) {
+  if (hb.state() == NmtState::kBootUp && running_) {
+    ++counters_.boot_ups_seen;
+    // A rebooted drive has reset its application: its last statusword no longer holds.
+    if (&hb == &drive_hb_) statusword_ = 0;
+    pending_health_ |= hal::kNodeLost;
+    latch_fault({hal::RigFaultKind::kNodeRebooted, hb.node_id()});
+  } else if (running_ && hb.state() != NmtState::kOperational) {
+    pending_health_ |= hal::kNodeLost;
+    latch_fault({hal::RigFaultKind::kNodeLeftOperational, hb.node_id(), static_cast<std::uint32_t>(hb.state())});
+  }
+}
+
+void CanRig::on_emcy(const CanFrame& f) {
+  EmcyMessage m;
+  if (!decode_emcy(f, m)) {
+    ++counters_.bad_dlc_frames;
+    return;
+  }
+  ++counters_.emcy_received;
+  last_emcy_ = m;
+  if (m.error_code != 0 && running_) {
+    fault_code_ = m.error_code;
+    pending_health_ |= (m.node_id == cfg_.drive_node_id) ? hal::kDriveFault : hal::kSensorOutOfRange;
+    latch_fault({hal::RigFaultKind::kEmcy, m.node_id, m.error_code, m.error_register});
+  }
+}
+
 void CanRig::on_frame(const CanFrame& f, std::uint64_t now_ns) {
   ++counters_.frames_received;
   if (drive_sdo_.on_frame(f, now_ns) || sensor_sdo_.on_frame(f, now_ns)) return;
   const std::uint8_t d = cfg_.drive_node_id, s = cfg_.sensor_node_id;
-  char buf[200];
   for (HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
     if (f.id != heartbeat_cob(hb->node_id())) continue;
-    if (!hb->on_frame(f, now_ns)) {
+    if (hb->on_frame(f, now_ns)) {
+      on_heartbeat(*hb);
+    } else {
       ++counters_.bad_dlc_frames;
-      return;
-    }
-    if (hb->state() == NmtState::kBootUp && running_) {
-      ++counters_.boot_ups_seen;
-      // A rebooted drive has reset its application: its last statusword no longer holds.
-      if (hb == &drive_hb_) statusword_ = 0;
-      pending_health_ |= hal::kNodeLost;
-      std::snprintf(buf, sizeof buf, "%s node %u rebooted (boot-up message while running)",
-                    hb == &drive_hb_ ? "drive" : "sensor", hb->node_id());
-      enter_fault(buf);
-    } else if (running_ && hb->state() != NmtState::kOperational) {
-      pending_health_ |= hal::kNodeLost;
-      std::snprintf(buf, sizeof buf, "%s node %u left operational (heartbeat says %s)",
-                    hb == &drive_hb_ ? "drive" : "sensor", hb->node_id(), nmt_state_name(hb->state()));
-      enter_fault(buf);
     }
     return;
   }
   if (f.id == emcy_cob(d) || f.id == emcy_cob(s)) {
-    EmcyMessage m;
-    if (!decode_emcy(f, m)) {
-      ++counters_.bad_dlc_frames;
-      return;
-    }
-    ++counters_.emcy_received;
-    last_emcy_ = m;
-    if (m.error_code != 0 && running_) {
-      fault_code_ = m.error_code;
-      pending_health_ |= (m.node_id == d) ? hal::kDriveFault : hal::kSensorOutOfRange;
-      char reg[96];
-      std::snprintf(buf, sizeof buf, "EMCY from %s node %u: 0x%04X %s (error register 0x%02X: %s)",
-                    m.node_id == d ? "drive" : "sensor", m.node_id, m.error_code, emcy_error_code_name(m.error_code),
-                    m.error_register, emcy_error_register_names(m.error_register, reg, sizeof reg));
-      enter_fault(buf);
-    }
+    on_emcy(f);
     return;
   }
   std::int64_t v[2];
-  if (f.id == tpdo_cob(1, d)) {
-    if (!pdo_decode(dtpdo1_, f, v)) {
-      ++counters_.bad_dlc_frames;
-      return;
-    }
-    statusword_ = static_cast<std::uint16_t>(v[0]);
-    position_counts_ = v[1];
-    fresh_d1_ = seen_d1_ = true;
-    ++counters_.drive_tpdo1;
+  const PdoMapping* mapping = f.id == tpdo_cob(1, d)   ? &dtpdo1_
+                              : f.id == tpdo_cob(2, d) ? &dtpdo2_
+                              : f.id == tpdo_cob(1, s) ? &stpdo1_
+                                                       : nullptr;
+  if (mapping == nullptr) {
+    ++counters_.unexpected_frames;
     return;
   }
-  if (f.id == tpdo_cob(2, d)) {
-    if (!pdo_decode(dtpdo2_, f, v)) {
-      ++counters_.bad_dlc_frames;
-      return;
-    }
+  if (!pdo_decode(*mapping, f, v)) {
+    ++counters_.bad_dlc_frames;
+    return;
+  }
+  if (mapping == &dtpdo1_) {
+    statusword_ = static_cast<std::uint16_t>(v[0]);
+    position_counts_ = v[1];
+    fresh_d1_ = true;
+    ++counters_.drive_tpdo1;
+  } else if (mapping == &dtpdo2_) {
     velocity_units_ = v[0];
     torque_units_ = v[1];
     fresh_d2_ = true;
     ++counters_.drive_tpdo2;
-    return;
-  }
-  if (f.id == tpdo_cob(1, s)) {
-    if (!pdo_decode(stpdo1_, f, v)) {
-      ++counters_.bad_dlc_frames;
-      return;
-    }
+  } else {
     torque_counts_ = v[0];
     wheel_counts_ = v[1];
-    fresh_s1_ = seen_s1_ = true;
+    fresh_s1_ = true;
     ++counters_.sensor_tpdo1;
-    return;
   }
-  ++counters_.unexpected_frames;
 }
 
 void CanRig::send_cycle_frames(std::uint64_t now_ns) {
-  if (disabling_) {
-    const Cia402State st = drive_state();
-    const bool in_time = now_ns - disable_since_ns_ < std::uint64_t{cfg_.disable_timeout_ms} * kMs;
-    // Quick stop brakes the motor actively; once the drive has left the powered states (or the time is up),
-    // disable voltage removes power (docs/design.md §5).
-    controlword_ = (drive_powered(st) && in_time) ? cw::kQuickStop : cw::kDisableVoltage;
-    target_units_ = 0;
-  }
   fresh_d1_ = fresh_d2_ = fresh_s1_ = false;
   std::int64_t v[2] = {controlword_, target_units_};
   CanFrame rpdo;
@@ -238,6 +281,52 @@ void CanRig::send_cycle_frames(std::uint64_t now_ns) {
 }
 
 // --- RT path ---
+void CanRig::check_cycle(std::uint64_t now, std::uint32_t& health) {
+  for (HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
+    if (hb->poll(now)) {
+      health |= hal::kNodeLost;
+      latch_fault({hal::RigFaultKind::kHeartbeatLost, hb->node_id(), cfg_.node_heartbeat_timeout_ms});
+    }
+  }
+  const BusErrorCounters& e = bus_.errors();
+  if (e.bus_off != last_bus_errors_.bus_off) {
+    health |= hal::kBusError;
+    latch_fault({hal::RigFaultKind::kBusOff});
+  }
+  if (e.error_passive != last_bus_errors_.error_passive || e.rx_overflow != last_bus_errors_.rx_overflow ||
+      e.controller_restarted != last_bus_errors_.controller_restarted) {
+    health |= hal::kBusError;
+  }
+  if (e.tx_queue_full != last_bus_errors_.tx_queue_full) health |= hal::kTxOverflow;
+  last_bus_errors_ = e;
+
+  if (!fresh_d1_) health |= hal::kSteerAngleStale;
+  if (!fresh_s1_) health |= hal::kSteerTorqueStale | hal::kSpeedStale;
+  if (!fresh_d1_ || !fresh_d2_ || !fresh_s1_) {
+    ++counters_.stale_cycles;
+    if (++stale_run_ >= cfg_.stale_cycles_to_fault) {
+      const std::uint32_t missing = (fresh_d1_ ? 0u : 1u) | (fresh_d2_ ? 0u : 2u) | (fresh_s1_ ? 0u : 4u);
+      latch_fault({hal::RigFaultKind::kStalePdo, stale_run_, missing});
+    }
+  } else {
+    stale_run_ = 0;
+  }
+  const Cia402State st = drive_state();
+  // While enabling, a drive in Fault is what the machine's fault reset is for.
+  if ((st == Cia402State::kFault || st == Cia402State::kFaultReactionActive)) {
+    health |= hal::kDriveFault;
+    if (status_ != hal::RigStatus::kEnabling) {
+      latch_fault({hal::RigFaultKind::kDriveReportsFault, cfg_.drive_node_id, statusword_});
+    }
+  }
+  if (st != Cia402State::kOperationEnabled) {
+    health |= hal::kDriveNotEnabled;
+    if (status_ == hal::RigStatus::kEnabled && !disabling_) {
+      latch_fault({hal::RigFaultKind::kDriveLeftEnabled, cfg_.drive_node_id, statusword_});
+    }
+  }
+}
+
 hal::RigMeasurement CanRig::read() {
   const std::uint64_t now = clock_.now_ns();
   drain(now);
@@ -247,56 +336,13 @@ hal::RigMeasurement CanRig::read() {
     // Not started (or start failed): nothing measured is fresh and the drive is not enabled.
     health |= hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale | hal::kDriveNotEnabled;
   } else {
-    char buf[160];
-    for (HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
-      if (hb->poll(now)) {
-        health |= hal::kNodeLost;
-        std::snprintf(buf, sizeof buf, "heartbeat of %s node %u lost (none for more than %u ms)",
-                      hb == &drive_hb_ ? "drive" : "sensor", hb->node_id(), cfg_.node_heartbeat_timeout_ms);
-        enter_fault(buf);
-      }
-    }
-    const BusErrorCounters& e = bus_.errors();
-    if (e.bus_off != last_bus_errors_.bus_off) {
-      health |= hal::kBusError;
-      enter_fault("CAN bus-off");
-    }
-    if (e.error_passive != last_bus_errors_.error_passive || e.rx_overflow != last_bus_errors_.rx_overflow ||
-        e.controller_restarted != last_bus_errors_.controller_restarted) {
-      health |= hal::kBusError;
-    }
-    if (e.tx_queue_full != last_bus_errors_.tx_queue_full) health |= hal::kTxOverflow;
-    last_bus_errors_ = e;
-
-    if (!fresh_d1_) health |= hal::kSteerAngleStale;
-    if (!fresh_s1_) health |= hal::kSteerTorqueStale | hal::kSpeedStale;
-    if (!fresh_d1_ || !fresh_d2_ || !fresh_s1_) {
-      ++counters_.stale_cycles;
-      if (++stale_run_ >= cfg_.stale_cycles_to_fault) {
-        std::snprintf(buf, sizeof buf, "no fresh PDO for %u cycles from %s%s%s", stale_run_,
-                      fresh_d1_ ? "" : "drive TPDO1 ", fresh_d2_ ? "" : "drive TPDO2 ", fresh_s1_ ? "" : "sensor TPDO1");
-        enter_fault(buf);
-      }
-    } else {
-      stale_run_ = 0;
-    }
-    const Cia402State st = drive_state();
-    if (st == Cia402State::kFault || st == Cia402State::kFaultReactionActive) {
-      health |= hal::kDriveFault;
-      char sw[64];
-      std::snprintf(buf, sizeof buf, "drive reports a fault (%s)", describe_statusword(statusword_, sw, sizeof sw));
-      enter_fault(buf);
-    }
-    if (st != Cia402State::kOperationEnabled) {
-      health |= hal::kDriveNotEnabled;
-      if (status_ == hal::RigStatus::kEnabled && !disabling_) {
-        char sw[64];
-        std::snprintf(buf, sizeof buf, "drive left Operation enabled (%s)",
-                      describe_statusword(statusword_, sw, sizeof sw));
-        enter_fault(buf);
-      }
-    }
+    check_cycle(now, health);
   }
+  if (status_ == hal::RigStatus::kEnabling) step_enable();
+  return measurement(now, health);
+}
+
+hal::RigMeasurement CanRig::measurement(std::uint64_t now, std::uint32_t health) {
   hal::RigMeasurement m;
   m.steer_angle_rad = rad_from_position_counts(position_counts_);
   m.steer_rate_radps = radps_from_velocity_units(velocity_units_);
@@ -316,7 +362,6 @@ hal::RigMeasurement CanRig::read() {
   m.sample_time_ns = now;
   m.health = health;
   m.fault_code = fault_code_;
-  last_ = m;
   return m;
 }
 
@@ -330,272 +375,12 @@ void CanRig::command(double steer_rate_radps) {
   target_units_ = velocity_units_from_radps(r);
 }
 
-void CanRig::end_cycle(std::uint64_t /*period_ns*/) {
+void CanRig::end_cycle(std::uint64_t period_ns) {
+  if (period_ns != 0) period_ns_ = period_ns;
   if (!started_) return;
   ++counters_.cycles;
+  if (disabling_) step_disable();
   send_cycle_frames(clock_.now_ns());
-}
-
-void CanRig::disable() {
-  if (status_ != hal::RigStatus::kFault) status_ = hal::RigStatus::kDisabled;
-  set_disabling();
-  // Act now: exit paths may never call end_cycle() again.
-  if (started_) send_cycle_frames(clock_.now_ns());
-}
-
-void CanRig::fault() {
-  enter_fault("the loop declared a fault");
-  if (started_) send_cycle_frames(clock_.now_ns());
-}
-
-// --- boot (not RT) ---
-bool CanRig::run_cycle_blocking() {
-  send_cycle_frames(clock_.now_ns());
-  clock_.sleep_for_ns(std::uint64_t{cfg_.cycle_period_us} * 1000);
-  drain(clock_.now_ns());
-  return true;
-}
-
-bool CanRig::sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size) {
-  SdoBlockingOptions opt;
-  opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
-  opt.other = this;
-  const SdoStatus st = sdo_write_blocking(c, bus_, clock_, index, sub, value, size, opt);
-  if (st == SdoStatus::kDone) return true;
-  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
-  if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
-    return fail("start: SDO write 0x%04X:%02X = 0x%X to %s node %u %s: 0x%08X %s", index, sub, value, who,
-                c.node_id(), st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(),
-                sdo_abort_name(c.abort_code()));
-  }
-  return fail("start: SDO write 0x%04X:%02X to %s node %u failed: %s", index, sub, who, c.node_id(),
-              sdo_status_name(st));
-}
-
-bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing) {
-  SdoBlockingOptions opt;
-  opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
-  opt.other = this;
-  missing = false;
-  const SdoStatus st = sdo_upload_blocking(c, bus_, clock_, index, sub, opt);
-  if (st == SdoStatus::kDone) {
-    value = c.value_u32();
-    return true;
-  }
-  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
-  if (st == SdoStatus::kAborted && (c.abort_code() == kSdoAbortNoObject || c.abort_code() == kSdoAbortNoSubIndex)) {
-    missing = true;
-  }
-  if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
-    return fail("start: SDO read 0x%04X:%02X from %s node %u %s: 0x%08X %s", index, sub, who, c.node_id(),
-                st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(), sdo_abort_name(c.abort_code()));
-  }
-  return fail("start: SDO read 0x%04X:%02X from %s node %u failed: %s", index, sub, who, c.node_id(),
-              sdo_status_name(st));
-}
-
-// CiA 301 7.4.8: disable the PDO (COB-ID bit 31), set the transmission type, clear the mapping count, write the
-// entries, set the count, enable the PDO.
-bool CanRig::configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m) {
-  const auto comm = static_cast<std::uint16_t>((tpdo ? 0x1800 : 0x1400) + number - 1);
-  const auto map = static_cast<std::uint16_t>((tpdo ? 0x1A00 : 0x1600) + number - 1);
-  const std::uint32_t cob = tpdo ? tpdo_cob(number, node) : rpdo_cob(number, node);
-  if (!sdo_write(c, comm, 1, 0x80000000u | cob, 4)) return false;
-  if (!sdo_write(c, comm, 2, 1, 1)) return false;  // transmission type 1: synchronous, every SYNC
-  if (!sdo_write(c, map, 0, 0, 1)) return false;
-  for (std::uint8_t i = 0; i < m.count; ++i) {
-    if (!sdo_write(c, map, static_cast<std::uint8_t>(i + 1), m.entries[i].mapping_value(), 4)) return false;
-  }
-  if (!sdo_write(c, map, 0, m.count, 1)) return false;
-  return sdo_write(c, comm, 1, cob, 4);
-}
-
-bool CanRig::wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns) {
-  HeartbeatConsumer& hb = node == cfg_.drive_node_id ? drive_hb_ : sensor_hb_;
-  while (hb.state() != NmtState::kBootUp && hb.state() != NmtState::kPreOperational) {
-    if (clock_.now_ns() > deadline_ns) {
-      return fail("start: no boot-up message from %s node %u within %u ms after NMT reset communication",
-                  node == cfg_.drive_node_id ? "drive" : "sensor", node, cfg_.boot_timeout_ms);
-    }
-    clock_.sleep_for_ns(100'000);
-    drain(clock_.now_ns());
-  }
-  return true;
-}
-
-bool CanRig::start() {
-  started_ = running_ = false;
-  error_[0] = '\0';
-  const std::string problem = validate_can_rig_config(cfg_);
-  if (!problem.empty()) return fail("start: invalid configuration: %s", problem.c_str());
-  status_ = hal::RigStatus::kDisabled;
-  disabling_ = false;
-  controlword_ = cw::kDisableVoltage;
-  target_units_ = 0;
-  fault_code_ = 0;
-  stale_run_ = 0;
-  seen_d1_ = seen_s1_ = false;
-  statusword_ = 0;
-  speed_.reset();
-  last_speed_sample_ns_ = 0;
-  drive_hb_.disarm();
-  sensor_hb_.disarm();
-  drain(clock_.now_ns());  // forget whatever was queued
-  // Our heartbeat starts at once (pre-operational), so the drive's consumer sees it from its first enable.
-  hb_producer_.set_state(NmtState::kPreOperational);
-  drive_hb_.configure(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  sensor_hb_.configure(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  // Forget the last heartbeat state so that the boot-up after the reset is what we wait for.
-  drive_hb_ = HeartbeatConsumer(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  sensor_hb_ = HeartbeatConsumer(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
-    if (bus_.send(make_nmt_frame(NmtCommand::kResetCommunication, node)) != SendResult::kSent) {
-      return fail("start: could not send NMT reset communication to node %u (tx queue full or bus error)", node);
-    }
-  }
-  hb_producer_.poll(clock_.now_ns(), bus_);
-  const std::uint64_t deadline = clock_.now_ns() + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
-  if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
-
-  // Drive: mode of operation (docs/design.md §6).
-  std::uint32_t modes = 0;
-  bool missing = false;
-  bool csv = cfg_.drive_mode == "csv";
-  if (cfg_.drive_mode == "auto") {
-    if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
-      if (modes & kSupportsCsv) {
-        csv = true;
-      } else if (!(modes & kSupportsPv)) {
-        return fail("start: drive node %u supports neither CSV nor PV (0x6502 supported drive modes = 0x%08X)",
-                    cfg_.drive_node_id, modes);
-      }
-    } else if (missing) {
-      csv = true;  // no 0x6502: assume the drive takes CSV, the 0x6060 write below tells
-    } else {
-      return false;
-    }
-  }
-  mode_ = csv ? Cia402Mode::kCyclicSyncVelocity : Cia402Mode::kProfileVelocity;
-  if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;
-  std::uint32_t display = 0;
-  if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {
-    if (static_cast<std::int8_t>(display & 0xFF) != static_cast<std::int8_t>(mode_)) {
-      return fail("start: drive node %u shows mode %d in 0x6061 after 0x6060 = %d was written", cfg_.drive_node_id,
-                  static_cast<std::int8_t>(display & 0xFF), static_cast<int>(mode_));
-    }
-  } else if (!missing) {
-    return false;
-  }
-  error_[0] = '\0';
-  // Heartbeats: the drive produces its own and consumes ours (a dead daemon stops the motor).
-  if (!sdo_write(drive_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
-  if (!sdo_write(drive_sdo_, 0x1016, 1,
-                 (std::uint32_t{cfg_.master_node_id} << 16) | (cfg_.drive_heartbeat_consumer_timeout_ms & 0xFFFF), 4)) {
-    return false;
-  }
-  if (!configure_pdo(drive_sdo_, false, 1, cfg_.drive_node_id, rpdo1_)) return false;
-  if (!configure_pdo(drive_sdo_, true, 1, cfg_.drive_node_id, dtpdo1_)) return false;
-  if (!configure_pdo(drive_sdo_, true, 2, cfg_.drive_node_id, dtpdo2_)) return false;
-  // Sensor node.
-  if (!sdo_write(sensor_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
-  if (cfg_.configure_sensor_pdo && !configure_pdo(sensor_sdo_, true, 1, cfg_.sensor_node_id, stpdo1_)) return false;
-
-  for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
-    if (bus_.send(make_nmt_frame(NmtCommand::kStart, node)) != SendResult::kSent) {
-      return fail("start: could not send NMT start to node %u", node);
-    }
-  }
-  hb_producer_.set_state(NmtState::kOperational);
-  started_ = true;
-  const std::uint64_t now = clock_.now_ns();
-  drive_hb_.arm(now);
-  sensor_hb_.arm(now);
-  // The first PDOs prove the mappings work end to end.
-  const std::uint64_t pdo_deadline = now + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
-  bool have_d1 = false, have_d2 = false, have_s1 = false;
-  while (!(have_d1 && have_d2 && have_s1)) {
-    if (clock_.now_ns() > pdo_deadline) {
-      started_ = false;
-      return fail("start: no %s%s%swithin %u ms after NMT start", have_d1 ? "" : "TPDO1 from the drive, ",
-                  have_d2 ? "" : "TPDO2 from the drive, ", have_s1 ? "" : "TPDO1 from the sensor node ",
-                  cfg_.boot_timeout_ms);
-    }
-    run_cycle_blocking();
-    have_d1 |= fresh_d1_;
-    have_d2 |= fresh_d2_;
-    have_s1 |= fresh_s1_;
-  }
-  running_ = true;
-  last_bus_errors_ = bus_.errors();
-  stale_run_ = 0;
-  error_[0] = '\0';
-  return true;
-}
-
-bool CanRig::enable() {
-  if (!started_) return fail("enable: start() has not succeeded%s%s", error_[0] ? ": " : "", error_);
-  if (drive_hb_.lost() || sensor_hb_.lost()) return fail("enable: a node's heartbeat is lost; call start() again");
-  status_ = hal::RigStatus::kEnabling;
-  disabling_ = false;
-  target_units_ = 0;
-  fault_code_ = 0;
-  stale_run_ = 0;
-  error_[0] = '\0';
-  const std::uint64_t step_ns = std::uint64_t{cfg_.state_transition_timeout_ms} * kMs;
-  Cia402State last = drive_state();
-  std::uint64_t step_start = clock_.now_ns();
-  controlword_ = cw::kDisableVoltage;
-  while (true) {
-    const Cia402State st = drive_state();
-    if (status_ == hal::RigStatus::kFault) {
-      char msg[sizeof error_];
-      std::snprintf(msg, sizeof msg, "%s", error_);
-      return fail("enable: %.240s", msg);
-    }
-    if (st == Cia402State::kOperationEnabled && controlword_ == cw::kEnableOperation) {
-      status_ = hal::RigStatus::kEnabled;
-      return true;
-    }
-    if (st != last) {
-      last = st;
-      step_start = clock_.now_ns();
-    }
-    if (clock_.now_ns() - step_start > step_ns) {
-      char sw[64];
-      const std::uint16_t sent = controlword_;
-      status_ = hal::RigStatus::kDisabled;
-      set_disabling();
-      return fail("enable: drive node %u still in %s after %u ms of controlword 0x%04X (%s)", cfg_.drive_node_id,
-                  cia402_state_name(st), cfg_.state_transition_timeout_ms, sent,
-                  describe_statusword(statusword_, sw, sizeof sw));
-    }
-    std::uint16_t next = controlword_towards_enabled(st);
-    if (next == cw::kFaultReset && !(controlword_ & cw::kFaultReset) && controlword_ != cw::kDisableVoltage) {
-      next = cw::kDisableVoltage;  // the reset acts on the 0 -> 1 edge of bit 7
-    }
-    controlword_ = next;
-    run_cycle_blocking();
-    for (HeartbeatConsumer* hb : {&drive_hb_, &sensor_hb_}) {
-      if (hb->poll(clock_.now_ns())) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, "heartbeat of node %u lost", hb->node_id());
-        enter_fault(buf);
-      }
-    }
-  }
-}
-
-bool CanRig::disable_blocking() {
-  if (!started_) return true;
-  if (!disabling_) disable();
-  const std::uint64_t deadline = clock_.now_ns() + 2 * std::uint64_t{cfg_.disable_timeout_ms} * kMs;
-  while (clock_.now_ns() < deadline) {
-    run_cycle_blocking();
-    if (controlword_ == cw::kDisableVoltage && !drive_powered(drive_state())) return true;
-  }
-  char sw[64];
-  return fail("disable: drive node %u did not confirm the disable within %u ms (%s)", cfg_.drive_node_id,
-              2 * cfg_.disable_timeout_ms, describe_statusword(statusword_, sw, sizeof sw));
 }
 
 }  // namespace bikesim::can

@@ -1,6 +1,7 @@
 #include "bikesim/sim/virtual_rig.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "bikesim/sim/config_validation.hpp"
 
@@ -11,67 +12,92 @@ VirtualRig::VirtualRig(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider
   last_.sample_time_ns = physics_.time_ns();
 }
 
-void VirtualRig::set_error(const char* what) {
-  error_.clear();
-  error_literal_ = what;
-}
-
 bool VirtualRig::start() {
   if (auto bad = validate(cfg_)) {
     error_ = "virtual rig config: " + *bad;
     return false;
   }
   if (faults_.fail_start) {
-    set_error("virtual rig: start failed (injected)");
+    error_ = "virtual rig: start failed (injected)";
     return false;
   }
   physics_.reset();
   rider_->reset();
   view_ = VirtualView{};
-  loop_fault_ = false;
   end_stop_cycles_ = 0;
   status_ = hal::RigStatus::kDisabled;
+  fault_ = {};
   started_ = true;
   last_ = hal::RigMeasurement{};
   (void)read();  // prime the values that stale channels repeat
-  set_error("");
+  error_.clear();
   return true;
 }
 
-bool VirtualRig::enable() {
-  if (!started_) {
-    set_error("virtual rig: enable() before start()");
-    return false;
-  }
-  if (faults_.drive_fault) {
-    set_error("virtual rig: the drive reports a fault (injected); clear it before enabling");
-    status_ = hal::RigStatus::kFault;
-    return false;
-  }
-  if (faults_.fail_enable) {
-    set_error("virtual rig: enable failed (injected)");
-    return false;
-  }
-  loop_fault_ = false;  // enabling acknowledges a loop-declared fault (CiA 402 fault reset + enable)
-  physics_.drive().enable(physics_.truth().steering.motor_rate_radps);
-  status_ = hal::RigStatus::kEnabled;
-  set_error("");
-  return true;
-}
-
-void VirtualRig::disable() {
+void VirtualRig::stop() {
   physics_.drive().quick_stop();  // brakes to zero, then disables itself
   if (status_ != hal::RigStatus::kFault) status_ = hal::RigStatus::kDisabled;
 }
 
-void VirtualRig::fault() {
+std::string VirtualRig::describe(const hal::RigFault& f) const {
+  switch (f.kind) {
+    case hal::RigFaultKind::kNone: return "virtual rig: fault declared by the loop";
+    case hal::RigFaultKind::kNotStarted: return "virtual rig: enable requested before start()";
+    case hal::RigFaultKind::kInjectedDriveFault: {
+      char code[16];
+      std::snprintf(code, sizeof code, "0x%04X", f.a);
+      return std::string("virtual rig: the drive reports a fault (injected, code ") + code + ")";
+    }
+    case hal::RigFaultKind::kInjectedEnableFailure: return "virtual rig: enable failed (injected)";
+    default: return "virtual rig: fault kind " + std::to_string(static_cast<int>(f.kind));
+  }
+}
+
+void VirtualRig::latch(const hal::RigFault& fault) {
   physics_.drive().quick_stop();
-  loop_fault_ = true;
+  if (status_ != hal::RigStatus::kFault) fault_ = fault;
   status_ = hal::RigStatus::kFault;
-  set_error("virtual rig: fault declared by the loop");
+}
+
+void VirtualRig::request_enable() {
+  if (status_ == hal::RigStatus::kEnabled || status_ == hal::RigStatus::kEnabling) return;
+  if (!started_) {
+    latch({hal::RigFaultKind::kNotStarted});
+    return;
+  }
+  fault_ = {};  // the CiA 402 fault reset acknowledges the latched fault
+  status_ = hal::RigStatus::kEnabling;
+}
+
+void VirtualRig::request_disable(bool fault) {
+  if (fault) {
+    latch({});  // kind kNone: the loop knows its own reason
+    return;
+  }
+  physics_.drive().quick_stop();
+  if (status_ != hal::RigStatus::kFault) status_ = hal::RigStatus::kDisabling;
+}
+
+// The emulated drive answers a request within one cycle: enabling completes (or fails) at the next read(), a
+// disable when the quick stop has ended.
+void VirtualRig::step_drive_state() {
+  if (status_ == hal::RigStatus::kEnabling) {
+    if (faults_.drive_fault) {
+      latch({hal::RigFaultKind::kInjectedDriveFault, faults_.drive_fault_code});
+    } else if (faults_.fail_enable) {
+      latch({hal::RigFaultKind::kInjectedEnableFailure});
+    } else {
+      physics_.drive().enable(physics_.truth().steering.motor_rate_radps);
+      status_ = hal::RigStatus::kEnabled;
+    }
+  } else if (status_ == hal::RigStatus::kDisabling && !physics_.drive().enabled() &&
+             physics_.drive().mode() == DriveVelocityLoop::Mode::kDisabled) {
+    status_ = hal::RigStatus::kDisabled;
+  }
 }
 
 hal::RigMeasurement VirtualRig::read() {
+  step_drive_state();
   const SensorSample& s = physics_.sensors();
   hal::RigMeasurement m = last_;
   std::uint32_t health = hal::kHealthOk;
@@ -110,9 +136,7 @@ void VirtualRig::command(double steer_rate_radps) {
 
 void VirtualRig::end_cycle(std::uint64_t period_ns) {
   if (faults_.drive_fault && status_ != hal::RigStatus::kFault) {
-    physics_.drive().quick_stop();
-    status_ = hal::RigStatus::kFault;
-    set_error("virtual rig: the drive reports a fault (injected)");
+    latch({hal::RigFaultKind::kInjectedDriveFault, faults_.drive_fault_code});
   }
   const auto& steering = physics_.truth().steering;
   RiderView rv;
@@ -125,10 +149,6 @@ void VirtualRig::end_cycle(std::uint64_t period_ns) {
 }
 
 void VirtualRig::present(const VirtualView& view) { view_ = view; }
-
-hal::RigStatus VirtualRig::status() const { return status_; }
-
-const char* VirtualRig::error() const { return error_.empty() ? error_literal_ : error_.c_str(); }
 
 void VirtualRig::inject(const FaultInjection& faults) { faults_ = faults; }
 

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   if (!rig.start()) {
-    std::printf("START failed error=%s\n", rig.error());
+    std::printf("START failed error=%s\n", rig.error().c_str());
     return expect_start_failure ? 0 : 1;
   }
   std::printf("START ok mode=%d\n", static_cast<int>(rig.drive_mode()));
@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!no_enable) {
-    if (!rig.enable()) {
-      std::printf("ENABLE failed error=%s\n", rig.error());
+    if (!rig.enable_blocking()) {
+      std::printf("ENABLE failed error=%s\n", rig.error().c_str());
       rig.disable_blocking();
       return 1;
     }
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
     if (fault_cycle < 0 && rig.status() == hal::RigStatus::kFault) {
       fault_cycle = k;
       fault_ns = clock.now_ns();
-      std::printf("FAULT cycle=%ld health=0x%X error=%s\n", k, m.health, rig.error());
+      std::printf("FAULT cycle=%ld health=0x%X error=%s\n", k, m.health, rig.describe(rig.fault()).c_str());
     }
     // Disabled as far as the master commands it: zero target and disable voltage. (The drive's own view arrives
     // with its TPDOs, which some faults suppress; tests take that from the emulator's log.)

@@ -39,6 +39,7 @@ struct SafetyConfig {
   double perturb_roll_max_Nm = 100.0;      // largest roll-torque pulse (0, 1000]
   double perturb_steer_max_Nm = 10.0;      // largest steer-torque pulse (0, 50]
   double perturb_duration_max_s = 2.0;     // longest pulse (0, 10]
+  double homing_rate_deg_s = 20.0;         // reset / clear-fault move the handlebars to x0's steer at most this fast [1, 90]
 };
 
 struct IpcConfig {

@@ -2,7 +2,9 @@
 // One 1 kHz cycle of bikesimd, without the clock: Algorithm 1 (core::SimulatorStep) against a hal::Rig, the state
 // machine and safety checks of docs/design.md §5, perturbations, and the sample of the cycle (core::CycleRecord).
 // The same code runs in the daemon (RtLoop, real time) and in `bikesim simulate --rig virtual` (virtual time).
-// RT-safe: no allocation, no locks, no logging, no exceptions after construction.
+// RT-safe: no allocation, no locks, no logging, no exceptions after construction; it makes only the rig's cycle calls
+// (request_enable/request_disable, never a blocking enable). Commands follow the state table (ipc/command_table.hpp,
+// docs/design.md §15); each gets an ipc::CommandOutcome.
 #include <cstdint>
 
 #include "bikesim/config/config.hpp"
@@ -11,6 +13,7 @@
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/hal/rig.hpp"
+#include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 
 namespace bikesim::daemon {
@@ -26,25 +29,42 @@ class Controller {
  public:
   Controller(const config::Config& cfg, hal::Rig& rig);
 
-  // The rig is started and enabled: RUNNING (run.autostart) or READY.
+  // The rig is started (lifecycle, done by the caller): requests the drive's enable. The state stays CONFIGURING
+  // until the rig reports enabled (then RUNNING if run.autostart, else READY) or a fault (FAULT, enable failed).
   void begin();
   // One cycle: read the rig, step the model (when RUNNING), command, advance the rig, fill the record.
   const core::CycleRecord& cycle(const CycleTiming& timing);
-  // Applies one command from the control socket (between cycles); acknowledged in the next record.
-  void apply(const ipc::ControlCommand& command);
+  // Acts on one command from the control socket (between cycles) as the state table says. The outcome is final
+  // (applied / rejected / no change), except for clear_fault in FAULT: kPending, and its final outcome comes from
+  // take_resolved() in the cycle the drive has enabled or failed to.
+  ipc::CommandOutcome apply(const ipc::ControlCommand& command);
+  // The final outcome of a pending command, once (false when there is none).
+  bool take_resolved(ipc::CommandOutcome& outcome);
   // The loop itself declares a fault (e.g. consecutive overruns).
   void enter_fault(core::FaultCode code);
 
   [[nodiscard]] core::RunState state() const { return state_; }
   [[nodiscard]] core::FaultCode fault_code() const { return fault_; }
+  // The rig's latched fault (cycle call, RT-safe).
+  [[nodiscard]] hal::RigFault rig_fault() const { return rig_.fault(); }
   [[nodiscard]] bool shutdown_requested() const { return shutdown_; }
   [[nodiscard]] const core::CycleRecord& record() const { return record_; }
+  // The handlebars are moving to x0 after reset / clear_fault (state READY).
+  [[nodiscard]] bool homing() const { return homing_; }
   [[nodiscard]] const core::SimulatorStep& simulator() const { return step_; }
   // The configured initial state x0 (rad), yaw 0.
   [[nodiscard]] const core::Vector5& initial_state() const { return x0_; }
 
  private:
   void reset_model(const core::Vector5& x0);
+  void advance_enabling();
+  void resolve_clear(ipc::OutcomeKind kind, ipc::RejectReason reason);
+  ipc::CommandOutcome act(const ipc::ControlCommand& c, ipc::CommandOutcome o);
+  ipc::CommandOutcome clear_fault(ipc::CommandOutcome o);
+  [[nodiscard]] bool fault_cause_persists() const;
+  [[nodiscard]] core::RunState after_restart() const;
+  void start_homing(const core::Vector5& x0);
+  double homing_command(const hal::RigMeasurement& m);
   core::FaultCode check_faults(const hal::RigMeasurement& m);
   void fill_record(const CycleTiming& t, const hal::RigMeasurement& m, double command);
 
@@ -62,6 +82,15 @@ class Controller {
   double last_measured_steer_rad_ = 0.0;
   bool shutdown_ = false;
   std::uint64_t command_ack_ = 0;
+  std::uint64_t next_cycle_ = 0;  // the cycle a command applied now takes effect in
+  hal::RigMeasurement last_measurement_{};
+  std::uint64_t clear_seq_ = 0;   // a clear_fault waiting for the drive to enable (0: none)
+  // After reset / clear_fault: the handlebars move to homing_x0_'s steer (READY), then the model restarts there.
+  bool homing_ = false;
+  core::Vector5 homing_x0_;
+  std::uint64_t homing_cycles_left_ = 0;
+  ipc::CommandOutcome resolved_{};
+  bool has_resolved_ = false;
   // Active perturbation pulse.
   double roll_torque_Nm_ = 0.0, steer_torque_Nm_ = 0.0;
   std::uint64_t perturb_cycles_left_ = 0;

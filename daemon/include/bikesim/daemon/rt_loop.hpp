@@ -8,6 +8,7 @@
 
 #include "bikesim/core/loop_counters.hpp"
 #include "bikesim/daemon/controller.hpp"
+#include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
 
@@ -19,7 +20,17 @@ struct LoopProgress {
   std::atomic<std::uint8_t> state{0};  // core::RunState
   std::atomic<std::uint8_t> fault{0};  // core::FaultCode
   std::atomic<std::uint64_t> overruns{0};
+  // The rig's latched fault (hal::RigFault), for the supervisor to describe off the RT thread.
+  std::atomic<std::uint8_t> rig_fault_kind{0};
+  std::atomic<std::uint32_t> rig_fault_a{0}, rig_fault_b{0}, rig_fault_c{0};
+  std::atomic<std::uint64_t> outcomes_dropped{0};  // the outcome queue was full (the control thread fell behind)
   std::atomic<bool> finished{false};
+
+  [[nodiscard]] hal::RigFault rig_fault() const {
+    return {static_cast<hal::RigFaultKind>(rig_fault_kind.load(std::memory_order_relaxed)),
+            rig_fault_a.load(std::memory_order_relaxed), rig_fault_b.load(std::memory_order_relaxed),
+            rig_fault_c.load(std::memory_order_relaxed)};
+  }
 };
 
 struct LoopOptions {
@@ -30,8 +41,10 @@ struct LoopOptions {
 
 class RtLoop {
  public:
-  // `ring` and `commands` may be null (tests, tools).
-  RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring, ipc::CommandQueue* commands);
+  // `ring`, `commands` and `outcomes` may be null (tests, tools). Each command's outcome (applied / rejected /
+  // no change; pending ones when they resolve) is pushed to `outcomes`.
+  RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring, ipc::CommandQueue* commands,
+         ipc::OutcomeQueue* outcomes = nullptr);
 
   // Runs on the calling thread until stop(), a shutdown command or max_cycles. RT-safe after entry.
   void run();
@@ -48,13 +61,17 @@ class RtLoop {
 
  private:
   void record_latency(std::uint64_t latency_ns);
+  void publish_outcome(const ipc::CommandOutcome& outcome);
+  void publish_progress(const hal::RigFault& rig_fault);
 
   Controller& controller_;
   LoopOptions options_;
   ipc::StateRingWriter* ring_;
   ipc::CommandQueue* commands_;
+  ipc::OutcomeQueue* outcomes_;
   std::atomic<bool> stop_{false};
   LoopProgress progress_;
+  std::uint64_t outcomes_dropped_ = 0;
   core::LoopCounters counters_{};
   void (*hook_)(void*, std::uint64_t) = nullptr;
   void* hook_context_ = nullptr;

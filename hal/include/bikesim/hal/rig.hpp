@@ -1,8 +1,14 @@
 #pragma once
-// The boundary between the 1 kHz loop and the physical (or emulated, or simulated) rig.
-// Every call is made from the RT thread: no allocation, no blocking beyond the backend's configured budget,
-// no exceptions.
+// The boundary between the 1 kHz loop and the physical (or emulated, or simulated) rig (docs/design.md §11).
+// Two kinds of calls, by construction:
+//  - lifecycle calls (start, stop, error, describe): may block up to their configured timeouts and may allocate;
+//    made only from the supervisor thread, never while the RT loop runs the cycle calls;
+//  - cycle calls (read, command, end_cycle, request_enable, request_disable, present, status, fault): made once per
+//    cycle from the RT thread; they never block, allocate, throw or format text. Enabling and disabling the drive are
+//    requests that a per-cycle state machine carries out (timeouts counted in cycles); a fault latches as a RigFault
+//    (an enum and numbers) whose text describe() makes later, off the RT thread.
 #include <cstdint>
+#include <string>
 
 namespace bikesim::hal {
 
@@ -32,30 +38,66 @@ struct RigMeasurement {
   std::uint32_t fault_code = 0;     // backend-specific detail (e.g. CiA 301 EMCY error code)
 };
 
-enum class RigStatus : std::uint8_t { kDisabled, kEnabling, kEnabled, kFault };
+// kEnabling / kDisabling: a request is being carried out by the per-cycle state machine.
+enum class RigStatus : std::uint8_t { kDisabled, kEnabling, kEnabled, kDisabling, kFault };
+
+// Why the rig latched a fault: a kind and up to three numbers whose meaning the kind gives (see each backend's
+// describe()). Trivially copyable, so the loop can hand it to other threads through atomics or the ring.
+enum class RigFaultKind : std::uint8_t {
+  kNone = 0,
+  kNotStarted = 1,          // request_enable() before a successful start()
+  kEnableTimeout = 2,       // a = node, b = CiA 402 state (Cia402State), c = statusword << 16 | controlword sent
+  kHeartbeatLost = 3,       // a = node
+  kNodeRebooted = 4,        // a = node
+  kNodeLeftOperational = 5, // a = node, b = NMT state it reports
+  kEmcy = 6,                // a = node, b = EMCY error code, c = error register
+  kStalePdo = 7,            // a = consecutive cycles, b = missing bits (1 drive TPDO1, 2 drive TPDO2, 4 sensor TPDO1)
+  kDriveReportsFault = 8,   // a = node, b = statusword
+  kDriveLeftEnabled = 9,    // a = node, b = statusword
+  kBusOff = 10,
+  kInjectedDriveFault = 11, // a = fault code (virtual rig test hook)
+  kInjectedEnableFailure = 12,
+};
+
+struct RigFault {
+  RigFaultKind kind = RigFaultKind::kNone;
+  std::uint32_t a = 0, b = 0, c = 0;
+  friend bool operator==(const RigFault&, const RigFault&) = default;
+};
 
 class Rig {
  public:
   virtual ~Rig() = default;
 
-  // Brings the rig to "ready, drive disabled" (boot, configuration). Not RT: may block up to its timeouts.
-  // Returns false with `error()` set on failure.
+  // ---- lifecycle (supervisor thread only; may block) ----
+  // Brings the rig to "ready, drive disabled" (boot, configuration); the drive is then enabled by request_enable()
+  // from the loop. Returns false with error() set on failure.
   virtual bool start() = 0;
-  // Enables the drive (CiA 402 enable operation). Not RT.
-  virtual bool enable() = 0;
-  // Stops the motor (zero velocity / quick stop) and disables the drive. Safe to call in any state, repeatedly,
-  // from any exit path, and from the RT thread.
-  virtual void disable() = 0;
-  // The loop declares a fault: stop the motor, disable the drive, keep reporting measurements.
-  virtual void fault() = 0;
+  // Stops the motor (zero velocity / quick stop) and disables the drive, waiting up to the backend's timeout for the
+  // drive to confirm. Safe in any state, repeatedly, from every exit path (also after a failed start).
+  virtual void stop() = 0;
+  // Text of the last start()/stop() failure.
+  [[nodiscard]] virtual std::string error() const = 0;
+  // Text of a fault latched by the cycle calls (names the node, state, codes). A pure function of `fault` and the
+  // configuration: safe to call from any thread.
+  [[nodiscard]] virtual std::string describe(const RigFault& fault) const = 0;
 
-  // RT: the newest measurements (the values answered to the previous cycle's SYNC on CAN).
+  // ---- cycle calls (RT thread; never block, allocate, throw or format text) ----
+  // The newest measurements (the values answered to the previous cycle's SYNC on CAN). Steps the enable/disable
+  // state machine with what the drive answered.
   virtual RigMeasurement read() = 0;
-  // RT: the steer-rate command for this cycle [rad/s]. Ignored unless enabled.
+  // The steer-rate command for this cycle [rad/s]. Ignored unless enabled.
   virtual void command(double steer_rate_radps) = 0;
-  // RT: called once per cycle after command(); backends that are driven by time (the simulation) advance here,
+  // Called once per cycle after command(); backends that are driven by time (the simulation) advance here,
   // CAN sends RPDO + SYNC here. `period_ns` is the loop period.
   virtual void end_cycle(std::uint64_t period_ns) = 0;
+  // Starts enabling the drive (CiA 402: fault reset if needed, shutdown, switch on, enable operation), one step per
+  // cycle; status() is kEnabling until it is kEnabled, or kFault (with fault()) when a step times out. Clears a
+  // latched fault (the fault reset). Ignored while kEnabled or kEnabling.
+  virtual void request_enable() = 0;
+  // Stops the motor (quick stop, zero velocity) and disables the drive over the next cycles. `fault` = true: the
+  // loop declared a fault (status() becomes kFault and stays so until request_enable()).
+  virtual void request_disable(bool fault) = 0;
 
   // What the rider sees of the virtual bicycle (on the real rig: the visualization; the simulated riders of
   // hal/sim use it to steer). Called by the loop once per cycle after computing the new state. Default: nothing.
@@ -66,8 +108,9 @@ class Rig {
   virtual void present(const VirtualView& /*view*/) {}
 
   [[nodiscard]] virtual RigStatus status() const = 0;
-  // Human-readable reason of the last start()/enable() failure or fault; valid until the next call.
-  [[nodiscard]] virtual const char* error() const = 0;
+  // The latched fault (kind kNone unless status() is kFault because of the rig itself; a loop-declared fault is
+  // kNone here: the loop knows its own reason).
+  [[nodiscard]] virtual RigFault fault() const = 0;
 };
 
 }  // namespace bikesim::hal

@@ -27,8 +27,8 @@ enum class RejectReason : std::uint8_t {
   kBusy = 6,            // clear_fault: the previous one is still enabling the drive
   kDeadlinePassed = 7,  // the command reached the loop after its deadline: dropped, never applied
   kUnknownCommand = 8,  // CommandKind the loop does not know
-  kStillFaulty =
-      9,  // clear_fault: the condition that caused the fault still holds (e.g. steer beyond end-stop)
+  kStillFaulty = 9,     // clear_fault: the measurements that caused the fault are still not finite
+  kHoming = 10,         // resume: the handlebars are still moving to x0 after reset / clear-fault
 };
 
 struct CommandOutcome {
@@ -78,7 +78,9 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
     case RejectReason::kUnknownCommand:
       return "unknown command";
     case RejectReason::kStillFaulty:
-      return "the cause of the fault persists (e.g. handlebars beyond the end-stop)";
+      return "the cause of the fault persists (the rig's measurements are not finite)";
+    case RejectReason::kHoming:
+      return "the handlebars are still moving to x0 after reset / clear-fault; retry when they are there";
   }
   return "unknown";
 }

@@ -1,11 +1,13 @@
 #pragma once
 // CanRig: the Rig backend on CAN (docs/design.md §6). The daemon is NMT master, SYNC producer and heartbeat
 // producer; the drive (CiA 402) and the sensor node answer each SYNC with their TPDOs.
-// Cycle k: read() drains the frames answered to SYNC k-1; command() scales the rate; end_cycle() sends RPDO1
-// (controlword, target velocity) then SYNC (+ the heartbeat when due). read/command/end_cycle/disable/fault
-// never allocate, block or throw.
+// Cycle k: read() drains the frames answered to SYNC k-1 and steps the CiA 402 enable/disable machine (one
+// controlword per cycle, timeouts counted in cycles of the loop's period); command() scales the rate; end_cycle()
+// sends RPDO1 (controlword, target velocity) then SYNC (+ the heartbeat when due). The cycle calls never allocate,
+// block, throw or format text; a fault latches as a hal::RigFault and describe() makes its text off the RT thread.
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "bikesim/can/bus_load.hpp"
 #include "bikesim/can/can_bus.hpp"
@@ -41,18 +43,26 @@ class CanRig final : public hal::Rig, private FrameListener {
   CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config);
   ~CanRig() override;
 
+  // Lifecycle (supervisor thread).
   bool start() override;
-  bool enable() override;
-  void disable() override;
-  void fault() override;
+  void stop() override { (void)disable_blocking(); }
+  [[nodiscard]] std::string error() const override { return error_; }
+  [[nodiscard]] std::string describe(const hal::RigFault& fault) const override;
+  // Cycle calls (RT thread).
   hal::RigMeasurement read() override;
   void command(double steer_rate_radps) override;
   void end_cycle(std::uint64_t period_ns) override;
+  void request_enable() override;
+  void request_disable(bool fault) override;
   [[nodiscard]] hal::RigStatus status() const override { return status_; }
-  [[nodiscard]] const char* error() const override { return error_; }
+  [[nodiscard]] hal::RigFault fault() const override { return fault_; }
 
-  // Not RT: after disable()/fault(), keeps cycling (RPDO + SYNC) until the drive reports a disabled state or
-  // disable_timeout_ms passes; for exit paths that will not call end_cycle() again. NMT stays operational.
+  // Lifecycle, for tools and tests that run no loop: request_enable(), then cycles of cycle_period_us (sleeping on
+  // the clock) until the machine reports enabled (true) or a fault (false, error() = its text).
+  bool enable_blocking();
+  // Lifecycle: request_disable(false) if not yet disabling, then cycles (RPDO + SYNC) until the drive reports a
+  // disabled state or 2 x disable_timeout_ms pass; for exit paths that will not call end_cycle() again. NMT stays
+  // operational. False (error() set) when the drive did not confirm.
   bool disable_blocking();
 
   // Worst-case bus load of one cycle of the frames in use (RPDO1, SYNC, 3 TPDOs, heartbeats' share) at the
@@ -87,10 +97,17 @@ class CanRig final : public hal::Rig, private FrameListener {
 
  private:
   void on_frame(const CanFrame& f, std::uint64_t now_ns) override;  // FrameListener (also used by read())
+  void on_heartbeat(HeartbeatConsumer& hb);
+  void on_emcy(const CanFrame& f);
   void drain(std::uint64_t now_ns);
-  void enter_fault(const char* what);  // RT-safe: formats into error_
+  void latch_fault(const hal::RigFault& fault);  // RT-safe: the first fault wins, then stop and disable
+  void check_cycle(std::uint64_t now_ns, std::uint32_t& health);  // heartbeats, bus errors, stale PDOs, statusword
+  void step_enable();
+  void step_disable();
+  [[nodiscard]] std::uint32_t cycles_for_ms(std::uint32_t ms) const;
+  hal::RigMeasurement measurement(std::uint64_t now_ns, std::uint32_t health);
   void send_cycle_frames(std::uint64_t now_ns);
-  bool run_cycle_blocking();           // one boot-time cycle: drain, send RPDO + SYNC, sleep one period
+  bool run_cycle_blocking();           // one boot-time cycle: send RPDO + SYNC, sleep one period, drain
   bool fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   bool sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size);
   bool sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing);
@@ -112,12 +129,16 @@ class CanRig final : public hal::Rig, private FrameListener {
   std::uint64_t last_speed_sample_ns_ = 0;
 
   hal::RigStatus status_ = hal::RigStatus::kDisabled;
-  char error_[256] = "";
+  hal::RigFault fault_{};
+  std::string error_;  // lifecycle only (start, enable_blocking, disable_blocking)
+  std::uint64_t period_ns_;  // the loop's period (end_cycle), cycle_period_us until the first end_cycle
+  Cia402State enable_last_state_ = Cia402State::kNotReadyToSwitchOn;
+  std::uint32_t enable_step_cycles_ = 0;  // cycles in the current CiA 402 state while enabling
+  std::uint32_t disable_cycles_ = 0;      // cycles since the quick stop began
   Cia402Mode mode_ = Cia402Mode::kCyclicSyncVelocity;
   bool started_ = false;      // start() succeeded: NMT operational, cyclic frames allowed
   bool running_ = false;      // cyclic fault monitoring active (after start)
   bool disabling_ = false;    // quick stop then disable voltage in progress
-  std::uint64_t disable_since_ns_ = 0;
 
   std::uint16_t statusword_ = 0;
   std::uint16_t controlword_ = cw::kDisableVoltage;
@@ -125,14 +146,11 @@ class CanRig final : public hal::Rig, private FrameListener {
   std::int64_t position_counts_ = 0, velocity_units_ = 0, torque_units_ = 0;
   std::int64_t torque_counts_ = 0, wheel_counts_ = 0;
   bool fresh_d1_ = false, fresh_d2_ = false, fresh_s1_ = false;
-  bool seen_d1_ = false, seen_s1_ = false;
   std::uint32_t stale_run_ = 0;
   std::uint32_t pending_health_ = 0;  // latched between read()s (tx overflow, EMCY, bus error)
   std::uint32_t fault_code_ = 0;
   EmcyMessage last_emcy_{};
   BusErrorCounters last_bus_errors_{};
-  std::uint64_t last_sample_ns_ = 0;
-  hal::RigMeasurement last_{};
   CanRigCounters counters_{};
 };
 

@@ -5,9 +5,10 @@
 // Timing: read() returns the sensors sampled at the current virtual time; command() sets the drive's velocity
 // reference; end_cycle(period) evaluates the rider once (torque held for the period) and advances the physics by
 // `period` in sub-steps. present(view) stores what the rider sees for the next end_cycle().
-// Drive behaviour as a CiA 402 drive: disable() and fault() brake to zero (quick stop) and then disable; a disabled
-// drive applies no torque (the shaft is free); commands are ignored unless enabled. An injected drive fault also
-// quick-stops, reports kDriveFault and refuses enable() until the injection is cleared.
+// Drive behaviour as a CiA 402 drive, with the per-cycle semantics of hal::Rig: request_enable() is carried out at the
+// next read() (the emulated drive answers within one cycle); request_disable() brakes to zero (quick stop) and then
+// disables; a disabled drive applies no torque (the shaft is free); commands are ignored unless enabled. An injected
+// drive fault also quick-stops, reports kDriveFault and makes request_enable() fail until the injection is cleared.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -28,7 +29,7 @@ struct FaultInjection {
   bool drive_fault = false;          // the drive faults: quick stop, disable, kDriveFault, status kFault
   std::uint32_t drive_fault_code = 0x5000;  // reported in RigMeasurement::fault_code (CiA 301 EMCY: device hardware)
   bool fail_start = false;           // start() returns false
-  bool fail_enable = false;          // enable() returns false
+  bool fail_enable = false;          // request_enable() ends in kFault (kInjectedEnableFailure)
 };
 
 // RigMeasurement::fault_code when no drive fault is active but the steer is beyond the mechanical end-stop
@@ -44,19 +45,27 @@ class VirtualRig final : public hal::Rig {
   // Validates the config and resets the simulation to its initial state (clock at start_time_ns, noise reseeded,
   // rider reset, drive disabled); call set_steer_state() after it.
   bool start() override;
-  bool enable() override;
-  void disable() override;
-  void fault() override;
+  void stop() override;
+  [[nodiscard]] std::string error() const override { return error_; }
+  [[nodiscard]] std::string describe(const hal::RigFault& fault) const override;
 
   hal::RigMeasurement read() override;
   void command(double steer_rate_radps) override;
   void end_cycle(std::uint64_t period_ns) override;
+  void request_enable() override;
+  void request_disable(bool fault) override;
   void present(const VirtualView& view) override;
 
-  [[nodiscard]] hal::RigStatus status() const override;
-  [[nodiscard]] const char* error() const override;
+  [[nodiscard]] hal::RigStatus status() const override { return status_; }
+  [[nodiscard]] hal::RigFault fault() const override { return fault_; }
 
   // --- not part of hal::Rig (tests, tools) ---
+  // request_enable() and the read() that carries it out (tools and tests that run no Controller); true if enabled.
+  bool enable_now() {
+    request_enable();
+    (void)read();
+    return status_ == hal::RigStatus::kEnabled;
+  }
   void inject(const FaultInjection& faults);
   [[nodiscard]] const FaultInjection& injected() const { return faults_; }
   // Puts the handlebar at an angle and rate (e.g. the model's x0), not RT.
@@ -70,7 +79,8 @@ class VirtualRig final : public hal::Rig {
   [[nodiscard]] const Rider& rider() const { return *rider_; }
 
  private:
-  void set_error(const char* what);
+  void step_drive_state();
+  void latch(const hal::RigFault& fault);
 
   VirtualRigConfig cfg_;
   PhysicalRig physics_;
@@ -78,12 +88,11 @@ class VirtualRig final : public hal::Rig {
   FaultInjection faults_{};
   VirtualView view_{};
   hal::RigStatus status_ = hal::RigStatus::kDisabled;
+  hal::RigFault fault_{};
   bool started_ = false;
-  bool loop_fault_ = false;
   hal::RigMeasurement last_{};
   std::uint64_t end_stop_cycles_ = 0;
-  std::string error_;  // set only outside the RT path (start/enable) or from fixed literals
-  const char* error_literal_ = "";
+  std::string error_;  // lifecycle only (start)
 };
 
 }  // namespace bikesim::sim

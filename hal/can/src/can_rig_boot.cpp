@@ -1,0 +1,237 @@
+// CanRig's lifecycle calls (supervisor thread; they block up to the configured timeouts): boot (NMT, SDO
+// configuration, first PDOs), and the blocking drivers of the per-cycle enable/disable machine for tools and exit paths.
+#include <cstdarg>
+#include <cstdio>
+
+#include "bikesim/can/can_rig.hpp"
+#include "bikesim/can/sdo_abort.hpp"
+
+namespace bikesim::can {
+namespace {
+constexpr std::uint64_t kMs = 1'000'000;
+}  // namespace
+
+bool CanRig::fail(const char* fmt, ...) {
+  char buf[320];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  error_ = buf;
+  return false;
+}
+
+bool CanRig::run_cycle_blocking() {
+  if (disabling_) step_disable();
+  send_cycle_frames(clock_.now_ns());
+  clock_.sleep_for_ns(std::uint64_t{cfg_.cycle_period_us} * 1000);
+  drain(clock_.now_ns());
+  return true;
+}
+
+bool CanRig::sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size) {
+  SdoBlockingOptions opt;
+  opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
+  opt.other = this;
+  const SdoStatus st = sdo_write_blocking(c, bus_, clock_, index, sub, value, size, opt);
+  if (st == SdoStatus::kDone) return true;
+  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
+  if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
+    return fail("start: SDO write 0x%04X:%02X = 0x%X to %s node %u %s: 0x%08X %s", index, sub, value, who,
+                c.node_id(), st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(),
+                sdo_abort_name(c.abort_code()));
+  }
+  return fail("start: SDO write 0x%04X:%02X to %s node %u failed: %s", index, sub, who, c.node_id(),
+              sdo_status_name(st));
+}
+
+bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing) {
+  SdoBlockingOptions opt;
+  opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
+  opt.other = this;
+  missing = false;
+  const SdoStatus st = sdo_upload_blocking(c, bus_, clock_, index, sub, opt);
+  if (st == SdoStatus::kDone) {
+    value = c.value_u32();
+    return true;
+  }
+  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
+  if (st == SdoStatus::kAborted && (c.abort_code() == kSdoAbortNoObject || c.abort_code() == kSdoAbortNoSubIndex)) {
+    missing = true;
+  }
+  if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
+    return fail("start: SDO read 0x%04X:%02X from %s node %u %s: 0x%08X %s", index, sub, who, c.node_id(),
+                st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(), sdo_abort_name(c.abort_code()));
+  }
+  return fail("start: SDO read 0x%04X:%02X from %s node %u failed: %s", index, sub, who, c.node_id(),
+              sdo_status_name(st));
+}
+
+// CiA 301 7.4.8: disable the PDO (COB-ID bit 31), set the transmission type, clear the mapping count, write the
+// entries, set the count, enable the PDO.
+bool CanRig::configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m) {
+  const auto comm = static_cast<std::uint16_t>((tpdo ? 0x1800 : 0x1400) + number - 1);
+  const auto map = static_cast<std::uint16_t>((tpdo ? 0x1A00 : 0x1600) + number - 1);
+  const std::uint32_t cob = tpdo ? tpdo_cob(number, node) : rpdo_cob(number, node);
+  if (!sdo_write(c, comm, 1, 0x80000000u | cob, 4)) return false;
+  if (!sdo_write(c, comm, 2, 1, 1)) return false;  // transmission type 1: synchronous, every SYNC
+  if (!sdo_write(c, map, 0, 0, 1)) return false;
+  for (std::uint8_t i = 0; i < m.count; ++i) {
+    if (!sdo_write(c, map, static_cast<std::uint8_t>(i + 1), m.entries[i].mapping_value(), 4)) return false;
+  }
+  if (!sdo_write(c, map, 0, m.count, 1)) return false;
+  return sdo_write(c, comm, 1, cob, 4);
+}
+
+bool CanRig::wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns) {
+  HeartbeatConsumer& hb = node == cfg_.drive_node_id ? drive_hb_ : sensor_hb_;
+  while (hb.state() != NmtState::kBootUp && hb.state() != NmtState::kPreOperational) {
+    if (clock_.now_ns() > deadline_ns) {
+      return fail("start: no boot-up message from %s node %u within %u ms after NMT reset communication",
+                  node == cfg_.drive_node_id ? "drive" : "sensor", node, cfg_.boot_timeout_ms);
+    }
+    clock_.sleep_for_ns(100'000);
+    drain(clock_.now_ns());
+  }
+  return true;
+}
+
+bool CanRig::start() {
+  started_ = running_ = false;
+  error_.clear();
+  const std::string problem = validate_can_rig_config(cfg_);
+  if (!problem.empty()) return fail("start: invalid configuration: %s", problem.c_str());
+  status_ = hal::RigStatus::kDisabled;
+  fault_ = {};
+  disabling_ = false;
+  controlword_ = cw::kDisableVoltage;
+  target_units_ = 0;
+  fault_code_ = 0;
+  stale_run_ = 0;
+  statusword_ = 0;
+  speed_.reset();
+  last_speed_sample_ns_ = 0;
+  drive_hb_.disarm();
+  sensor_hb_.disarm();
+  drain(clock_.now_ns());  // forget whatever was queued
+  // Our heartbeat starts at once (pre-operational), so the drive's consumer sees it from its first enable.
+  hb_producer_.set_state(NmtState::kPreOperational);
+  drive_hb_.configure(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
+  sensor_hb_.configure(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
+  // Forget the last heartbeat state so that the boot-up after the reset is what we wait for.
+  drive_hb_ = HeartbeatConsumer(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
+  sensor_hb_ = HeartbeatConsumer(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
+  for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
+    if (bus_.send(make_nmt_frame(NmtCommand::kResetCommunication, node)) != SendResult::kSent) {
+      return fail("start: could not send NMT reset communication to node %u (tx queue full or bus error)", node);
+    }
+  }
+  hb_producer_.poll(clock_.now_ns(), bus_);
+  const std::uint64_t deadline = clock_.now_ns() + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
+  if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
+
+  // Drive: mode of operation (docs/design.md §6).
+  std::uint32_t modes = 0;
+  bool missing = false;
+  bool csv = cfg_.drive_mode == "csv";
+  if (cfg_.drive_mode == "auto") {
+    if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
+      if (modes & kSupportsCsv) {
+        csv = true;
+      } else if (!(modes & kSupportsPv)) {
+        return fail("start: drive node %u supports neither CSV nor PV (0x6502 supported drive modes = 0x%08X)",
+                    cfg_.drive_node_id, modes);
+      }
+    } else if (missing) {
+      csv = true;  // no 0x6502: assume the drive takes CSV, the 0x6060 write below tells
+    } else {
+      return false;
+    }
+  }
+  mode_ = csv ? Cia402Mode::kCyclicSyncVelocity : Cia402Mode::kProfileVelocity;
+  if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;
+  std::uint32_t display = 0;
+  if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {
+    if (static_cast<std::int8_t>(display & 0xFF) != static_cast<std::int8_t>(mode_)) {
+      return fail("start: drive node %u shows mode %d in 0x6061 after 0x6060 = %d was written", cfg_.drive_node_id,
+                  static_cast<std::int8_t>(display & 0xFF), static_cast<int>(mode_));
+    }
+  } else if (!missing) {
+    return false;
+  }
+  error_.clear();
+  // Heartbeats: the drive produces its own and consumes ours (a dead daemon stops the motor).
+  if (!sdo_write(drive_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
+  if (!sdo_write(drive_sdo_, 0x1016, 1,
+                 (std::uint32_t{cfg_.master_node_id} << 16) | (cfg_.drive_heartbeat_consumer_timeout_ms & 0xFFFF), 4)) {
+    return false;
+  }
+  if (!configure_pdo(drive_sdo_, false, 1, cfg_.drive_node_id, rpdo1_)) return false;
+  if (!configure_pdo(drive_sdo_, true, 1, cfg_.drive_node_id, dtpdo1_)) return false;
+  if (!configure_pdo(drive_sdo_, true, 2, cfg_.drive_node_id, dtpdo2_)) return false;
+  // Sensor node.
+  if (!sdo_write(sensor_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
+  if (cfg_.configure_sensor_pdo && !configure_pdo(sensor_sdo_, true, 1, cfg_.sensor_node_id, stpdo1_)) return false;
+
+  for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
+    if (bus_.send(make_nmt_frame(NmtCommand::kStart, node)) != SendResult::kSent) {
+      return fail("start: could not send NMT start to node %u", node);
+    }
+  }
+  hb_producer_.set_state(NmtState::kOperational);
+  started_ = true;
+  const std::uint64_t now = clock_.now_ns();
+  drive_hb_.arm(now);
+  sensor_hb_.arm(now);
+  // The first PDOs prove the mappings work end to end.
+  const std::uint64_t pdo_deadline = now + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
+  bool have_d1 = false, have_d2 = false, have_s1 = false;
+  while (!(have_d1 && have_d2 && have_s1)) {
+    if (clock_.now_ns() > pdo_deadline) {
+      started_ = false;
+      return fail("start: no %s%s%swithin %u ms after NMT start", have_d1 ? "" : "TPDO1 from the drive, ",
+                  have_d2 ? "" : "TPDO2 from the drive, ", have_s1 ? "" : "TPDO1 from the sensor node ",
+                  cfg_.boot_timeout_ms);
+    }
+    run_cycle_blocking();
+    have_d1 |= fresh_d1_;
+    have_d2 |= fresh_d2_;
+    have_s1 |= fresh_s1_;
+  }
+  running_ = true;
+  last_bus_errors_ = bus_.errors();
+  stale_run_ = 0;
+  error_.clear();
+  return true;
+}
+
+bool CanRig::enable_blocking() {
+  request_enable();
+  while (status_ == hal::RigStatus::kEnabling) {
+    (void)read();  // steps the machine with the statusword answered to the last SYNC
+    if (status_ != hal::RigStatus::kEnabling) break;
+    end_cycle(period_ns_);
+    clock_.sleep_for_ns(period_ns_);
+  }
+  if (status_ == hal::RigStatus::kEnabled) return true;
+  error_ = "enable: " + describe(fault_);
+  return false;
+}
+
+bool CanRig::disable_blocking() {
+  if (!started_) return true;
+  if (!disabling_) request_disable(false);
+  const std::uint64_t deadline = clock_.now_ns() + 2 * std::uint64_t{cfg_.disable_timeout_ms} * kMs;
+  while (clock_.now_ns() < deadline) {
+    run_cycle_blocking();
+    if (controlword_ == cw::kDisableVoltage && !cia402_powered(drive_state())) {
+      if (status_ == hal::RigStatus::kDisabling) status_ = hal::RigStatus::kDisabled;
+      return true;
+    }
+  }
+  char sw[64];
+  return fail("disable: drive node %u did not confirm the disable within %u ms (%s)", cfg_.drive_node_id,
+              2 * cfg_.disable_timeout_ms, describe_statusword(statusword_, sw, sizeof sw));
+}
+
+}  // namespace bikesim::can
