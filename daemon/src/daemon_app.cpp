@@ -238,7 +238,7 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::info("motor stopped, drive disabled");
     server.stop();
     spdlog::shutdown();
-    return boot_signal != 0 ? kExitOk : kExitFailure;
+    return (boot_signal != 0 || controller.shutdown_requested()) ? kExitOk : kExitFailure;
   }
 
   notifier.ready(fmt::format("running: rig {} enabled, {} Hz", cfg.rig_backend, cfg.loop.rate_hz));

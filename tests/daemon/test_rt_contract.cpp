@@ -1,7 +1,7 @@
-// The RT contract (docs/design.md §11) of the loop on the virtual rig: in every state (RUNNING, FAULT from a drive
-// fault and from stale data, a clear-fault the drive refuses, a clear-fault that works and the move back to x0,
-// PAUSED, FALLEN), the RT thread makes no heap allocation and no lifecycle (blocking) call of the rig; each command
-// gets the outcome of the state table.
+// The RT contract (docs/design.md §11) of the loop on the virtual rig: in every state (RUNNING, FAULT from a
+// drive fault and from stale data, a clear-fault the drive refuses, a clear-fault that works and the move
+// back to x0, PAUSED, FALLEN), the RT thread makes no heap allocation and no lifecycle (blocking) call of the
+// rig; each command gets the outcome of the state table.
 #include <doctest/doctest.h>
 
 #include <thread>
@@ -37,13 +37,27 @@ struct Script {
   }
   void at(std::uint64_t k) {
     switch (k) {
-      case 200: inject_drive_fault(true); break;               // FAULT (drive fault)
-      case 300: push(ipc::CommandKind::kClearFault); break;    // refused: the drive still faults
-      case 400: inject_drive_fault(false); break;
-      case 401: push(ipc::CommandKind::kClearFault); break;    // applied, then the move back to x0
-      case 402: push(ipc::CommandKind::kClearFault); break;    // no change (READY, or rejected busy)
-      case 1800: push(ipc::CommandKind::kPause); break;
-      case 1900: push(ipc::CommandKind::kResume); break;
+      case 200:
+        inject_drive_fault(true);
+        break;  // FAULT (drive fault)
+      case 300:
+        push(ipc::CommandKind::kClearFault);
+        break;  // refused: the drive still faults
+      case 400:
+        inject_drive_fault(false);
+        break;
+      case 401:
+        push(ipc::CommandKind::kClearFault);
+        break;  // applied, then the move back to x0
+      case 402:
+        push(ipc::CommandKind::kClearFault);
+        break;  // no change (READY, or rejected busy)
+      case 1800:
+        push(ipc::CommandKind::kPause);
+        break;
+      case 1900:
+        push(ipc::CommandKind::kResume);
+        break;
       case 2000: {
         sim::FaultInjection f;
         f.steer_encoder_stale = true;  // FAULT (stale rig data)
@@ -54,9 +68,14 @@ struct Script {
         rig->inject({});
         push(ipc::CommandKind::kClearFault);
         break;
-      case 2101: push(ipc::CommandKind::kReset); break;
-      case 5000: push(ipc::CommandKind::kShutdown); break;
-      default: break;
+      case 2101:
+        push(ipc::CommandKind::kReset);
+        break;
+      case 5000:
+        push(ipc::CommandKind::kShutdown);
+        break;
+      default:
+        break;
     }
   }
 };
@@ -72,8 +91,9 @@ struct Outcomes {
 
 }  // namespace
 
-TEST_CASE("RT contract on the virtual rig: no allocation and no lifecycle call from the RT thread, over faults and "
-          "clear-faults") {
+TEST_CASE(
+    "RT contract on the virtual rig: no allocation and no lifecycle call from the RT thread, over faults and "
+    "clear-faults") {
   const config::Config cfg = config::parse_config("[run]\nspeed_mps = 5.0\n", "test.toml");
   std::string error;
   auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
@@ -116,7 +136,8 @@ TEST_CASE("RT contract on the virtual rig: no allocation and no lifecycle call f
   CHECK(got.count(ipc::OutcomeKind::kPending) == 0);  // pending outcomes are published once resolved
   CHECK(got.count(ipc::OutcomeKind::kRejected, ipc::RejectReason::kEnableFailed) == 1);
   CHECK(got.count(ipc::OutcomeKind::kApplied) == 6);  // 2 clear-faults, pause, resume, reset, shutdown
-  CHECK(got.count(ipc::OutcomeKind::kNoChange) + got.count(ipc::OutcomeKind::kRejected, ipc::RejectReason::kBusy) ==
+  CHECK(got.count(ipc::OutcomeKind::kNoChange) +
+            got.count(ipc::OutcomeKind::kRejected, ipc::RejectReason::kBusy) ==
         1);
   for (const auto& o : got.all) CHECK(o.cycle > 0);
 }

@@ -1,8 +1,8 @@
 #pragma once
 // ContractRig: a hal::Rig that forwards to another and checks the RT contract of hal/rig.hpp: while armed, a
-// lifecycle call (start, stop, error, describe) made from the thread that makes the cycle calls is a violation
-// (counted, and the call is still forwarded so that the test sees the effect). Header-only, allocation-free in the
-// cycle calls.
+// lifecycle call (start, stop, error, describe) made from the thread that makes the cycle calls is a
+// violation (counted, and the call is still forwarded so that the test sees the effect). Header-only,
+// allocation-free in the cycle calls.
 #include <atomic>
 #include <cstdint>
 #include <string>

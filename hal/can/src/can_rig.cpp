@@ -150,7 +150,8 @@ void CanRig::request_disable(bool fault) {
 // state_transition_timeout_ms, counted in cycles of the loop's period.
 void CanRig::step_enable() {
   const Cia402State st = drive_state();
-  if (st == Cia402State::kOperationEnabled && controlword_ == cw::kEnableOperation) {
+  // Only a statusword answered to the last SYNC confirms the enable: a stale one (the drive fell silent) never does.
+  if (fresh_d1_ && st == Cia402State::kOperationEnabled && controlword_ == cw::kEnableOperation) {
     status_ = hal::RigStatus::kEnabled;
     return;
   }
