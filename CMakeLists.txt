@@ -12,9 +12,12 @@ include(CTest)
 
 option(BIKESIM_WERROR "Treat warnings as errors" ON)
 option(BIKESIM_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(BIKESIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; preset fuzz, tools/fuzz) instead of the tests" OFF)
 
 # Every target of the project gets the same warning set (see cmake/BikesimWarnings.cmake).
 include(cmake/BikesimWarnings.cmake)
+# bikesim_program(): the one call that makes an executable part of the product (install, man page, completion, unit).
+include(cmake/BikesimPrograms.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -27,19 +30,24 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
+# The shipped configs go to ${sysconfdir}/bikesim: /etc/bikesim with CMAKE_INSTALL_PREFIX=/usr (the presets'
+# prefix, as Debian builds), ${prefix}/etc/bikesim otherwise; the unit and the programs' defaults use the same folder.
+file(GLOB BIKESIM_SHIPPED_CONFIGS ${PROJECT_SOURCE_DIR}/config/*.toml ${PROJECT_SOURCE_DIR}/config/*.xml)
+install(FILES ${BIKESIM_SHIPPED_CONFIGS} DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/bikesim)
+
 # Layers, dependencies pointing down only (docs/design.md §2).
-foreach(layer core config hal ipc daemon tools systemd)
+foreach(layer platform core config hal ipc daemon tools systemd packaging)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
 endforeach()
 
-if(BUILD_TESTING)
+if(BIKESIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 if(BIKESIM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/bikesim
-        FILES_MATCHING PATTERN "*.toml" PATTERN "*.xml")

@@ -12,6 +12,8 @@ namespace bikesim::daemon {
 
 namespace {
 constexpr double kHomingGain_per_s = 5.0;      // P gain of the move to x0 (rate = gain x error, clamped)
+constexpr double kHomingBandwidth_radps =
+    2.0 * core::kPi * 5.0;                                 // torque mode: the homing velocity loop, 5 Hz
 constexpr double kHomingTolerance_rad = 0.5 * kRadPerDeg;  // arrived: |delta_meas - delta0| below this
 constexpr std::uint32_t kStaleBits = hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale;
 }  // namespace
@@ -23,7 +25,9 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
       pitch_solver_(core::MooreGeometry::from_benchmark(cfg.parameters), 3, 1e-12),
       speed_mps_(cfg.run.speed_mps),
       speed_measured_(cfg.run.speed_source == "measured"),
-      pitch_rad_(cfg.parameters.lambda) {
+      pitch_rad_(cfg.parameters.lambda),
+      torque_law_(core::needs_torque_mode(cfg.simulator.haptic_law)),
+      waiting_for_bars_(cfg.run.start_from_measured_steer) {
   x0_ << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
       cfg.run.initial_state_deg[2] * kRadPerDeg, cfg.run.initial_state_deg[3] * kRadPerDeg;
   // Priming the covariance (3 s of the Riccati recursion) happens here, before the loop, never in it.
@@ -32,6 +36,12 @@ Controller::Controller(const config::Config& cfg, hal::Rig& rig)
 }
 
 void Controller::begin() {
+  // With run.enable_drive = false the drive stays disabled (bars free, for calibration) and the run never
+  // starts.
+  if (!cfg_.run.enable_drive) {
+    state_ = core::RunState::kReady;
+    return;
+  }
   state_ = core::RunState::kConfiguring;
   rig_.request_enable();
 }
@@ -66,8 +76,35 @@ double Controller::homing_command(const hal::RigMeasurement& m) {
   return std::clamp(kHomingGain_per_s * error_rad, -max_rate, max_rate);
 }
 
+// Torque mode (kinematic-torque): the drive takes torques, so the homing rate becomes a velocity loop on the
+// measured steer rate, T = I_full * bandwidth * (rate_wanted - rate_measured), within the motor's clamp.
+double Controller::homing_torque(double rate_radps, const hal::RigMeasurement& m) const {
+  const double measured_radps = std::isfinite(m.steer_rate_radps) ? m.steer_rate_radps : 0.0;
+  const double gain_Nms_per_rad = cfg_.simulator.full_assembly_inertia_kgm2 * kHomingBandwidth_radps;
+  const double max_Nm = cfg_.simulator.max_motor_torque_Nm;
+  return std::clamp(gain_Nms_per_rad * (rate_radps - measured_radps), -max_Nm, max_Nm);
+}
+
 core::RunState Controller::after_restart() const {
-  return cfg_.run.autostart ? core::RunState::kRunning : core::RunState::kReady;
+  return cfg_.run.autostart && cfg_.run.enable_drive ? core::RunState::kRunning : core::RunState::kReady;
+}
+
+void Controller::start_from_bars(const hal::RigMeasurement& m) {
+  // The firmware starts from x0 = [0, 0, delta_measured, 0, 0] (rig-facts.md): x0's steer becomes the
+  // handlebars' angle, at rest, at the first fresh steer reading (RT-safe: the primed covariance is kept).
+  if (!waiting_for_bars_ || (m.health & hal::kSteerAngleStale) || !std::isfinite(m.steer_angle_rad)) return;
+  waiting_for_bars_ = false;
+  x0_(core::kSteer) = m.steer_angle_rad;
+  x0_(core::kSteerRate) = 0.0;
+  step_.reset_state(x0_, speed_mps_);
+}
+
+void Controller::command_rig(double steer_rate_radps, double motor_torque_Nm) {
+  if (torque_law_) {
+    rig_.command_torque(motor_torque_Nm);
+  } else {
+    rig_.command(steer_rate_radps);
+  }
 }
 
 void Controller::reset_model(const core::Vector5& x0_requested) {
@@ -86,7 +123,9 @@ void Controller::enter_fault(core::FaultCode code) {
   if (clear_seq_ != 0) resolve_clear(ipc::OutcomeKind::kRejected, ipc::RejectReason::kEnableFailed);
   state_ = core::RunState::kFault;
   fault_ = code;
-  rig_.request_disable(true);  // quick stop, then disable the drive
+  // Quick stop, then disable the drive. With run.enable_drive = false the drive was never enabled: it is only
+  // kept disabled, so that clear_fault (which may not enable it) can clear a fault of the loop's own.
+  rig_.request_disable(cfg_.run.enable_drive);
 }
 
 // The drive's enable is a per-cycle machine in the rig: follow it (boot: CONFIGURING; clear_fault: pending).
@@ -144,7 +183,9 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
   const hal::RigMeasurement m = rig_.read();
   last_measurement_ = m;
   if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
-  double command = 0.0;  // every state but RUNNING holds the handlebars still (or the drive is disabled)
+  start_from_bars(m);
+  // Every state but RUNNING holds the handlebars still (velocity 0), or applies no torque in torque mode.
+  double command = 0.0, motor_torque = 0.0;
 
   advance_enabling();
   if (state_ != core::RunState::kFault && state_ != core::RunState::kConfiguring) {
@@ -156,6 +197,7 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     in.sensor_torque_Nm = m.steer_torque_Nm;
     in.steer_angle_rad = m.steer_angle_rad;
     in.speed_mps = speed_measured_ ? m.speed_mps : speed_mps_;
+    in.motor_torque_Nm = m.motor_torque_Nm;
     if (perturb_cycles_left_ > 0) {
       in.roll_torque_Nm = roll_torque_Nm_;
       in.steer_torque_offset_Nm = steer_torque_Nm_;
@@ -169,12 +211,14 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
       state_ = core::RunState::kFallen;  // handlebars held still until `reset`
     } else {
       command = out.steer_rate_command_radps;
+      motor_torque = out.motor_torque_command_Nm;
     }
   } else if (homing_ && state_ == core::RunState::kReady) {
     command = homing_command(m);
+    if (torque_law_) motor_torque = homing_torque(command, m);
   }
 
-  if (state_ != core::RunState::kFault) rig_.command(command);
+  if (state_ != core::RunState::kFault) command_rig(command, motor_torque);
   const core::Vector5& x = step_.last().x;
   rig_.present({x(core::kRoll), x(core::kRollRate), x(core::kSteer), x(core::kSteerRate), x(core::kYaw),
                 step_.last().speed_mps});
@@ -247,7 +291,12 @@ ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOu
     case CommandKind::kReset: {
       core::Vector5 x0 = x0_;
       if (c.has_x0) x0 << 0.0, c.x0[0], c.x0[1], c.x0[2], c.x0[3];
-      start_homing(x0);
+      if (cfg_.run.enable_drive) {
+        start_homing(x0);
+      } else {  // a disabled drive cannot move the bars: restart the model where they are, READY
+        reset_model(x0);
+        state_ = RunState::kReady;
+      }
       break;
     }
     case CommandKind::kPause:
@@ -255,7 +304,10 @@ ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOu
       state_ = RunState::kPaused;
       break;
     case CommandKind::kResume:
-      if (homing_) {
+      if (!cfg_.run.enable_drive) {
+        o.kind = ipc::OutcomeKind::kRejected;
+        o.reason = ipc::RejectReason::kDriveDisabled;
+      } else if (homing_) {
         o.kind = ipc::OutcomeKind::kRejected;
         o.reason = ipc::RejectReason::kHoming;
       } else {
@@ -287,9 +339,26 @@ ipc::CommandOutcome Controller::clear_fault(ipc::CommandOutcome o) {
     o.reason = ipc::RejectReason::kStillFaulty;
     return o;
   }
+  if (!cfg_.run.enable_drive) return clear_fault_drive_disabled(o);
   clear_seq_ = o.seq;
   rig_.request_enable();
   o.kind = ipc::OutcomeKind::kPending;
+  return o;
+}
+
+// run.enable_drive = false: nothing to enable and no bars to move; the loop's own fault clears at once
+// (READY). A fault the rig latched itself needs the drive's fault reset, which is part of the enable:
+// refused.
+ipc::CommandOutcome Controller::clear_fault_drive_disabled(ipc::CommandOutcome o) {
+  if (rig_.status() == hal::RigStatus::kFault) {
+    o.kind = ipc::OutcomeKind::kRejected;
+    o.reason = ipc::RejectReason::kDriveDisabled;
+    return o;
+  }
+  fault_ = core::FaultCode::kNone;
+  stale_cycles_ = 0;
+  reset_model(x0_);
+  state_ = core::RunState::kReady;
   return o;
 }
 

@@ -16,6 +16,7 @@ namespace {
 sigset_t termination_set() {
   sigset_t set;
   sigemptyset(&set);
+  // Every asynchronous signal whose default action ends the process goes through the clean stop.
   for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
                   SIGIO, SIGPWR, SIGSTKFLT}) {
     sigaddset(&set, sig);
@@ -51,7 +52,7 @@ std::string status_line(const LoopProgress& p) {
 void block_termination_signals() {
   const sigset_t set = termination_set();
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  signal(SIGPIPE, SIG_IGN);  // a write to a closed socket or pipe returns EPIPE instead of ending the daemon
 }
 
 core::RunState await_enabled(const RtLoop& loop, int& signal) {

@@ -28,12 +28,19 @@ struct Bench {
   std::unique_ptr<rig::RigEmulator> emu;
   std::unique_ptr<can::CanRig> can_rig;
   std::unique_ptr<test::ContractRig> rig;
-  config::Config cfg = config::parse_config("[run]\nspeed_mps = 5.0\n", "test.toml");
+  config::Config cfg;
   std::unique_ptr<daemon::Controller> controller;
   std::uint64_t k = 0, allocations = 0, seq = 0;
   int states_seen = 0;
 
-  Bench() {
+  // torque: haptic_law = kinematic-torque, the drive in CST (mode 10) and the commands torques
+  // (command_torque).
+  explicit Bench(bool torque)
+      : cfg(config::parse_config(
+            torque ? "[run]\nspeed_mps = 9.0\n[simulator]\nhaptic_law = \"kinematic-torque\"\n"
+                   : "[run]\nspeed_mps = 5.0\n",
+            "test.toml")) {
+    ecfg.can.torque_mode = cfg.can_rig.torque_mode;  // what the loader derives from the haptic law
     ecfg.plant.torque_sensor.torque_noise_std_Nm = 0.0;
     emu = std::make_unique<rig::RigEmulator>(medium.endpoint(1), ecfg, nullptr, [](const std::string&) {});
     emu->add_faults({{3000, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
@@ -83,10 +90,12 @@ struct Bench {
 };
 }  // namespace
 
-TEST_CASE(
-    "RT contract on CanRig in-process: no allocation, no lifecycle call, over faults, clears, a silent "
-    "drive") {
-  Bench b;
+namespace {
+void check_contract(bool torque) {
+  Bench b(torque);
+  CHECK(b.can_rig->torque_mode() == torque);
+  CHECK(b.can_rig->drive_mode() ==
+        (torque ? can::Cia402Mode::kCyclicSyncTorque : can::Cia402Mode::kCyclicSyncVelocity));
   // Boot: CONFIGURING while the per-cycle machine enables the drive, then RUNNING (autostart).
   CHECK(b.controller->state() == RunState::kConfiguring);
   REQUIRE(b.run_until(RunState::kRunning, 100));
@@ -130,4 +139,18 @@ TEST_CASE(
   CHECK(b.can_rig->target_velocity_units() == 0);
   // The text of the last fault, made here off the "RT thread".
   CHECK(b.rig->describe(b.rig->fault()).find("no fresh PDO") != std::string::npos);
+}
+}  // namespace
+
+TEST_CASE(
+    "RT contract on CanRig in-process: no allocation, no lifecycle call, over faults, clears, a silent "
+    "drive") {
+  check_contract(false);
+}
+
+TEST_CASE(
+    "RT contract on CanRig in-process in torque mode (CST, kinematic-torque): no allocation, no lifecycle "
+    "call, "
+    "over faults, clears, a silent drive") {
+  check_contract(true);
 }

@@ -284,3 +284,26 @@ TEST_CASE("fall recovery: FALLEN at 3 m/s; reset, resume -> RUNNING") {
     recover(b, 10, autostart);
   }
 }
+
+TEST_CASE(
+    "fault recovery in torque mode (kinematic-torque): a steer pulse -> FAULT (end-stop); clear-fault homes the "
+    "bars with torque commands, reset, resume -> RUNNING") {
+  for (bool autostart : {true, false}) {
+    CAPTURE(autostart);
+    Bench b(std::string("[run]\nspeed_mps = 9.0\nautostart = ") + (autostart ? "true" : "false") +
+            "\n[simulator]\nhaptic_law = \"kinematic-torque\"\n");
+    REQUIRE(b.rig->torque_mode());
+    b.run(10);
+    if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 2).kind == ipc::OutcomeKind::kApplied);
+    b.run(500);
+    ipc::ControlCommand pulse = roll_pulse(5.0, 0.5, 4);
+    pulse.perturb_axis = ipc::PerturbAxis::kSteer;  // added to the motor torque in this law
+    CHECK(b.controller->apply(pulse).kind == ipc::OutcomeKind::kApplied);
+    REQUIRE(b.run_until(RunState::kFault, 20000));
+    CHECK(b.controller->fault_code() == core::FaultCode::kSteerEndStop);
+    b.run(1000);
+    CHECK(b.rig->status() != hal::RigStatus::kEnabled);
+    CHECK(std::abs(b.controller->record().delta_meas_rad) > b.cfg.safety.steer_angle_max_deg * kRadPerDeg);
+    recover(b, 10, autostart);  // the move back to x0 happens in torque (the drive takes no rates)
+  }
+}

@@ -4,6 +4,7 @@
 // rig; each command gets the outcome of the state table.
 #include <doctest/doctest.h>
 
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -91,10 +92,11 @@ struct Outcomes {
 
 }  // namespace
 
-TEST_CASE(
-    "RT contract on the virtual rig: no allocation and no lifecycle call from the RT thread, over faults and "
-    "clear-faults") {
-  const config::Config cfg = config::parse_config("[run]\nspeed_mps = 5.0\n", "test.toml");
+namespace {
+
+// The loop over the script above on the virtual rig configured by `toml`, on its own (RT) thread.
+void check_contract(const std::string& toml) {
+  const config::Config cfg = config::parse_config(toml, "test.toml");
   std::string error;
   auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
   REQUIRE(rider);
@@ -140,6 +142,22 @@ TEST_CASE(
             got.count(ipc::OutcomeKind::kRejected, ipc::RejectReason::kBusy) ==
         1);
   for (const auto& o : got.all) CHECK(o.cycle > 0);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "RT contract on the virtual rig: no allocation and no lifecycle call from the RT thread, over faults and "
+    "clear-faults") {
+  check_contract("[run]\nspeed_mps = 5.0\n");
+}
+
+TEST_CASE(
+    "RT contract on the virtual rig in torque mode (kinematic-torque): no allocation and no lifecycle call, "
+    "over "
+    "faults, clear-faults and the homing in torque") {
+  // 9 m/s: above about 7 m/s the static steer stiffness of the law is positive, hands-off bars stay bounded.
+  check_contract("[run]\nspeed_mps = 9.0\n[simulator]\nhaptic_law = \"kinematic-torque\"\n");
 }
 
 TEST_CASE("the contract checker itself: a lifecycle call from the cycle thread is counted") {

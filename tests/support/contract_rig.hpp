@@ -45,6 +45,11 @@ class ContractRig final : public hal::Rig {
     note_cycle_thread();
     inner_.command(rate);
   }
+  void command_torque(double torque_Nm) override {
+    note_cycle_thread();
+    inner_.command_torque(torque_Nm);
+  }
+  [[nodiscard]] bool torque_mode() const override { return inner_.torque_mode(); }
   void end_cycle(std::uint64_t period_ns) override {
     note_cycle_thread();
     inner_.end_cycle(period_ns);

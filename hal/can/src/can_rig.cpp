@@ -17,19 +17,25 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       hb_producer_(config.master_node_id, std::uint64_t{config.master_heartbeat_period_ms} * kMs),
       drive_hb_(config.drive_node_id, std::uint64_t{config.node_heartbeat_timeout_ms} * kMs),
       sensor_hb_(config.sensor_node_id, std::uint64_t{config.node_heartbeat_timeout_ms} * kMs),
-      rpdo1_(drive_rpdo1_mapping()),
+      rpdo1_(drive_rpdo1_mapping(config.torque_mode)),
       dtpdo1_(drive_tpdo1_mapping()),
       dtpdo2_(drive_tpdo2_mapping()),
       stpdo1_(sensor_tpdo1_mapping()),
-      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts),
+      speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts,
+             config.speed_foaw_fit == "best"),
+      speed_average_(static_cast<int>(config.speed_average_samples)),
       period_ns_(std::uint64_t{config.cycle_period_us} * 1000) {}
 
 CanRig::~CanRig() = default;
 
-PdoMapping CanRig::drive_rpdo1_mapping() {
+PdoMapping CanRig::drive_rpdo1_mapping(bool torque_mode) {
   PdoMapping m;
   m.add({od402::kControlword, 0, 16, false});
-  m.add({od402::kTargetVelocity, 0, 32, true});
+  if (torque_mode) {
+    m.add({od402::kTargetTorque, 0, 16, true});  // CST / TQ: the motor torque, per mille of rated
+  } else {
+    m.add({od402::kTargetVelocity, 0, 32, true});
+  }
   return m;
 }
 PdoMapping CanRig::drive_tpdo1_mapping() {
@@ -65,6 +71,14 @@ std::int32_t CanRig::velocity_units_from_radps(double radps) const {
   if (r > 2147483647.0) return 2147483647;
   if (r < -2147483648.0) return -2147483647 - 1;
   return static_cast<std::int32_t>(r);
+}
+std::int32_t CanRig::torque_units_from_Nm(double torque_Nm) const {
+  if (!std::isfinite(torque_Nm)) return 0;
+  // Never more than the rated torque (0x6071 is relative to it), and within int16.
+  const double lim = cfg_.rated_torque_Nm;
+  const double t = torque_Nm > lim ? lim : (torque_Nm < -lim ? -lim : torque_Nm);
+  const double r = std::round(t / cfg_.rated_torque_Nm * cfg_.torque_actual_units_per_rated);
+  return static_cast<std::int32_t>(r > 32767.0 ? 32767.0 : (r < -32768.0 ? -32768.0 : r));
 }
 double CanRig::radps_from_velocity_units(std::int64_t units) const {
   return static_cast<double>(units) / cfg_.velocity_units_per_count_per_s / cfg_.steer_encoder_counts_per_rev * kTwoPi;
@@ -356,17 +370,28 @@ hal::RigMeasurement CanRig::measurement(std::uint64_t now, std::uint32_t health)
   m.rear_wheel_angle_rad = static_cast<double>(wheel_counts_) / cfg_.rear_wheel_counts_per_rev * kTwoPi;
   if (fresh_s1_) {
     const double dt = last_speed_sample_ns_ ? static_cast<double>(now - last_speed_sample_ns_) * 1e-9 : 0.0;
-    speed_.update(static_cast<double>(wheel_counts_), dt);
+    speed_mps_ = speed_average_.update(speed_.update(static_cast<double>(wheel_counts_), dt) /
+                                       cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m);
     last_speed_sample_ns_ = now;
   }
-  m.speed_mps = speed_.velocity() / cfg_.rear_wheel_counts_per_rev * kTwoPi * cfg_.rear_wheel_radius_m;
+  m.speed_mps = speed_mps_;
   m.sample_time_ns = now;
   m.health = health;
   m.fault_code = fault_code_;
   return m;
 }
 
+void CanRig::command_torque(double motor_torque_Nm) {
+  if (!cfg_.torque_mode) return;  // a velocity mode: 0x6071 is not mapped
+  if (status_ != hal::RigStatus::kEnabled || disabling_ || !std::isfinite(motor_torque_Nm)) {
+    target_units_ = 0;
+    return;
+  }
+  target_units_ = torque_units_from_Nm(motor_torque_Nm);
+}
+
 void CanRig::command(double steer_rate_radps) {
+  if (cfg_.torque_mode) return;  // the target is a torque (command_torque)
   if (status_ != hal::RigStatus::kEnabled || disabling_ || !std::isfinite(steer_rate_radps)) {
     target_units_ = 0;
     return;

@@ -96,6 +96,35 @@ bool CanRig::wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns) {
   return true;
 }
 
+bool CanRig::choose_drive_mode() {
+  // The haptic law fixes the family: velocity (CSV 9, PV 3) or torque (CST 10, profile torque 4). "auto" prefers the
+  // cyclic synchronous mode when 0x6502 lists it or is absent (the 0x6060 write then tells).
+  const bool torque = cfg_.torque_mode;
+  const Cia402Mode cyclic = torque ? Cia402Mode::kCyclicSyncTorque : Cia402Mode::kCyclicSyncVelocity;
+  const Cia402Mode profile = torque ? Cia402Mode::kProfileTorque : Cia402Mode::kProfileVelocity;
+  if (cfg_.drive_mode != "auto") {
+    const bool want_cyclic = cfg_.drive_mode == "csv" || cfg_.drive_mode == "cst";
+    mode_ = want_cyclic ? cyclic : profile;
+    return true;
+  }
+  std::uint32_t modes = 0;
+  bool missing = false;
+  if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
+    const std::uint32_t cyclic_bit = torque ? kSupportsCst : kSupportsCsv;
+    const std::uint32_t profile_bit = torque ? kSupportsTq : kSupportsPv;
+    if (!(modes & (cyclic_bit | profile_bit))) {
+      return fail("start: drive node %u supports neither %s (0x6502 supported drive modes = 0x%08X)%s",
+                  cfg_.drive_node_id, torque ? "CST nor profile torque" : "CSV nor PV", modes,
+                  torque ? "; haptic_law = kinematic-torque needs a torque mode" : "");
+    }
+    mode_ = (modes & cyclic_bit) ? cyclic : profile;
+    return true;
+  }
+  if (!missing) return false;
+  mode_ = cyclic;  // no 0x6502: assume the cyclic mode, the 0x6060 write tells
+  return true;
+}
+
 bool CanRig::start() {
   started_ = running_ = false;
   error_.clear();
@@ -110,6 +139,8 @@ bool CanRig::start() {
   stale_run_ = 0;
   statusword_ = 0;
   speed_.reset();
+  speed_average_.reset();
+  speed_mps_ = 0.0;
   last_speed_sample_ns_ = 0;
   drive_hb_.disarm();
   sensor_hb_.disarm();
@@ -131,24 +162,8 @@ bool CanRig::start() {
   if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
 
   // Drive: mode of operation (docs/design.md §6).
-  std::uint32_t modes = 0;
+  if (!choose_drive_mode()) return false;
   bool missing = false;
-  bool csv = cfg_.drive_mode == "csv";
-  if (cfg_.drive_mode == "auto") {
-    if (sdo_read(drive_sdo_, od402::kSupportedDriveModes, 0, modes, missing)) {
-      if (modes & kSupportsCsv) {
-        csv = true;
-      } else if (!(modes & kSupportsPv)) {
-        return fail("start: drive node %u supports neither CSV nor PV (0x6502 supported drive modes = 0x%08X)",
-                    cfg_.drive_node_id, modes);
-      }
-    } else if (missing) {
-      csv = true;  // no 0x6502: assume the drive takes CSV, the 0x6060 write below tells
-    } else {
-      return false;
-    }
-  }
-  mode_ = csv ? Cia402Mode::kCyclicSyncVelocity : Cia402Mode::kProfileVelocity;
   if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;
   std::uint32_t display = 0;
   if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {

@@ -2,6 +2,7 @@
 // The daemon's typed configuration (TOML, toml++). Every key carries its unit in its name, has a default and an
 // allowed range; unknown keys are errors. Documented key by key in docs/configuration.md.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct RunConfig {
   std::string speed_source = "fixed";      // "fixed" (the paper's runs) or "measured" (rear-wheel encoder)
   std::array<double, 4> initial_state_deg{};  // x0 = [phi, delta, phidot, deltadot] in deg and deg/s
   bool autostart = true;                   // READY -> RUNNING as soon as the rig is enabled
+  bool start_from_measured_steer = false;  // the run starts with delta = the handlebars' angle, deltadot = 0 (firmware)
+  bool enable_drive = true;                // false: the drive stays disabled (bars free, model idle; calibration)
 };
 
 struct SafetyConfig {
@@ -43,7 +46,7 @@ struct SafetyConfig {
 };
 
 struct IpcConfig {
-  std::string ring_path = "/dev/shm/bikesim-state";
+  std::string ring_path = "/run/bikesim/state";  // the runtime directory (unit RuntimeDirectory=, tmpfiles.d)
   int ring_slots = 16384;                  // power of two [1024, 1048576]; 16384 = 16 s at 1 kHz
   std::string control_socket = "/run/bikesim/control.sock";
 };
@@ -62,6 +65,8 @@ struct LogConfig {
 
 struct Config {
   std::string source;                      // the file it was read from
+  std::vector<std::string> drop_ins;       // the drop-in files merged over it, in order (FILE.d/*.toml)
+  std::string profile;                     // "" or the firmware profile this file declares (profiles.hpp)
   core::BicycleParameters parameters = core::BicycleParameters::benchmark();
   core::SimulatorConfig simulator{};
   LoopConfig loop{};
@@ -76,13 +81,27 @@ struct Config {
   std::vector<std::string> effective;      // "key = value" lines, for --check-config
 };
 
-// Reads and validates a file; throws ConfigError naming the file, the key, the value and what is allowed.
+// The largest config file (or drop-in) read (the shipped ones are a few kB).
+inline constexpr std::size_t kConfigMaxBytes = std::size_t{1} << 20;
+
+// Reads (regular files only, without blocking, at most kConfigMaxBytes each) and validates a file and its drop-ins
+// (every `*.toml` in the folder `path + ".d"`, in name order, each replacing the values it names; tables merge);
+// throws ConfigError naming the file, the key, the value and what is allowed.
 [[nodiscard]] Config load_config(const std::string& path);
+// The drop-in folder of a config file (`/etc/bikesim/rig.toml` -> `/etc/bikesim/rig.toml.d`) and its files in order.
+[[nodiscard]] std::string drop_in_dir(const std::string& path);
+[[nodiscard]] std::vector<std::string> drop_in_files(const std::string& path);
 // Same for a TOML text (tests); `source` names it in errors.
 [[nodiscard]] Config parse_config(std::string_view toml_text, const std::string& source);
 
 // The [model.parameters] table: all 26 keys required (named as in Meijaard 2007, Table 1), each finite and physical.
 [[nodiscard]] core::BicycleParameters read_bicycle_parameters(TableReader& table);
+
+// The initial state x0 = [phi, delta, phidot, deltadot] (deg, deg/s) every path accepts (run.initial_state_deg,
+// bikesim simulate --x0-deg, the reset command): each value finite and within +-kInitialStateMaxDeg, |phi| below
+// safety.fall_roll_deg, |delta| below safety.steer_angle_max_deg. Returns "" when allowed, else what is allowed.
+inline constexpr double kInitialStateMaxDeg = 1000.0;
+[[nodiscard]] std::string check_initial_state_deg(const std::array<double, 4>& x0_deg, const SafetyConfig& safety);
 
 // Resolves `path` relative to the folder of the config file `source` (absolute paths pass through).
 [[nodiscard]] std::string resolve_relative(const std::string& source, const std::string& path);

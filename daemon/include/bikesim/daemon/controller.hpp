@@ -61,10 +61,14 @@ class Controller {
   void resolve_clear(ipc::OutcomeKind kind, ipc::RejectReason reason);
   ipc::CommandOutcome act(const ipc::ControlCommand& c, ipc::CommandOutcome o);
   ipc::CommandOutcome clear_fault(ipc::CommandOutcome o);
+  ipc::CommandOutcome clear_fault_drive_disabled(ipc::CommandOutcome o);
   [[nodiscard]] bool fault_cause_persists() const;
   [[nodiscard]] core::RunState after_restart() const;
   void start_homing(const core::Vector5& x0);
   double homing_command(const hal::RigMeasurement& m);
+  [[nodiscard]] double homing_torque(double rate_radps, const hal::RigMeasurement& m) const;
+  void command_rig(double steer_rate_radps, double motor_torque_Nm);
+  void start_from_bars(const hal::RigMeasurement& m);
   core::FaultCode check_faults(const hal::RigMeasurement& m);
   void fill_record(const CycleTiming& t, const hal::RigMeasurement& m, double command);
 
@@ -80,6 +84,8 @@ class Controller {
   double pitch_rad_;
   int stale_cycles_ = 0;
   double last_measured_steer_rad_ = 0.0;
+  bool torque_law_;        // haptic_law = kinematic-torque: the rig gets torque commands
+  bool waiting_for_bars_;  // run.start_from_measured_steer: the first fresh steer angle sets x0's steer
   bool shutdown_ = false;
   std::uint64_t command_ack_ = 0;
   std::uint64_t next_cycle_ = 0;  // the cycle a command applied now takes effect in

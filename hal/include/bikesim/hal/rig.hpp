@@ -3,8 +3,8 @@
 // Two kinds of calls, by construction:
 //  - lifecycle calls (start, stop, error, describe): may block up to their configured timeouts and may allocate;
 //    made only from the supervisor thread, never while the RT loop runs the cycle calls;
-//  - cycle calls (read, command, end_cycle, request_enable, request_disable, present, status, fault): made once per
-//    cycle from the RT thread; they never block, allocate, throw or format text. Enabling and disabling the drive are
+//  - cycle calls (read, command, command_torque, end_cycle, request_enable, request_disable, present, status,
+//    fault): made once per cycle from the RT thread; they never block, allocate, throw or format text. Enabling and disabling the drive are
 //    requests that a per-cycle state machine carries out (timeouts counted in cycles); a fault latches as a RigFault
 //    (an enum and numbers) whose text describe() makes later, off the RT thread.
 #include <cstdint>
@@ -86,8 +86,14 @@ class Rig {
   // The newest measurements (the values answered to the previous cycle's SYNC on CAN). Steps the enable/disable
   // state machine with what the drive answered.
   virtual RigMeasurement read() = 0;
-  // The steer-rate command for this cycle [rad/s]. Ignored unless enabled.
+  // The steer-rate command for this cycle [rad/s]. Ignored unless enabled (and in a velocity mode).
   virtual void command(double steer_rate_radps) = 0;
+  // The motor-torque command for this cycle [N m] (haptic_law = kinematic-torque). Ignored unless enabled and in a
+  // torque mode; a backend without a torque mode ignores it (torque_mode() = false).
+  virtual void command_torque(double /*motor_torque_Nm*/) {}
+  // Whether the drive was configured in a torque mode (CiA 402 mode 10 or 4). Fixed for the rig's life: the haptic
+  // law, and with it the mode, changes only with a restart. A cycle call like the others (a stored flag).
+  [[nodiscard]] virtual bool torque_mode() const { return false; }
   // Called once per cycle after command(); backends that are driven by time (the simulation) advance here,
   // CAN sends RPDO + SYNC here. `period_ns` is the loop period.
   virtual void end_cycle(std::uint64_t period_ns) = 0;

@@ -29,6 +29,8 @@ enum class RejectReason : std::uint8_t {
   kUnknownCommand = 8,  // CommandKind the loop does not know
   kStillFaulty = 9,     // clear_fault: the measurements that caused the fault are still not finite
   kHoming = 10,         // resume: the handlebars are still moving to x0 after reset / clear-fault
+  kDriveDisabled =
+      11,  // run.enable_drive = false: resume cannot start a run; clear_fault cannot reset the drive
 };
 
 struct CommandOutcome {
@@ -81,6 +83,8 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
       return "the cause of the fault persists (the rig's measurements are not finite)";
     case RejectReason::kHoming:
       return "the handlebars are still moving to x0 after reset / clear-fault; retry when they are there";
+    case RejectReason::kDriveDisabled:
+      return "run.enable_drive = false: the drive stays disabled (no run, no fault reset of the drive)";
   }
   return "unknown";
 }
