@@ -86,12 +86,16 @@ wait "$RIG_PID" 2> /dev/null
 "$BIKESIM" simulate --rig none --config "$CFG" --duration 10 --dt 0.01 --out "$WORK/whipple.csv" --quiet
 rms=$(python3 - "$WORK/run.csv" "$WORK/whipple.csv" <<'PY'
 import csv, math, sys
-run = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(open(sys.argv[1])))
 ref = list(csv.DictReader(open(sys.argv[2])))
+# The drive is enabled by the loop's first cycles (CONFIGURING, docs/design.md §11): the model starts from x0 at the
+# first RUNNING cycle, which is t = 0 of the Whipple reference.
+start = next((i for i, r in enumerate(rows) if float(r["state"]) == 3), len(rows))
+run = rows[start:]
 n = min(len(run), len(ref))
 def rms(k):
-    return math.degrees(math.sqrt(sum((float(run[i][k]) - float(ref[i][k])) ** 2 for i in range(n)) / n))
-print(f"{rms('phi_rad'):.3f} {rms('delta_rad'):.3f} {n} {run[0]['cycle']}")
+    return math.degrees(math.sqrt(sum((float(run[i][k]) - float(ref[i][k])) ** 2 for i in range(n)) / n)) if n else 99.0
+print(f"{rms('phi_rad'):.3f} {rms('delta_rad'):.3f} {len(rows)} {rows[0]['cycle']}")
 PY
 )
 read -r rms_phi rms_delta rows first_cycle <<< "$rms"
