@@ -3,6 +3,7 @@
 bikesim_add_library(bikesim_ipc
   SOURCES
     src/posix_util.cpp
+    src/mapping_guard.cpp
     src/state_ring_writer.cpp
     src/state_ring_reader.cpp
     src/ring_status.cpp

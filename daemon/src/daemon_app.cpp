@@ -24,6 +24,7 @@
 #include "bikesim/platform/version.hpp"
 #include "pose_bridge.hpp"
 #include "rig_factory.hpp"
+#include "ring_keeper.hpp"
 #include "supervisor.hpp"
 #include "systemd_notify.hpp"
 
@@ -134,7 +135,7 @@ int run_daemon(const DaemonOptions& options) {
 
   ipc::CommandQueue commands;
   std::atomic<bool> shutdown_requested{false};
-  auto status_reader = ipc::StateRingReader::attach(cfg.ipc.ring_path);
+  OwnRingStatus own_status(cfg.ipc.ring_path);
   ipc::ControlServerOptions server_options;
   server_options.socket_path = cfg.ipc.control_socket;
   server_options.limits = control_limits(cfg);
@@ -142,10 +143,7 @@ int run_daemon(const DaemonOptions& options) {
   std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
   ipc::ControlServer server(
       server_options, commands,
-      [&status_reader]() -> nlohmann::json {
-        if (!status_reader) return {{"state", "STARTING"}};
-        return ipc::ring_status_json(status_reader.value());
-      },
+      [&own_status]() -> nlohmann::json { return own_status.json(); },
       [&shutdown_requested]() { shutdown_requested.store(true); });
   if (auto started = server.start(); !started) {
     spdlog::critical("control socket: {}", started.error().message);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "bikesim/core/run_state.hpp"
+#include "ring_keeper.hpp"
 
 namespace bikesim::daemon {
 
@@ -104,6 +105,7 @@ SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier, const hal::R
       last_state = state;
       last_fault = fault;
     }
+    if (ipc::StateRingWriter* ring = loop.ring()) keep_ring(*ring);
     const auto now = Clock::now();
     if (notifier.watchdog_usec() > 0 && now >= next_ping) {
       const std::uint64_t cycles = progress.cycles.load(std::memory_order_relaxed);

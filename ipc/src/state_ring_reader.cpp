@@ -11,6 +11,7 @@
 #include <cstring>
 #include <thread>
 
+#include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -32,6 +33,7 @@ std::string_view to_string(WriterLiveness s) {
     case WriterLiveness::kStale: return "stale";
     case WriterLiveness::kRemoved: return "removed";
     case WriterLiveness::kRestarted: return "restarted";
+    case WriterLiveness::kTruncated: return "truncated";
   }
   return "unknown";
 }
@@ -94,6 +96,7 @@ Result<StateRingReader> StateRingReader::attach(const std::string& path, const R
         r.path_ = path;
         r.map_ = map;
         r.map_size_ = file_size;
+        r.guard_ = detail::MappingGuard::guard(map, file_size, false);
         r.header_ = static_cast<const RingHeader*>(map);
         r.inode_ = st.st_ino;
         r.device_ = st.st_dev;
@@ -190,6 +193,7 @@ StateRingReader& StateRingReader::operator=(StateRingReader&& other) noexcept {
     max_heartbeat_age_ = other.max_heartbeat_age_;
     hook_ = other.hook_;
     hook_context_ = other.hook_context_;
+    guard_ = std::exchange(other.guard_, -1);
   }
   return *this;
 }
@@ -197,6 +201,8 @@ StateRingReader& StateRingReader::operator=(StateRingReader&& other) noexcept {
 StateRingReader::~StateRingReader() { release(); }
 
 void StateRingReader::release() noexcept {
+  detail::MappingGuard::unguard(guard_);
+  guard_ = -1;
   if (map_ != nullptr) munmap(const_cast<void*>(map_), map_size_);
   map_ = nullptr;
   header_ = nullptr;
@@ -300,7 +306,10 @@ core::LoopCounters StateRingReader::counters() const noexcept {
   return c;
 }
 
+bool StateRingReader::truncated() const noexcept { return detail::MappingGuard::lost(guard_); }
+
 WriterLiveness StateRingReader::check() const {
+  if (truncated()) return WriterLiveness::kTruncated;
   struct stat st {};
   if (lstat(path_.c_str(), &st) != 0) return WriterLiveness::kRemoved;
   if (st.st_ino != inode_ || st.st_dev != device_) return WriterLiveness::kRestarted;

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <new>
 
+#include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -81,15 +82,9 @@ Existing inspect_existing(const std::string& path) {
   return e;
 }
 
-}  // namespace
-
-Result<StateRingWriter> StateRingWriter::create(const std::string& path, const RingWriterOptions& options) {
-  const std::size_t n = options.slot_count;
-  if (n < 2 || !std::has_single_bit(n) || n > (std::size_t{1} << 30)) {
-    return Error{ErrorCode::kInvalidArgument,
-                 "state ring slot_count " + std::to_string(n) + " must be a power of two in [2, 2^30]"};
-  }
-  std::uint64_t previous_generation = 0;
+// Creates the file at `path` (O_EXCL; a stale ring there is unlinked first), sized, moded and given to the group.
+Result<int> create_ring_file(const std::string& path, const RingWriterOptions& options, std::size_t size,
+                             std::uint64_t& previous_generation) {
   int fd = -1;
   for (int attempt = 0; attempt < 3 && fd < 0; ++attempt) {
     fd = open(path.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, options.mode);
@@ -134,53 +129,100 @@ Result<StateRingWriter> StateRingWriter::create(const std::string& path, const R
       spdlog::warn("state ring {}: cannot give it to group {}: {}", path, options.group, std::strerror(errno));
     }
   }
-  const std::size_t size = ring_file_size(n);
   if (ftruncate(fd, static_cast<off_t>(size)) != 0) return fail(ErrorCode::kIo, "cannot size state ring");
-  struct stat st {};
-  if (fstat(fd, &st) != 0) return fail(ErrorCode::kIo, "cannot stat state ring");
-  void* map = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
-  if (map == MAP_FAILED) return fail(ErrorCode::kIo, "cannot map state ring");
-  close(fd);
+  return fd;
+}
 
+}  // namespace
+
+Result<StateRingWriter> StateRingWriter::create(const std::string& path, const RingWriterOptions& options) {
+  const std::size_t n = options.slot_count;
+  if (n < 2 || !std::has_single_bit(n) || n > (std::size_t{1} << 30)) {
+    return Error{ErrorCode::kInvalidArgument,
+                 "state ring slot_count " + std::to_string(n) + " must be a power of two in [2, 2^30]"};
+  }
+  StateRingWriter w;
+  w.path_ = path;
+  w.options_ = options;
+  w.slot_count_ = n;
+  w.mask_ = n - 1;
+  w.unlink_on_close_ = options.unlink_on_close;
+  if (auto mapped = w.map_new_file(nullptr, 0, 0); !mapped) return mapped.error();
+  w.guard_ = detail::MappingGuard::guard(w.map_, w.map_size_, true);
+  return w;
+}
+
+Result<void> StateRingWriter::map_new_file(void* at, std::uint64_t previous_generation, std::uint64_t head) {
+  const std::size_t size = ring_file_size(slot_count_);
+  auto fd = create_ring_file(path_, options_, size, previous_generation);
+  if (!fd) return fd.error();
+  struct stat st {};
+  const bool ok = fstat(fd.value(), &st) == 0;
+  void* map = ok ? mmap(at, size, PROT_READ | PROT_WRITE, MAP_SHARED | (at != nullptr ? MAP_FIXED : 0), fd.value(), 0)
+                 : MAP_FAILED;
+  const int err = errno;
+  close(fd.value());
+  if (map == MAP_FAILED) {
+    unlink(path_.c_str());
+    return Error{ErrorCode::kIo, detail::errno_message(ok ? "cannot map state ring" : "cannot stat state ring", path_, err)};
+  }
   // Touch every page now so the RT loop never takes a first-touch page fault.
   auto* bytes = static_cast<unsigned char*>(map);
   for (std::size_t off = 0; off < size; off += kRingPageSize) static_cast<volatile unsigned char*>(bytes)[off] = 0;
+  map_ = map;
+  map_size_ = size;
+  inode_ = st.st_ino;
+  device_ = st.st_dev;
+  generation_ = std::max(previous_generation + 1, detail::realtime_ns());
+  init_header(bytes, at == nullptr, head);
+  return {};
+}
 
-  StateRingWriter w;
-  w.path_ = path;
-  w.map_ = map;
-  w.map_size_ = size;
-  w.header_ = new (map) RingHeader;
-  w.slots_ = bytes + kRingHeaderSize;
-  for (std::size_t i = 0; i < n; ++i) new (w.slots_ + i * kSlotSize) RingSlot;
-  w.slot_count_ = n;
-  w.mask_ = n - 1;
-  w.inode_ = st.st_ino;
-  w.device_ = st.st_dev;
-  w.unlink_on_close_ = options.unlink_on_close;
-  w.generation_ = std::max(previous_generation + 1, detail::realtime_ns());
-
-  RingHeader& h = *w.header_;
+void StateRingWriter::init_header(unsigned char* bytes, bool construct, std::uint64_t head) noexcept {
+  if (construct) {
+    header_ = new (bytes) RingHeader;
+    slots_ = bytes + kRingHeaderSize;
+    for (std::size_t i = 0; i < slot_count_; ++i) new (slots_ + i * kSlotSize) RingSlot;
+  }
+  // On a remap (construct = false) the objects live on at the same address, now backed by the new file's zero pages
+  // (all-zero is a valid atomic value), and the RT loop keeps publishing meanwhile: it stores only head, the slots,
+  // the counters and the heartbeat (its next publish() sets head), and the identity fields below are only stored here.
+  RingHeader& h = *header_;
   const auto relaxed = std::memory_order_relaxed;
   const pid_t pid = getpid();
   h.writer_pid.store(static_cast<std::uint64_t>(pid), relaxed);
   h.writer_start_ticks.store(detail::process_start_ticks(pid).value_or(0), relaxed);
   h.header_size.store(kRingHeaderSize, relaxed);
   h.slot_size.store(kSlotSize, relaxed);
-  h.slot_count.store(n, relaxed);
+  h.slot_count.store(slot_count_, relaxed);
   h.payload_words.store(core::kCycleRecordWords, relaxed);
   h.schema_hash.store(kSchemaHash, relaxed);
-  h.generation.store(w.generation_, relaxed);
+  h.generation.store(generation_, relaxed);
   h.created_realtime_ns.store(detail::realtime_ns(), relaxed);
-  h.period_ns.store(options.period_ns, relaxed);
-  h.head.store(0, relaxed);
+  h.period_ns.store(options_.period_ns, relaxed);
+  // The head the private pages had: unless the RT loop's next publish() already set it (it owns head from then on).
+  std::uint64_t unset = 0;
+  h.head.compare_exchange_strong(unset, head, std::memory_order_release, relaxed);
   h.writer_closed.store(0, relaxed);
-  w.heartbeat_now();
+  heartbeat_now();
   // Version, then magic, last: a reader that sees the magic (acquire) sees everything above.
   h.version_minor.store(kRingVersionMinor, std::memory_order_release);
   h.version_major.store(kRingVersionMajor, std::memory_order_release);
   h.magic.store(kRingMagic, std::memory_order_release);
-  return w;
+}
+
+bool StateRingWriter::lost() const noexcept { return detail::MappingGuard::lost(guard_); }
+
+Result<void> StateRingWriter::recover() {
+  if (!lost()) return {};
+  // The truncated file at the path is ours (same inode): remove it, so that create_ring_file makes a new one.
+  struct stat st {};
+  if (lstat(path_.c_str(), &st) == 0 && st.st_ino == inode_ && st.st_dev == device_) unlink(path_.c_str());
+  // The private pages hold the head the RT loop published since the truncation (an atomic load, no race).
+  const std::uint64_t head = header_->head.load(std::memory_order_acquire);
+  if (auto mapped = map_new_file(map_, generation_, head); !mapped) return mapped.error();
+  detail::MappingGuard::clear_lost(guard_);
+  return {};
 }
 
 StateRingWriter::StateRingWriter(StateRingWriter&& other) noexcept { *this = std::move(other); }
@@ -201,6 +243,8 @@ StateRingWriter& StateRingWriter::operator=(StateRingWriter&& other) noexcept {
     inode_ = other.inode_;
     device_ = other.device_;
     unlink_on_close_ = other.unlink_on_close_;
+    options_ = other.options_;
+    guard_ = std::exchange(other.guard_, -1);
   }
   return *this;
 }
@@ -215,6 +259,8 @@ void StateRingWriter::release() noexcept {
     struct stat st {};
     if (lstat(path_.c_str(), &st) == 0 && st.st_ino == inode_ && st.st_dev == device_) unlink(path_.c_str());
   }
+  detail::MappingGuard::unguard(guard_);
+  guard_ = -1;
   munmap(map_, map_size_);
   map_ = nullptr;
   header_ = nullptr;

@@ -7,6 +7,8 @@ set(_peer_def RING_TEST_PEER="$<TARGET_FILE:ring_test_peer>")
 
 bikesim_add_test(test_ipc_ring_layout SOURCES test_ring_layout.cpp DEPS bikesim_ipc LABELS ipc)
 bikesim_add_test(test_ipc_state_ring SOURCES test_state_ring.cpp DEPS bikesim_ipc LABELS ipc)
+bikesim_add_test(test_ipc_ring_truncation SOURCES test_ring_truncation.cpp DEPS bikesim_ipc bikesim_allocation_counter
+                 LABELS ipc)
 target_compile_definitions(test_ipc_state_ring PRIVATE ${_peer_def})
 add_dependencies(test_ipc_state_ring ring_test_peer)
 bikesim_add_test(test_ipc_spsc_queue SOURCES test_spsc_queue.cpp DEPS bikesim_ipc LABELS ipc)

@@ -76,7 +76,12 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
     if (now - last_check > std::chrono::milliseconds(100)) {
       last_check = now;
       const auto liveness = reader->check();
-      if (liveness == ipc::WriterLiveness::kRestarted) {
+      if (liveness == ipc::WriterLiveness::kTruncated) {
+        end_reason = "the state ring " + ctx.ring_path +
+                     " was truncated under the recording by another process; what was recorded is kept";
+        exit_code = kExitError;
+        draining = true;
+      } else if (liveness == ipc::WriterLiveness::kRestarted) {
         // Another daemon run is a different experiment: do not splice it into this file.
         end_reason = "the daemon restarted (new generation at " + ctx.ring_path +
                      "); stopping so runs are not mixed, start a new recording";

@@ -51,6 +51,8 @@ class RtLoop {
   void stop() { stop_.store(true, std::memory_order_relaxed); }
 
   [[nodiscard]] const LoopProgress& progress() const { return progress_; }
+  // The ring the loop publishes to (nullptr: none), for the non-RT side's upkeep (ring_keeper.hpp).
+  [[nodiscard]] ipc::StateRingWriter* ring() const { return ring_; }
   // Valid after run() returned (or from the loop thread).
   [[nodiscard]] const core::LoopCounters& counters() const { return counters_; }
   // Test hook: called on the loop thread after each cycle's compute (e.g. to stall the loop). Not for production.

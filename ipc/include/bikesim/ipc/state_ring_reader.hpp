@@ -41,6 +41,7 @@ enum class WriterLiveness {
   kStale,      // heartbeat older than the configured age (daemon dead or hung)
   kRemoved,    // the path no longer exists (daemon exited cleanly)
   kRestarted,  // another file (a new generation) is at the path now: reattach
+  kTruncated,  // someone truncated the file under this reader: its mapping now reads zeros; reattach
 };
 
 [[nodiscard]] std::string_view to_string(ReadStatus s);
@@ -69,6 +70,9 @@ class StateRingReader {
   // Liveness of the writer (stat() of the path: not for a tight loop, call it when read_next() is empty).
   [[nodiscard]] WriterLiveness check() const;
   [[nodiscard]] std::uint64_t heartbeat_age_ns() const noexcept;
+  // True once the file was truncated under the mapping: the access that hit the missing pages raised SIGBUS and the
+  // process-wide guard (mapping_guard.hpp) mapped zero pages over it instead of letting the process die.
+  [[nodiscard]] bool truncated() const noexcept;
 
   void seek_to_newest() noexcept;   // cursor = head (skip everything published so far, not counted as lost)
   void seek_to_oldest() noexcept;   // cursor = oldest sample still in the ring
@@ -112,6 +116,7 @@ class StateRingReader {
   std::uint64_t inode_ = 0;
   std::uint64_t device_ = 0;
   std::chrono::nanoseconds max_heartbeat_age_{0};
+  int guard_ = -1;  // entry in the SIGBUS mapping guard
   CopyHook hook_ = nullptr;
   void* hook_context_ = nullptr;
 };

@@ -47,6 +47,15 @@ class StateRingWriter {
   // Convenience (two clock_gettime calls, vDSO, no syscall on x86-64).
   void heartbeat_now() noexcept;
 
+  // True once someone truncated the file under the mapping (any process with write access, root included): the
+  // access that hit the missing pages raised SIGBUS, and the process-wide guard (mapping_guard.hpp) mapped private
+  // zero pages over the ring instead of letting the process die. publish() keeps working into them. RT-safe.
+  [[nodiscard]] bool lost() const noexcept;
+  // Not RT: after lost(), creates a new ring file at the path (a new generation; the truncated file is removed if it
+  // is still ours) and maps it over the same address range, so the RT loop goes on publishing without noticing.
+  // Readers see the new generation and reattach. A no-op when nothing was lost.
+  [[nodiscard]] Result<void> recover();
+
   [[nodiscard]] std::uint64_t published() const noexcept { return next_; }
   [[nodiscard]] std::uint64_t generation() const noexcept { return generation_; }
   [[nodiscard]] std::size_t slot_count() const noexcept { return slot_count_; }
@@ -57,6 +66,8 @@ class StateRingWriter {
  private:
   StateRingWriter() = default;
   void release() noexcept;
+  [[nodiscard]] Result<void> map_new_file(void* at, std::uint64_t previous_generation, std::uint64_t head);
+  void init_header(unsigned char* bytes, bool construct, std::uint64_t head) noexcept;
 
   std::string path_;
   void* map_ = nullptr;
@@ -71,6 +82,8 @@ class StateRingWriter {
   std::uint64_t inode_ = 0;
   std::uint64_t device_ = 0;
   bool unlink_on_close_ = true;
+  RingWriterOptions options_;
+  int guard_ = -1;  // entry in the SIGBUS mapping guard
 };
 
 }  // namespace bikesim::ipc
