@@ -12,16 +12,18 @@ void keep_ring(ipc::StateRingWriter& ring) {
   const std::uint64_t old_generation = ring.generation();
   if (auto recovered = ring.recover(); !recovered) {
     if (!failure_logged) {
-      spdlog::error("state ring {} was truncated by another process; the loop runs on, but readers cannot attach: {}",
-                    ring.path(), recovered.error().message);
+      spdlog::error(
+          "state ring {} was truncated by another process; the loop runs on, but readers cannot attach: {}",
+          ring.path(), recovered.error().message);
       failure_logged = true;
     }
     return;
   }
   failure_logged = false;
-  spdlog::error("state ring {} was truncated by another process; the loop ran on, and a new ring file (generation {} "
-                "after {}) replaces it: readers reattach",
-                ring.path(), ring.generation(), old_generation);
+  spdlog::error(
+      "state ring {} was truncated by another process; the loop ran on, and a new ring file (generation {} "
+      "after {}) replaces it: readers reattach",
+      ring.path(), ring.generation(), old_generation);
 }
 
 nlohmann::json OwnRingStatus::json() {

@@ -27,7 +27,8 @@ void chain_to_previous(int signo, siginfo_t* info, void* context) {
     g_previous.sa_sigaction(signo, info, context);
     return;
   }
-  if (g_previous.sa_handler != SIG_IGN && g_previous.sa_handler != SIG_DFL && g_previous.sa_handler != nullptr) {
+  if (g_previous.sa_handler != SIG_IGN && g_previous.sa_handler != SIG_DFL &&
+      g_previous.sa_handler != nullptr) {
     g_previous.sa_handler(signo);
     return;
   }
@@ -41,8 +42,8 @@ void on_sigbus(int signo, siginfo_t* info, void* context) {
     const std::uintptr_t begin = e.begin.load(std::memory_order_acquire);
     if (begin == 0 || address < begin || address >= e.end.load(std::memory_order_acquire)) continue;
     // mmap is a plain system call on Linux (async-signal-safe in practice; POSIX does not list it). MAP_FIXED
-    // replaces the pages of the truncated file atomically with zero pages: readers see an empty ring, the writer's
-    // stores land in private memory until its owner maps a new file there.
+    // replaces the pages of the truncated file atomically with zero pages: readers see an empty ring, the
+    // writer's stores land in private memory until its owner maps a new file there.
     const int prot = e.writable.load(std::memory_order_relaxed) ? PROT_READ | PROT_WRITE : PROT_READ;
     void* p = mmap(reinterpret_cast<void*>(begin), e.end.load(std::memory_order_relaxed) - begin, prot,
                    MAP_FIXED | MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);

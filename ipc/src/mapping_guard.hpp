@@ -1,10 +1,11 @@
 #pragma once
-// Survives the truncation of a mapped ring file (docs/design.md §13). A MAP_SHARED mapping of a file that someone
-// truncates raises SIGBUS on the next access beyond the new end. A process-wide SIGBUS handler looks the faulting
-// address up in a fixed table of guarded mappings; if it is one of them, it maps private anonymous memory over the
-// whole mapping (same address, same protection) and marks the entry lost, and the faulting access is retried there.
-// Any other SIGBUS goes to the handler that was installed before (by default: the process dies as before).
-// The table is lock-free and fixed-size: guard()/unguard() are not RT, the handler and lost() are.
+// Survives the truncation of a mapped ring file (docs/design.md §13). A MAP_SHARED mapping of a file that
+// someone truncates raises SIGBUS on the next access beyond the new end. A process-wide SIGBUS handler looks
+// the faulting address up in a fixed table of guarded mappings; if it is one of them, it maps private
+// anonymous memory over the whole mapping (same address, same protection) and marks the entry lost, and the
+// faulting access is retried there. Any other SIGBUS goes to the handler that was installed before (by
+// default: the process dies as before). The table is lock-free and fixed-size: guard()/unguard() are not RT,
+// the handler and lost() are.
 #include <atomic>
 #include <cstddef>
 

@@ -1,8 +1,8 @@
-// Truncating the live ring file of a running bikesimd (issue: it used to die of SIGBUS with the motor driven, and
-// `record` died with it): the daemon runs on and recreates the ring, `record` stops with a clear message and keeps
-// every row it wrote, and `bikesimctl status` finds the new ring. Real processes, real files, real signals.
+// Truncating the live ring file of a running bikesimd (issue: it used to die of SIGBUS with the motor driven,
+// and `record` died with it): the daemon runs on and recreates the ring, `record` stops with a clear message
+// and keeps every row it wrote, and `bikesimctl status` finds the new ring. Real processes, real files, real
+// signals.
 #include <doctest/doctest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -27,15 +27,16 @@ bool wait_for_text(const std::string& file, const std::string& text, std::chrono
 }
 }  // namespace
 
-TEST_CASE("truncating the live ring: the daemon runs on with a new ring, record stops and keeps what it wrote") {
+TEST_CASE(
+    "truncating the live ring: the daemon runs on with a new ring, record stops and keeps what it wrote") {
   DaemonFiles files;
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_text(files.log, "ready: loop running", 30s));
   const std::string csv = files.dir + "/run.csv";
   const std::string record_log = files.dir + "/record.log";
-  ChildProcess record({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "record", csv,
-                       "--duration", "60"},
-                      {}, record_log);
+  ChildProcess record(
+      {bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "record", csv, "--duration", "60"},
+      {}, record_log);
   REQUIRE(wait_for_text(record_log, "recording", 10s));
   std::this_thread::sleep_for(500ms);
   std::filesystem::resize_file(files.ring, 0);
@@ -63,7 +64,8 @@ TEST_CASE("truncating the live ring: the daemon runs on with a new ring, record 
   CHECK(contains(read_file(files.log), "a new ring file"));
   CHECK(std::filesystem::file_size(files.ring) > 0);
   const std::string status_log = files.dir + "/status.log";
-  ChildProcess status({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "status"}, {}, status_log);
+  ChildProcess status({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "status"}, {},
+                      status_log);
   const auto status_rc = status.wait_for(10s);
   REQUIRE(status_rc.has_value());
   CHECK(*status_rc == 0);

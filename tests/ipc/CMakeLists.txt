@@ -7,8 +7,12 @@ set(_peer_def RING_TEST_PEER="$<TARGET_FILE:ring_test_peer>")
 
 bikesim_add_test(test_ipc_ring_layout SOURCES test_ring_layout.cpp DEPS bikesim_ipc LABELS ipc)
 bikesim_add_test(test_ipc_state_ring SOURCES test_state_ring.cpp DEPS bikesim_ipc LABELS ipc)
-bikesim_add_test(test_ipc_ring_truncation SOURCES test_ring_truncation.cpp DEPS bikesim_ipc bikesim_allocation_counter
-                 LABELS ipc)
+# Under ThreadSanitizer (tsan preset) without the allocation counter: TSan owns operator new.
+set(truncation_deps bikesim_ipc)
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=thread")
+  list(APPEND truncation_deps bikesim_allocation_counter)
+endif()
+bikesim_add_test(test_ipc_ring_truncation SOURCES test_ring_truncation.cpp DEPS ${truncation_deps} LABELS ipc)
 target_compile_definitions(test_ipc_state_ring PRIVATE ${_peer_def})
 add_dependencies(test_ipc_state_ring ring_test_peer)
 bikesim_add_test(test_ipc_spsc_queue SOURCES test_spsc_queue.cpp DEPS bikesim_ipc LABELS ipc)

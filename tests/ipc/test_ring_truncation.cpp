@@ -1,8 +1,8 @@
-// Truncating a mapped ring file (any process with write access, root included, can): the writer and the readers
-// survive through the SIGBUS mapping guard (ipc/src/mapping_guard.hpp), readers learn that it happened, the writer
-// maps a new file over the same memory, and a SIGBUS anywhere else still ends the process as before. Real files.
+// Truncating a mapped ring file (any process with write access, root included, can): the writer and the
+// readers survive through the SIGBUS mapping guard (ipc/src/mapping_guard.hpp), readers learn that it
+// happened, the writer maps a new file over the same memory, and a SIGBUS anywhere else still ends the
+// process as before. Real files.
 #include <doctest/doctest.h>
-
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
@@ -10,7 +10,9 @@
 
 #include <csignal>
 
+#if !defined(__SANITIZE_THREAD__)
 #include "allocation_counter.hpp"
+#endif
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
 #include "ring_test_support.hpp"
@@ -42,7 +44,8 @@ void truncate_file(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("a truncated ring: the writer publishes on, readers see 'truncated', recover() maps a new generation") {
+TEST_CASE(
+    "a truncated ring: the writer publishes on, readers see 'truncated', recover() maps a new generation") {
   ShmPath path("truncate");
   RingWriterOptions options;
   options.slot_count = 256;
@@ -56,10 +59,15 @@ TEST_CASE("a truncated ring: the writer publishes on, readers see 'truncated', r
 
   truncate_file(path.path);
   {
-    // The first store into the vanished pages raises SIGBUS; the guard's replacement takes it without allocating.
+    // The first store into the vanished pages raises SIGBUS; the guard's replacement takes it without
+    // allocating.
+#if !defined(__SANITIZE_THREAD__)
     bikesim::test::AllocationCounter counter;
+#endif
     for (std::uint64_t k = 10; k < 300; ++k) writer.value().publish(record_of_cycle(k));
+#if !defined(__SANITIZE_THREAD__)
     CHECK(counter.allocations() == 0);
+#endif
   }
   CHECK(writer.value().lost());
   CHECK(writer.value().published() == 300);
@@ -75,7 +83,8 @@ TEST_CASE("a truncated ring: the writer publishes on, readers see 'truncated', r
   REQUIRE_MESSAGE(recovered, recovered.error().message);
   CHECK_FALSE(writer.value().lost());
   CHECK(writer.value().generation() > old_generation);
-  CHECK(reader.value().check() == WriterLiveness::kTruncated);  // the old reader stays detached until it reattaches
+  CHECK(reader.value().check() ==
+        WriterLiveness::kTruncated);  // the old reader stays detached until it reattaches
 
   auto fresh = StateRingReader::attach(path.path);
   REQUIRE_MESSAGE(fresh, fresh.error().message);
@@ -97,7 +106,8 @@ TEST_CASE("recover() without a truncation changes nothing") {
 
 TEST_CASE("a SIGBUS outside the guarded rings still ends the process with SIGBUS") {
   ShmPath ring_path("truncate-guard");
-  auto writer = StateRingWriter::create(ring_path.path);  // installs the guard in this process (and the child)
+  auto writer =
+      StateRingWriter::create(ring_path.path);  // installs the guard in this process (and the child)
   REQUIRE(writer);
   ShmPath other("truncate-other");
   const pid_t child = fork();
@@ -112,10 +122,11 @@ TEST_CASE("a SIGBUS outside the guarded rings still ends the process with SIGBUS
   }
   int status = 0;
   REQUIRE(waitpid(child, &status, 0) == child);
-  // The store never silently succeeds: the handler installed before the guard gets the signal. That is the default
-  // action (death by SIGBUS) in a plain build; under ASan/TSan it is the sanitizer's handler, which reports and exits.
+  // The store never silently succeeds: the handler installed before the guard gets the signal. That is the
+  // default action (death by SIGBUS) in a plain build; under ASan/TSan it is the sanitizer's handler, which
+  // reports and exits.
   const bool store_succeeded = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  const bool setup_failed = WIFEXITED(status) && WEXITSTATUS(status) >= 42;
+  const bool setup_failed = WIFEXITED(status) && (WEXITSTATUS(status) == 42 || WEXITSTATUS(status) == 43);
   REQUIRE_FALSE(store_succeeded);
   REQUIRE_FALSE(setup_failed);
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
