@@ -40,7 +40,7 @@ Result run(const std::string& extra_toml, double seconds) {
   const config::Config cfg = config::parse_config(toml, "bench_speed_noise");
   std::string error;
   sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
-  if (!rig.start() || !rig.enable()) throw std::runtime_error(rig.error());
+  if (!rig.start()) throw std::runtime_error(rig.error());  // controller.begin() requests the enable
   daemon::Controller controller(cfg, rig);
   controller.begin();
   std::vector<double> torque, steps, speed;

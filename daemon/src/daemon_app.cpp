@@ -24,6 +24,7 @@
 #include "bikesim/platform/version.hpp"
 #include "pose_bridge.hpp"
 #include "rig_factory.hpp"
+#include "ring_keeper.hpp"
 #include "supervisor.hpp"
 #include "systemd_notify.hpp"
 
@@ -94,10 +95,11 @@ int run_daemon(const DaemonOptions& options) {
     spdlog::shutdown();
     return kExitFailure;
   }
-  // From here on every exit path disables the drive (RAII guard, also on exceptions).
+  // From here on every exit path stops the motor and disables the drive (RAII guard, also on exceptions). Only the
+  // supervisor (this) thread makes the rig's lifecycle calls, and only while the RT thread is not running.
   struct DisableOnExit {
     hal::Rig& rig;
-    ~DisableOnExit() { rig.disable(); }
+    ~DisableOnExit() { rig.stop(); }
   } disable_on_exit{*rig};
 
   ipc::RingWriterOptions ring_options;
@@ -133,7 +135,7 @@ int run_daemon(const DaemonOptions& options) {
 
   ipc::CommandQueue commands;
   std::atomic<bool> shutdown_requested{false};
-  auto status_reader = ipc::StateRingReader::attach(cfg.ipc.ring_path);
+  OwnRingStatus own_status(cfg.ipc.ring_path);
   ipc::ControlServerOptions server_options;
   server_options.socket_path = cfg.ipc.control_socket;
   server_options.limits = control_limits(cfg);
@@ -141,10 +143,7 @@ int run_daemon(const DaemonOptions& options) {
   std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
   ipc::ControlServer server(
       server_options, commands,
-      [&status_reader]() -> nlohmann::json {
-        if (!status_reader) return {{"state", "STARTING"}};
-        return ipc::ring_status_json(status_reader.value());
-      },
+      [&own_status]() -> nlohmann::json { return own_status.json(); },
       [&shutdown_requested]() { shutdown_requested.store(true); });
   if (auto started = server.start(); !started) {
     spdlog::critical("control socket: {}", started.error().message);
@@ -179,13 +178,8 @@ int run_daemon(const DaemonOptions& options) {
   }
   if (!cfg.run.enable_drive) {
     spdlog::warn("run.enable_drive = false: the drive stays disabled (handlebars free, model idle in READY)");
-  } else if (!rig->enable()) {
-    spdlog::critical("drive enable failed: {}", rig->error());
-    server.stop();
-    spdlog::shutdown();
-    return kExitFailure;
   }
-  controller.begin();
+  controller.begin();  // requests the drive's enable: the loop's first cycles carry it out (CONFIGURING)
 
   LoopOptions loop_options;
   loop_options.period_ns = ring_options.period_ns;
@@ -226,15 +220,30 @@ int run_daemon(const DaemonOptions& options) {
   if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
   if (!kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
 
+  int boot_signal = 0;
+  if (const auto boot = await_enabled(loop, boot_signal); boot == core::RunState::kFault ||
+                                                          boot == core::RunState::kStopped) {
+    loop.stop();
+    rt_thread.join();
+    rig->stop();
+    if (boot == core::RunState::kFault) {
+      spdlog::critical("drive enable failed: {}", rig->describe(loop.progress().rig_fault()));
+    }
+    spdlog::info("motor stopped, drive disabled");
+    server.stop();
+    spdlog::shutdown();
+    return (boot_signal != 0 || controller.shutdown_requested()) ? kExitOk : kExitFailure;
+  }
+
   notifier.ready(fmt::format("running: rig {} {}, {} Hz", cfg.rig_backend,
                              cfg.run.enable_drive ? "enabled" : "with the drive disabled", cfg.loop.rate_hz));
   spdlog::info("ready: loop running at {} Hz", cfg.loop.rate_hz);
 
   // A shutdown command stops the loop from inside (the loop sees it); the callback only records it.
-  const SupervisorResult sup = supervise(loop, notifier);
+  const SupervisorResult sup = supervise(loop, notifier, *rig);
   rt_thread.join();
   notifier.stopping("stopping: motor stopped, drive disabled");
-  rig->disable();
+  rig->stop();
   spdlog::info("motor stopped, drive disabled");
   if (pose_bridge) pose_bridge->stop();
   server.stop();

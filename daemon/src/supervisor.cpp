@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "bikesim/core/run_state.hpp"
+#include "ring_keeper.hpp"
 
 namespace bikesim::daemon {
 
@@ -24,6 +25,18 @@ sigset_t termination_set() {
   // SIGRTMIN is above the real-time signals glibc keeps for itself (thread cancellation, setxid).
   for (int sig = SIGRTMIN; sig <= SIGRTMAX; ++sig) sigaddset(&set, sig);
   return set;
+}
+
+void log_state(core::RunState state, core::FaultCode fault, const std::string& rig_fault) {
+  if (state == core::RunState::kFault) {
+    spdlog::error("state {} ({}{}{}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
+                  core::to_string(state), core::to_string(fault), rig_fault.empty() ? "" : ": ", rig_fault);
+  } else if (state == core::RunState::kFallen) {
+    spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
+                 "`bikesimctl reset` to restart");
+  } else {
+    spdlog::info("state {}", core::to_string(state));
+  }
 }
 
 std::string status_line(const LoopProgress& p) {
@@ -43,7 +56,24 @@ void block_termination_signals() {
   signal(SIGPIPE, SIG_IGN);  // a write to a closed socket or pipe returns EPIPE instead of ending the daemon
 }
 
-SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {
+core::RunState await_enabled(const RtLoop& loop, int& signal) {
+  const sigset_t set = termination_set();
+  const LoopProgress& progress = loop.progress();
+  signal = 0;
+  while (!progress.finished.load(std::memory_order_acquire)) {
+    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_acquire));
+    if (state != core::RunState::kConfiguring && state != core::RunState::kInit) return state;
+    const timespec wait{0, 5'000'000};
+    if (const int sig = sigtimedwait(&set, nullptr, &wait); sig > 0) {
+      signal = sig;
+      spdlog::info("received signal {} ({}) while the drive enabled: stopping", sig, strsignal(sig));
+      return core::RunState::kStopped;
+    }
+  }
+  return core::RunState::kStopped;
+}
+
+SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier, const hal::Rig& rig) {
   using Clock = std::chrono::steady_clock;
   const sigset_t set = termination_set();
   const LoopProgress& progress = loop.progress();
@@ -67,21 +97,15 @@ SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier) {
       spdlog::info("received signal {} ({}): stopping", sig, strsignal(sig));
       loop.stop();
     }
-    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_relaxed));
+    const auto state = static_cast<core::RunState>(progress.state.load(std::memory_order_acquire));
     const auto fault = static_cast<core::FaultCode>(progress.fault.load(std::memory_order_relaxed));
     if (state != last_state || fault != last_fault) {
-      if (state == core::RunState::kFault) {
-        spdlog::error("state {} ({}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
-                      core::to_string(state), core::to_string(fault));
-      } else if (state == core::RunState::kFallen) {
-        spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
-                     "`bikesimctl reset` to restart");
-      } else {
-        spdlog::info("state {}", core::to_string(state));
-      }
+      const hal::RigFault rig_fault = progress.rig_fault();
+      log_state(state, fault, rig_fault.kind == hal::RigFaultKind::kNone ? std::string() : rig.describe(rig_fault));
       last_state = state;
       last_fault = fault;
     }
+    if (ipc::StateRingWriter* ring = loop.ring()) keep_ring(*ring);
     const auto now = Clock::now();
     if (notifier.watchdog_usec() > 0 && now >= next_ping) {
       const std::uint64_t cycles = progress.cycles.load(std::memory_order_relaxed);

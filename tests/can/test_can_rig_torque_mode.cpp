@@ -51,7 +51,7 @@ TEST_CASE(
     "torque mode: CST (10) from 0x6502, RPDO1 maps 0x6071, a torque command reaches the emulated motor") {
   TorqueBench b;
   REQUIRE_MESSAGE(b.rig->start(), b.rig->error());
-  REQUIRE_MESSAGE(b.rig->enable(), b.rig->error());
+  REQUIRE_MESSAGE(b.rig->enable_blocking(), b.rig->error());
   CHECK(b.rig->torque_mode());
   CHECK(b.rig->drive_mode() == Cia402Mode::kCyclicSyncTorque);
   auto& od = b.emu->drive().od();

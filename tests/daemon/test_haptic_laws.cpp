@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "bikesim/config/config.hpp"
-#include "bikesim/core/units.hpp"
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/state_space.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
@@ -42,9 +42,9 @@ struct Run {
     rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
     REQUIRE(rig->start());
     if (std::isfinite(bars_rad)) rig->set_steer_state(bars_rad, 0.0);
-    if (cfg.run.enable_drive) REQUIRE(rig->enable());
     controller = std::make_unique<daemon::Controller>(cfg, *rig);
-    controller->begin();
+    controller
+        ->begin();  // requests the enable (unless run.enable_drive = false); the first cycle carries it out
   }
   void cycles(int n) {
     for (int i = 0; i < n; ++i) {
@@ -163,15 +163,49 @@ TEST_CASE("run.start_from_measured_steer: the run starts with the handlebars' an
         3.0 * kDeg);  // x0's delta = 0, one update toward the bars
 }
 
-TEST_CASE("run.enable_drive = false: READY with the drive disabled, resume refused, measurements go on") {
+TEST_CASE(
+    "run.enable_drive = false: READY with the drive disabled, resume refused, reset without homing, "
+    "clear-fault without enabling, measurements go on") {
   Run run("[run]\nenable_drive = false\n[rig.virtual.rider]\nkind = \"balance\"\n");
   CHECK(run.controller->state() == RunState::kReady);
   ipc::ControlCommand resume;
   resume.kind = ipc::CommandKind::kResume;
   resume.seq = 1;
-  run.controller->apply(resume);
+  const ipc::CommandOutcome refused = run.controller->apply(resume);
+  CHECK(refused.kind == ipc::OutcomeKind::kRejected);
+  CHECK(refused.reason == ipc::RejectReason::kDriveDisabled);
   run.cycles(100);
   CHECK(run.controller->state() == RunState::kReady);
   CHECK((run.records.back().rig_health & hal::kDriveNotEnabled) != 0);
   CHECK(run.records.back().command_ack == 1);
+  // reset restarts the model where the bars are (a disabled drive cannot move them: no homing).
+  ipc::ControlCommand reset;
+  reset.kind = ipc::CommandKind::kReset;
+  reset.seq = 2;
+  CHECK(run.controller->apply(reset).kind == ipc::OutcomeKind::kApplied);
+  CHECK_FALSE(run.controller->homing());
+  CHECK(run.controller->state() == RunState::kReady);
+  // A fault of the loop's own clears at once, without enabling the drive.
+  run.controller->enter_fault(core::FaultCode::kOverruns);
+  run.cycles(10);
+  CHECK(run.controller->state() == RunState::kFault);
+  ipc::ControlCommand clear;
+  clear.kind = ipc::CommandKind::kClearFault;
+  clear.seq = 3;
+  CHECK(run.controller->apply(clear).kind == ipc::OutcomeKind::kApplied);
+  run.cycles(100);
+  CHECK(run.controller->state() == RunState::kReady);
+  CHECK(run.rig->status() != hal::RigStatus::kEnabled);
+  CHECK((run.records.back().rig_health & hal::kDriveNotEnabled) != 0);
+  // A fault the rig latched itself needs the drive's fault reset (part of the enable): refused, and why.
+  sim::FaultInjection drive_fault;
+  drive_fault.drive_fault = true;
+  run.rig->inject(drive_fault);
+  run.cycles(10);
+  REQUIRE(run.controller->state() == RunState::kFault);
+  clear.seq = 4;
+  const ipc::CommandOutcome not_cleared = run.controller->apply(clear);
+  CHECK(not_cleared.kind == ipc::OutcomeKind::kRejected);
+  CHECK(not_cleared.reason == ipc::RejectReason::kDriveDisabled);
+  CHECK(run.controller->state() == RunState::kFault);
 }

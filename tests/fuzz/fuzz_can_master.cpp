@@ -91,7 +91,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } else {
     b.clock.pump = [&](std::uint64_t t) { b.emu->poll(t); };
   }
-  const bool started = b.rig->start() && b.rig->enable();
+  const bool started = b.rig->start() && b.rig->enable_blocking();
   if (!during_boot) FUZZ_CHECK(started);  // an undisturbed boot must succeed
   b.clock.pump = [&](std::uint64_t t) { b.emu->poll(t); };
   int cycles = 0;
@@ -100,7 +100,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)b.fuzzer.send(f);
   }
   for (int k = 0; k < 20; ++k) b.cycle(0.5);
-  b.rig->disable();
+  b.rig->request_disable(false);
   for (int k = 0; k < 5; ++k) {
     b.cycle(0.5);
     FUZZ_CHECK(b.rig->status() != hal::RigStatus::kEnabled && b.rig->target_velocity_units() == 0);

@@ -123,10 +123,10 @@ void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint
                       std::string& final_state) {
 
   daemon::Controller controller(cfg, rig);
-  controller.begin();
+  controller.begin();  // the virtual drive enables at the first cycle's read()
   // Row 0 is the initial state, as in --rig none; then one row per cycle.
   core::CycleRecord first = controller.record();
-  first.state = static_cast<std::uint64_t>(controller.state());
+  first.state = static_cast<std::uint64_t>(cfg.run.autostart ? core::RunState::kRunning : core::RunState::kReady);
   const core::Vector5& x0 = controller.initial_state();
   first.phi_rad = x0(core::kRoll);
   first.delta_rad = x0(core::kSteer);
@@ -141,7 +141,7 @@ void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint
     // Recording goes on after FALLEN/FAULT: the held handlebars after a fall are part of the experiment.
     if (!csv.write(controller.cycle(t))) break;
   }
-  rig.disable();
+  rig.stop();
   final_state = std::string(core::to_string(controller.state()));
   if (controller.state() == core::RunState::kFault)
     final_state += fmt::format(" ({})", core::to_string(controller.fault_code()));

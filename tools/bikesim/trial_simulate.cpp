@@ -121,22 +121,19 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
     for (; next < schedule.actions.size() && schedule.actions[next].offset_cycle == k; ++next) {
       const core::TrialAction& a = schedule.actions[next];
       const ipc::ControlCommand command = to_command(a, ++seq, dt);
-      // The daemon's state x command table decides, as in the loop (docs/design.md §15).
-      const ipc::TableCell cell = ipc::allowed(controller.state(), command.kind);
-      if (cell.verdict == ipc::Verdict::kReject) {
-        recorder.command({a, cycle, std::nullopt, "rejected", std::string(ipc::to_string(cell.reason)), seq});
-        continue;
-      }
-      controller.apply(command);
-      const bool applied = cell.verdict == ipc::Verdict::kApply;
-      recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt,
-                        applied ? "applied" : "no change", "", seq});
+      // The Controller's own outcome (its state x command table, docs/design.md §15), as the loop replies.
+      const ipc::CommandOutcome outcome = controller.apply(command);
+      const bool applied = outcome.kind == ipc::OutcomeKind::kApplied;
+      const std::string why =
+          outcome.kind == ipc::OutcomeKind::kRejected ? std::string(ipc::to_string(outcome.reason)) : "";
+      const std::string verdict(ipc::to_string(outcome.kind));
+      recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt, verdict, why, seq});
     }
     daemon::CycleTiming t;
     t.cycle = cycle;
     write_ok = recorder.record(controller.cycle(t));
   }
-  rig->disable();
+  rig->stop();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   run["completed"] = write_ok;
   run["end_reason"] = write_ok ? "protocol completed" : "cycles.csv could not be written";

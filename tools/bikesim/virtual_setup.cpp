@@ -45,7 +45,8 @@ std::unique_ptr<sim::VirtualRig> make_virtual_rig(const config::Config& cfg) {
   auto rider_model = sim::make_rider(cfg.virtual_rig.rider, error);
   if (!rider_model) throw std::invalid_argument(error);
   auto rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider_model));
-  if (!rig->start() || !rig->enable()) throw std::runtime_error(std::string("virtual rig: ") + rig->error());
+  // Started only: the drive enables through the cycle calls (the Controller's request_enable at its first cycle).
+  if (!rig->start()) throw std::runtime_error("virtual rig: " + rig->error());
   return rig;
 }
 

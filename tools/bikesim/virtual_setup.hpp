@@ -22,7 +22,7 @@ struct RiderOptions {
 // std::invalid_argument.
 void configure_virtual_rig(config::Config& cfg, const RiderOptions& o);
 
-// A started and enabled VirtualRig for cfg.virtual_rig; throws std::invalid_argument / std::runtime_error.
+// A started VirtualRig (the Controller enables its drive) for cfg.virtual_rig; throws std::invalid_argument / std::runtime_error.
 [[nodiscard]] std::unique_ptr<sim::VirtualRig> make_virtual_rig(const config::Config& cfg);
 
 }  // namespace bikesim::tools
