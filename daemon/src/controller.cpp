@@ -184,7 +184,8 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
   last_measurement_ = m;
   if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
   start_from_bars(m);
-  // Every state but RUNNING holds the handlebars still (velocity 0), or applies no torque in torque mode.
+  // Every state but RUNNING holds the handlebars still: velocity 0, or in torque mode the homing velocity loop to
+  // rate 0 (a zero torque would leave the bars swinging free, up to the end-stop).
   double command = 0.0, motor_torque = 0.0;
 
   advance_enabling();
@@ -215,8 +216,8 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     }
   } else if (homing_ && state_ == core::RunState::kReady) {
     command = homing_command(m);
-    if (torque_law_) motor_torque = homing_torque(command, m);
   }
+  if (torque_law_ && state_ != core::RunState::kRunning) motor_torque = homing_torque(command, m);
 
   if (state_ != core::RunState::kFault) command_rig(command, motor_torque);
   const core::Vector5& x = step_.last().x;

@@ -209,3 +209,36 @@ TEST_CASE(
   CHECK(not_cleared.reason == ipc::RejectReason::kDriveDisabled);
   CHECK(run.controller->state() == RunState::kFault);
 }
+
+TEST_CASE(
+    "kinematic-torque: once the bicycle has fallen, the drive holds the bars still (no free swing to the "
+    "end-stop)") {
+  // At 5 m/s the static steer stiffness is negative: hands-off the bars run away and the virtual bicycle
+  // falls. In torque mode a zero torque would leave the bars swinging free; the hold is a velocity loop to
+  // rate 0.
+  Run run(
+      "[run]\nspeed_mps = 5.0\ninitial_state_deg = [0.0, 1.5, 0.0, 0.0]\n"
+      "[simulator]\nhaptic_law = \"kinematic-torque\"\n");
+  const auto fallen = static_cast<std::uint64_t>(RunState::kFallen);
+  for (int i = 0; i < 10000 && (run.records.empty() || run.records.back().state != fallen); ++i)
+    run.cycles(1);
+  REQUIRE(run.records.back().state == fallen);
+  const std::size_t fell_at = run.records.size();
+  run.cycles(1500);
+  const double dt = run.cfg.simulator.dt_s;
+  double rate_max = 0.0, motor_max = 0.0;
+  std::size_t not_fallen = 0;
+  for (std::size_t k = fell_at + 1000; k < run.records.size(); ++k) {
+    if (run.records[k].state != fallen) ++not_fallen;
+    rate_max =
+        std::max(rate_max, std::abs(run.records[k].delta_meas_rad - run.records[k - 1].delta_meas_rad) / dt);
+  }
+  for (std::size_t k = fell_at; k < run.records.size(); ++k)
+    motor_max = std::max(motor_max, std::abs(run.records[k].motor_torque_Nm));
+  MESSAGE("fell at cycle ", fell_at, "; bars 1 s later: rate < ", rate_max / kDeg,
+          " deg/s, hold torque up to ", motor_max, " N m");
+  CHECK(not_fallen == 0);
+  CHECK(rate_max < 0.5 * kDeg);
+  CHECK(motor_max > 0.01);                              // the drive worked to stop them
+  CHECK(run.controller->state() == RunState::kFallen);  // never reached the end-stop (FAULT)
+}
