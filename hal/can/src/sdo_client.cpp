@@ -23,12 +23,18 @@ CanFrame make_abort(std::uint32_t cob, std::uint16_t index, std::uint8_t sub, st
 
 const char* sdo_status_name(SdoStatus s) {
   switch (s) {
-    case SdoStatus::kIdle: return "idle";
-    case SdoStatus::kBusy: return "busy";
-    case SdoStatus::kDone: return "done";
-    case SdoStatus::kAborted: return "aborted by the server";
-    case SdoStatus::kTimedOut: return "timed out";
-    case SdoStatus::kLocalError: return "local error";
+    case SdoStatus::kIdle:
+      return "idle";
+    case SdoStatus::kBusy:
+      return "busy";
+    case SdoStatus::kDone:
+      return "done";
+    case SdoStatus::kAborted:
+      return "aborted by the server";
+    case SdoStatus::kTimedOut:
+      return "timed out";
+    case SdoStatus::kLocalError:
+      return "local error";
   }
   return "invalid";
 }
@@ -60,8 +66,9 @@ CanFrame request_frame(std::uint8_t node, std::uint8_t byte0, std::uint16_t inde
 }
 }  // namespace
 
-bool SdoClient::start_download(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data, std::size_t size,
-                               std::uint64_t now_ns, std::uint64_t timeout_ns, bool force_segmented) {
+bool SdoClient::start_download(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data,
+                               std::size_t size, std::uint64_t now_ns, std::uint64_t timeout_ns,
+                               bool force_segmented) {
   if (busy()) return false;
   index_ = index;
   sub_ = sub;
@@ -97,7 +104,8 @@ bool SdoClient::start_download(std::uint16_t index, std::uint8_t sub, const std:
   return true;
 }
 
-bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, std::uint64_t now_ns, std::uint64_t timeout_ns) {
+bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, std::uint64_t now_ns,
+                             std::uint64_t timeout_ns) {
   if (busy()) return false;
   index_ = index;
   sub_ = sub;
@@ -170,78 +178,91 @@ bool SdoClient::on_frame(const CanFrame& f, std::uint64_t now_ns) {
         send_download_segment();
       }
       break;
-    case Phase::kDownloadSegment: {
-      if (cs != sdo::kScsDownloadSegment) {
-        local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
-        break;
-      }
-      if (((f.data[0] >> 4) & 1u) != toggle_) {
-        local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
-        break;
-      }
-      toggle_ ^= 1u;
-      if (offset_ == size_) {
-        finish(SdoStatus::kDone);
-      } else {
-        send_download_segment();
-      }
+    case Phase::kDownloadSegment:
+      on_download_segment_answer(cs, f);
       break;
-    }
-    case Phase::kInitUpload: {
-      if (cs != sdo::kScsInitiateUpload) {
-        local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
-        break;
-      }
-      const bool expedited = f.data[0] & 0x02;
-      const bool size_indicated = f.data[0] & 0x01;
-      if (expedited) {
-        const std::size_t n = size_indicated ? 4 - ((f.data[0] >> 2) & 0x03) : 4;
-        std::memcpy(buf_.data(), &f.data[4], n);
-        size_ = n;
-        finish(SdoStatus::kDone);
-      } else {
-        expected_ = size_indicated ? sdo::frame_u32(f) : 0;
-        if (expected_ > kSdoMaxBytes) {
-          local_abort(kSdoAbortOutOfMemory, SdoStatus::kLocalError);
-          break;
-        }
-        send_upload_segment_request();
-      }
+    case Phase::kInitUpload:
+      on_initiate_upload_answer(cs, f);
       break;
-    }
-    case Phase::kUploadSegment: {
-      if (cs != sdo::kScsUploadSegment) {
-        local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
-        break;
-      }
-      if (((f.data[0] >> 4) & 1u) != toggle_) {
-        local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
-        break;
-      }
-      const std::size_t n = 7 - ((f.data[0] >> 1) & 0x07);
-      const bool last = f.data[0] & 0x01;
-      if (size_ + n > kSdoMaxBytes || (expected_ && size_ + n > expected_)) {
-        local_abort(kSdoAbortLengthTooHigh, SdoStatus::kLocalError);
-        break;
-      }
-      std::memcpy(buf_.data() + size_, &f.data[1], n);
-      size_ += n;
-      ++segments_;
-      toggle_ ^= 1u;
-      if (last) {
-        if (expected_ && size_ != expected_) {
-          local_abort(kSdoAbortLengthTooLow, SdoStatus::kLocalError);
-        } else {
-          finish(SdoStatus::kDone);
-        }
-      } else {
-        send_upload_segment_request();
-      }
+    case Phase::kUploadSegment:
+      on_upload_segment_answer(cs, f);
       break;
-    }
-    case Phase::kNone: break;
+    case Phase::kNone:
+      break;
   }
   return true;
+}
+
+// Download segment confirmed (CiA 301 7.2.4.3.5): the next segment, or done.
+void SdoClient::on_download_segment_answer(std::uint8_t cs, const CanFrame& f) {
+  if (cs != sdo::kScsDownloadSegment) {
+    local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
+    return;
+  }
+  if (((f.data[0] >> 4) & 1u) != toggle_) {
+    local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
+    return;
+  }
+  toggle_ ^= 1u;
+  if (offset_ == size_) {
+    finish(SdoStatus::kDone);
+  } else {
+    send_download_segment();
+  }
+}
+
+// Initiate upload answered (7.2.4.3.6): expedited data, or the size of a segmented transfer.
+void SdoClient::on_initiate_upload_answer(std::uint8_t cs, const CanFrame& f) {
+  if (cs != sdo::kScsInitiateUpload) {
+    local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
+    return;
+  }
+  const bool expedited = f.data[0] & 0x02;
+  const bool size_indicated = f.data[0] & 0x01;
+  if (expedited) {
+    const std::size_t n = size_indicated ? 4 - ((f.data[0] >> 2) & 0x03) : 4;
+    std::memcpy(buf_.data(), &f.data[4], n);
+    size_ = n;
+    finish(SdoStatus::kDone);
+  } else {
+    expected_ = size_indicated ? sdo::frame_u32(f) : 0;
+    if (expected_ > kSdoMaxBytes) {
+      local_abort(kSdoAbortOutOfMemory, SdoStatus::kLocalError);
+      return;
+    }
+    send_upload_segment_request();
+  }
+}
+
+// Upload segment received (7.2.4.3.8): bounded by kSdoMaxBytes and by the announced size.
+void SdoClient::on_upload_segment_answer(std::uint8_t cs, const CanFrame& f) {
+  if (cs != sdo::kScsUploadSegment) {
+    local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
+    return;
+  }
+  if (((f.data[0] >> 4) & 1u) != toggle_) {
+    local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
+    return;
+  }
+  const std::size_t n = 7 - ((f.data[0] >> 1) & 0x07);
+  const bool last = f.data[0] & 0x01;
+  if (size_ + n > kSdoMaxBytes || (expected_ && size_ + n > expected_)) {
+    local_abort(kSdoAbortLengthTooHigh, SdoStatus::kLocalError);
+    return;
+  }
+  std::memcpy(buf_.data() + size_, &f.data[1], n);
+  size_ += n;
+  ++segments_;
+  toggle_ ^= 1u;
+  if (last) {
+    if (expected_ && size_ != expected_) {
+      local_abort(kSdoAbortLengthTooLow, SdoStatus::kLocalError);
+    } else {
+      finish(SdoStatus::kDone);
+    }
+  } else {
+    send_upload_segment_request();
+  }
 }
 
 SdoStatus SdoClient::poll(std::uint64_t now_ns) {

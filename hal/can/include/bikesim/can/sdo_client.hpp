@@ -58,6 +58,10 @@ class SdoClient {
     phase_ = Phase::kNone;
   }
   void local_abort(std::uint32_t code, SdoStatus s);
+  // The server's answer in each transfer phase (on_frame checked the frame and the multiplexer).
+  void on_download_segment_answer(std::uint8_t cs, const CanFrame& f);
+  void on_initiate_upload_answer(std::uint8_t cs, const CanFrame& f);
+  void on_upload_segment_answer(std::uint8_t cs, const CanFrame& f);
   bool send(const CanFrame& f);
   void send_download_segment();
   void send_upload_segment_request();

@@ -68,6 +68,11 @@ class SdoServer {
  private:
   void send_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code);
   void reply(const CanFrame& f);
+  // One per client command specifier; `r` is the response frame with the multiplexer already copied.
+  void on_initiate_download(const CanFrame& f, CanFrame& r);
+  void on_download_segment(const CanFrame& f, CanFrame& r);
+  void on_initiate_upload(CanFrame& r);
+  void on_upload_segment(const CanFrame& f, CanFrame& r);
   enum class Phase : std::uint8_t { kNone, kDownload, kUpload };
   CanBus& bus_;
   std::uint8_t node_;
