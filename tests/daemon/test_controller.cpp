@@ -290,8 +290,10 @@ TEST_CASE(
     "bars with torque commands, reset, resume -> RUNNING") {
   for (bool autostart : {true, false}) {
     CAPTURE(autostart);
+    // Roll is tied to the steer here (7.8 x delta at 9 m/s), so the bicycle falls (30 deg) at 3.9 deg of
+    // steer: a 3 deg end-stop is reached first. (Once FALLEN the drive holds the bars still.)
     Bench b(std::string("[run]\nspeed_mps = 9.0\nautostart = ") + (autostart ? "true" : "false") +
-            "\n[simulator]\nhaptic_law = \"kinematic-torque\"\n");
+            "\n[simulator]\nhaptic_law = \"kinematic-torque\"\n[safety]\nsteer_angle_max_deg = 3.0\n");
     REQUIRE(b.rig->torque_mode());
     b.run(10);
     if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 2).kind == ipc::OutcomeKind::kApplied);
