@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "bikesim/config/profiles.hpp"
+#include "bikesim/config/rig_id.hpp"
 #include "bikesim/config/rig_sections.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/sim/input_file.hpp"
@@ -130,6 +131,8 @@ DdsConfig read_dds(TableReader t, const std::string& source) {
   d.profile_file = profile.empty() ? profile : resolve_relative(source, profile);
   d.pose_rate_hz = t.number("pose_rate_hz", d.pose_rate_hz, 1.0, 1000.0);
   d.status_rate_hz = t.number("status_rate_hz", d.status_rate_hz, 0.1, 100.0);
+  d.rig_id = t.string("rig_id", host_rig_id());
+  if (const std::string why = rig_id_problem(d.rig_id); !why.empty()) t.fail("rig_id", "\"" + d.rig_id + "\"", why);
   t.finish();
   return d;
 }

@@ -23,3 +23,8 @@ foreach(part protocol browser)
                    ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR}/web/dist)
   set_tests_properties(bridge_e2e_${part} PROPERTIES LABELS "bridge;dds" TIMEOUT 600 RUN_SERIAL TRUE)
 endforeach()
+# Three daemons (rig_id rig-a/b/c) on domain 142, bikesimctl pose --rig, one bridge, the viewer's three bicycles.
+add_test(NAME bridge_e2e_rigs
+         COMMAND ${netns} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_rigs.sh ${bin} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR}/web/dist)
+set_tests_properties(bridge_e2e_rigs PROPERTIES LABELS "bridge;dds" TIMEOUT 600 RUN_SERIAL TRUE)

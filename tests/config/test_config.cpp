@@ -3,6 +3,7 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/config/rig_id.hpp"
 #include "config_test_support.hpp"
 
 using bikesim::config::Config;
@@ -10,7 +11,6 @@ using bikesim::config::ConfigError;
 using bikesim::config::parse_config;
 using bikesim::config::testing::contains;
 using bikesim::config::testing::error_of;
-
 
 TEST_CASE("defaults: an empty file is the benchmark bicycle on the virtual rig at 5 m/s, 1 kHz") {
   const Config c = parse_config("", "empty.toml");
@@ -33,7 +33,8 @@ TEST_CASE("the shipped config files are valid") {
 TEST_CASE("unknown keys are errors that name the key (typos never pass)") {
   CHECK(contains(error_of("[loop]\nrate_hzz = 1000\n"), "loop.rate_hzz"));
   CHECK(contains(error_of("[lop]\nrate_hz = 1000\n"), "'lop'"));
-  CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"balance\"\nbalance_gain = 3\n"), "rig.virtual.rider.balance_gain"));
+  CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"balance\"\nbalance_gain = 3\n"),
+                 "rig.virtual.rider.balance_gain"));
 }
 
 TEST_CASE("out-of-range and wrongly typed values name the key, the value and the allowed range") {
@@ -53,7 +54,8 @@ TEST_CASE("out-of-range and wrongly typed values name the key, the value and the
 TEST_CASE("[model.parameters] needs all 26 keys, each finite and physical") {
   std::string full = "[model.parameters]\n";
   for (const auto& f : bikesim::core::BicycleParameters::fields()) {
-    full += std::string(f.name) + " = " + std::to_string(bikesim::core::BicycleParameters{}.*(f.member)) + "\n";
+    full +=
+        std::string(f.name) + " = " + std::to_string(bikesim::core::BicycleParameters{}.*(f.member)) + "\n";
   }
   CHECK_NOTHROW((void)parse_config(full, "full.toml"));
   std::string missing = full;
@@ -74,7 +76,26 @@ TEST_CASE("virtual rig sections map onto the hal/sim config") {
   CHECK(c.virtual_rig.rider.kind == bikesim::sim::RiderConfig::Kind::kBalance);
   CHECK(c.virtual_rig.rider.balance_delay_s == 0.1);
   CHECK(c.virtual_rig.speed_profile.table_size == 2);
-  CHECK(contains(error_of("[rig.virtual.speed_profile]\nkind = \"table\"\ntable_t_s = [1, 0]\ntable_v_mps = [3, 5]\n"),
-                 "strictly increasing"));
+  CHECK(contains(
+      error_of("[rig.virtual.speed_profile]\nkind = \"table\"\ntable_t_s = [1, 0]\ntable_v_mps = [3, 5]\n"),
+      "strictly increasing"));
   CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"torque-script\"\n"), "torque_script_path"));
+}
+
+TEST_CASE("dds.rig_id: the host name by default; 1..64 printable ASCII bytes, else an error naming the key") {
+  const auto c = bikesim::config::parse_config("", "test.toml");
+  CHECK(c.dds.rig_id == bikesim::config::host_rig_id());
+  CHECK(bikesim::config::rig_id_problem(c.dds.rig_id).empty());
+  CHECK(bikesim::config::parse_config("[dds]\nrig_id = \"lab-rig-2\"\n", "test.toml").dds.rig_id ==
+        "lab-rig-2");
+  CHECK(bikesim::config::parse_config("[dds]\nrig_id = \"" + std::string(64, 'r') + "\"\n", "t.toml")
+            .dds.rig_id.size() == 64);
+  const std::string empty = error_of("[dds]\nrig_id = \"\"\n");
+  CHECK(contains(empty, "dds.rig_id"));
+  CHECK(contains(empty, "must not be empty"));
+  CHECK(contains(error_of("[dds]\nrig_id = \"" + std::string(65, 'r') + "\"\n"), "at most 64 bytes"));
+  CHECK(contains(error_of("[dds]\nrig_id = \"rig one\"\n"), "printable ASCII"));
+  CHECK(contains(error_of("[dds]\nrig_id = \"rig\\u00e9\"\n"), "printable ASCII"));
+  CHECK(contains(error_of("[dds]\nrig_id = \"a\\tb\"\n"), "printable ASCII"));
+  CHECK(contains(error_of("[dds]\nrig_id = 7\n"), "must be a string"));
 }

@@ -1,10 +1,10 @@
 // The fastddsgen-generated types (built from ipc/dds/idl at build time) and the record -> sample mapping.
 #include <doctest/doctest.h>
-
-#include <cmath>
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <cmath>
 #include <vector>
 
 #include "bikesim/core/run_state.hpp"
@@ -18,6 +18,7 @@ namespace {
 
 Pose sample_pose() {
   Pose p;
+  p.rig_id("rig-7");
   p.stamp_ns(1'765'000'000'123'456'789ULL);
   p.cycle(123456789012ULL);
   p.x_m(12.5);
@@ -33,6 +34,7 @@ Pose sample_pose() {
 
 Status sample_status() {
   Status s;
+  s.rig_id("rig-7");
   s.stamp_ns(42);
   s.state(static_cast<std::uint8_t>(core::RunState::kFault));
   s.state_name("FAULT");
@@ -52,12 +54,14 @@ template <typename T>
 T cdr_round_trip(const T& in) {
   std::vector<char> bytes(4 + T::getMaxCdrSerializedSize());  // + encapsulation header
   eprosima::fastcdr::FastBuffer buffer(bytes.data(), bytes.size());
-  eprosima::fastcdr::Cdr writer(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  eprosima::fastcdr::Cdr writer(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                eprosima::fastcdr::Cdr::DDS_CDR);
   writer.serialize_encapsulation();
   in.serialize(writer);
   CHECK(writer.getSerializedDataLength() > 0);
   eprosima::fastcdr::FastBuffer read_buffer(bytes.data(), writer.getSerializedDataLength());
-  eprosima::fastcdr::Cdr reader(read_buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  eprosima::fastcdr::Cdr reader(read_buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                eprosima::fastcdr::Cdr::DDS_CDR);
   reader.read_encapsulation();
   T out;
   out.deserialize(reader);
@@ -72,16 +76,38 @@ TEST_CASE("Pose survives a Fast CDR round trip - and the PubSubType's payload ro
 
   PosePubSubType type;
   CHECK(std::string(type.getName()) == "bikesim::Pose");
-  CHECK(type.is_plain());  // fixed-size: eligible for data-sharing / zero allocation
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
   Pose copy_in = in;
   REQUIRE(type.serialize(&copy_in, &payload));
-  CHECK(payload.length == 4 + 2 * 8 + 8 * 8);  // encapsulation + 2 uint64 + 8 doubles
+  // encapsulation + rig_id (4-byte length, "rig-7\0", padded to 8 for the uint64s) + 2 uint64 + 8 doubles
+  CHECK(payload.length == 4 + 16 + 2 * 8 + 8 * 8);
   Pose out;
   REQUIRE(type.deserialize(&payload, &out));
   CHECK(out == in);
+  CHECK(out.rig_id().to_string() == "rig-7");
   CHECK(out.cycle() == 123456789012ULL);
   CHECK(out.speed_mps() == doctest::Approx(4.6));
+}
+
+TEST_CASE("rig_id is the DDS key of Pose and Status: one instance per rig, whatever the other fields") {
+  PosePubSubType pose_type;
+  StatusPubSubType status_type;
+  CHECK(pose_type.m_isGetKeyDefined);
+  CHECK(status_type.m_isGetKeyDefined);
+  const auto key_of = [&](auto& type, auto sample) {
+    eprosima::fastrtps::rtps::InstanceHandle_t handle;
+    REQUIRE(type.getKey(&sample, &handle, false));
+    return handle;
+  };
+  Pose a = sample_pose(), a_later = sample_pose(), b = sample_pose();
+  a_later.cycle(a.cycle() + 8);
+  a_later.roll_rad(0.3);
+  b.rig_id("rig-8");
+  CHECK(key_of(pose_type, a) == key_of(pose_type, a_later));
+  CHECK(key_of(pose_type, a) != key_of(pose_type, b));
+  Status s = sample_status(), t = sample_status();
+  t.rig_id("rig-8");
+  CHECK(key_of(status_type, s) != key_of(status_type, t));
 }
 
 TEST_CASE("Status survives a round trip - bounded strings included") {
@@ -147,7 +173,7 @@ TEST_CASE("status_from: state - fault - counters - latency percentiles from the 
   CHECK(s.speed_mps() == 5.0);
   CHECK(s.cycles() == 1000);
   CHECK(s.overruns() == 2);
-  CHECK(s.wake_latency_p50_us() == 6.0);   // upper edge of the bin holding the median
+  CHECK(s.wake_latency_p50_us() == 6.0);  // upper edge of the bin holding the median
   CHECK(s.wake_latency_p99_us() == 41.0);
   CHECK(s.wake_latency_max_us() == 250.0);
   CHECK(s.uptime_s() == doctest::Approx(2.5));

@@ -1,7 +1,5 @@
 #include "bridge_options.hpp"
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -10,16 +8,11 @@
 
 #include "bikesim/config/config.hpp"
 #include "bikesim/config/config_error.hpp"
+#include "bikesim/config/rig_id.hpp"
 #include "bikesim/platform/version.hpp"
 
 namespace bikesim::bridge {
 namespace {
-
-std::string host_name() {
-  char name[256] = {};
-  if (gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "rig";
-  return name;
-}
 
 // "ADDR:PORT" -> address, port; false if malformed.
 bool split_listen(const std::string& text, std::string& address, int& port) {
@@ -91,7 +84,8 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
   app.add_option("--ring", ring_path, "State ring path (--source ring; default: the config's ipc.ring_path)")
       ->envname("BIKESIM_RING");
   app.add_option("--rig-id", rig_id,
-                 "Rig id for samples that carry none (default: the config's, else the host name)");
+                 "Rig id of --source ring samples, and of DDS samples that carry none\n"
+                 "(default: the config's dds.rig_id, else the host name)");
   app.add_option("--web-root", web_root, "Folder of the viewer's files")->capture_default_str();
   app.add_option("--max-clients", max_clients, "WebSocket clients served at once")
       ->capture_default_str()
@@ -129,13 +123,19 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
       parameters = cfg.parameters;
       o.ring.ring_path = cfg.ipc.ring_path;
       o.dds.participant.domain_id = static_cast<std::uint32_t>(cfg.dds.domain_id);
+      if (rig_id.empty()) rig_id = cfg.dds.rig_id;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "bikesim-bridge: bad configuration: %s\n", e.what());
       return 78;
     }
   }
   if (!ring_path.empty()) o.ring.ring_path = ring_path;
-  o.ring.rig_id = o.dds.rig_id = rig_id.empty() ? host_name() : rig_id;
+  if (rig_id.empty()) rig_id = config::host_rig_id();
+  if (const std::string why = config::rig_id_problem(rig_id); !why.empty()) {
+    std::fprintf(stderr, "bikesim-bridge: --rig-id \"%s\": %s\n", rig_id.c_str(), why.c_str());
+    return 2;
+  }
+  o.ring.rig_id = o.dds.rig_id = rig_id;
   o.server.web_root = web_root;
   o.server.max_clients = static_cast<std::size_t>(max_clients);
   o.server.with_cycle = o.source == "ring";

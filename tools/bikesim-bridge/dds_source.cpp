@@ -7,6 +7,13 @@
 namespace bikesim::bridge {
 namespace {
 constexpr auto kSlice = std::chrono::milliseconds(100);  // wake-up granularity for stop
+
+// The sample's own rig id (its DDS key), else the bridge's --rig-id (a publisher that leaves the key empty).
+template <typename Sample>
+std::string rig_of(const Sample& s, const std::string& fallback) {
+  std::string id = dds::rig_id_of(s);
+  return id.empty() ? fallback : id;
+}
 }  // namespace
 
 struct DdsSource::Impl {
@@ -27,14 +34,16 @@ void DdsSource::run(const std::atomic<bool>& stop) {
     bikesim::Status s;
     while (!stop.load()) {
       if (impl_->statuses.take(s, kSlice)) {
-        impl_->hub.push({ChannelId::kStatus, s.stamp_ns(), status_payload(impl_->options.rig_id, s, "dds")});
+        impl_->hub.push(
+            {ChannelId::kStatus, s.stamp_ns(), status_payload(rig_of(s, impl_->options.rig_id), s, "dds")});
       }
     }
   });
   dds::ReceivedPose r;
   while (!stop.load()) {
     if (impl_->poses.take(r, kSlice)) {
-      impl_->hub.push({ChannelId::kPose, r.pose.stamp_ns(), pose_payload(impl_->options.rig_id, r.pose)});
+      impl_->hub.push(
+          {ChannelId::kPose, r.pose.stamp_ns(), pose_payload(rig_of(r.pose, impl_->options.rig_id), r.pose)});
     }
   }
   status_thread.join();

@@ -1,13 +1,17 @@
 // bikesimctl's DDS subcommands (issue 6, docs/design.md §9), on bikesim_dds:
-//   pose [--count N] [--json] [--summary] [--max-age-ms A] [--timeout-s T]   subscribe to bikesim/pose
-//   dds-status [--count N] [--json] [--timeout-s T]                        read bikesim/status (works on remote hosts)
-//   status --dds                                                           the ring status, then bikesim/status
-// All use the host-local profile (config/dds-local.xml) unless --dds-profile-file/--dds-profile say otherwise.
+//   pose [--rig ID] [--count N] [--json] [--summary] [--max-age-ms A] [--timeout-s T]   subscribe to
+//   bikesim/pose dds-status [--rig ID] [--count N] [--json] [--timeout-s T]      read bikesim/status (works
+//   on remote hosts) status --dds                                                           the ring status,
+//   then bikesim/status
+// All use the host-local profile (config/dds-local.xml) unless --dds-profile-file/--dds-profile say
+// otherwise.
+#include "dds_commands.hpp"
+
 #include <iostream>
 
+#include "bikesim/config/rig_id.hpp"
 #include "bikesim/dds/commands.hpp"
 #include "commands.hpp"
-#include "dds_commands.hpp"
 
 namespace bikesim::ctl {
 namespace {
@@ -15,10 +19,23 @@ namespace {
 // Library result (0 ok, 1 nothing received in time, 2 DDS setup error) -> bikesimctl exit code.
 int to_exit_code(int rc) {
   switch (rc) {
-    case 0: return kExitOk;
-    case 1: return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
-    default: return kExitError;
+    case 0:
+      return kExitOk;
+    case 1:
+      return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
+    default:
+      return kExitError;
   }
+}
+
+// --rig ID: only that rig's samples (the DDS key rig_id, the daemon's dds.rig_id).
+void add_rig_option(CLI::App* sub, std::string& rig_id) {
+  sub->add_option("--rig", rig_id,
+                  "Only the rig with this rig_id (the daemon's dds.rig_id); default: every rig")
+      ->check([](const std::string& id) {
+        const std::string why = config::rig_id_problem(id);
+        return why.empty() ? std::string() : "rig id \"" + id + "\" " + why;
+      });
 }
 
 void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
@@ -26,8 +43,9 @@ void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
       ->envname("BIKESIM_DDS_DOMAIN")
       ->capture_default_str()
       ->check(CLI::Range(0, 232));
-  sub->add_option("--dds-profile-file", p.profile_file,
-                  "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
+  sub->add_option(
+      "--dds-profile-file", p.profile_file,
+      "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
   sub->add_option("--dds-profile", p.profile_name, "Participant profile in that file")->capture_default_str();
   sub->add_flag(
       "--allow-remote{false}", p.confine_to_host,
@@ -41,23 +59,27 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   static dds::PoseCommandOptions pose;
   static dds::StatusCommandOptions status;
 
-  auto* p = app.add_subcommand("pose",
-                               "Subscribe to the DDS topic bikesim/pose (120 Hz) and print samples, or one line per\n"
-                               "second with rate, loss (from cycle gaps) and latency p50/p99/max (from stamp_ns).\n"
-                               "Samples older than --max-age-ms are reported STALE, not shown as live.");
-  p->add_option("--count", pose.count, "Exit 0 after N live samples (0: until Ctrl-C)")->capture_default_str();
+  auto* p = app.add_subcommand(
+      "pose",
+      "Subscribe to the DDS topic bikesim/pose (120 Hz) and print samples, or one line per\n"
+      "second with rate, loss (from cycle gaps) and latency p50/p99/max (from stamp_ns).\n"
+      "Samples older than --max-age-ms are reported STALE, not shown as live.");
+  p->add_option("--count", pose.count, "Exit 0 after N live samples (0: until Ctrl-C)")
+      ->capture_default_str();
   p->add_flag("--json", ctx.json, "JSON lines ({\"type\":\"pose\"|\"window\"|\"summary\",...})");
   p->add_flag("--summary", pose.summary, "One line per second instead of every sample");
   p->add_option("--max-age-ms", pose.max_age_ms, "Older samples are stale [ms]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   pose.timeout_s = 5.0;
-  p->add_option("--timeout-s", pose.timeout_s, "Exit 3 when no sample arrives for this long (0: wait forever) [s]")
+  p->add_option("--timeout-s", pose.timeout_s,
+                "Exit 3 when no sample arrives for this long (0: wait forever) [s]")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   p->add_option("--rate-hz", pose.pose_rate_hz, "Nominal publish rate, for loss from cycle gaps [Hz]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  add_rig_option(p, pose.rig_id);
   add_participant_options(p, pose.participant);
   p->callback([&ctx] {
     pose.json = ctx.json;
@@ -65,14 +87,16 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
     ctx.exit_code = to_exit_code(dds::run_pose_command(pose, std::cout, std::cerr, &g_interrupted));
   });
 
-  auto* s = app.add_subcommand("dds-status",
-                               "Read the DDS topic bikesim/status (no state ring needed: works on a remote host).\n"
-                               "The last status arrives at once (RELIABLE + TRANSIENT_LOCAL).");
+  auto* s =
+      app.add_subcommand("dds-status",
+                         "Read the DDS topic bikesim/status (no state ring needed: works on a remote host).\n"
+                         "The last status arrives at once (RELIABLE + TRANSIENT_LOCAL).");
   s->add_option("--count", status.count, "Statuses to print (0: until Ctrl-C)")->capture_default_str();
   s->add_flag("--json", ctx.json, "JSON lines");
   s->add_option("--timeout-s", status.timeout_s, "Exit 3 when no status arrives for this long [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  add_rig_option(s, status.rig_id);
   add_participant_options(s, status.participant);
   s->callback([&ctx] {
     status.json = ctx.json;

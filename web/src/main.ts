@@ -29,6 +29,8 @@ const stats = {
   frames: 0,
   fps: 0,
   rigs: [] as string[],
+  drawn_rigs: 0, // bicycles placed by a live pose in the last frame (one per rig_id)
+  newest_cycle: {} as Record<string, number>, // rig_id -> cycle of its newest pose
   latency_ms: [] as number[], // sample stamp -> the frame that shows it (CLOCK_REALTIME both)
   interp_delay_ms: kInterpDelay_ms,
   server: "",
@@ -53,7 +55,7 @@ let cameraMode: "chase" | "rider" = params.get("camera") === "rider" ? "rider" :
 const charts = new StripCharts(document.getElementById("charts")!);
 const rigs = new Map<string, Rig>();
 const offset = new ClockOffset();
-let selectedRig = "";
+let selectedRig = params.get("rig") ?? ""; // ?rig=ID: the camera follows that rig from its first sample
 let replay: ReplayPlayer | undefined;
 let replayBike: Bicycle | undefined;
 let haveCycleChannel = false; // bikesim/cycle feeds the charts; without it (DDS source) the poses do
@@ -72,7 +74,7 @@ function rigFor(id: string): Rig {
     stats.rigs = [...rigs.keys()];
     if (!selectedRig) selectedRig = id;
     const select = document.getElementById("rig-select") as HTMLSelectElement;
-    select.add(new Option(id, id));
+    select.add(new Option(id, id, id === selectedRig, id === selectedRig));
   }
   return rig;
 }
@@ -82,11 +84,12 @@ function onPose(p: Pose): void {
   const stamp_ms = p.stamp_ns / 1e6;
   const rig = rigFor(p.rig_id);
   rig.buffer.push(p, stamp_ms, now);
+  stats.newest_cycle[p.rig_id] = p.cycle;
   offset.update(stamp_ms, now); // sample clock vs performance.now()
   rig.arrivals.push(now);
   rig.undrawn.push(stamp_ms);
   if (rig.undrawn.length > 1000) rig.undrawn.shift();
-  if (!replay && !rigs.get(selectedRig)?.bike) selectedRig = p.rig_id;
+  if (!replay && !params.get("rig") && !rigs.get(selectedRig)?.bike) selectedRig = p.rig_id;
 }
 
 function connect(): void {
@@ -171,15 +174,18 @@ function frame(): void {
     replayBike.setPose(shown);
   } else {
     const t = offset.sampleTime(now) - kInterpDelay_ms;
+    let drawn = 0;
     for (const rig of rigs.values()) {
       const p = kInterpolate ? rig.buffer.at(t) : rig.buffer.newest();
       if (!p) continue;
       rig.bike.setPose(p);
+      drawn++;
       if (rig.id === selectedRig) {
         shown = p;
         shownBike = rig.bike;
       }
     }
+    stats.drawn_rigs = drawn;
   }
   if (shown && shownBike) placeCamera(shownBike, shown);
   else if (stats.frames === 0) placeCamera(undefined, undefined); // nothing yet: look down the road

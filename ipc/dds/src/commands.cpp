@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <stdexcept>
@@ -17,7 +19,8 @@ namespace bikesim::dds {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr auto kSlice = std::chrono::milliseconds(100);  // wake-up granularity for interrupts and per-second lines
+constexpr auto kSlice =
+    std::chrono::milliseconds(100);  // wake-up granularity for interrupts and per-second lines
 
 bool is_interrupted(const std::atomic<bool>* flag) { return flag != nullptr && flag->load(); }
 
@@ -28,8 +31,23 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-nlohmann::json summary_json(const PoseStreamSummary& s, const char* type) {
+// Samples lost between a writer and this reader: gaps in the writer's sequence numbers (a restarted writer
+// starts again at 1: not a loss). Unlike `lost` (cycle gaps at the nominal rate) it does not count deadlines
+// the publisher itself skipped.
+struct SequenceGaps {
+  std::uint64_t last = 0;
+  std::uint64_t lost = 0;
+  void add(std::uint64_t sequence) {
+    if (last != 0 && sequence > last + 1) lost += sequence - last - 1;
+    last = sequence;
+  }
+};
+
+nlohmann::json summary_json(const PoseStreamSummary& s, const char* type, const std::string& rig,
+                            std::uint64_t lost_in_transport) {
   return {{"type", type},
+          {"rig_id", rig},
+          {"lost_in_transport", lost_in_transport},
           {"received", s.received},
           {"live", s.live},
           {"stale", s.stale},
@@ -40,20 +58,24 @@ nlohmann::json summary_json(const PoseStreamSummary& s, const char* type) {
           {"latency_us", {{"p50", s.latency_us.p50}, {"p99", s.latency_us.p99}, {"max", s.latency_us.max}}}};
 }
 
-void print_summary(std::ostream& out, const PoseStreamSummary& s, bool json, const char* type) {
+void print_summary(std::ostream& out, const PoseStreamSummary& s, bool json, const char* type,
+                   const std::string& rig, std::uint64_t lost_in_transport) {
   if (json) {
-    out << summary_json(s, type).dump() << '\n';
+    out << summary_json(s, type, rig, lost_in_transport).dump() << '\n';
     return;
   }
-  out << type << ": rate " << fixed(s.rate_hz, 1) << " Hz, received " << s.received << ", lost " << s.lost << " ("
-      << fixed(100.0 * s.loss_ratio, 2) << " %), stale " << s.stale << ", out of order " << s.out_of_order
-      << ", latency p50 " << fixed(s.latency_us.p50, 0) << " us p99 " << fixed(s.latency_us.p99, 0) << " us max "
-      << fixed(s.latency_us.max, 0) << " us\n";
+  out << type << ": rate " << fixed(s.rate_hz, 1) << " Hz, received " << s.received << ", lost " << s.lost
+      << " (" << fixed(100.0 * s.loss_ratio, 2) << " %; " << lost_in_transport << " in transport), stale "
+      << s.stale << ", out of order " << s.out_of_order << ", latency p50 " << fixed(s.latency_us.p50, 0)
+      << " us p99 " << fixed(s.latency_us.p99, 0) << " us max " << fixed(s.latency_us.max, 0) << " us"
+      << (rig.empty() ? "" : "  rig " + rig) << '\n';
 }
 
-void print_pose(std::ostream& out, const Pose& p, const PoseObservation& o, bool json) {
+void print_pose(std::ostream& out, const ReceivedPose& r, const PoseObservation& o, bool json) {
+  const Pose& p = r.pose;
   if (json) {
     out << nlohmann::json{{"type", "pose"},
+                          {"rig_id", rig_id_of(p)},
                           {"stamp_ns", p.stamp_ns()},
                           {"cycle", p.cycle()},
                           {"x_m", p.x_m()},
@@ -66,17 +88,53 @@ void print_pose(std::ostream& out, const Pose& p, const PoseObservation& o, bool
                           {"speed_mps", p.speed_mps()},
                           {"age_us", o.age_us},
                           {"stale", o.stale},
-                          {"lost_before", o.lost_before}}
+                          {"lost_before", o.lost_before},
+                          {"sequence_number", r.sequence_number}}
                .dump()
         << '\n';
     return;
   }
-  out << (o.stale ? "STALE " : "") << "cycle " << p.cycle() << "  x " << fixed(p.x_m(), 3) << " m  y "
-      << fixed(p.y_m(), 3) << " m  yaw " << fixed(p.yaw_rad(), 4) << "  roll " << fixed(p.roll_rad(), 4) << "  steer "
-      << fixed(p.steer_rad(), 4) << "  pitch " << fixed(p.pitch_rad(), 4) << " rad  wheel "
-      << fixed(p.rear_wheel_angle_rad(), 3) << " rad  v " << fixed(p.speed_mps(), 2) << " m/s  age "
-      << fixed(o.age_us / 1e3, 2) << " ms\n";
+  out << (o.stale ? "STALE " : "") << "rig " << rig_id_of(p) << "  cycle " << p.cycle() << "  x "
+      << fixed(p.x_m(), 3) << " m  y " << fixed(p.y_m(), 3) << " m  yaw " << fixed(p.yaw_rad(), 4)
+      << "  roll " << fixed(p.roll_rad(), 4) << "  steer " << fixed(p.steer_rad(), 4) << "  pitch "
+      << fixed(p.pitch_rad(), 4) << " rad  wheel " << fixed(p.rear_wheel_angle_rad(), 3) << " rad  v "
+      << fixed(p.speed_mps(), 2) << " m/s  age " << fixed(o.age_us / 1e3, 2) << " ms\n";
 }
+
+// Statistics per rig_id: each daemon numbers its own cycles, so loss from cycle gaps is per rig.
+class PerRigStats {
+ public:
+  explicit PerRigStats(const PoseStreamOptions& options) : options_(options) {
+    (void)PoseStreamStats(options_);
+  }
+  PoseObservation observe(const ReceivedPose& r) {
+    auto& rig = by_rig_[rig_id_of(r.pose)];
+    if (!rig.stats) rig.stats = std::make_unique<PoseStreamStats>(options_);
+    rig.window_gaps.add(r.sequence_number);
+    rig.total_gaps.add(r.sequence_number);
+    return rig.stats->observe(r.pose, r.receive_realtime_ns);
+  }
+  void print_windows(std::ostream& out, bool json) {
+    if (by_rig_.empty()) print_summary(out, PoseStreamStats(options_).take_window(), json, "window", "", 0);
+    for (auto& [id, rig] : by_rig_) {
+      print_summary(out, rig.stats->take_window(), json, "window", id, rig.window_gaps.lost);
+      rig.window_gaps.lost = 0;
+    }
+  }
+  void print_totals(std::ostream& out, bool json) const {
+    if (by_rig_.empty()) print_summary(out, PoseStreamStats(options_).total(), json, "summary", "", 0);
+    for (const auto& [id, rig] : by_rig_)
+      print_summary(out, rig.stats->total(), json, "summary", id, rig.total_gaps.lost);
+  }
+
+ private:
+  struct Rig {
+    std::unique_ptr<PoseStreamStats> stats;
+    SequenceGaps window_gaps, total_gaps;
+  };
+  PoseStreamOptions options_;
+  std::map<std::string, Rig> by_rig_;
+};
 
 }  // namespace
 
@@ -90,9 +148,9 @@ int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::
   PoseStreamOptions stream_options;
   stream_options.pose_rate_hz = options.pose_rate_hz;
   stream_options.max_age_ns = static_cast<std::uint64_t>(options.max_age_ms * 1e6);
-  std::unique_ptr<PoseStreamStats> stats;
+  std::unique_ptr<PerRigStats> stats;
   try {
-    stats = std::make_unique<PoseStreamStats>(stream_options);
+    stats = std::make_unique<PerRigStats>(stream_options);  // validates the options
     PoseSubscriberOptions sub_options;
     sub_options.participant = options.participant;
     subscriber = std::make_unique<PoseSubscriber>(sub_options);
@@ -107,24 +165,25 @@ int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::
   int rc = 0;
   while (!is_interrupted(interrupted) && (options.count == 0 || live < options.count)) {
     ReceivedPose r;
-    if (subscriber->take(r, kSlice)) {
+    if (subscriber->take(r, kSlice) && (options.rig_id.empty() || rig_id_of(r.pose) == options.rig_id)) {
       last_sample = Clock::now();
-      const auto o = stats->observe(r.pose, r.receive_realtime_ns);
+      const auto o = stats->observe(r);
       if (!o.stale) ++live;
-      if (!options.summary) print_pose(out, r.pose, o, options.json);
+      if (!options.summary) print_pose(out, r, o, options.json);
     } else if (options.timeout_s > 0.0 &&
                Clock::now() - last_sample > std::chrono::duration<double>(options.timeout_s)) {
       err << "bikesimctl pose: no sample on " << kPoseTopic << " (domain " << options.participant.domain_id
-          << ") for " << options.timeout_s << " s\n";
+          << (options.rig_id.empty() ? std::string() : ", rig_id \"" + options.rig_id + "\"") << ") for "
+          << options.timeout_s << " s\n";
       rc = 1;
       break;
     }
     if (options.summary && Clock::now() >= next_window) {
       next_window += std::chrono::seconds(1);
-      print_summary(out, stats->take_window(), options.json, "window");
+      stats->print_windows(out, options.json);
     }
   }
-  print_summary(out, stats->total(), options.json, "summary");
+  stats->print_totals(out, options.json);
   out.flush();
   return rc;
 }
@@ -146,10 +205,13 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
   auto last = Clock::now();
   while (!is_interrupted(interrupted) && (options.count == 0 || printed < options.count)) {
     Status s;
-    if (!subscriber->take(s, kSlice)) {
+    const bool got = subscriber->take(s, kSlice);
+    if (!got || (!options.rig_id.empty() && rig_id_of(s) != options.rig_id)) {
       if (Clock::now() - last > std::chrono::duration<double>(options.timeout_s)) {
-        err << "bikesimctl dds-status: no status on " << kStatusTopic << " (domain " << options.participant.domain_id
-            << ") within " << options.timeout_s << " s\n";
+        err << "bikesimctl dds-status: no status on " << kStatusTopic << " (domain "
+            << options.participant.domain_id
+            << (options.rig_id.empty() ? std::string() : ", rig_id \"" + options.rig_id + "\"") << ") within "
+            << options.timeout_s << " s\n";
         return 1;
       }
       continue;
@@ -158,6 +220,7 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
     ++printed;
     if (options.json) {
       out << nlohmann::json{{"type", "status"},
+                            {"rig_id", rig_id_of(s)},
                             {"stamp_ns", s.stamp_ns()},
                             {"state", s.state()},
                             {"state_name", s.state_name().to_string()},
@@ -174,11 +237,13 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
                  .dump()
           << '\n';
     } else {
-      out << "state " << s.state_name().to_string() << "  fault " << s.fault_code()
+      out << "rig " << rig_id_of(s) << "  state " << s.state_name().to_string() << "  fault "
+          << s.fault_code()
           << (s.fault_text().size() > 0 ? " (" + s.fault_text().to_string() + ")" : std::string()) << "  v "
           << fixed(s.speed_mps(), 2) << " m/s  cycles " << s.cycles() << "  overruns " << s.overruns()
-          << "  wake latency p50 " << fixed(s.wake_latency_p50_us(), 0) << " us p99 " << fixed(s.wake_latency_p99_us(), 0)
-          << " us max " << fixed(s.wake_latency_max_us(), 0) << " us  uptime " << fixed(s.uptime_s(), 1) << " s\n";
+          << "  wake latency p50 " << fixed(s.wake_latency_p50_us(), 0) << " us p99 "
+          << fixed(s.wake_latency_p99_us(), 0) << " us max " << fixed(s.wake_latency_max_us(), 0)
+          << " us  uptime " << fixed(s.uptime_s(), 1) << " s\n";
     }
   }
   out.flush();

@@ -76,7 +76,8 @@ class DurationHistogram {
     std::uint64_t total = 0;
     for (const auto& b : bins_) total += b.load(std::memory_order_relaxed);
     if (total == 0) return 0.0;
-    const auto rank = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total))));
+    const auto rank =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total))));
     std::uint64_t seen = 0;
     for (std::size_t i = 0; i < kBins; ++i) {
       seen += bins_[i].load(std::memory_order_relaxed);
@@ -84,7 +85,9 @@ class DurationHistogram {
     }
     return static_cast<double>(kBins) * 0.1;
   }
-  [[nodiscard]] double max_us() const { return static_cast<double>(max_ns_.load(std::memory_order_relaxed)) / 1e3; }
+  [[nodiscard]] double max_us() const {
+    return static_cast<double>(max_ns_.load(std::memory_order_relaxed)) / 1e3;
+  }
 
  private:
   static constexpr std::size_t kBins = 100'000;
@@ -106,18 +109,24 @@ struct PosePublisher::Impl {
   fdds::DataWriter* pose_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
 
-  std::atomic<std::uint64_t> ticks{0}, poses{0}, statuses{0}, failures{0}, no_sample{0}, repeated{0}, missed{0};
+  std::atomic<std::uint64_t> ticks{0}, poses{0}, statuses{0}, failures{0}, no_sample{0}, repeated{0},
+      missed{0};
   DurationHistogram write_durations;
 
-  Impl(const ParticipantOptions& options, SampleSource l, CountersSource c, PitchFunction p, FaultTextFunction f)
-      : latest(std::move(l)), counters(std::move(c)), pitch(std::move(p)), fault_text(std::move(f)),
+  Impl(const ParticipantOptions& options, SampleSource l, CountersSource c, PitchFunction p,
+       FaultTextFunction f)
+      : latest(std::move(l)),
+        counters(std::move(c)),
+        pitch(std::move(p)),
+        fault_text(std::move(f)),
         participant(options) {
     auto& dp = participant.get();
     publisher = dp.create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (publisher == nullptr) throw std::runtime_error("DDS publisher could not be created");
     pose_topic = dp.create_topic(kPoseTopic, "bikesim::Pose", fdds::TOPIC_QOS_DEFAULT);
     status_topic = dp.create_topic(kStatusTopic, "bikesim::Status", fdds::TOPIC_QOS_DEFAULT);
-    if (pose_topic == nullptr || status_topic == nullptr) throw std::runtime_error("DDS topics could not be created");
+    if (pose_topic == nullptr || status_topic == nullptr)
+      throw std::runtime_error("DDS topics could not be created");
     pose_writer = publisher->create_datawriter(pose_topic, pose_writer_qos(*publisher));
     status_writer = publisher->create_datawriter(status_topic, status_writer_qos(*publisher));
     if (pose_writer == nullptr || status_writer == nullptr) {
@@ -139,8 +148,12 @@ PosePublisher::PosePublisher(PosePublisherOptions options, SampleSource latest, 
     throw std::invalid_argument("PosePublisher: status_rate_hz must be in (0, pose_rate_hz], got " +
                                 std::to_string(options_.status_rate_hz));
   }
-  impl_ = std::make_unique<Impl>(options_.participant, std::move(latest), std::move(counters), std::move(pitch),
-                                 std::move(fault_text));
+  if (options_.rig_id.empty() || options_.rig_id.size() > 64) {
+    throw std::invalid_argument("PosePublisher: rig_id must be 1..64 bytes, got " +
+                                std::to_string(options_.rig_id.size()));
+  }
+  impl_ = std::make_unique<Impl>(options_.participant, std::move(latest), std::move(counters),
+                                 std::move(pitch), std::move(fault_text));
 }
 
 PosePublisher::~PosePublisher() { stop(); }
@@ -215,6 +228,7 @@ void PosePublisher::run() {
           pitch = record.pitch_rad;
         }
         Pose pose = pose_from_record(record, pitch);
+        pose.rig_id(options_.rig_id);
         const auto t0 = now_ns(CLOCK_MONOTONIC);
         const bool ok = d.pose_writer->write(&pose);
         d.write_durations.add(now_ns(CLOCK_MONOTONIC) - t0);
@@ -228,10 +242,12 @@ void PosePublisher::run() {
 
     if (tick % status_every == 1 || status_every == 1) {
       const bool have_counters = d.counters && d.counters(counters);
-      const std::string text =
-          have_record && record.fault_code != 0 && d.fault_text ? d.fault_text(record.fault_code) : std::string();
+      const std::string text = have_record && record.fault_code != 0 && d.fault_text
+                                   ? d.fault_text(record.fault_code)
+                                   : std::string();
       Status status = status_from(have_record ? &record : nullptr, have_counters ? &counters : nullptr, text,
                                   now_ns(CLOCK_REALTIME));
+      status.rig_id(options_.rig_id);
       (d.status_writer->write(&status) ? d.statuses : d.failures).fetch_add(1, std::memory_order_relaxed);
     }
 

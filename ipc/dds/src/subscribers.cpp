@@ -39,23 +39,29 @@ ReaderParts make_reader(fdds::DomainParticipant& dp, const char* topic_name, con
   auto* subscriber = dp.create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (subscriber == nullptr) throw std::runtime_error("DDS subscriber could not be created");
   auto* topic = dp.create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  if (topic == nullptr) throw std::runtime_error(std::string("DDS topic ") + topic_name + " could not be created");
+  if (topic == nullptr)
+    throw std::runtime_error(std::string("DDS topic ") + topic_name + " could not be created");
   auto* reader = subscriber->create_datareader(topic, qos);
-  if (reader == nullptr) throw std::runtime_error(std::string("DDS reader of ") + topic_name + " could not be created");
+  if (reader == nullptr)
+    throw std::runtime_error(std::string("DDS reader of ") + topic_name + " could not be created");
   return {subscriber, topic, reader};
 }
 
 template <typename T>
-bool take_one(fdds::DataReader* reader, T& out, std::chrono::nanoseconds timeout) {
+bool take_one(fdds::DataReader* reader, T& out, std::chrono::nanoseconds timeout,
+              std::uint64_t* sequence = nullptr) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) return true;  // skip disposal/unregister notifications
+      if (!info.valid_data) continue;  // skip disposal/unregister notifications
+      if (sequence != nullptr) *sequence = info.sample_identity.sequence_number().to64long();
+      return true;
     }
     const auto left = deadline - std::chrono::steady_clock::now();
     if (left <= std::chrono::nanoseconds(0)) return false;
-    (void)reader->wait_for_unread_message(to_duration(std::chrono::duration_cast<std::chrono::nanoseconds>(left)));
+    (void)reader->wait_for_unread_message(
+        to_duration(std::chrono::duration_cast<std::chrono::nanoseconds>(left)));
   }
 }
 
@@ -74,8 +80,10 @@ PoseSubscriber::PoseSubscriber(const PoseSubscriberOptions& options) : participa
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = options.depth;
-  q.resource_limits().max_samples = options.depth;
-  q.resource_limits().max_instances = 1;
+  // KEEP_LAST `depth` per instance: one instance per rig_id (the key), so a busy rig never evicts another's
+  // samples.
+  q.resource_limits().max_samples = options.depth * kMaxRigs;
+  q.resource_limits().max_instances = kMaxRigs;
   q.resource_limits().max_samples_per_instance = options.depth;
   q.resource_limits().allocated_samples = options.depth;
   auto parts = make_reader(participant_.get(), kPoseTopic, "bikesim::Pose", q);
@@ -87,7 +95,7 @@ PoseSubscriber::PoseSubscriber(const PoseSubscriberOptions& options) : participa
 PoseSubscriber::~PoseSubscriber() = default;  // ~Participant deletes the contained entities
 
 bool PoseSubscriber::take(ReceivedPose& out, std::chrono::nanoseconds timeout) {
-  if (!take_one(reader_, out.pose, timeout)) return false;
+  if (!take_one(reader_, out.pose, timeout, &out.sequence_number)) return false;
   out.receive_realtime_ns = realtime_ns();
   return true;
 }
@@ -99,7 +107,10 @@ StatusSubscriber::StatusSubscriber(const ParticipantOptions& options) : particip
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1;
+  q.history().depth = 1;  // per instance: the last status of every rig
+  q.resource_limits().max_samples = kMaxRigs;
+  q.resource_limits().max_instances = kMaxRigs;
+  q.resource_limits().max_samples_per_instance = 1;
   auto parts = make_reader(participant_.get(), kStatusTopic, "bikesim::Status", q);
   subscriber_ = parts.subscriber;
   topic_ = parts.topic;
@@ -108,7 +119,9 @@ StatusSubscriber::StatusSubscriber(const ParticipantOptions& options) : particip
 
 StatusSubscriber::~StatusSubscriber() = default;
 
-bool StatusSubscriber::take(Status& out, std::chrono::nanoseconds timeout) { return take_one(reader_, out, timeout); }
+bool StatusSubscriber::take(Status& out, std::chrono::nanoseconds timeout) {
+  return take_one(reader_, out, timeout);
+}
 
 int StatusSubscriber::matched_publishers() const { return matched(reader_); }
 

@@ -57,6 +57,7 @@ struct DdsConfig {
   std::string profile_file;                // "" = default lookup; relative paths: relative to the config file's folder
   double pose_rate_hz = 120.0;             // [1, 1000]; the paper's visualization rate
   double status_rate_hz = 10.0;            // [0.1, 100]
+  std::string rig_id;                      // DDS key of pose/status; the loader puts the host name when absent
 };
 
 struct LogConfig {

@@ -28,6 +28,8 @@ using FaultTextFunction = std::function<std::string(std::uint64_t fault_code)>;
 
 struct PosePublisherOptions {
   ParticipantOptions participant;
+  // The DDS key of every Pose and Status written (one instance per daemon): 1..64 bytes (the IDL bound).
+  std::string rig_id = "rig";
   double pose_rate_hz = kDefaultPoseRateHz;
   double status_rate_hz = kDefaultStatusRateHz;  // rounded to every N-th pose tick
   // Pitch: from the sample's pitch_rad, unless it is not finite or `always_compute_pitch` is set; then from

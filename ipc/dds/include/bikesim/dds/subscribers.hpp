@@ -16,6 +16,9 @@ namespace bikesim::dds {
 struct ReceivedPose {
   Pose pose;
   std::uint64_t receive_realtime_ns = 0;  // CLOCK_REALTIME right after take()
+  // The RTPS sequence number the writer gave the sample (1, 2, 3, ... per DataWriter, one per write()): a gap
+  // between two samples of one writer is a sample lost between writer and reader, whatever the publish rate.
+  std::uint64_t sequence_number = 0;
 };
 
 struct PoseSubscriberOptions {
