@@ -28,3 +28,11 @@ if(TARGET bikesimctl)
                    $<TARGET_FILE:bikesimctl> $<TARGET_FILE:bikesim-dds-testpub> 118)
   set_tests_properties(dds_bikesimctl_commands PROPERTIES LABELS dds TIMEOUT 60)
 endif()
+
+# config/dds-lab.xml between two network namespaces joined by one veth pair (domain 128; needs root: ip link).
+if(TARGET bikesimctl AND TARGET bikesimd)
+  add_test(NAME dds_lab_profile_over_veth
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/lab_veth.sh
+                   $<TARGET_FILE:bikesimd> $<TARGET_FILE:bikesimctl> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dds_lab_profile_over_veth PROPERTIES LABELS "dds;bridge" TIMEOUT 120 RUN_SERIAL TRUE)
+endif()

@@ -1,22 +1,22 @@
 #include "bikesim/dds/participant.hpp"
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <mutex>
-#include <string_view>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "bikesim/dds/loopback_guard.hpp"
 
@@ -42,7 +42,8 @@ bool is_loopback_v4(const std::string& address) { return address.rfind("127.", 0
 void require_loopback_locators(const LocatorList_t& list, const std::string& profile, const char* what) {
   for (const Locator_t& l : list) {
     if (IPLocator::isMulticast(l) || !IPLocator::isLocal(l)) {
-      throw std::runtime_error("DDS profile '" + profile + "': " + what + " contains " + IPLocator::toIPv4string(l) +
+      throw std::runtime_error("DDS profile '" + profile + "': " + what + " contains " +
+                               IPLocator::toIPv4string(l) +
                                "; only 127.0.0.1 is allowed for a host-local profile");
     }
   }
@@ -78,7 +79,8 @@ std::string participant_profile_of(const std::string& file) {
     return close == std::string::npos ? std::string() : attributes.substr(begin, close - begin);
   };
   std::string first;
-  for (auto pos = xml.find("<participant"); pos != std::string::npos; pos = xml.find("<participant", pos + 1)) {
+  for (auto pos = xml.find("<participant"); pos != std::string::npos;
+       pos = xml.find("<participant", pos + 1)) {
     const auto after = pos + std::string_view("<participant").size();
     if (after >= xml.size() || (xml[after] != ' ' && xml[after] != '\t' && xml[after] != '\n')) continue;
     const auto close = xml.find('>', after);
@@ -89,15 +91,17 @@ std::string participant_profile_of(const std::string& file) {
     if (attribute(attributes, "is_default_profile") == "true") return name;
     if (first.empty()) first = name;
   }
-  if (first.empty()) throw std::runtime_error("DDS profile file '" + file + "' has no <participant profile_name=...>");
+  if (first.empty())
+    throw std::runtime_error("DDS profile file '" + file + "' has no <participant profile_name=...>");
   return first;
 }
 
 void check_confined_to_host(const fdds::DomainParticipantQos& qos, const std::string& profile) {
   const auto& transport = qos.transport();
   if (transport.use_builtin_transports) {
-    throw std::runtime_error("DDS profile '" + profile +
-                             "': useBuiltinTransports must be false (the built-in UDP transport binds every interface)");
+    throw std::runtime_error(
+        "DDS profile '" + profile +
+        "': useBuiltinTransports must be false (the built-in UDP transport binds every interface)");
   }
   if (transport.user_transports.size() != 1) {
     throw std::runtime_error("DDS profile '" + profile + "': exactly one user transport is allowed, found " +
@@ -106,7 +110,8 @@ void check_confined_to_host(const fdds::DomainParticipantQos& qos, const std::st
   const auto* descriptor = transport.user_transports.front().get();
   if (const auto* udp = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(descriptor)) {
     if (udp->interfaceWhiteList.empty()) {
-      throw std::runtime_error("DDS profile '" + profile + "': the UDPv4 transport needs interfaceWhiteList 127.0.0.1");
+      throw std::runtime_error("DDS profile '" + profile +
+                               "': the UDPv4 transport needs interfaceWhiteList 127.0.0.1");
     }
     for (const auto& address : udp->interfaceWhiteList) {
       if (!is_loopback_v4(address)) {
@@ -116,18 +121,24 @@ void check_confined_to_host(const fdds::DomainParticipantQos& qos, const std::st
     }
     const auto& builtin = qos.wire_protocol().builtin;
     if (!builtin.metatrafficMulticastLocatorList.empty()) {
-      throw std::runtime_error("DDS profile '" + profile + "': multicast discovery is not allowed (unicast only)");
+      throw std::runtime_error("DDS profile '" + profile +
+                               "': multicast discovery is not allowed (unicast only)");
     }
     if (builtin.metatrafficUnicastLocatorList.empty()) {
-      throw std::runtime_error("DDS profile '" + profile +
-                               "': metatrafficUnicastLocatorList 127.0.0.1 is required (else discovery multicasts)");
+      throw std::runtime_error(
+          "DDS profile '" + profile +
+          "': metatrafficUnicastLocatorList 127.0.0.1 is required (else discovery multicasts)");
     }
-    require_loopback_locators(builtin.metatrafficUnicastLocatorList, profile, "metatrafficUnicastLocatorList");
+    require_loopback_locators(builtin.metatrafficUnicastLocatorList, profile,
+                              "metatrafficUnicastLocatorList");
     require_loopback_locators(builtin.initialPeersList, profile, "initialPeersList");
-    require_loopback_locators(qos.wire_protocol().default_unicast_locator_list, profile, "defaultUnicastLocatorList");
-    require_loopback_locators(qos.wire_protocol().default_multicast_locator_list, profile, "defaultMulticastLocatorList");
+    require_loopback_locators(qos.wire_protocol().default_unicast_locator_list, profile,
+                              "defaultUnicastLocatorList");
+    require_loopback_locators(qos.wire_protocol().default_multicast_locator_list, profile,
+                              "defaultMulticastLocatorList");
   } else if (dynamic_cast<const rtps::SharedMemTransportDescriptor*>(descriptor) == nullptr) {
-    throw std::runtime_error("DDS profile '" + profile + "': only a UDPv4 (127.0.0.1) or SHM transport is allowed");
+    throw std::runtime_error("DDS profile '" + profile +
+                             "': only a UDPv4 (127.0.0.1) or SHM transport is allowed");
   }
 }
 
@@ -139,7 +150,8 @@ fdds::DomainParticipantQos load_participant_qos(const std::string& file, const s
   {
     std::lock_guard lock(mutex);
     if (loaded.empty()) {
-      // The factory loads $FASTRTPS_DEFAULT_PROFILES_FILE by itself; loading it again would clash on every name.
+      // The factory loads $FASTRTPS_DEFAULT_PROFILES_FILE by itself; loading it again would clash on every
+      // name.
       (void)factory->load_profiles();
       if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"); env != nullptr && *env != '\0') {
         loaded.insert(canonical(env));
@@ -156,7 +168,8 @@ fdds::DomainParticipantQos load_participant_qos(const std::string& file, const s
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("DDS profile '" + profile_name + "' not found in '" + file +
-                             "' (shipped: bikesim_local, bikesim_local_shm in dds-local.xml; bikesim_lab in dds-lab.xml)");
+                             "' (shipped: bikesim_local, bikesim_local_shm in dds-local.xml; bikesim_lab, "
+                             "bikesim_lab_vis in dds-lab.xml)");
   }
   // Intra-process delivery would run an in-process reader's listener inside the publisher's write().
   eprosima::fastrtps::LibrarySettingsAttributes settings;
