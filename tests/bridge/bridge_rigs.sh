@@ -65,8 +65,9 @@ check "pose --rig rig-b: exit 0" test $? -eq 0
 check "pose --rig rig-b: 240 samples" test "$(jcount "$WORK/pose-b.json" 'o["type"] == "pose"')" -eq 240
 check "pose --rig rig-b: every sample is rig-b's" \
   test "$(jcount "$WORK/pose-b.json" 'o["type"] == "pose" and o["rig_id"] != "rig-b"')" -eq 0
-check "pose --rig rig-b: one summary, rig-b's, no sample lost (cycle gaps)" test "$(jcount "$WORK/pose-b.json" \
-  'o["type"] == "summary" and o["rig_id"] == "rig-b" and o["lost"] == 0 and o["live"] == 240')" -eq 1 -a \
+# Lost = gaps in the writer's RTPS sequence numbers (cycle gaps also count deadlines a loaded publisher skipped).
+check "pose --rig rig-b: one summary, rig-b's, no sample lost in transport" test "$(jcount "$WORK/pose-b.json" \
+  'o["type"] == "summary" and o["rig_id"] == "rig-b" and o["lost_in_transport"] == 0 and o["live"] == 240')" -eq 1 -a \
   "$(jcount "$WORK/pose-b.json" 'o["type"] == "summary"')" -eq 1
 
 "$CTL" pose --domain "$DOMAIN" --json --rig rig-x --timeout-s 2 --count 1 > "$WORK/pose-x.json" 2> "$WORK/pose-x.err"
@@ -82,7 +83,7 @@ for rig in "${RIGS[@]}"; do
   check "pose (every rig): samples of $rig" \
     test "$(jcount "$WORK/pose-all.json" "o['type'] == 'pose' and o['rig_id'] == '$rig'")" -gt 100
   check "pose (every rig): a summary of $rig with no loss" \
-    test "$(jcount "$WORK/pose-all.json" "o['type'] == 'summary' and o['rig_id'] == '$rig' and o['lost'] == 0")" -eq 1
+    test "$(jcount "$WORK/pose-all.json" "o['type'] == 'summary' and o['rig_id'] == '$rig' and o['lost_in_transport'] == 0")" -eq 1
 done
 check "pose (every rig): no other rig" \
   test "$(jcount "$WORK/pose-all.json" "o['rig_id'] not in ('rig-a', 'rig-b', 'rig-c')")" -eq 0
