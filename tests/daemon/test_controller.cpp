@@ -99,6 +99,32 @@ TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whi
   CHECK(b.controller->state() == RunState::kRunning);
 }
 
+TEST_CASE("Fig. 3a vs 3b under config/profiles/icsc2017.toml (the firmware behind the paper's Fig. 3a)") {
+  // The profile's eq. 3 inertia 0.1314 is the firmware's, not the bars' 0.0413: the virtual rig then feels a
+  // heavier steering than the model, which moves phi further from the ideal Whipple run (rig-facts.md).
+  std::ifstream file(std::string(BIKESIM_SOURCE_DIR) + "/config/profiles/icsc2017.toml");
+  REQUIRE(file);
+  const std::string profile((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  Bench b(profile);
+  REQUIRE(b.cfg.profile == "icsc2017");
+  core::Vector5 x0 = core::Vector5::Zero();
+  for (int i = 0; i < 4; ++i) x0(core::kRoll + i) = b.cfg.run.initial_state_deg[static_cast<std::size_t>(i)] * kRadPerDeg;
+  core::WhippleIntegrator whipple(b.cfg.parameters, b.cfg.run.speed_mps, 0.001, x0);
+  double sum_phi = 0.0, sum_delta = 0.0;
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) {
+    const auto& r = b.cycle();
+    whipple.step();
+    sum_phi += std::pow(r.phi_rad - whipple.x()(core::kRoll), 2);
+    sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
+  }
+  const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg, rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
+  MESSAGE("icsc2017 virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
+  CHECK(rms_phi < 1.5);  // the same bound as the default test above
+  CHECK(rms_delta < 1.5);
+  CHECK(b.controller->state() == RunState::kRunning);
+}
+
 TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN, handlebars held") {
   Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
   int cycles = 0;
