@@ -73,13 +73,15 @@ const char* kFig3 =
     "[run]\nspeed_mps = 5.0\ninitial_state_deg = [22.72, 13.15, 29.94, 42.86]\n"
     "[simulator]\nkalman_q = 1.0\nkalman_r = 0.001\n";
 
-}  // namespace
-
-TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whipple model") {
-  Bench b(kFig3);
-  core::Vector5 x0;
-  x0 << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
-  core::WhippleIntegrator whipple(b.cfg.parameters, 5.0, 0.001, x0);
+// Fig. 3a vs 3b: 3 s of the bench's run against the pure Whipple model from the configured x0 and speed, RMS [deg].
+struct RmsDeg {
+  double phi, delta;
+};
+RmsDeg rms_vs_whipple(Bench& b) {
+  core::Vector5 x0 = core::Vector5::Zero();
+  for (std::size_t i = 0; i < 4; ++i)
+    x0(core::kRoll + static_cast<int>(i)) = b.cfg.run.initial_state_deg[i] * kRadPerDeg;
+  core::WhippleIntegrator whipple(b.cfg.parameters, b.cfg.run.speed_mps, 0.001, x0);
   double sum_phi = 0.0, sum_delta = 0.0;
   const int n = 3000;
   for (int i = 0; i < n; ++i) {
@@ -89,6 +91,14 @@ TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whi
     sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
   }
   const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg, rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
+  return {rms_phi, rms_delta};
+}
+
+}  // namespace
+
+TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whipple model") {
+  Bench b(kFig3);
+  const auto [rms_phi, rms_delta] = rms_vs_whipple(b);
   MESSAGE("virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
   // Bound: 1.5 deg RMS on both, i.e. ~7 % of the initial roll of 22.7 deg. The ideal-rig test of core (perfect
   // tracking, no sensor) already leaves 0.3 deg from the one-cycle lag of eq. 3-4; the rig adds the drive's velocity
@@ -107,18 +117,7 @@ TEST_CASE("Fig. 3a vs 3b under config/profiles/icsc2017.toml (the firmware behin
   const std::string profile((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   Bench b(profile);
   REQUIRE(b.cfg.profile == "icsc2017");
-  core::Vector5 x0 = core::Vector5::Zero();
-  for (int i = 0; i < 4; ++i) x0(core::kRoll + i) = b.cfg.run.initial_state_deg[static_cast<std::size_t>(i)] * kRadPerDeg;
-  core::WhippleIntegrator whipple(b.cfg.parameters, b.cfg.run.speed_mps, 0.001, x0);
-  double sum_phi = 0.0, sum_delta = 0.0;
-  const int n = 3000;
-  for (int i = 0; i < n; ++i) {
-    const auto& r = b.cycle();
-    whipple.step();
-    sum_phi += std::pow(r.phi_rad - whipple.x()(core::kRoll), 2);
-    sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
-  }
-  const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg, rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
+  const auto [rms_phi, rms_delta] = rms_vs_whipple(b);
   MESSAGE("icsc2017 virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
   CHECK(rms_phi < 1.5);  // the same bound as the default test above
   CHECK(rms_delta < 1.5);
