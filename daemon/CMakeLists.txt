@@ -6,7 +6,7 @@ bikesim_add_library(bikesim_loop
 # bikesimd: the daemon.
 add_executable(bikesimd
   src/main.cpp src/daemon_app.cpp src/systemd_notify.cpp src/rig_factory.cpp src/supervisor.cpp
-  src/pose_bridge.cpp src/ring_keeper.cpp)
+  src/pose_bridge.cpp src/ring_keeper.cpp src/ring_setup.cpp)
 target_include_directories(bikesimd PRIVATE src)
 target_link_libraries(bikesimd PRIVATE bikesim_platform bikesim_loop bikesim_sim bikesim_can bikesim_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
 bikesim_target_defaults(bikesimd)

@@ -7,6 +7,7 @@ bikesim_add_library(bikesim_ipc
     src/state_ring_writer.cpp
     src/state_ring_reader.cpp
     src/ring_status.cpp
+    src/ring_owner.cpp
     src/control_protocol.cpp
     src/control_server.cpp
     src/control_client.cpp

@@ -114,6 +114,9 @@ IpcConfig read_ipc(TableReader t) {
   if ((i.ring_slots & (i.ring_slots - 1)) != 0)
     t.fail("ring_slots", std::to_string(i.ring_slots), "must be a power of two in [1024, 1048576]");
   i.control_socket = t.string("control_socket", i.control_socket);
+  i.group = t.string("group", i.group);
+  if (i.group.size() > 32)
+    t.fail("group", "\"" + i.group.substr(0, 40) + "...\"", "must be a group name of at most 32 bytes");
   if (i.ring_path.empty()) t.fail("ring_path", "\"\"", "must be a file path");
   if (i.control_socket.empty() || i.control_socket.size() > 107)
     t.fail("control_socket", "\"" + i.control_socket + "\"", "must be a path of 1..107 bytes (sun_path)");

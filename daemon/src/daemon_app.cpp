@@ -25,6 +25,7 @@
 #include "pose_bridge.hpp"
 #include "rig_factory.hpp"
 #include "ring_keeper.hpp"
+#include "ring_setup.hpp"
 #include "supervisor.hpp"
 #include "systemd_notify.hpp"
 
@@ -102,14 +103,13 @@ int run_daemon(const DaemonOptions& options) {
     ~DisableOnExit() { rig.stop(); }
   } disable_on_exit{*rig};
 
-  ipc::RingWriterOptions ring_options;
-  ring_options.slot_count = static_cast<std::size_t>(cfg.ipc.ring_slots);
-  ring_options.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / cfg.loop.rate_hz));
-  auto ring = ipc::StateRingWriter::create(cfg.ipc.ring_path, ring_options);
+  const auto period_ns = static_cast<std::uint64_t>(std::llround(1e9 / cfg.loop.rate_hz));
+  // Refuses anything at the ring path that is not a ring of ours whose writer is gone (docs/design.md §13).
+  RingSetup ring_setup = create_state_ring(cfg, period_ns);
+  auto& ring = ring_setup.ring;
   if (!ring) {
-    spdlog::critical("state ring: {}", ring.error().message);
     spdlog::shutdown();
-    return kExitFailure;
+    return ring_setup.exit_code;
   }
   spdlog::info("state ring {} ({} slots, generation {})", cfg.ipc.ring_path, ring.value().slot_count(),
                ring.value().generation());
@@ -138,6 +138,7 @@ int run_daemon(const DaemonOptions& options) {
   OwnRingStatus own_status(cfg.ipc.ring_path);
   ipc::ControlServerOptions server_options;
   server_options.socket_path = cfg.ipc.control_socket;
+  server_options.group = cfg.ipc.group;
   server_options.limits = control_limits(cfg);
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
@@ -151,6 +152,7 @@ int run_daemon(const DaemonOptions& options) {
     return kExitFailure;
   }
   spdlog::info("control socket {}", cfg.ipc.control_socket);
+  warn_if_group_missing(cfg);
 
   // DDS entities and their threads exist before the RT thread switches to SCHED_FIFO (threads inherit the policy).
   std::unique_ptr<PoseBridge> pose_bridge;
@@ -182,7 +184,7 @@ int run_daemon(const DaemonOptions& options) {
   controller.begin();  // requests the drive's enable: the loop's first cycles carry it out (CONFIGURING)
 
   LoopOptions loop_options;
-  loop_options.period_ns = ring_options.period_ns;
+  loop_options.period_ns = period_ns;
   loop_options.max_consecutive_overruns = cfg.loop.max_consecutive_overruns;
   if (options.duration_s > 0.0) {
     loop_options.max_cycles = static_cast<std::uint64_t>(std::llround(options.duration_s * cfg.loop.rate_hz));

@@ -1,6 +1,7 @@
 #include "ring_keeper.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "bikesim/ipc/ring_status.hpp"
 
@@ -36,7 +37,18 @@ nlohmann::json OwnRingStatus::json() {
   }
   if (!reader_) {
     auto attached = ipc::StateRingReader::attach(path_);
-    if (!attached) return {{"state", "STARTING"}};
+    if (!attached) {
+      const auto code = attached.error().code;
+      if (code == ipc::ErrorCode::kMissing || code == ipc::ErrorCode::kNotReady)
+        return {{"state", "STARTING"}};
+      // E.g. someone else's file now sits at the path (§13): say so, never show its contents.
+      return {{"state", "UNKNOWN"}, {"ring_error", attached.error().message}};
+    }
+    if (attached->writer_pid() != static_cast<std::uint64_t>(getpid())) {
+      return {{"state", "UNKNOWN"},
+              {"ring_error", "state ring " + path_ + " is written by pid " +
+                                 std::to_string(attached->writer_pid()) + ", not by this daemon"}};
+    }
     reader_.emplace(std::move(attached.value()));
   }
   return ipc::ring_status_json(*reader_);

@@ -28,7 +28,13 @@ std::string errno_message(const std::string& what, const std::string& path, int 
   return what + " " + path + ": " + std::strerror(err);
 }
 
-std::optional<std::uint64_t> process_start_ticks(pid_t pid) {
+namespace {
+struct ProcStat {
+  char state = '?';               // field 3: R, S, D, Z (zombie), X (dead), ...
+  std::uint64_t start_ticks = 0;  // field 22
+};
+
+std::optional<ProcStat> read_proc_stat(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   if (!in) return std::nullopt;
   std::string line;
@@ -37,25 +43,36 @@ std::optional<std::uint64_t> process_start_ticks(pid_t pid) {
   const auto close = line.rfind(')');
   if (close == std::string::npos) return std::nullopt;
   std::istringstream rest(line.substr(close + 1));
+  ProcStat st;
   std::string field;
   // Fields 3..22; starttime is field 22, i.e. the 20th after ')'.
   for (int i = 3; i <= 22; ++i) {
     if (!(rest >> field)) return std::nullopt;
+    if (i == 3) st.state = field.empty() ? '?' : field[0];
   }
   try {
-    return std::stoull(field);
+    st.start_ticks = std::stoull(field);
   } catch (...) {
     return std::nullopt;
   }
+  return st;
+}
+}  // namespace
+
+std::optional<std::uint64_t> process_start_ticks(pid_t pid) {
+  const auto st = read_proc_stat(pid);
+  if (!st) return std::nullopt;
+  return st->start_ticks;
 }
 
 bool process_alive(pid_t pid, std::uint64_t expected_start_ticks) {
   if (pid <= 0) return false;
   if (kill(pid, 0) != 0 && errno != EPERM) return false;
-  if (expected_start_ticks == 0) return true;
-  const auto ticks = process_start_ticks(pid);
-  if (!ticks) return true;  // no /proc: trust kill()
-  return *ticks == expected_start_ticks;
+  const auto st = read_proc_stat(pid);
+  if (!st) return true;  // no /proc: trust kill()
+  // A zombie (killed, not yet reaped by its parent) still answers kill(pid, 0), but it maps nothing any more.
+  if (st->state == 'Z' || st->state == 'X') return false;
+  return expected_start_ticks == 0 || st->start_ticks == expected_start_ticks;
 }
 
 std::optional<gid_t> group_id(const std::string& name) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <thread>
 
+#include "bikesim/ipc/ring_owner.hpp"
 #include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
@@ -34,6 +35,8 @@ std::string_view to_string(WriterLiveness s) {
     case WriterLiveness::kRemoved: return "removed";
     case WriterLiveness::kRestarted: return "restarted";
     case WriterLiveness::kTruncated: return "truncated";
+    case WriterLiveness::kGone:
+      return "writer process gone";
   }
   return "unknown";
 }
@@ -79,6 +82,11 @@ Result<StateRingReader> StateRingReader::attach(const std::string& path, const R
       if (!S_ISREG(st.st_mode)) {
         close(fd);
         return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"};
+      }
+      // Before a single byte is believed: a file someone else put at the path is not the daemon's (§13).
+      if (std::string why = untrusted_ring_owner(path, st.st_uid); !why.empty()) {
+        close(fd);
+        return Error{ErrorCode::kUntrustedOwner, std::move(why)};
       }
       if (file_size < kRingHeaderSize) {
         close(fd);
@@ -149,7 +157,15 @@ Result<StateRingReader> StateRingReader::attach(const std::string& path, const R
           r.slot_count_ = slot_count;
           r.mask_ = slot_count - 1;
           r.generation_ = h.generation.load(kRelaxed);
-          if (options.max_heartbeat_age.count() > 0 && !h.writer_closed.load(kRelaxed) &&
+          const bool live_check = options.max_heartbeat_age.count() > 0 && !h.writer_closed.load(kRelaxed);
+          if (live_check && !r.writer_alive()) {
+            // A killed daemon's heartbeat stays fresh for up to max_heartbeat_age: its pid is the faster
+            // truth.
+            return Error{ErrorCode::kStale, "state ring " + path + ": writer pid " +
+                                                std::to_string(h.writer_pid.load(kRelaxed)) +
+                                                " is gone (bikesimd was killed or crashed)"};
+          }
+          if (live_check &&
               r.heartbeat_age_ns() > static_cast<std::uint64_t>(options.max_heartbeat_age.count())) {
             return Error{ErrorCode::kStale,
                          "state ring " + path + ": heartbeat is " +
@@ -306,6 +322,11 @@ core::LoopCounters StateRingReader::counters() const noexcept {
   return c;
 }
 
+bool StateRingReader::writer_alive() const {
+  return detail::process_alive(static_cast<pid_t>(header_->writer_pid.load(kRelaxed)),
+                               header_->writer_start_ticks.load(kRelaxed));
+}
+
 bool StateRingReader::truncated() const noexcept { return detail::MappingGuard::lost(guard_); }
 
 WriterLiveness StateRingReader::check() const {
@@ -314,6 +335,7 @@ WriterLiveness StateRingReader::check() const {
   if (lstat(path_.c_str(), &st) != 0) return WriterLiveness::kRemoved;
   if (st.st_ino != inode_ || st.st_dev != device_) return WriterLiveness::kRestarted;
   if (header_->writer_closed.load(kAcquire) != 0) return WriterLiveness::kClosed;
+  if (max_heartbeat_age_.count() > 0 && !writer_alive()) return WriterLiveness::kGone;
   if (max_heartbeat_age_.count() > 0 && heartbeat_age_ns() > static_cast<std::uint64_t>(max_heartbeat_age_.count())) {
     return WriterLiveness::kStale;
   }

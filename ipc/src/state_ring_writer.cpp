@@ -1,11 +1,11 @@
 #include "bikesim/ipc/state_ring_writer.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <array>
@@ -14,6 +14,7 @@
 #include <cstring>
 #include <new>
 
+#include "bikesim/ipc/ring_owner.hpp"
 #include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
@@ -32,11 +33,60 @@ std::uint64_t counter_word(const core::LoopCounters& c, std::size_t i) noexcept 
 
 // What is at the path already.
 struct Existing {
-  enum Kind { kStaleRing, kLiveRing, kNotRing, kError } kind = kError;
+  enum Kind { kStaleRing, kLiveRing, kNotOurs, kError } kind = kError;
   std::uint64_t pid = 0;
   std::uint64_t generation = 0;
-  Error error{};
+  Error error{};  // kNotOurs, kError: why the file is left alone
 };
+
+Existing not_ours(const std::string& path, ErrorCode code, const std::string& found) {
+  Existing e;
+  e.kind = Existing::kNotOurs;
+  e.error = {code,
+             "state ring path " + path + " exists and " + found +
+                 ": bikesimd replaces only a ring file of its own whose writer is gone, and never removes "
+                 "anything else; remove it by hand or choose another path"};
+  return e;
+}
+
+// Classifies the first 256 bytes (identity, head and liveness lines) of a file of ours.
+Existing classify_header(const std::string& path, const std::array<std::uint64_t, 32>& words) {
+  const auto word = [&words](std::size_t offset) { return words[offset / 8]; };
+  const std::uint64_t magic = word(offsetof(RingHeader, magic));
+  Existing e;
+  e.pid = word(offsetof(RingHeader, writer_pid));
+  e.generation = word(offsetof(RingHeader, generation));
+  const std::uint64_t start_ticks = word(offsetof(RingHeader, writer_start_ticks));
+  if (magic == 0) {
+    // A writer still initializing has written its pid (the magic comes last): it owns the file.
+    if (e.pid != 0 && detail::process_alive(static_cast<pid_t>(e.pid), start_ticks)) {
+      e.kind = Existing::kLiveRing;
+      return e;
+    }
+    return not_ours(path, ErrorCode::kBadMagic,
+                    "has no ring magic (its first bytes are zero): not a bikesim state ring");
+  }
+  if (magic != kRingMagic) {
+    return not_ours(path, ErrorCode::kBadMagic,
+                    fmt::format("has magic 0x{:016x}, not \"BKSIMRNG\": not a bikesim state ring", magic));
+  }
+  const std::uint64_t major = word(offsetof(RingHeader, version_major));
+  if (major != kRingVersionMajor || word(offsetof(RingHeader, header_size)) != kRingHeaderSize ||
+      word(offsetof(RingHeader, slot_size)) != kSlotSize) {
+    return not_ours(
+        path, ErrorCode::kIncompatibleVersion,
+        fmt::format("is a ring of ABI version {} (header {} B, slots {} B), not this bikesimd's {}", major,
+                    word(offsetof(RingHeader, header_size)), word(offsetof(RingHeader, slot_size)),
+                    kRingVersionMajor));
+  }
+  if (word(offsetof(RingHeader, writer_closed)) != 0) {
+    e.kind = Existing::kStaleRing;  // its writer closed it cleanly
+    return e;
+  }
+  e.kind = detail::process_alive(static_cast<pid_t>(e.pid), start_ticks) ? Existing::kLiveRing
+                                                                         : Existing::kStaleRing;
+  return e;
+}
 
 Existing inspect_existing(const std::string& path) {
   Existing e;
@@ -57,29 +107,22 @@ Existing inspect_existing(const std::string& path) {
     e.error = {ErrorCode::kInvalidArgument, "state ring path " + path + " exists and is not a regular file"};
     return e;
   }
-  if (st.st_size == 0) {  // a writer died between open() and ftruncate()
+  if (st.st_uid != geteuid()) {  // not even a valid ring of another user is ours to remove
     close(fd);
-    e.kind = Existing::kStaleRing;
-    return e;
+    return not_ours(
+        path, ErrorCode::kUntrustedOwner,
+        "is owned by " + describe_uid(st.st_uid) + ", not by this daemon's " + describe_uid(geteuid()));
   }
-  std::array<std::uint64_t, 32> words{};  // identity, head and liveness lines
+  std::array<std::uint64_t, 32> words{};
   const ssize_t n = pread(fd, words.data(), sizeof(words), 0);
   close(fd);
-  const std::uint64_t magic = words[0];
-  if (n != static_cast<ssize_t>(sizeof(words)) || (magic != kRingMagic && magic != 0)) {
-    e.kind = Existing::kNotRing;
-    return e;
+  if (n != static_cast<ssize_t>(sizeof(words))) {
+    // Also an empty file: a writer creates and sizes its file at once, so an empty one is someone else's.
+    return not_ours(path, ErrorCode::kBadMagic,
+                    fmt::format("is {} bytes, too short for a ring header: not a bikesim state ring",
+                                std::max<long long>(0, static_cast<long long>(st.st_size))));
   }
-  e.pid = words[offsetof(RingHeader, writer_pid) / 8];
-  e.generation = words[offsetof(RingHeader, generation) / 8];
-  const std::uint64_t start_ticks = words[offsetof(RingHeader, writer_start_ticks) / 8];
-  if (magic == kRingMagic && words[offsetof(RingHeader, writer_closed) / 8] != 0) {
-    e.kind = Existing::kStaleRing;  // its writer closed it cleanly
-    return e;
-  }
-  // magic == 0: a writer is (or was) still initializing; its pid is already written.
-  e.kind = detail::process_alive(static_cast<pid_t>(e.pid), start_ticks) ? Existing::kLiveRing : Existing::kStaleRing;
-  return e;
+  return classify_header(path, words);
 }
 
 // Creates the file at `path` (O_EXCL; a stale ring there is unlinked first), sized, moded and given to the group.
@@ -98,9 +141,7 @@ Result<int> create_ring_file(const std::string& path, const RingWriterOptions& o
       case Existing::kLiveRing:
         return Error{ErrorCode::kInUse, "state ring " + path + " is in use by a running writer (pid " +
                                             std::to_string(e.pid) + "); is another bikesimd running?"};
-      case Existing::kNotRing:
-        return Error{ErrorCode::kBadMagic,
-                     "state ring path " + path + " exists and is not a bikesim state ring; remove it by hand"};
+      case Existing::kNotOurs:
       case Existing::kError:
         return e.error;
       case Existing::kStaleRing:

@@ -262,6 +262,7 @@ TEST_CASE("bikesimctl record: a daemon that dies ends the recording after draini
   kill(d.child->pid, SIGKILL);
   const int code = test::exit_code(rec->wait(10s));
   CHECK_MESSAGE(code == 0, rec->output);
-  CHECK(contains(rec->output, "daemon stopped (stale)"));
+  // Its pid is gone at once: the heartbeat need not age first (docs/design.md §13).
+  CHECK_MESSAGE(contains(rec->output, "daemon stopped (writer process gone)"), rec->output);
   unlink(csv_path.c_str());
 }

@@ -362,8 +362,17 @@ TEST_CASE("a writer in another live process blocks a second writer, after SIGKIL
   auto old_reader = StateRingReader::attach(path);
   REQUIRE(old_reader.ok());
   const std::uint64_t old_generation = old_reader->generation();
-  kill(holder->pid, SIGKILL);
+  const pid_t holder_pid = holder->pid;
+  kill(holder_pid, SIGKILL);
   holder->wait();
+  // Its heartbeat is still fresh, but its process is gone: no reader may call it alive (item 14).
+  CHECK(old_reader->check() == WriterLiveness::kGone);
+  auto after_kill = StateRingReader::attach(path);
+  REQUIRE_FALSE(after_kill.ok());
+  CHECK(after_kill.error().code == ErrorCode::kStale);
+  CHECK_MESSAGE(after_kill.error().message.find("writer pid " + std::to_string(holder_pid) + " is gone") !=
+                    std::string::npos,
+                after_kill.error().message);
   auto replaced = StateRingWriter::create(path, small());
   REQUIRE_MESSAGE(replaced.ok(), (replaced.ok() ? "" : replaced.error().message));
   CHECK(replaced->generation() > old_generation);
@@ -452,6 +461,79 @@ TEST_CASE("a path that is not a ring is left alone, a symlink is not followed") 
   auto rs = StateRingReader::attach(link);
   REQUIRE_FALSE(rs.ok());
   CHECK(rs.error().message.find("symbolic link") != std::string::npos);
+}
+
+TEST_CASE(
+    "a writer never removes a file that is not its own ring: empty, zeros, short, foreign uid (item 5)") {
+  ShmPath path("notours");
+  auto expect_refused = [&](const std::string& bytes, uid_t owner, ErrorCode code, const std::string& text) {
+    write_file(path, bytes);
+    REQUIRE(chown(path.path.c_str(), owner, owner) == 0);
+    auto w = StateRingWriter::create(path, small());
+    REQUIRE_FALSE(w.ok());
+    CHECK(w.error().code == code);
+    CHECK_MESSAGE(w.error().message.find(text) != std::string::npos, w.error().message);
+    CHECK(w.error().message.find(path.path) != std::string::npos);
+    CHECK(read_file(path) == bytes);  // untouched
+    struct stat st {};
+    REQUIRE(lstat(path.path.c_str(), &st) == 0);
+    CHECK(st.st_uid == owner);
+  };
+  SUBCASE("empty") { expect_refused("", geteuid(), ErrorCode::kBadMagic, "0 bytes"); }
+  SUBCASE("zeros") { expect_refused(std::string(16384, '\0'), geteuid(), ErrorCode::kBadMagic, "zero"); }
+  SUBCASE("short") { expect_refused("BKSIMRNG", geteuid(), ErrorCode::kBadMagic, "8 bytes"); }
+  SUBCASE("another ABI") {
+    ShmPath src("abi-src");
+    {
+      RingWriterOptions o = small();
+      o.unlink_on_close = false;
+      REQUIRE(StateRingWriter::create(src, o).ok());
+    }
+    std::string b = read_file(src);
+    put_word(b, offsetof(RingHeader, version_major), 2);
+    expect_refused(b, geteuid(), ErrorCode::kIncompatibleVersion, "ABI version 2");
+  }
+  SUBCASE("a valid, closed ring of another uid") {
+    ShmPath src("foreign-src");
+    {
+      RingWriterOptions o = small();
+      o.unlink_on_close = false;
+      REQUIRE(StateRingWriter::create(src, o).ok());  // closed on destruction: replaceable if it were ours
+    }
+    if (geteuid() != 0) return;  // chown needs root
+    expect_refused(read_file(src), 65534, ErrorCode::kUntrustedOwner, "owned by uid 65534");
+  }
+}
+
+TEST_CASE(
+    "readers refuse a ring owned by a user the daemon is not (item 6), unless that user owns a private dir") {
+  if (geteuid() != 0) return;  // chown needs root
+  ShmPath path("squat");
+  auto w = StateRingWriter::create(path, small());
+  REQUIRE(w.ok());
+  const std::string bytes = read_file(path);
+  ShmPath fake("squat-fake");
+  write_file(fake, bytes);  // this process is the writer: alive, fresh heartbeat
+  REQUIRE(StateRingReader::attach(fake).ok());
+  REQUIRE(chown(fake.path.c_str(), 65534, 65534) == 0);
+  auto r = StateRingReader::attach(fake);
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().code == ErrorCode::kUntrustedOwner);
+  CHECK_MESSAGE(r.error().message.find("owned by uid 65534") != std::string::npos, r.error().message);
+  CHECK(r.error().message.find(fake.path) != std::string::npos);
+
+  // In a directory only uid 65534 can write, its file can only be its own: trusted.
+  const std::string dir = "/tmp/" + test::unique_shm_path("own").substr(9);
+  REQUIRE(mkdir(dir.c_str(), 0755) == 0);
+  REQUIRE(chown(dir.c_str(), 65534, 65534) == 0);
+  const std::string inside = dir + "/state";
+  write_file(inside, bytes);
+  REQUIRE(chown(inside.c_str(), 65534, 65534) == 0);
+  CHECK(StateRingReader::attach(inside).ok());
+  REQUIRE(chmod(dir.c_str(), 0775) == 0);  // group-writable: no longer private
+  CHECK(StateRingReader::attach(inside).error().code == ErrorCode::kUntrustedOwner);
+  unlink(inside.c_str());
+  rmdir(dir.c_str());
 }
 
 TEST_CASE("invalid slot counts are refused") {

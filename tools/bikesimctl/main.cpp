@@ -114,7 +114,8 @@ int bikesim::ctl::run(int argc, char** argv) {
   app.parse_complete_callback([&ctx, ring, socket] { resolve_daemon_paths(ctx, *ring, *socket); });
   app.add_flag("--json", ctx.json, "Print machine-readable JSON instead of text");
   app.add_option("--max-heartbeat-age-s", ctx.max_heartbeat_age_s,
-                 "Consider the daemon dead when its heartbeat is older than this [s] (0: never)")
+                 "Consider the daemon dead when its heartbeat is older than this [s], or at once when its pid is gone "
+                 "(0: neither check; post-mortem reads)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
 

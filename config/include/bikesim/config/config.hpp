@@ -49,6 +49,7 @@ struct IpcConfig {
   std::string ring_path = "/run/bikesim/state";  // the runtime directory (unit RuntimeDirectory=, tmpfiles.d)
   int ring_slots = 16384;                  // power of two [1024, 1048576]; 16384 = 16 s at 1 kHz
   std::string control_socket = "/run/bikesim/control.sock";
+  std::string group = "bikesim";  // the ring and the socket are given to this group ("": left alone)
 };
 
 struct DdsConfig {

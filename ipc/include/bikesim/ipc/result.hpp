@@ -22,6 +22,7 @@ enum class ErrorCode {
   kInvalidArgument,      // bad parameter
   kIo,                   // any other system error
   kExists,               // an output file already exists (recordings are never overwritten without --force)
+  kUntrustedOwner,       // the file is owned by a user the daemon does not run as (docs/design.md §13)
 };
 
 struct Error {

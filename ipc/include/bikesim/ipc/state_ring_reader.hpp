@@ -14,7 +14,9 @@
 namespace bikesim::ipc {
 
 struct RingReaderOptions {
-  // attach() fails with kStale when the heartbeat is older than this; zero disables the check (post-mortem reads).
+  // attach() fails with kStale when the heartbeat is older than this or the writer's process is gone (pid and
+  // start time, docs/design.md §13); zero disables both checks (post-mortem reads). The owner check is always
+  // on.
   std::chrono::nanoseconds max_heartbeat_age = std::chrono::seconds(2);
   // attach() keeps retrying kMissing / kNotReady for this long (a daemon that is just starting).
   std::chrono::milliseconds wait_for_writer = std::chrono::milliseconds(0);
@@ -42,6 +44,7 @@ enum class WriterLiveness {
   kRemoved,    // the path no longer exists (daemon exited cleanly)
   kRestarted,  // another file (a new generation) is at the path now: reattach
   kTruncated,  // someone truncated the file under this reader: its mapping now reads zeros; reattach
+  kGone,       // the writer's process no longer exists (killed: its heartbeat may still look fresh)
 };
 
 [[nodiscard]] std::string_view to_string(ReadStatus s);
@@ -52,6 +55,8 @@ class StateRingReader {
   // Hook called between the payload copy and the sequence re-check; only for tests (torn-read injection).
   using CopyHook = void (*)(void* context);
 
+  // Refuses (kUntrustedOwner) a file whose owner is not the daemon's user (ring_owner.hpp), before reading
+  // it.
   [[nodiscard]] static Result<StateRingReader> attach(const std::string& path, const RingReaderOptions& options = {});
 
   StateRingReader(StateRingReader&& other) noexcept;
@@ -70,6 +75,8 @@ class StateRingReader {
   // Liveness of the writer (stat() of the path: not for a tight loop, call it when read_next() is empty).
   [[nodiscard]] WriterLiveness check() const;
   [[nodiscard]] std::uint64_t heartbeat_age_ns() const noexcept;
+  // The header's writer pid exists, is not a zombie and has the recorded start time (reads /proc: not RT).
+  [[nodiscard]] bool writer_alive() const;
   // True once the file was truncated under the mapping: the access that hit the missing pages raised SIGBUS and the
   // process-wide guard (mapping_guard.hpp) mapped zero pages over it instead of letting the process die.
   [[nodiscard]] bool truncated() const noexcept;

@@ -22,11 +22,14 @@ struct RingWriterOptions {
 
 class StateRingWriter {
  public:
-  // Creates `path` with O_CREAT|O_EXCL|O_NOFOLLOW. An existing file left by a dead writer is unlinked and recreated
-  // (never truncated: old readers keep their mapping); a file owned by a live writer -> ErrorCode::kInUse naming the
-  // path and the pid (liveness = the pid exists with the same start time; a hung daemon with a stale heartbeat still
-  // owns the motor, so it still counts as live); a file that is not a ring -> ErrorCode::kBadMagic (left alone).
-  // Generation = max(previous generation + 1, CLOCK_REALTIME ns), so it also changes across reboots.
+  // Creates `path` with O_CREAT|O_EXCL|O_NOFOLLOW. Only a valid ring file (magic, ABI v1 layout) owned by
+  // this process's uid whose writer is gone or closed it is unlinked and recreated (never truncated: old
+  // readers keep their mapping). Everything else is left alone (docs/design.md §13): a file owned by a live
+  // writer -> ErrorCode::kInUse naming the path and the pid (liveness = the pid exists with the same start
+  // time; a hung daemon with a stale heartbeat still owns the motor, so it still counts as live); a file of
+  // another uid -> kUntrustedOwner; an empty, short, zeroed or foreign file -> kBadMagic; another ABI ->
+  // kIncompatibleVersion. Generation = max(previous generation + 1, CLOCK_REALTIME ns), so it also changes
+  // across reboots.
   [[nodiscard]] static Result<StateRingWriter> create(const std::string& path, const RingWriterOptions& options = {});
 
   StateRingWriter(StateRingWriter&& other) noexcept;
