@@ -3,7 +3,7 @@
     import bikesim
     df = bikesim.read_run("S01-roll")        # a run folder: cycles.csv + events.csv + run.json
     df = bikesim.read_csv("run.csv")          # a bare recording (bikesimctl record / bikesim simulate)
-    ring = bikesim.Ring("/dev/shm/bikesim-state")
+    ring = bikesim.Ring()                     # /run/bikesim/state, or $BIKESIM_RING
     sample = ring.latest()
 
 Pure Python on numpy, pandas and matplotlib (Debian: python3-numpy python3-pandas python3-matplotlib).

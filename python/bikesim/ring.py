@@ -1,13 +1,18 @@
 """Reading bikesimd's live state ring (ABI v1, docs/design.md §7) from Python with numpy, read-only.
 
-The checks are those of bikesimctl: magic, major version, header geometry against the file size, the CycleRecord
-schema hash, a fresh heartbeat, and the generation (a daemon restart is an error, never spliced into one stream).
+The checks are those of bikesimctl: the file's owner (docs/design.md §13: root, the user bikesim, the reader's own
+user, or the owner of a private directory holding it; anything else may be a squatter's fake), magic, major version,
+header geometry against the file size, the CycleRecord schema hash, the writer's process (pid and start time: a
+killed daemon's heartbeat still looks fresh), a fresh heartbeat, and the generation (a daemon restart is an error,
+never spliced into one stream).
 Every sample is read with the seqlock protocol: slot sequence 2k+2 before and after the copy, else it is retried
 (torn) or counted as lost (lapped: the writer overwrote it first).
 """
 
 import mmap
 import os
+import pwd
+import stat
 import time
 
 import numpy as np
@@ -22,6 +27,8 @@ SLOT_SIZE_V1 = 256
 # Word offsets in the header (ipc/include/bikesim/ipc/ring_layout.hpp).
 _W_MAGIC, _W_MAJOR, _W_MINOR, _W_HEADER, _W_SLOT, _W_COUNT, _W_PAYLOAD, _W_SCHEMA = range(8)
 _W_PID, _W_START_TICKS, _W_GENERATION, _W_CREATED, _W_PERIOD = range(8, 13)
+DAEMON_USER = "bikesim"  # the installed service's User= (ipc/include/bikesim/ipc/ring_owner.hpp)
+DEFAULT_RING = "/run/bikesim/state"  # bikesimd's default ipc.ring_path (docs/design.md §16)
 _W_HEAD = 128 // 8
 _W_HEARTBEAT = 192 // 8
 _W_CLOSED = 208 // 8
@@ -48,11 +55,62 @@ class RingError(RuntimeError):
     """The ring cannot be read: missing, not a ring, another ABI, stale, or the daemon restarted."""
 
 
+def _describe_uid(uid):
+    try:
+        return f"uid {uid} ({pwd.getpwuid(uid).pw_name})"
+    except KeyError:
+        return f"uid {uid}"
+
+
+def untrusted_owner(path, owner):
+    """None if `owner` may own the ring at `path`, else why not (the rule of ring_owner.hpp, word for word)."""
+    if owner in (0, os.geteuid()):
+        return None
+    try:
+        daemon_uid = pwd.getpwnam(DAEMON_USER).pw_uid
+    except KeyError:
+        daemon_uid = None
+    if owner == daemon_uid:
+        return None
+    directory = os.path.dirname(path) or "."
+    try:
+        st = os.lstat(directory)
+        private = stat.S_ISDIR(st.st_mode) and not st.st_mode & (stat.S_IWGRP | stat.S_IWOTH)
+    except OSError:
+        private = False
+    if private and st.st_uid == owner:
+        return None
+    return (f"state ring {path} is owned by {_describe_uid(owner)}, which is not the daemon's user (trusted owners: "
+            f"root, the user {DAEMON_USER}{'' if daemon_uid is not None else ' (none on this host)'}, the user of "
+            f"this reader{', ' + _describe_uid(st.st_uid) + ' who owns ' + directory if private else ''}): refusing "
+            f"to trust it; anyone who can write to {directory} may have put it there")
+
+
+def process_alive(pid, start_ticks):
+    """True if pid exists, is not a zombie and (when start_ticks is known) started at start_ticks (pid reuse)."""
+    if pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return True  # no /proc: trust kill()
+    if fields[0] in ("Z", "X"):
+        return False
+    return start_ticks == 0 or int(fields[19]) == start_ticks
+
+
 class Ring:
-    """A read-only view of the state ring at `path` (default: $BIKESIM_RING or /dev/shm/bikesim-state)."""
+    """A read-only view of the state ring at `path` (default: $BIKESIM_RING or /run/bikesim/state)."""
 
     def __init__(self, path=None, max_heartbeat_age_s=2.0, from_oldest=False):
-        self.path = path or os.environ.get("BIKESIM_RING", "/dev/shm/bikesim-state")
+        self.path = path or os.environ.get("BIKESIM_RING", DEFAULT_RING)
         try:
             fd = os.open(self.path, os.O_RDONLY | os.O_CLOEXEC | os.O_NOFOLLOW)
         except FileNotFoundError:
@@ -60,7 +118,11 @@ class Ring:
         except OSError as e:
             raise RingError(f"{self.path}: cannot open the state ring: {e.strerror}") from None
         try:
-            size = os.fstat(fd).st_size
+            st = os.fstat(fd)
+            why = untrusted_owner(self.path, st.st_uid)
+            if why:
+                raise RingError(why)
+            size = st.st_size
             if size < HEADER_SIZE_V1:
                 raise RingError(f"{self.path}: {size} bytes, smaller than the {HEADER_SIZE_V1}-byte ring header")
             self._map = mmap.mmap(fd, size, prot=mmap.PROT_READ)
@@ -101,6 +163,9 @@ class Ring:
     def _check_heartbeat(self, max_age_s):
         if int(self._h[_W_CLOSED]):
             raise RingError(f"{self.path}: the daemon has stopped (the ring was closed)")
+        if max_age_s is not None and max_age_s > 0 and not process_alive(int(self._h[_W_PID]),
+                                                                          int(self._h[_W_START_TICKS])):
+            raise RingError(f"{self.path}: the daemon is not running (writer pid {int(self._h[_W_PID])} is gone)")
         age_s = (time.monotonic_ns() - int(self._h[_W_HEARTBEAT])) * 1e-9
         if max_age_s is not None and age_s > max_age_s:
             raise RingError(f"{self.path}: stale heartbeat ({age_s:.1f} s old, limit {max_age_s} s): the daemon is "

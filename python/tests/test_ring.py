@@ -114,3 +114,61 @@ def test_ring_generation_change_is_an_error(daemon, tmp_path):
     with pytest.raises(bikesim.RingError, match="the daemon restarted"):
         r.check()
     r.close()
+
+
+def _fake_ring(live, tmp_path, writer_pid):
+    """A squatter's fake: the live ring's bytes, claimed by writer_pid (start time unknown), heartbeat now."""
+    data = bytearray(live)
+    for word, value in ((8, writer_pid), (9, 0), (26, 0), (24, time.monotonic_ns())):
+        data[word * 8:word * 8 + 8] = int(value).to_bytes(8, "little")
+    path = f"/dev/shm/bikesim-py-fake-{uuid.uuid4().hex[:10]}"
+    with open(path, "wb") as f:
+        f.write(bytes(data))
+    return path
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="chown to another user needs root")
+def test_ring_refuses_a_file_of_another_user(daemon, tmp_path):
+    # docs/design.md §13: nobody (uid 65534) put a plausible ring with writer pid 1 (alive) at the path.
+    fake = _fake_ring(open(daemon, "rb").read(), tmp_path, 1)
+    try:
+        bikesim.Ring(fake).close()  # our own file: trusted, pid 1 alive, heartbeat fresh
+        os.chown(fake, 65534, 65534)
+        with pytest.raises(bikesim.RingError, match="owned by uid 65534"):
+            bikesim.Ring(fake)
+    finally:
+        os.unlink(fake)
+
+
+def test_ring_says_not_running_right_after_kill_9(bikesimd_bin, tmp_path):
+    ring_path = f"/dev/shm/bikesim-py-{uuid.uuid4().hex[:10]}"
+    config = tmp_path / "daemon.toml"
+    config.write_text(f'[loop]\nrequire_rt = false\n[ipc]\nring_path = "{ring_path}"\n'
+                      f'control_socket = "{tmp_path}/control.sock"\n[dds]\nenabled = false\n')
+    log = open(tmp_path / "daemon.log", "w")
+    p = subprocess.Popen([bikesimd_bin, "--config", str(config), "--duration", "60"], stdout=log, stderr=log)
+    try:
+        deadline = time.monotonic() + 30
+        ring = None
+        while ring is None and time.monotonic() < deadline:
+            try:
+                ring = bikesim.Ring(ring_path)
+            except bikesim.RingError:
+                time.sleep(0.05)
+        assert ring is not None, open(tmp_path / "daemon.log").read()
+        ring.check()
+        p.kill()
+        p.wait(10)
+        # Its heartbeat is still fresh; its pid is gone.
+        with pytest.raises(bikesim.RingError, match=f"writer pid {p.pid} is gone"):
+            ring.check()
+        with pytest.raises(bikesim.RingError, match=f"writer pid {p.pid} is gone"):
+            bikesim.Ring(ring_path)
+        ring.close()
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait(10)
+        log.close()
+        if os.path.exists(ring_path):
+            os.unlink(ring_path)
