@@ -154,3 +154,19 @@ TEST_CASE("speed estimation keys and the sensor sign are read and checked") {
   CHECK(contains(error_of("[rig.can]\nspeed_foaw_fit = \"middle\"\n"), "rig.can.speed_foaw_fit"));
   CHECK(contains(error_of("[rig.can]\nspeed_average_samples = 17\n"), "rig.can.speed_average_samples = 17"));
 }
+
+TEST_CASE(
+    "every shipped config keeps the ring and the socket in the runtime directory, not world-writable "
+    "/dev/shm") {
+  // docs/design.md §13: in a world-writable directory anyone can squat the ring's name before bikesimd
+  // starts.
+  const std::string root = std::string(BIKESIM_SOURCE_DIR) + "/config/";
+  for (const std::string file :
+       {"virtual.toml", "rig.toml", "profiles/icsc2017.toml", "profiles/phobos-2017-09.toml"}) {
+    CAPTURE(file);
+    const Config c = load_config(root + file);
+    CHECK(c.ipc.ring_path == "/run/bikesim/state");
+    CHECK(c.ipc.control_socket == "/run/bikesim/control.sock");
+    CHECK(c.ipc.group == "bikesim");
+  }
+}

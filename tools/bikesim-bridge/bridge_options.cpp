@@ -116,7 +116,7 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
     return 2;
   }
   core::BicycleParameters parameters = core::BicycleParameters::benchmark();
-  o.ring.ring_path = "/dev/shm/bikesim-state";
+  o.ring.ring_path = config::IpcConfig{}.ring_path;  // bikesimd's default (docs/design.md §16)
   if (!config_file.empty()) {
     try {
       const auto cfg = config::load_config(config_file);

@@ -11,7 +11,7 @@
 namespace bikesim::bridge {
 
 struct RingSourceOptions {
-  std::string ring_path = "/dev/shm/bikesim-state";
+  std::string ring_path = "/run/bikesim/state";  // bikesimd's default ipc.ring_path (docs/design.md §16)
   std::string rig_id;
   double pose_rate_hz = 120.0;
   double cycle_rate_hz = 200.0;  // decimation of the 1 kHz records on bikesim/cycle
