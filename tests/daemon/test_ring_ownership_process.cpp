@@ -184,6 +184,7 @@ TEST_CASE("a configured group that does not exist is named in one warning, with 
   const std::string log = read_file(files.log);
   CHECK_MESSAGE(count_of(log, "group " + group + " does not exist") == 1, log);
   const auto line_at = log.find("group " + group + " does not exist");
+  REQUIRE(line_at != std::string::npos);
   const std::string line = log.substr(line_at, log.find('\n', line_at) - line_at);
   CHECK(contains(line, files.ring));
   CHECK(contains(line, files.socket));
