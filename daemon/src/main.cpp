@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 clean stop (SIGTERM, SIGINT, shutdown command, --duration), 1 rig, ring or socket could not be\n"
       "brought up (e.g. another bikesimd owns the ring), 2 bad command line, 77 loop.require_rt = true without RT\n"
-      "privileges, 78 bad configuration.\n"
+      "privileges, 78 bad configuration (also: ipc.ring_path names a file that is not a ring of its own; bikesimd\n"
+      "never removes it).\n"
       "\n"
       "Files: /etc/bikesim/rig.toml (the systemd unit's configuration, see bikesim.toml(5)); the state ring\n"
       "/run/bikesim/state and the control socket /run/bikesim/control.sock (defaults of [ipc]), readable and usable\n"
