@@ -10,6 +10,10 @@ bikesim_add_library(bikesim_ipc
     src/ring_owner.cpp
     src/control_protocol.cpp
     src/control_server.cpp
+    src/connection_policy.cpp
+    src/connection_state.cpp
+    src/fd_reserve.cpp
+    src/log_throttle.cpp
     src/control_client.cpp
     src/csv_record_writer.cpp
     src/run_folder.cpp

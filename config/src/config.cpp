@@ -117,6 +117,7 @@ IpcConfig read_ipc(TableReader t) {
   i.group = t.string("group", i.group);
   if (i.group.size() > 32)
     t.fail("group", "\"" + i.group.substr(0, 40) + "...\"", "must be a group name of at most 32 bytes");
+  i.control_idle_timeout_s = t.number("control_idle_timeout_s", i.control_idle_timeout_s, 0.1, 3600.0);
   if (i.ring_path.empty()) t.fail("ring_path", "\"\"", "must be a file path");
   if (i.control_socket.empty() || i.control_socket.size() > 107)
     t.fail("control_socket", "\"" + i.control_socket + "\"", "must be a path of 1..107 bytes (sun_path)");

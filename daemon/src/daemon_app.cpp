@@ -140,6 +140,7 @@ int run_daemon(const DaemonOptions& options) {
   server_options.socket_path = cfg.ipc.control_socket;
   server_options.group = cfg.ipc.group;
   server_options.limits = control_limits(cfg);
+  server_options.idle_timeout_s = cfg.ipc.control_idle_timeout_s;
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
   ipc::ControlServer server(

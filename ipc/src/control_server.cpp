@@ -1,22 +1,23 @@
 #include "bikesim/ipc/control_server.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
+#include <pthread.h>
+#include <spdlog/spdlog.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <spdlog/spdlog.h>
-
-#include <pthread.h>
-
 #include <cerrno>
-#include <exception>
 #include <cstring>
+#include <exception>
+#include <optional>
 #include <vector>
 
+#include "connection_state.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -24,14 +25,7 @@ namespace bikesim::ipc {
 namespace {
 
 constexpr std::size_t kMaxPendingOutputBytes = 1 << 20;  // a client that never reads is dropped
-
-struct Client {
-  int fd = -1;
-  std::string in;
-  std::string out;
-  bool discarding = false;  // inside an overlong line: drop bytes until the next '\n'
-  PeerCredentials peer;
-};
+constexpr int kMaxAcceptsPerWake = 64;
 
 bool make_address(const std::string& path, sockaddr_un& addr) {
   std::memset(&addr, 0, sizeof(addr));
@@ -43,14 +37,40 @@ bool make_address(const std::string& path, sockaddr_un& addr) {
 
 }  // namespace
 
+namespace detail {
+
+struct Client {
+  int fd = -1;
+  std::string in;
+  std::string out;
+  bool discarding = false;  // inside an overlong line: drop bytes until the next '\n'
+  PeerCredentials peer;
+  Slot slot;  // the connection policy's record (regular or probation, idle deadline)
+};
+
+}  // namespace detail
+
+using detail::Client;
+using detail::Clock;
+
 ControlServer::ControlServer(ControlServerOptions options, CommandQueue& to_loop, StatusProvider status,
                              ShutdownCallback on_shutdown)
     : options_(std::move(options)),
       to_loop_(to_loop),
       status_(std::move(status)),
-      on_shutdown_(std::move(on_shutdown)) {}
+      on_shutdown_(std::move(on_shutdown)),
+      conn_(std::make_unique<detail::ConnectionState>(options_)) {
+  // The status answer also reports the connection counters and limits (under "control").
+  status_ = [inner = std::move(status_), this] {
+    nlohmann::json j = inner ? inner() : nlohmann::json::object();
+    j["control"] = conn_->status_json();
+    return j;
+  };
+}
 
 ControlServer::~ControlServer() { stop(); }
+
+ControlCounters ControlServer::counters() const noexcept { return conn_->snapshot(); }
 
 PeerCredentials ControlServer::last_peer() const noexcept {
   return {peer_pid_.load(std::memory_order_relaxed), peer_uid_.load(std::memory_order_relaxed),
@@ -110,6 +130,12 @@ Result<void> ControlServer::start() {
     unlink(path.c_str());
     return fail("cannot create eventfd for control socket");
   }
+  if (!conn_->spare.acquire()) {
+    spdlog::warn(
+        "control socket {}: cannot hold a spare descriptor ({}): when descriptors run out, waiting clients "
+        "are not told why",
+        path, std::strerror(errno));
+  }
   listen_fd_ = fd;
   thread_ = std::thread([this] { run(); });
   spdlog::info("control socket listening on {}", path);
@@ -160,94 +186,209 @@ void ControlServer::run() {
   pthread_setname_np(pthread_self(), "bikesim-ctl");
   std::vector<Client> clients;
   std::vector<pollfd> fds;
-  char buffer[4096];
   for (;;) {
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
-    fds.push_back({listen_fd_, POLLIN, 0});
+    // During an accept back-off the listening socket is left out (a negative fd is ignored by poll()).
+    fds.push_back({conn_->accepting(Clock::now()) ? listen_fd_ : -1, POLLIN, 0});
+    std::optional<Clock::time_point> next_idle;
     for (const auto& c : clients) {
       fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
+      if (!next_idle || c.slot.deadline < *next_idle) next_idle = c.slot.deadline;
     }
-    if (poll(fds.data(), fds.size(), -1) < 0) {
+    if (poll(fds.data(), fds.size(), conn_->poll_timeout_ms(next_idle, Clock::now())) < 0) {
       if (errno == EINTR) continue;
       spdlog::error("control socket: poll failed: {}", std::strerror(errno));
       break;
     }
+    conn_->counters.poll_wakeups.fetch_add(1, std::memory_order_relaxed);
     if (fds[0].revents != 0) break;  // stop()
-    if (fds[1].revents & POLLIN) {
-      for (;;) {
-        const int cfd = accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-        if (cfd < 0) break;
-        connections_.fetch_add(1, std::memory_order_relaxed);
-        Client c;
-        c.fd = cfd;
-        ucred cred{};
-        socklen_t len = sizeof(cred);
-        if (getsockopt(cfd, SOL_SOCKET, SO_PEERCRED, &cred, &len) == 0) {
-          c.peer = {cred.pid, cred.uid, cred.gid};
-          peer_pid_.store(cred.pid, std::memory_order_relaxed);
-          peer_uid_.store(cred.uid, std::memory_order_relaxed);
-          peer_gid_.store(cred.gid, std::memory_order_relaxed);
-        }
-        if (clients.size() >= options_.max_clients) {
-          const std::string msg = error_response("too many control connections (limit " +
-                                                 std::to_string(options_.max_clients) + ")") + "\n";
-          [[maybe_unused]] const auto n = send(cfd, msg.data(), msg.size(), MSG_NOSIGNAL);
-          close(cfd);
-          spdlog::warn("control: refused client pid {} uid {}: too many connections", c.peer.pid, c.peer.uid);
-          continue;
-        }
-        spdlog::info("control: client connected (pid {}, uid {}, gid {})", c.peer.pid, c.peer.uid, c.peer.gid);
-        clients.push_back(std::move(c));
-      }
-    }
-    // Clients (indices shifted by the two fixed entries). New clients appended above were not polled yet.
+    if (fds[1].revents & POLLIN) accept_new(clients);
+    // Clients (indices shifted by the two fixed entries). New clients appended above were not polled yet;
+    // clients closed by accept_new (evicted) have fd -1.
     const std::size_t polled = fds.size() - 2;
     for (std::size_t i = 0; i < polled; ++i) {
-      Client& c = clients[i];
-      const short rev = fds[i + 2].revents;
-      bool close_it = (rev & (POLLERR | POLLNVAL)) != 0;
-      if (!close_it && (rev & (POLLIN | POLLHUP))) {
-        const ssize_t n = recv(c.fd, buffer, sizeof(buffer), 0);
-        if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
-          close_it = true;
-        } else if (n > 0) {
-          for (ssize_t b = 0; b < n; ++b) {
-            const char ch = buffer[b];
-            if (ch == '\n') {
-              if (!c.discarding) c.out += handle_line(c.in) + "\n";
-              c.in.clear();
-              c.discarding = false;
-            } else if (!c.discarding) {
-              c.in.push_back(ch);
-              if (c.in.size() > options_.max_line_bytes) {
-                c.out += error_response("request line longer than " + std::to_string(options_.max_line_bytes) +
-                                        " bytes; discarded up to the next newline") +
-                         "\n";
-                c.in.clear();
-                c.discarding = true;
-              }
-            }
+      if (clients[i].fd >= 0 && serve_client(clients[i], fds[i + 2].revents)) close_client(clients[i], "");
+    }
+    close_idle(clients);
+    std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
+    conn_->report_logs(Clock::now(), false);
+  }
+  for (auto& c : clients) close_client(c, "");
+  conn_->report_logs(Clock::now(), true);  // the suppressed counts are not lost at shutdown
+}
+
+// Returns true when the client must be closed.
+bool ControlServer::serve_client(Client& c, short rev) {
+  char buffer[4096];
+  bool close_it = (rev & (POLLERR | POLLNVAL)) != 0;
+  if (!close_it && (rev & (POLLIN | POLLHUP))) {
+    const ssize_t n = recv(c.fd, buffer, sizeof(buffer), 0);
+    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+      close_it = true;
+    } else if (n > 0) {
+      for (ssize_t b = 0; b < n; ++b) {
+        const char ch = buffer[b];
+        if (ch == '\n') {
+          if (!c.discarding) c.out += answer(c, c.in) + "\n";
+          c.in.clear();
+          c.discarding = false;
+        } else if (!c.discarding) {
+          c.in.push_back(ch);
+          if (c.in.size() > options_.max_line_bytes) {
+            c.out += error_response("request line longer than " + std::to_string(options_.max_line_bytes) +
+                                    " bytes; discarded up to the next newline") +
+                     "\n";
+            c.in.clear();
+            c.discarding = true;
           }
         }
       }
-      if (!close_it && !c.out.empty()) {
-        const ssize_t n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-        if (n > 0) {
-          c.out.erase(0, static_cast<std::size_t>(n));
-        } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
-          close_it = true;
-        }
-        if (c.out.size() > kMaxPendingOutputBytes) close_it = true;
-      }
-      if (close_it) {
-        close(c.fd);
-        c.fd = -1;
-      }
     }
-    std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
   }
-  for (auto& c : clients) close(c.fd);
+  if (!close_it && !c.out.empty()) {
+    const ssize_t n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) {
+      c.out.erase(0, static_cast<std::size_t>(n));
+    } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+      close_it = true;
+    }
+    if (c.out.size() > kMaxPendingOutputBytes) close_it = true;
+  }
+  return close_it;
+}
+
+// One complete request line of this client: a probation connection may only stop or read
+// (connection_policy.hpp).
+std::string ControlServer::answer(Client& c, std::string_view line) {
+  conn_->policy.on_request(c.slot, Clock::now());
+  if (c.slot.kind == detail::SlotKind::kProbation) {
+    auto parsed = parse_control_request(line, options_.limits);
+    if (parsed && !detail::ConnectionPolicy::allowed_on_probation(parsed->is_status, parsed->command.kind)) {
+      conn_->counters.probation_rejected.fetch_add(1, std::memory_order_relaxed);
+      const auto& l = conn_->policy.limits();
+      return error_response(
+          "the control socket is full (" + std::to_string(l.max_clients) + " connections, " +
+          std::to_string(l.max_per_uid) +
+          " per user): this connection may only send shutdown, pause or status; nothing was done");
+    }
+  }
+  return handle_line(line);
+}
+
+void ControlServer::accept_new(std::vector<Client>& clients) {
+  // Bounded per wake-up, so that a flood of connections cannot starve the clients already served.
+  for (int i = 0; i < kMaxAcceptsPerWake; ++i) {
+    const detail::AcceptResult r = detail::accept_client(listen_fd_, conn_->spare);
+    const auto now = Clock::now();
+    switch (r.status) {
+      case detail::AcceptStatus::kEmpty:
+        return;
+      case detail::AcceptStatus::kRetry:
+        continue;
+      case detail::AcceptStatus::kRefusedNoFds:
+        conn_->counters.refused_no_fds.fetch_add(1, std::memory_order_relaxed);
+        conn_->log_no_fds.log(now, [&] {
+          return fmt::format("control: out of file descriptors ({}): a waiting client was told so and closed",
+                             std::strerror(r.error));
+        });
+        continue;
+      case detail::AcceptStatus::kStuck:
+        conn_->counters.accept_stalls.fetch_add(1, std::memory_order_relaxed);
+        conn_->accept_paused_until = now + detail::kAcceptBackoff;
+        conn_->spare.acquire();  // if an earlier refusal could not take it back
+        conn_->log_stalled.log(now, [&] {
+          return fmt::format("control: cannot accept a connection ({}); accepting again in {} ms",
+                             std::strerror(r.error), detail::kAcceptBackoff.count());
+        });
+        return;
+      case detail::AcceptStatus::kClient:
+        break;
+    }
+    connections_.fetch_add(1, std::memory_order_relaxed);
+    Client c;
+    c.fd = r.fd;
+    ucred cred{};
+    socklen_t len = sizeof(cred);
+    if (getsockopt(c.fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) == 0) {
+      c.peer = {cred.pid, cred.uid, cred.gid};
+      peer_pid_.store(cred.pid, std::memory_order_relaxed);
+      peer_uid_.store(cred.uid, std::memory_order_relaxed);
+      peer_gid_.store(cred.gid, std::memory_order_relaxed);
+    }
+    if (admit(c, clients)) clients.push_back(std::move(c));
+  }
+}
+
+// Gives `c` a slot (connection_policy.hpp), closing the probation connection it displaces. False: `c` was
+// refused.
+bool ControlServer::admit(Client& c, std::vector<Client>& clients) {
+  const auto now = Clock::now();
+  const detail::Admission a = conn_->policy.admit(c.peer.uid, now);
+  c.slot = a.slot;
+  if (a.evict_id && *a.evict_id == c.slot.id) {  // no probation slots configured
+    close_client(
+        c, error_response("too many control connections (limit " + std::to_string(options_.max_clients) +
+                          ", " + std::to_string(options_.max_clients_per_uid) + " per user)"));
+    return false;
+  }
+  if (a.evict_id) {
+    for (auto& other : clients) {
+      if (other.fd < 0 || other.slot.id != *a.evict_id) continue;
+      conn_->counters.evicted.fetch_add(1, std::memory_order_relaxed);
+      conn_->log_evicted.log(now, [&] {
+        return fmt::format(
+            "control: closed the probation connection of pid {} uid {} for a newer one (pid {})",
+            other.peer.pid, other.peer.uid, c.peer.pid);
+      });
+      close_client(other,
+                   error_response("closed: the control socket is full and a newer connection took this "
+                                  "spare slot"));
+    }
+  }
+  if (c.slot.kind == detail::SlotKind::kProbation) {
+    conn_->counters.probation_admitted.fetch_add(1, std::memory_order_relaxed);
+    conn_->log_probation.log(now, [&] {
+      return fmt::format(
+          "control: connections full ({} in all, {} of uid {}): pid {} admitted on probation "
+          "(shutdown, pause, status only)",
+          conn_->policy.regular(),
+          conn_->policy.regular_per_uid().count(c.peer.uid) != 0
+              ? conn_->policy.regular_per_uid().at(c.peer.uid)
+              : 0,
+          c.peer.uid, c.peer.pid);
+    });
+  }
+  spdlog::debug("control: client connected (pid {}, uid {}, gid {}{})", c.peer.pid, c.peer.uid, c.peer.gid,
+                c.slot.kind == detail::SlotKind::kProbation ? ", on probation" : "");
+  return true;
+}
+
+void ControlServer::close_idle(std::vector<Client>& clients) {
+  const auto now = Clock::now();
+  for (auto& c : clients) {
+    if (c.fd < 0 || !detail::ConnectionPolicy::is_idle(c.slot, now)) continue;
+    conn_->counters.idle_closed.fetch_add(1, std::memory_order_relaxed);
+    conn_->log_idle.log(now, [&] {
+      return fmt::format("control: closed the idle connection of pid {} uid {}", c.peer.pid, c.peer.uid);
+    });
+    close_client(
+        c, error_response(fmt::format("closed: no complete request line within {} s (idle connections are "
+                                      "closed so that they cannot hold the slots)",
+                                      options_.idle_timeout_s)));
+  }
+}
+
+// Sends `farewell` (one response object, if not empty) without blocking, closes the socket, frees its slot.
+void ControlServer::close_client(Client& c, std::string_view farewell) {
+  if (c.fd < 0) return;
+  if (!farewell.empty()) {
+    const std::string line = std::string(farewell) + "\n";
+    [[maybe_unused]] const auto n = send(c.fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+  }
+  close(c.fd);
+  c.fd = -1;
+  conn_->policy.release(c.slot);
 }
 
 }  // namespace bikesim::ipc

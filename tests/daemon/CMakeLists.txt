@@ -31,3 +31,8 @@ set_tests_properties(daemon.dds_pose PROPERTIES LABELS "dds" TIMEOUT 180 RUN_SER
 # bikesimctl calibrate against bikesimd on the virtual rig (real processes and ring).
 bikesim_add_test(test_daemon_calibrate SOURCES test_calibrate.cpp DEPS Threads::Threads bikesim_config)
 add_dependencies(test_daemon_calibrate bikesimd bikesimctl)
+
+# The control socket of a real bikesimd under abuse: idle connections, per-user limits, descriptors running out,
+# connection floods (issue 10, items 2, 8, 13).
+bikesim_add_test(test_daemon_control SOURCES test_control_connections.cpp DEPS Threads::Threads nlohmann_json::nlohmann_json)
+add_dependencies(test_daemon_control bikesimd bikesimctl)

@@ -22,13 +22,14 @@ struct DaemonFiles {
   std::string socket = dir + "/control.sock";
   std::string log = dir + "/daemon.log";
 
-  // `extra` is appended to the TOML (e.g. "[run]\nspeed_mps = 3.0\n"); sections must not repeat [ipc] or [dds].
-  explicit DaemonFiles(const std::string& extra = "") {
+  // `extra` is appended to the TOML (e.g. "[run]\nspeed_mps = 3.0\n"); sections must not repeat [ipc] or
+  // [dds]. `ipc_extra` is added to [ipc] (e.g. "control_idle_timeout_s = 60\n").
+  explicit DaemonFiles(const std::string& extra = "", const std::string& ipc_extra = "") {
     std::filesystem::create_directories(dir);
     std::ofstream f(config);
     f << "[loop]\nrequire_rt = false\n"
       << "[ipc]\nring_path = \"" << ring << "\"\ncontrol_socket = \"" << socket << "\"\n"
-      << "[dds]\nenabled = false\n"
+      << ipc_extra << "[dds]\nenabled = false\n"
       << extra;
   }
   ~DaemonFiles() {

@@ -28,3 +28,7 @@ if(TARGET bikesimctl)
   target_compile_definitions(test_bikesimctl PRIVATE ${_peer_def} BIKESIMCTL="$<TARGET_FILE:bikesimctl>")
   add_dependencies(test_bikesimctl ring_test_peer bikesimctl)
 endif()
+
+# The connection policy and the log throttle (private headers of ipc/src).
+bikesim_add_test(test_ipc_connection_policy SOURCES test_connection_policy.cpp DEPS bikesim_ipc spdlog::spdlog LABELS ipc)
+target_include_directories(test_ipc_connection_policy PRIVATE ${PROJECT_SOURCE_DIR}/ipc/src)

@@ -50,6 +50,7 @@ struct IpcConfig {
   int ring_slots = 16384;                  // power of two [1024, 1048576]; 16384 = 16 s at 1 kHz
   std::string control_socket = "/run/bikesim/control.sock";
   std::string group = "bikesim";  // the ring and the socket are given to this group ("": left alone)
+  double control_idle_timeout_s = 5.0;  // [0.1, 3600]; a connection without a complete request line is closed
 };
 
 struct DdsConfig {

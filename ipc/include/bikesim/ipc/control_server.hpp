@@ -6,11 +6,12 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <thread>
-
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
@@ -22,7 +23,14 @@ struct ControlServerOptions {
   std::string socket_path = "/run/bikesim/control.sock";
   ControlLimits limits;
   std::size_t max_line_bytes = kMaxControlLineBytes;
+  // Connection limits (docs/design.md §8 "Connection limits"): regular connections in all and per user (uid
+  // from SO_PEERCRED); beyond them up to `probation_slots` connections that may only send shutdown, pause or
+  // status (a newer one closes the oldest); every connection without a complete request line for
+  // `idle_timeout_s` is closed.
   std::size_t max_clients = 16;
+  std::size_t max_clients_per_uid = 8;
+  std::size_t probation_slots = 4;
+  double idle_timeout_s = 5.0;
   std::string group = "bikesim";  // chgrp the socket to this group when it exists
   unsigned mode = 0660;
 };
@@ -33,6 +41,22 @@ struct PeerCredentials {
   std::int64_t uid = -1;
   std::int64_t gid = -1;
 };
+
+// What the server counted since it started (also in the status answer's "control" object).
+struct ControlCounters {
+  std::uint64_t poll_wakeups = 0;    // returns from poll(): bounded even when descriptors run out
+  std::uint64_t refused_no_fds = 0;  // clients told "out of file descriptors" (accepted on the spare fd)
+  std::uint64_t accept_stalls = 0;   // accept failures nobody could be told about (accepts paused briefly)
+  std::uint64_t idle_closed = 0;     // connections closed for sending no complete request line in time
+  std::uint64_t probation_admitted = 0;  // connections beyond the regular limits
+  std::uint64_t evicted = 0;             // probation connections closed to make room for a newer one
+  std::uint64_t probation_rejected = 0;  // requests refused on probation (not shutdown, pause or status)
+};
+
+namespace detail {
+struct Client;
+struct ConnectionState;
+}  // namespace detail
 
 class ControlServer {
  public:
@@ -59,6 +83,7 @@ class ControlServer {
     return connections_.load(std::memory_order_relaxed);
   }
   [[nodiscard]] PeerCredentials last_peer() const noexcept;
+  [[nodiscard]] ControlCounters counters() const noexcept;
 
   // One request line -> one response line (without '\n'). Runs on the server thread; call it directly only while the
   // server is not running (tests), because it is the queue's single producer.
@@ -66,6 +91,13 @@ class ControlServer {
 
  private:
   void run();
+  // Connection handling (accept, limits, idle timeout: connection_state.hpp). Server thread only.
+  void accept_new(std::vector<detail::Client>& clients);
+  [[nodiscard]] bool admit(detail::Client& c, std::vector<detail::Client>& clients);
+  [[nodiscard]] bool serve_client(detail::Client& c, short revents);
+  [[nodiscard]] std::string answer(detail::Client& c, std::string_view line);
+  void close_idle(std::vector<detail::Client>& clients);
+  void close_client(detail::Client& c, std::string_view farewell);
   std::string handle_line_unchecked(std::string_view line);
 
   ControlServerOptions options_;
@@ -79,6 +111,7 @@ class ControlServer {
   std::atomic<std::uint64_t> seq_{0};
   std::atomic<std::uint64_t> connections_{0};
   std::atomic<std::int64_t> peer_pid_{-1}, peer_uid_{-1}, peer_gid_{-1};
+  std::unique_ptr<detail::ConnectionState> conn_;
 };
 
 }  // namespace bikesim::ipc
