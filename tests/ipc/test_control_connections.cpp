@@ -1,0 +1,114 @@
+// The control server's connection handling in-process (the same thread layout as the daemon, so that the TSan
+// build covers it): idle connections are closed and counted, probation only serves shutdown/pause/status, a
+// newer probation connection displaces the older one, and counters() is read while the server thread runs.
+#include <doctest/doctest.h>
+#include <poll.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include "bikesim/ipc/control_client.hpp"
+#include "bikesim/ipc/control_server.hpp"
+#include "ring_test_support.hpp"
+
+using namespace bikesim;
+using namespace bikesim::ipc;
+using nlohmann::json;
+
+namespace {
+
+int raw_connect(const std::string& path) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  path.copy(addr.sun_path, sizeof(addr.sun_path) - 1);
+  REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0);
+  return fd;
+}
+
+// Everything the server sends until it closes the socket (hang guard: 10 s of silence).
+std::string read_to_eof(int fd) {
+  std::string all;
+  char buf[1024];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 10000) <= 0) return all + "<no EOF>";
+    const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
+    if (n <= 0) return all;
+    all.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+std::string answer(int fd, const std::string& line) {
+  const std::string out = line + "\n";
+  REQUIRE(::send(fd, out.data(), out.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(out.size()));
+  std::string got;
+  char c = 0;
+  while (::recv(fd, &c, 1, 0) == 1 && c != '\n') got += c;
+  return got;
+}
+
+struct Server {
+  std::string path = test::unique_socket_path("ctlconn");
+  CommandQueue queue;
+  ControlServer server;
+  explicit Server(ControlServerOptions o)
+      : server((o.socket_path = path, o), queue,
+               [] {
+                 return json{{"state", "RUNNING"}};
+               },
+               [] {}) {
+    spdlog::set_level(spdlog::level::err);
+    REQUIRE(server.start().ok());
+  }
+  ~Server() { server.stop(); }
+};
+
+}  // namespace
+
+TEST_CASE("connections: idle ones are told and closed, and counted") {
+  ControlServerOptions o;
+  o.idle_timeout_s = 0.2;
+  Server s(o);
+  std::vector<int> fds;
+  for (int i = 0; i < 3; ++i) fds.push_back(raw_connect(s.path));
+  for (int fd : fds) {
+    CHECK(read_to_eof(fd).find("no complete request line within 0.2 s") != std::string::npos);
+    ::close(fd);
+  }
+  CHECK(s.server.counters().idle_closed == 3);
+  CHECK(s.server.counters().poll_wakeups < 100);
+}
+
+TEST_CASE("connections: probation serves shutdown/pause/status only, and a newer one displaces it") {
+  ControlServerOptions o;
+  o.max_clients = 1;
+  o.max_clients_per_uid = 1;
+  o.probation_slots = 1;
+  o.idle_timeout_s = 600;
+  Server s(o);
+  const int regular = raw_connect(s.path);
+  CHECK(json::parse(answer(regular, R"({"cmd":"resume"})"))["ok"] == true);
+  const int probation = raw_connect(s.path);
+  const json refused = json::parse(answer(probation, R"({"cmd":"resume"})"));
+  CHECK(refused["ok"] == false);
+  CHECK(refused["error"].get<std::string>().find("may only send shutdown, pause or status") !=
+        std::string::npos);
+  CHECK(json::parse(answer(probation, R"({"cmd":"pause"})"))["ok"] == true);
+  const json status = json::parse(answer(probation, R"({"cmd":"status"})"));
+  CHECK(status["control"]["regular"] == 1);
+  CHECK(status["control"]["probation"] == 1);
+  const int newer = raw_connect(s.path);
+  CHECK(read_to_eof(probation).find("a newer connection took this spare slot") != std::string::npos);
+  CHECK(json::parse(answer(newer, R"({"cmd":"shutdown"})"))["ok"] == true);
+  const ControlCounters c = s.server.counters();
+  CHECK(c.probation_admitted == 2);
+  CHECK(c.probation_rejected == 1);
+  CHECK(c.evicted == 1);
+  ControlCommand cmd;
+  int queued = 0;
+  while (s.queue.try_pop(cmd)) ++queued;
+  CHECK(queued == 3);  // resume (regular), pause, shutdown; not the refused resume
+  for (int fd : {regular, probation, newer}) ::close(fd);
+}
