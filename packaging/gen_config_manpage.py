@@ -6,13 +6,12 @@
 Understands the Markdown that page uses: headings, paragraphs, bullet lists (two levels), fenced code blocks and
 tables (each row becomes a tagged paragraph: the first cell is the tag). Run at build time by packaging/CMakeLists.txt.
 """
-import argparse
 import os
 import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from roff import esc  # noqa: E402
+from roff import esc, generator_args, page_head, preformatted, see_also, write_page  # noqa: E402
 
 
 def inline(text):
@@ -105,7 +104,7 @@ def convert(markdown):
             title = re.sub(r"^\d+\.\s*", "", title)
             out.append((".SH " if level == 2 else ".SS ") + '"' + esc(title.upper() if level == 2 else title) + '"')
         elif kind == "code":
-            out += [".PP", ".nf", ".RS 4"] + [esc(l) for l in lines] + [".RE", ".fi"]
+            out += preformatted(lines)
         elif kind == "table":
             out += table(lines)
         elif kind == "list":
@@ -116,23 +115,13 @@ def convert(markdown):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("markdown")
-    ap.add_argument("version")
-    ap.add_argument("out")
-    ap.add_argument("--date", default="")
-    ap.add_argument("--see-also", nargs="*", default=[])
-    a = ap.parse_args()
+    a = generator_args(__doc__, ["markdown", "version"])
     with open(a.markdown, encoding="utf-8") as f:
         body = convert(f.read())
-    head = [f'.TH "BIKESIM.TOML" "5" "{a.date}" "bikesim {a.version}" "File Formats"',
-            ".SH NAME", "bikesim.toml \\- configuration file of bikesimd, bikesim and bikesim\\-rig",
-            ".SH SYNOPSIS", "\\fI/etc/bikesim/rig.toml\\fR, \\fI/etc/bikesim/virtual.toml\\fR",
-            ".SH DESCRIPTION"]
-    see = [s for s in a.see_also if not s.startswith("bikesim.toml(")]
-    tail = [".SH SEE ALSO", ", ".join(f"\\fB{esc(s.split('(')[0])}\\fR({s.split('(')[1]}" for s in see)] if see else []
-    with open(a.out, "w", encoding="utf-8") as f:
-        f.write("\n".join(head + body + tail) + "\n")
+    name = "bikesim.toml"
+    head = page_head(name, "5", a.version, a.date, "configuration file of bikesimd, bikesim and bikesim-rig")
+    head += [".SH SYNOPSIS", "\\fI/etc/bikesim/rig.toml\\fR, \\fI/etc/bikesim/virtual.toml\\fR", ".SH DESCRIPTION"]
+    write_page(a.out, head + body + see_also(a.see_also, name))
 
 
 if __name__ == "__main__":

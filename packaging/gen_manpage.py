@@ -6,15 +6,12 @@
 Every option, subcommand and paragraph of the page comes from the program's --help text (and that of each
 subcommand), so the page cannot drift from the program. Run at build time by packaging/CMakeLists.txt.
 """
-import argparse
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import cli_help  # noqa: E402
-from roff import esc, para, preformatted  # noqa: E402
-
-MANUALS = {"1": "User Commands", "5": "File Formats", "8": "System Administration"}
+from roff import esc, generator_args, page_head, para, preformatted, see_also, synopsis, write_page  # noqa: E402
 
 
 def options_block(options):
@@ -51,11 +48,8 @@ def usage_args(prog):
     return " ".join(words)
 
 
-def page(prog, section, version, date, see_also):
-    title = prog.name.upper()
-    out = [f'.TH "{esc(title)}" "{section}" "{date}" "bikesim {version}" "{MANUALS.get(section, "")}"',
-           ".SH NAME", f"{esc(prog.name)} \\- {esc(prog.summary)}",
-           ".SH SYNOPSIS", f"\\fB{esc(prog.name)}\\fR {esc(usage_args(prog))}"]
+def page(prog, section, version, date, see_also_pages):
+    out = page_head(prog.name, section, version, date, prog.summary) + synopsis(prog.name, usage_args(prog))
     if prog.description:
         out += [".SH DESCRIPTION"] + description_block(prog.description)
     if prog.positionals:
@@ -73,25 +67,14 @@ def page(prog, section, version, date, see_also):
                 out += [".RS"] + options_block(args) + [".RE"]
     if prog.footer:
         out += [".SH NOTES"] + description_block(prog.footer)
-    if see_also:
-        out += [".SH SEE ALSO", ", ".join(f"\\fB{esc(s.split('(')[0])}\\fR({s.split('(')[1]}" for s in see_also)]
-    return "\n".join(out) + "\n"
+    return out + see_also(see_also_pages, prog.name)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("executable")
-    ap.add_argument("name")
-    ap.add_argument("section")
-    ap.add_argument("out")
-    ap.add_argument("--date", default="")
-    ap.add_argument("--see-also", nargs="*", default=[])
-    a = ap.parse_args()
+    a = generator_args(__doc__, ["executable", "name", "section"])
     prog = cli_help.read_program(a.executable, a.name)
     version = cli_help.read_version(a.executable)
-    see_also = [s for s in a.see_also if not s.startswith(a.name + "(")]
-    with open(a.out, "w", encoding="utf-8") as f:
-        f.write(page(prog, a.section, version, a.date, see_also))
+    write_page(a.out, page(prog, a.section, version, a.date, a.see_also))
 
 
 if __name__ == "__main__":

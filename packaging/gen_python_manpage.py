@@ -9,7 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from roff import esc, para, preformatted  # noqa: E402
+from roff import esc, generator_args, page_head, para, preformatted, see_also, synopsis, write_page  # noqa: E402
 
 
 def option_lines(action):
@@ -24,13 +24,11 @@ def option_lines(action):
     return [".TP", names, esc(action.help or "") or "\\&"]
 
 
-def page(parser, version, date, see_also):
+def page(parser, version, date, see_also_pages):
     name = parser.prog
     summary = parser.description.removeprefix(name + ": ").rstrip(".")
     usage = parser.format_usage().split(":", 1)[1].split(None, 1)[1].strip()
-    out = [f'.TH "{esc(name.upper())}" "1" "{date}" "bikesim {version}" "User Commands"',
-           ".SH NAME", f"{esc(name)} \\- {esc(summary)}",
-           ".SH SYNOPSIS", f"\\fB{esc(name)}\\fR {esc(' '.join(usage.split()))}"]
+    out = page_head(name, "1", version, date, summary) + synopsis(name, " ".join(usage.split()))
     actions = [a for a in parser._actions if not isinstance(a, argparse._HelpAction)]
     positionals = [a for a in actions if not a.option_strings]
     if positionals:
@@ -48,24 +46,15 @@ def page(parser, version, date, see_also):
         out += [".SH NOTES"]
         for p in rest:
             out += para(" ".join(p.split()))
-    if see_also:
-        out += [".SH SEE ALSO", ", ".join(f"\\fB{esc(s.split('(')[0])}\\fR({s.split('(')[1]}" for s in see_also)]
-    return "\n".join(out) + "\n"
+    return out + see_also(see_also_pages, name)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("python_dir")
-    ap.add_argument("version")
-    ap.add_argument("out")
-    ap.add_argument("--date", default="")
-    ap.add_argument("--see-also", nargs="*", default=[])
-    a = ap.parse_args()
+    a = generator_args(__doc__, ["python_dir", "version"])
     sys.path.insert(0, a.python_dir)
     os.environ.setdefault("MPLBACKEND", "Agg")
     from bikesim import cli  # noqa: E402
-    with open(a.out, "w", encoding="utf-8") as f:
-        f.write(page(cli._parser(), a.version, a.date, [s for s in a.see_also if not s.startswith("bikesim-plot(")]))
+    write_page(a.out, page(cli._parser(), a.version, a.date, a.see_also))
 
 
 if __name__ == "__main__":
