@@ -4,7 +4,7 @@ if(NOT TARGET bikesim_rig_emulator)
   return()
 endif()
 add_executable(bench_can_frames bench_can_frames.cpp)
-target_link_libraries(bench_can_frames PRIVATE bikesim_can bikesim_rig_emulator benchmark::benchmark)
+target_link_libraries(bench_can_frames PRIVATE bikesim_can bikesim_can_testing bikesim_rig_emulator benchmark::benchmark)
 bikesim_target_defaults(bench_can_frames)
 
 add_executable(bikesim-can-sync-roundtrip sync_roundtrip.cpp)

@@ -9,7 +9,7 @@
 
 #include "bikesim/can/bus_load.hpp"
 #include "bikesim/can/can_rig.hpp"
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 

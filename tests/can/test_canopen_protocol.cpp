@@ -6,7 +6,7 @@
 
 #include "bikesim/can/bus_load.hpp"
 #include "bikesim/can/emcy.hpp"
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/pdo.hpp"
 #include "bikesim/can/sdo_abort.hpp"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bikesim/can/clock.hpp"
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 
 namespace bikesim::test {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "bikesim/can/canopen_ids.hpp"
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/can/sdo_blocking.hpp"

@@ -16,7 +16,7 @@
 
 #include "../can/test_canopen_support.hpp"
 #include "bikesim/can/can_rig.hpp"
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "fuzz_check.hpp"
 

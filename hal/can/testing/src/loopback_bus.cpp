@@ -1,4 +1,4 @@
-#include "bikesim/can/loopback_bus.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 
 namespace bikesim::can {
 
