@@ -12,22 +12,12 @@ WORK=$6/bridge_e2e_$PART.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
 . "$SRC/tests/support/checks.sh"
+. "$SRC/tests/support/daemon_config.sh"
 RING=/dev/shm/bikesim-bridge-test-$$
 DOMAIN=$([ "$PART" = protocol ] && echo 140 || echo 141)
-cat > "$WORK/daemon.toml" <<TOML
-[loop]
-require_rt = false
-max_consecutive_overruns = 100000
-[run]
-autostart = false   # the browser part holds the bicycle at a roll: reset --x0-deg then stays in READY
-[ipc]
-ring_path = "$RING"
-control_socket = "$WORK/control.sock"
-[dds]
-enabled = true
-domain_id = $DOMAIN
-profile_file = "$SRC/config/dds-local.xml"
-TOML
+daemon_config "$RING" "$WORK/control.sock" true "$DOMAIN" "$SRC/config/dds-local.xml" \
+  'autostart = false   # the browser part holds the bicycle at a roll: reset --x0-deg then stays in READY' \
+  > "$WORK/daemon.toml"
 cleanup() {
   kill "$bridge" "$daemon" 2>/dev/null
   wait 2>/dev/null

@@ -13,6 +13,7 @@ WORK=$5/bridge_rigs.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
 . "$SRC/tests/support/checks.sh"
+. "$SRC/tests/support/daemon_config.sh"
 DOMAIN=142
 RIGS=(rig-a rig-b rig-c)
 pids=()
@@ -24,21 +25,11 @@ cleanup() {
 trap cleanup EXIT
 
 for rig in "${RIGS[@]}"; do
-  cat > "$WORK/$rig.toml" <<TOML
-[loop]
-require_rt = false
-max_consecutive_overruns = 100000
-[run]
-autostart = false   # started one after the other below, so that the bicycles ride apart on the road
-[ipc]
-ring_path = "/dev/shm/bikesim-rigs-test-$$-$rig"
-control_socket = "$WORK/$rig.sock"
-[dds]
-enabled = true
-domain_id = $DOMAIN
-profile_file = "$SRC/config/dds-local.xml"
-rig_id = "$rig"
-TOML
+  {
+    daemon_config "/dev/shm/bikesim-rigs-test-$$-$rig" "$WORK/$rig.sock" true "$DOMAIN" "$SRC/config/dds-local.xml" \
+      'autostart = false   # started one after the other below, so that the bicycles ride apart on the road'
+    echo "rig_id = \"$rig\""
+  } > "$WORK/$rig.toml"
   "$BIKESIMD" --config "$WORK/$rig.toml" > "$WORK/$rig.log" 2>&1 &
   pids+=($!)
 done

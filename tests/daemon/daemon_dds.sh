@@ -13,21 +13,11 @@ WORK=$4/daemon_dds.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
 . "$(dirname "$0")/../support/checks.sh"
+. "$(dirname "$0")/../support/daemon_config.sh"
 write_config() {  # file dds_enabled
-  cat > "$1" <<TOML
-[loop]
-require_rt = false
-max_consecutive_overruns = 100000
-[run]
-initial_state_deg = [10.0, 5.0, 0.0, 0.0]   # a moving bicycle, so that the compared values are not all zero
-[ipc]
-ring_path = "/dev/shm/bikesim-dds-test-$$"
-control_socket = "$WORK/control.sock"
-[dds]
-enabled = $2
-domain_id = $DOMAIN
-profile_file = "$SRC/config/dds-local.xml"
-TOML
+  daemon_config "/dev/shm/bikesim-dds-test-$$" "$WORK/control.sock" "$2" "$DOMAIN" "$SRC/config/dds-local.xml" \
+    'initial_state_deg = [10.0, 5.0, 0.0, 0.0]   # a moving bicycle, so that the compared values are not all zero' \
+    > "$1"
 }
 RING=/dev/shm/bikesim-dds-test-$$
 

@@ -13,6 +13,7 @@ WORK=$4/lab_veth.work
 rm -rf "$WORK"
 mkdir -p "$WORK"
 . "$SRC/tests/support/checks.sh"
+. "$SRC/tests/support/daemon_config.sh"
 DOMAIN=128
 RIG_ADDR=10.77.0.1 VIS_ADDR=10.77.0.2
 RING=/dev/shm/bikesim-lab-veth-test-$$
@@ -69,19 +70,10 @@ check "the profile names only the veth addresses" \
   test "$(grep -o '<address>[^<]*</address>' "$WORK/dds-lab.xml" | sort -u | tr '\n' ' ')" = \
   "<address>$RIG_ADDR</address> <address>$VIS_ADDR</address> "
 
-cat > "$WORK/rig.toml" <<TOML
-[loop]
-require_rt = false
-max_consecutive_overruns = 100000
-[ipc]
-ring_path = "$RING"
-control_socket = "$WORK/control.sock"
-[dds]
-enabled = true
-domain_id = $DOMAIN
-profile_file = "$WORK/dds-lab.xml"
-rig_id = "lab-rig"
-TOML
+{
+  daemon_config "$RING" "$WORK/control.sock" true "$DOMAIN" "$WORK/dds-lab.xml"
+  echo 'rig_id = "lab-rig"'
+} > "$WORK/rig.toml"
 
 # Packet counters over netlink (ip -s): /sys/class/net shows the namespace that mounted sysfs, not this one.
 # counter DEV tx|rx
