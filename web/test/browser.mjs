@@ -3,10 +3,10 @@
 // and -20° (reset --x0-deg with run.autostart = false: the model waits in READY at x0) gives screenshots whose frame-coloured pixels move right and left;
 // chase and rider screenshots; replay of a CSV to its last row.
 // Usage: node browser.mjs URL BIKESIMCTL SOCKET OUT_DIR REPLAY_CSV [expected speed m/s]
-import puppeteer from "puppeteer-core";
 import { execFileSync } from "node:child_process";
 import { mkdirSync, writeFileSync } from "node:fs";
 import { join } from "node:path";
+import { launchChromium, openPage, screenshotPixels } from "./chromium.mjs";
 
 const [url, ctl, socket, outDir, replayCsv, speedText = "5.00"] = process.argv.slice(2);
 mkdirSync(outDir, { recursive: true });
@@ -15,21 +15,10 @@ const check = (what, ok) => { console.log(`${ok ? "ok  " : "FAIL"} - ${what}`); 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const ctlRun = (...args) => execFileSync(ctl, ["--socket", socket, ...args], { encoding: "utf8" });
 
-const browser = await puppeteer.launch({
-  executablePath: process.env.BIKESIM_CHROMIUM ?? "/usr/bin/chromium",
-  headless: true,
-  args: ["--no-sandbox", "--no-proxy-server", "--disable-background-networking", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-    "--window-size=1280,720"],
-});
+const browser = await launchChromium();
 const consoleErrors = [];
 try {
-  const page = await browser.newPage();
-  await page.setViewport({ width: 1280, height: 720 });
-  page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
-  page.on("pageerror", (e) => consoleErrors.push(String(e)));
-  // A loaded 2-core machine can take a minute to start the renderer: generous timeouts, no timing asserted.
-  page.setDefaultTimeout(180000);
-  await page.goto(url, { waitUntil: "load", timeout: 180000 });
+  const page = await openPage(browser, url, consoleErrors);
   const text = (id) => page.$eval(`#${id}`, (e) => e.textContent);
   const waitFor = async (what, fn, timeout_ms = 60000) => {
     const end = Date.now() + timeout_ms;
@@ -41,22 +30,14 @@ try {
   check(`HUD shows a pose rate (${await text("hud-rate")})`, await waitFor("rate", async () => parseInt(await text("hud-rate")) > 0));
 
   // Pixel centroid of the (red) frame colour, computed in the page from the screenshot PNG.
-  const centroid = (png) => page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width; c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
+  const centroid = async (png) => page.evaluate(({ data: d, width }) => {
     let n = 0, sx = 0, sy = 0;
     for (let i = 0; i < d.length; i += 4) {
       const [r, gg, b] = [d[i], d[i + 1], d[i + 2]];
-      if (r > 110 && r > 2.2 * gg && r > 2.2 * b) { const p = i / 4; sx += p % c.width; sy += Math.floor(p / c.width); n++; }
+      if (r > 110 && r > 2.2 * gg && r > 2.2 * b) { const p = i / 4; sx += p % width; sy += Math.floor(p / width); n++; }
     }
     return { n, x: sx / n, y: sy / n };
-  }, Buffer.from(png).toString("base64"));
+  }, await screenshotPixels(page, png));
 
   const holdAt = async (rollDeg) => {
     ctlRun("reset", "--x0-deg", `${rollDeg},0,0,0`);

@@ -3,28 +3,18 @@
 // knows exactly the expected rig ids, a live pose places one bicycle per rig in the same frame, every rig's pose
 // advances, and a screenshot shows the three frame colours (the viewer gives each rig its own colour).
 // Usage: node rigs.mjs URL OUT_PNG RIG_ID...   (the camera follows the first rig id: ?rig=ID)
-import puppeteer from "puppeteer-core";
 import { writeFileSync } from "node:fs";
+import { launchChromium, openPage, screenshotPixels } from "./chromium.mjs";
 
 const [url, outPng, ...expected] = process.argv.slice(2);
 let failures = 0;
 const check = (what, ok) => { console.log(`${ok ? "ok  " : "FAIL"} - ${what}`); if (!ok) failures++; };
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-const browser = await puppeteer.launch({
-  executablePath: process.env.BIKESIM_CHROMIUM ?? "/usr/bin/chromium",
-  headless: true,
-  args: ["--no-sandbox", "--no-proxy-server", "--disable-background-networking", "--use-gl=angle",
-    "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--window-size=1280,720"],
-});
+const browser = await launchChromium();
 const consoleErrors = [];
 try {
-  const page = await browser.newPage();
-  await page.setViewport({ width: 1280, height: 720 });
-  page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
-  page.on("pageerror", (e) => consoleErrors.push(String(e)));
-  page.setDefaultTimeout(180000);  // a loaded 2-core machine can take a minute to start the renderer
-  await page.goto(`${url}?rig=${encodeURIComponent(expected[0])}`, { waitUntil: "load", timeout: 180000 });
+  const page = await openPage(browser, `${url}?rig=${encodeURIComponent(expected[0])}`, consoleErrors);
   const state = () => page.evaluate(() => ({
     rigs: [...window.__bikesim.stats.rigs].sort(), drawn: window.__bikesim.stats.drawn_rigs,
     frames: window.__bikesim.stats.frames, hudRig: document.getElementById("hud-rig").textContent,
@@ -54,15 +44,7 @@ try {
   await page.evaluate(() => document.querySelectorAll(".panel").forEach((p) => (p.style.visibility = "hidden")));
   const png = await page.screenshot({ type: "png" });
   writeFileSync(outPng, png);
-  const counts = await page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${b64}`;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width; c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
+  const counts = await page.evaluate(({ data: d }) => {
     const n = { red: 0, blue: 0, green: 0 };
     for (let i = 0; i < d.length; i += 4) {
       const [r, gg, b] = [d[i], d[i + 1], d[i + 2]];
@@ -71,7 +53,7 @@ try {
       else if (gg > 100 && gg > 2.2 * r && gg > 2.2 * b) n.green++;      // 0x2ca02c
     }
     return n;
-  }, Buffer.from(png).toString("base64"));
+  }, await screenshotPixels(page, png));
   console.log(JSON.stringify(counts));
   // The bicycles ride one behind the other, so the nearer ones hide part of the farther ones: some pixels each.
   for (const [colour, n] of Object.entries(counts)) check(`a ${colour} bicycle frame on screen (${n} px)`, n > 5);
