@@ -2,6 +2,8 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <cstring>
+
 #include "bikesim/core/units.hpp"
 
 namespace bikesim::core {
@@ -38,6 +40,7 @@ void KalmanFilter::reset(const Vector5& x0, const Matrix5& P0) {
   x_ = x0;
   P_ = P0;
   K_.setZero();
+  forget_covariance_cycle();
 }
 
 void KalmanFilter::propagate_covariance(const Matrix5& Ad) { P_ = Ad * P_ * Ad.transpose() + Q_; }
@@ -51,20 +54,60 @@ void KalmanFilter::compute_gain_and_correct_covariance() {
   P_ = I_KC * P_ * I_KC.transpose() + K_ * R_ * K_.transpose();
 }
 
-void KalmanFilter::predict(const Matrix5& Ad, const Matrix5x2& Bd, const Vector2& u) {
-  x_ = Ad * x_ + Bd * u;
+void KalmanFilter::covariance_prior(const Matrix5& Ad) {
+  // A step that is not predict-then-update, or another Ad (bit for bit: -0.0 is not 0.0), starts the count
+  // again.
+  if (prior_done_ || std::memcmp(Ad.data(), Ad_seen_.data(), sizeof(Matrix5)) != 0) {
+    forget_covariance_cycle();
+    Ad_seen_ = Ad;
+  }
+  prior_done_ = true;
+  if (replaying_) {
+    P_ = steps_[newest_ ^ 1].P_prior;
+    return;
+  }
   propagate_covariance(Ad);
 }
 
-void KalmanFilter::update(const Vector2& z) {
+void KalmanFilter::covariance_posterior() {
+  if (!prior_done_) {  // update without predict: P moved on by another path
+    forget_covariance_cycle();
+    compute_gain_and_correct_covariance();
+    return;
+  }
+  prior_done_ = false;
+  const int older = newest_ ^ 1;
+  if (replaying_) {
+    P_ = steps_[older].P_post;
+    K_ = steps_[older].K;
+    newest_ = older;
+    return;
+  }
+  const Matrix5 P_prior = P_;
   compute_gain_and_correct_covariance();
+  // P_k == P_{k-2} with the same Ad in steps k-1 and k: P_{k+1} = f(P_k) = f(P_{k-2}) = P_{k-1}, and so on.
+  ++same_ad_steps_;
+  if (same_ad_steps_ >= 3 && std::memcmp(P_.data(), steps_[older].P_post.data(), sizeof(Matrix5)) == 0) {
+    replaying_ = true;
+  }
+  steps_[older] = {P_prior, P_, K_};
+  newest_ = older;
+}
+
+void KalmanFilter::predict(const Matrix5& Ad, const Matrix5x2& Bd, const Vector2& u) {
+  x_ = Ad * x_ + Bd * u;
+  covariance_prior(Ad);
+}
+
+void KalmanFilter::update(const Vector2& z) {
+  covariance_posterior();
   x_ += K_ * (z - C() * x_);
 }
 
 void KalmanFilter::prime_covariance(const Matrix5& Ad, int steps) {
   for (int i = 0; i < steps; ++i) {
-    propagate_covariance(Ad);
-    compute_gain_and_correct_covariance();
+    covariance_prior(Ad);
+    covariance_posterior();
   }
 }
 

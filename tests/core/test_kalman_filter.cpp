@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <cstring>
 #include <random>
 
 #include "bikesim/core/discretization.hpp"
@@ -79,4 +80,61 @@ TEST_CASE("the filter recovers the unmeasured roll from noisy steer measurements
   }
   // After 1 s the roll estimate error is a small fraction of the initial one.
   CHECK(std::abs(kf.x()(kRoll) - truth(kRoll)) < 0.05 * initial_error);
+}
+
+namespace {
+
+// predict + update written out with the formulas of KalmanFilter, recomputed at every step.
+struct RecomputedFilter {
+  Matrix5 Q, P = Matrix5::Identity();
+  Matrix2 R;
+  Vector5 x = Vector5::Zero();
+  Matrix5x2 K = Matrix5x2::Zero();
+  void step(const DiscreteSystem& d, const Vector2& u, const Vector2& z) {
+    const Matrix2x5 C = KalmanFilter::C();
+    x = d.Ad * x + d.Bd * u;
+    P = d.Ad * P * d.Ad.transpose() + Q;
+    const Matrix2 S = C * P * C.transpose() + R;
+    K = P * C.transpose() * S.inverse();
+    const Matrix5 I_KC = Matrix5::Identity() - K * C;
+    P = I_KC * P * I_KC.transpose() + K * R * K.transpose();
+    x += K * (z - C * x);
+  }
+};
+
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+}  // namespace
+
+// At 5 m/s the recursion reaches a fixed point, at 3 m/s a 2-cycle (both after some 5000 steps); from then on
+// P and K are replayed, and every bit of x, P and K stays that of the recomputed filter, across a change of
+// speed too.
+TEST_CASE("the replayed covariance of a settled filter is bit for bit the recomputed one (5 and 3 m/s)") {
+  const StateSpace ss(BicycleParameters::benchmark());
+  const double dt = 0.001;
+  const Matrix5 Q = process_noise(1.0, dt);
+  const Matrix2 R = measurement_noise(1e-3);
+  KalmanFilter kf(Q, R);
+  RecomputedFilter ref{Q, Matrix5::Identity(), R};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  for (const double v : {5.0, 3.0}) {
+    const DiscreteSystem d = discretize_zoh(ss.A(v), ss.B(), dt);
+    int mismatches = 0, replayed_steps = 0;
+    for (int k = 0; k < 12000; ++k) {
+      const Vector2 u(0.0, noise(rng));
+      const Vector2 z(kf.x()(kYaw), noise(rng));
+      kf.predict(d.Ad, d.Bd, u);
+      kf.update(z);
+      ref.step(d, u, z);
+      if (!same_bits(kf.x(), ref.x) || !same_bits(kf.P(), ref.P) || !same_bits(kf.gain(), ref.K))
+        ++mismatches;
+      if (kf.covariance_replayed()) ++replayed_steps;
+    }
+    CAPTURE(v);
+    CHECK(mismatches == 0);
+    CHECK(replayed_steps > 4000);
+  }
 }

@@ -1,6 +1,10 @@
 #pragma once
 // Time-varying Kalman filter of eq. 5 of the seed: predict with Ad(v+), Bd(v+), then update with
 // z = [psi^- (pseudo-measurement: the model's previous yaw), delta_pi]; P is propagated every step.
+// With Ad, Q and R fixed, the covariance recursion P -> P' is a pure function of P; once it has reached a
+// fixed point or a 2-cycle (bit for bit: P_k == P_{k-2}, after some thousands of steps at one speed), its P,
+// K repeat exactly, so they are replayed from the last two steps instead of recomputed (the same bits, about
+// 2 k instructions less a step).
 #include "bikesim/core/types.hpp"
 
 namespace bikesim::core {
@@ -33,12 +37,30 @@ class KalmanFilter {
   [[nodiscard]] const Vector5& x() const { return x_; }
   [[nodiscard]] const Matrix5& P() const { return P_; }
   [[nodiscard]] const Matrix5x2& gain() const { return K_; }
+  // The covariance recursion repeats bit for bit and P, K are replayed (see the top of this file).
+  [[nodiscard]] bool covariance_replayed() const { return replaying_; }
   // C selects yaw and steer.
   [[nodiscard]] static Matrix2x5 C();
 
  private:
   void propagate_covariance(const Matrix5& Ad);
   void compute_gain_and_correct_covariance();
+  // One step of the covariance recursion, split as predict/update call it: replayed once it repeats.
+  void covariance_prior(const Matrix5& Ad);
+  void covariance_posterior();
+  void forget_covariance_cycle() { same_ad_steps_ = 0, replaying_ = false, prior_done_ = false; }
+
+  // The last two steps of the recursion (prior P, posterior P, gain), all with Ad_seen_.
+  struct CovarianceStep {
+    Matrix5 P_prior, P_post;
+    Matrix5x2 K;
+  };
+  CovarianceStep steps_[2];
+  int newest_ = 0;           // index into steps_ of the last step
+  int same_ad_steps_ = 0;    // consecutive complete steps with Ad_seen_, from one P with no reset in between
+  bool replaying_ = false;   // P_k == P_{k-2}: the steps now alternate between steps_[0] and steps_[1]
+  bool prior_done_ = false;  // covariance_prior ran and covariance_posterior has not yet
+  Matrix5 Ad_seen_ = Matrix5::Zero();
 
   Matrix5 Q_;
   Matrix2 R_;
