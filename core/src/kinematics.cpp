@@ -1,7 +1,6 @@
 #include "bikesim/core/kinematics.hpp"
 
 #include <cmath>
-#include <complex>
 
 namespace bikesim::core {
 
@@ -21,13 +20,35 @@ namespace {
 
 // f(pitch; roll, steer): vertical (N.z) component of rear contact -> front contact (oliverlee/bicycle
 // python/pitch_constraint.py, dtk pitch_from_roll_and_steer). Templated so that it can be evaluated with a
-// complex step for an exact derivative. cos and sin of roll and steer, computed once per solve (they do not
+// dual number for its exact derivative. cos and sin of roll and steer, computed once per solve (they do not
 // change over its iterations).
 struct RollSteerTrig {
   double cr, sr, cs, ss;
   RollSteerTrig(double roll, double steer)
       : cr(std::cos(roll)), sr(std::sin(roll)), cs(std::cos(steer)), ss(std::sin(steer)) {}
 };
+
+// Forward-mode automatic differentiation: v + d eps with eps^2 = 0. Its value part is computed with the very
+// operations of the double evaluation (the same bits); d is f' exact to rounding. (It replaced a complex
+// step, f' = Im f(x + ih) / h, whose complex sin, cos, sqrt and division cost about 5 times more.)
+struct Dual {
+  double v, d;
+};
+inline Dual operator*(double a, Dual b) { return {a * b.v, a * b.d}; }
+inline Dual operator*(Dual a, double b) { return {a.v * b, a.d * b}; }
+inline Dual operator*(Dual a, Dual b) { return {a.v * b.v, a.d * b.v + a.v * b.d}; }
+inline Dual operator/(Dual a, Dual b) { return {a.v / b.v, (a.d * b.v - a.v * b.d) / (b.v * b.v)}; }
+inline Dual operator+(Dual a, Dual b) { return {a.v + b.v, a.d + b.d}; }
+inline Dual operator+(double a, Dual b) { return {a + b.v, b.d}; }
+inline Dual operator-(Dual a, Dual b) { return {a.v - b.v, a.d - b.d}; }
+inline Dual operator-(double a, Dual b) { return {a - b.v, -b.d}; }
+inline Dual operator-(Dual a, double b) { return {a.v - b, a.d}; }
+inline Dual cos(Dual x) { return {std::cos(x.v), -std::sin(x.v) * x.d}; }
+inline Dual sin(Dual x) { return {std::sin(x.v), std::cos(x.v) * x.d}; }
+inline Dual sqrt(Dual x) {
+  const double r = std::sqrt(x.v);
+  return {r, x.d / (2.0 * r)};
+}
 
 template <typename T>
 T front_contact_height(const MooreGeometry& g, T pitch, const RollSteerTrig& t) {
@@ -42,10 +63,9 @@ T front_contact_height(const MooreGeometry& g, T pitch, const RollSteerTrig& t) 
          g.d1 * sp * cr;
 }
 
-// Complex-step derivative: f'(x) = Im f(x + ih) / h, exact to rounding for analytic f (Squire & Trapp 1998).
-double front_contact_slope(const MooreGeometry& g, double pitch, const RollSteerTrig& t) {
-  constexpr double h = 1e-30;
-  return std::imag(front_contact_height(g, std::complex<double>(pitch, h), t)) / h;
+// f and f' at once (f's bits are those of front_contact_height<double>).
+Dual front_contact_height_and_slope(const MooreGeometry& g, double pitch, const RollSteerTrig& t) {
+  return front_contact_height(g, Dual{pitch, 1.0}, t);
 }
 
 }  // namespace
@@ -58,14 +78,15 @@ double PitchSolver::constraint(double pitch, double roll, double steer) const {
 }
 
 double PitchSolver::constraint_derivative(double pitch, double roll, double steer) const {
-  return front_contact_slope(g_, pitch, RollSteerTrig(roll, steer));
+  return front_contact_height_and_slope(g_, pitch, RollSteerTrig(roll, steer)).d;
 }
 
 PitchSolver::Result PitchSolver::solve(double roll, double steer, double guess) const {
   const RollSteerTrig trig(roll, steer);
   double pitch = guess;
   for (int i = 1; i <= max_iterations_; ++i) {
-    const double step = front_contact_height(g_, pitch, trig) / front_contact_slope(g_, pitch, trig);
+    const Dual f = front_contact_height_and_slope(g_, pitch, trig);
+    const double step = f.v / f.d;
     pitch -= step;
     if (!std::isfinite(pitch)) return {guess, i, false};
     if (std::abs(step) <= tolerance_) return {pitch, i, true};
