@@ -1,7 +1,9 @@
 #include "bikesim/core/simulator_step.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "bikesim/core/virtual_torque.hpp"
 
@@ -22,6 +24,13 @@ void SimulatorStep::ensure_discretized(double v) {
   discretized_ = true;
 }
 
+void SimulatorStep::set_A_prev(double v) {
+  // A(v) is a pure function of v: at an unchanged speed (bit for bit) the previous one is kept, not rebuilt.
+  if (std::bit_cast<std::uint64_t>(v) == std::bit_cast<std::uint64_t>(v_A_prev_)) return;
+  A_prev_ = ss_.A(v);
+  v_A_prev_ = v;
+}
+
 double SimulatorStep::model_speed(double v_in) const {
   // The firmware re-discretized only when v had changed by its quantum (rig-facts.md): hold v^- until then.
   if (cfg_.speed_quantum_mps <= 0.0 || !std::isfinite(v_in)) return v_in;
@@ -32,14 +41,14 @@ void SimulatorStep::reset(const Vector5& x0, double v0_mps) {
   kf_.reset(x0);
   ensure_discretized(v0_mps);
   kf_.prime_covariance(disc_.Ad, cfg_.prime_steps);
-  A_prev_ = ss_.A(v0_mps);
+  set_A_prev(v0_mps);
   out_ = StepOutput{x0, Vector2::Zero(), v0_mps, 0.0, false, 0.0, RearContact{}};
 }
 
 void SimulatorStep::reset_state(const Vector5& x0, double v0_mps) {
   kf_.set_state(x0);
   ensure_discretized(v0_mps);
-  A_prev_ = ss_.A(v0_mps);
+  set_A_prev(v0_mps);
   out_ = StepOutput{x0, Vector2::Zero(), v0_mps, 0.0, false, 0.0, RearContact{}};
 }
 
@@ -109,7 +118,7 @@ const StepOutput& SimulatorStep::step(const StepInput& in) {
   ensure_discretized(v);
   kf_.predict(disc_.Ad, disc_.Bd, u);
   kf_.update(Vector2(yaw_prior, in.steer_angle_rad));
-  A_prev_ = ss_.A(v);
+  set_A_prev(v);
 
   finish_command(kf_.x()(kSteerRate));
   // Extended state: explicit integration of the rear contact with the yaw at the start of the step.

@@ -7,6 +7,8 @@
 //   7:   Kalman predict with Ad(v^+), Bd(v^+) and update with z = [psi^-, delta_pi] (eq. 5)
 //   8-9: the steer-rate command delta'^+ (clamped to the configured rate and acceleration limits)
 // plus the explicit integration of the rear contact (x_p, y_p) of the extended state.
+#include <limits>
+
 #include "bikesim/core/discretization.hpp"
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/kalman_filter.hpp"
@@ -76,6 +78,7 @@ class SimulatorStep {
   [[nodiscard]] double rider_torque(const StepInput& in, const Vector5& x_prior) const;
   const StepOutput& step_kinematic(const StepInput& in, double v);
   void finish_command(double wanted);
+  void set_A_prev(double v);
 
   StateSpace ss_;
   SimulatorConfig cfg_;
@@ -84,6 +87,7 @@ class SimulatorStep {
   double v_discretized_ = -1.0;
   bool discretized_ = false;
   Matrix5 A_prev_;  // A(v^-)
+  double v_A_prev_ = std::numeric_limits<double>::quiet_NaN();  // the v of A_prev_
   StepOutput out_{};
 };
 
