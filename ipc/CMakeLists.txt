@@ -16,6 +16,7 @@ bikesim_add_library(bikesim_ipc
     src/log_throttle.cpp
     src/control_client.cpp
     src/csv_record_writer.cpp
+    src/shortest_double.cpp
     src/run_folder.cpp
   DEPS nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_DEPS spdlog::spdlog fmt::fmt)

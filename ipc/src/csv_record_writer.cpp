@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "posix_util.hpp"
+#include "shortest_double.hpp"
 
 namespace bikesim::ipc {
 
@@ -17,8 +18,8 @@ namespace {
 
 constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 
-// std::to_chars without a precision gives the shortest form that round-trips (C++17 [charconv]).
-inline char* put(char* out, double v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
+// The shortest form that round-trips, as std::to_chars without a precision writes it (C++17 [charconv]).
+inline char* put(char* out, double v) noexcept { return detail::to_chars_shortest(out, v); }
 inline char* put(char* out, std::uint64_t v) noexcept { return std::to_chars(out, out + 32, v).ptr; }
 
 // O_EXCL first, so a file that appears meanwhile is never truncated; an existing non-regular file (a device,

@@ -1,10 +1,12 @@
 // CsvRecordWriter: header from the X-macro (docs/design.md §10 column order), full-precision rows, write errors.
 #include <doctest/doctest.h>
-
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <vector>
 
@@ -163,4 +165,43 @@ TEST_CASE("CSV: the per-column cache writes the same bytes as format_row, row af
   }
   CHECK(rows[2].find(",-0,") != std::string::npos);  // -0.0 keeps its sign after a cached 0
   unlink(path.c_str());
+}
+
+// The CSV formats doubles with its own layout of Dragonbox's digits (ipc/src/shortest_double.cpp): every
+// column must be the bytes of std::to_chars(value), for every kind of double (random bits: all exponents,
+// subnormals, NaN, inf; the model's magnitudes; decimals like the time column; powers of ten and their
+// neighbours, where fixed and scientific forms tie).
+TEST_CASE("CSV: every double is written exactly as std::to_chars writes it") {
+  std::mt19937_64 rng(20261215);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> values;
+  for (int i = 0; i < 150000; ++i) {
+    const std::uint64_t bits = rng();
+    double v = 0.0;
+    std::memcpy(&v, &bits, sizeof v);
+    values.push_back(v);
+    values.push_back(normal(rng) * std::pow(10.0, static_cast<int>(rng() % 12) - 6));
+    values.push_back(static_cast<double>(rng() % 10000000) / 1000.0);
+  }
+  for (int e = -325; e <= 309; ++e) {
+    for (const double m : {1.0, 1.5, 2.0, 9.0, 12.0, 99.0, 123.0}) {
+      const double v = m * std::pow(10.0, e);
+      values.insert(values.end(), {v, -v, std::nextafter(v, 0.0), std::nextafter(v, HUGE_VAL)});
+    }
+  }
+  values.insert(values.end(), {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 1e-5, 1e-4,
+                               0.001, 1.5e-4, 0.00012, 12345678901234567.0, 9007199254740993.0});
+  std::size_t mismatches = 0;
+  core::CycleRecord r;
+  for (const double v : values) {
+    r.phi_rad = v;
+    const std::string row = CsvRecordWriter::row(r);
+    const std::size_t begin = row.find(',', row.find(',', row.find(',', row.find(',') + 1) + 1) + 1) + 1;
+    const std::string cell = row.substr(begin, row.find(',', begin) - begin);  // phi_rad is the 5th column
+    char expected[64];
+    const std::string want(expected, std::to_chars(expected, expected + sizeof expected, v).ptr);
+    if (cell != want && ++mismatches <= 5) MESSAGE(cell << " != " << want);
+  }
+  CHECK(mismatches == 0);
+  CHECK(values.size() > 450000);
 }
