@@ -111,7 +111,7 @@ double MovingAverage::update(double value) {
   }
   window_[next_] = value;
   sum_ += value;
-  next_ = (next_ + 1) % size_;
+  next_ = next_ + 1 == size_ ? 0 : next_ + 1;  // next_ < size_: the wrap without an integer division
   return sum_ / static_cast<double>(filled_);
 }
 

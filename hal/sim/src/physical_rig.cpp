@@ -24,6 +24,7 @@ void PhysicalRig::reset() {
   torque_sensor_.reset(cfg_.seed);
   rear_encoder_.reset();
   sub_step_count_ = 0;
+  adc_phase_ = 0;
   time_ns_ = cfg_.start_time_ns;
   truth_ = PhysicalTruth{};
   truth_.steering = steering_.state();
@@ -61,7 +62,10 @@ void PhysicalRig::advance(std::uint64_t period_ns, double rider_torque_Nm) {
     truth_.rear_wheel_angle_rad += 0.5 * (v_before + v_after) / rR * h;  // trapezoid: exact for ramps
     v_before = v_after;
     ++sub_step_count_;
-    if (sub_step_count_ % adc_every_sub_steps_ == 0) torque_sensor_.sample(steering_.state().sensor_torque_Nm);
+    if (++adc_phase_ == adc_every_sub_steps_) {  // every adc_every_sub_steps_-th sub-step
+      adc_phase_ = 0;
+      torque_sensor_.sample(steering_.state().sensor_torque_Nm);
+    }
   }
   time_ns_ += period_ns;
   truth_.steering = steering_.state();

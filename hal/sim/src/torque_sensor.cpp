@@ -41,7 +41,7 @@ void TorqueSensor::sample(double true_torque_Nm) {
   rail_[next_] = rail;
   sum_counts_ += window_[next_];
   saturated_in_window_ += rail ? 1 : 0;
-  next_ = (next_ + 1) % n;
+  next_ = next_ + 1 == n ? 0 : next_ + 1;  // next_ < n: the wrap without an integer division
   last_counts_ = counts;
 }
 

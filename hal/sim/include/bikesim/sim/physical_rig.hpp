@@ -74,6 +74,8 @@ class PhysicalRig {
   Rollers rollers_;
   std::uint64_t adc_every_sub_steps_ = 2;
   std::uint64_t sub_step_count_ = 0;
+  std::uint64_t adc_phase_ =
+      0;  // sub_step_count_ % adc_every_sub_steps_, kept without a division per sub-step
   std::uint64_t time_ns_ = 0;
   SensorSample sample_{};
   PhysicalTruth truth_{};
