@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "bikesim/can/cia402.hpp"
+#include "bikesim/can/drive/cia402_device.hpp"
 
 using namespace bikesim::can;
 

@@ -2,7 +2,7 @@
 # master (bikesim-can-master) that runs CanRig in a plain loop.
 bikesim_add_library(bikesim_rig_emulator
   SOURCES src/emulated_node.cpp src/rig_emulator.cpp src/fault_script.cpp src/can_config_file.cpp src/candump_log.cpp
-  DEPS bikesim_can bikesim_sim PRIVATE_DEPS bikesim_config)
+  DEPS bikesim_can bikesim_can_drive bikesim_sim PRIVATE_DEPS bikesim_config)
 
 add_executable(bikesim-rig src/main.cpp)
 target_link_libraries(bikesim-rig PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can CLI11::CLI11)

@@ -1,6 +1,6 @@
 #pragma once
-// CiA 402 (IEC 61800-7-201) power drive state machine: statusword decoding, controlword commands, and the
-// device-side state machine (used by the emulator, and as the executable spec of the master's expectations).
+// CiA 402 (IEC 61800-7-201) power drive profile, the master's side: the objects used, statusword decoding,
+// controlword commands. The device-side state machine is Cia402Device (bikesim/can/drive/cia402_device.hpp).
 #include <cstdint>
 
 namespace bikesim::can {
@@ -84,34 +84,5 @@ inline constexpr std::uint16_t kTargetReached = 1u << 10;
 // The controlword that moves the drive one step towards "Operation enabled" from `s`
 // (fault: fault reset; the caller makes the 0 -> 0x80 edge).
 std::uint16_t controlword_towards_enabled(Cia402State s);
-
-// Device side: applies a controlword to the state (CiA 402 figure 7.2 transitions 2-16), the fault entry and the
-// completion of fault reaction / quick stop. `stopped` says whether the motor has come to rest.
-class Cia402Device {
- public:
-  Cia402Device() { reset(); }
-  void reset() {  // power-on: transitions 0 and 1
-    state_ = Cia402State::kSwitchOnDisabled;
-    last_cw_ = 0;
-  }
-  void apply_controlword(std::uint16_t cw);
-  void set_fault() {
-    if (state_ != Cia402State::kFault) state_ = Cia402State::kFaultReactionActive;
-  }
-  // Completes fault reaction (-> Fault) and quick stop (-> Switch on disabled) once the motor is at rest.
-  void update(bool motor_stopped);
-  [[nodiscard]] Cia402State state() const { return state_; }
-  [[nodiscard]] std::uint16_t statusword() const;
-  // Power to the motor and the velocity command followed.
-  [[nodiscard]] bool operation_enabled() const { return state_ == Cia402State::kOperationEnabled; }
-  // The motor is being braked to rest (quick stop, fault reaction).
-  [[nodiscard]] bool braking() const {
-    return state_ == Cia402State::kQuickStopActive || state_ == Cia402State::kFaultReactionActive;
-  }
-
- private:
-  Cia402State state_ = Cia402State::kSwitchOnDisabled;
-  std::uint16_t last_cw_ = 0;
-};
 
 }  // namespace bikesim::can

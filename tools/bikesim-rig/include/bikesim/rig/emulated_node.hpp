@@ -11,7 +11,7 @@
 #include "bikesim/can/canopen_ids.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/pdo.hpp"
-#include "bikesim/can/sdo_server.hpp"
+#include "bikesim/can/drive/sdo_server.hpp"
 
 namespace bikesim::rig {
 

@@ -10,7 +10,7 @@
 
 #include "bikesim/can/can_bus.hpp"
 #include "bikesim/can/can_rig_config.hpp"
-#include "bikesim/can/cia402.hpp"
+#include "bikesim/can/drive/cia402_device.hpp"
 #include "bikesim/rig/emulated_node.hpp"
 #include "bikesim/rig/fault_script.hpp"
 #include "bikesim/sim/physical_rig.hpp"

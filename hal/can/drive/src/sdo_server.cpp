@@ -1,4 +1,4 @@
-#include "bikesim/can/sdo_server.hpp"
+#include "bikesim/can/drive/sdo_server.hpp"
 
 #include <cstring>
 
