@@ -8,6 +8,7 @@ bikesim_add_vcan_test(test_socketcan_vcan SOURCES test_socketcan_vcan.cpp DEPS b
 
 # CANopen master subset, CiA 402, CanRig and the rig emulator (canopen engineer).
 bikesim_add_test(test_canopen_protocol SOURCES test_canopen_protocol.cpp DEPS bikesim_can_testing bikesim_can)
+bikesim_add_test(test_drive_scaling SOURCES test_drive_scaling.cpp DEPS bikesim_can)
 bikesim_add_test(test_canopen_sdo SOURCES test_canopen_sdo.cpp DEPS bikesim_can_testing bikesim_can_drive)
 bikesim_add_test(test_cia402_state_machine SOURCES test_cia402_state_machine.cpp DEPS bikesim_can_drive)
 bikesim_add_test(test_can_rig_inprocess SOURCES test_can_rig_inprocess.cpp

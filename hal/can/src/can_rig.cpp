@@ -2,9 +2,11 @@
 
 #include <cmath>
 
+#include "bikesim/core/units.hpp"
+
 namespace bikesim::can {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
+constexpr double kTwoPi = 2.0 * core::kPi;
 constexpr std::uint64_t kMs = 1'000'000;
 }  // namespace
 
@@ -12,6 +14,7 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
     : bus_(bus),
       clock_(clock),
       cfg_(config),
+      scaling_(DriveScaling::from(config)),
       drive_sdo_(bus, config.drive_node_id),
       sensor_sdo_(bus, config.sensor_node_id),
       hb_producer_(config.master_node_id, std::uint64_t{config.master_heartbeat_period_ms} * kMs),
@@ -63,32 +66,19 @@ std::array<std::uint32_t, CanRig::kReceiveIdCount> CanRig::receive_ids() const {
           tpdo_cob(1, d), tpdo_cob(2, d), tpdo_cob(1, s)};
 }
 
-// --- conversions ---
-std::int32_t CanRig::velocity_units_from_radps(double radps) const {
-  if (!std::isfinite(radps)) return 0;
-  const double units = radps / kTwoPi * cfg_.steer_encoder_counts_per_rev * cfg_.velocity_units_per_count_per_s;
-  const double r = std::round(units);
-  if (r > 2147483647.0) return 2147483647;
-  if (r < -2147483648.0) return -2147483647 - 1;
-  return static_cast<std::int32_t>(r);
-}
+// --- conversions (DriveScaling, shared with the emulator; the sensor node's here) ---
+std::int32_t CanRig::velocity_units_from_radps(double radps) const { return scaling_.velocity_units_from_radps(radps); }
 std::int32_t CanRig::torque_units_from_Nm(double torque_Nm) const {
   if (!std::isfinite(torque_Nm)) return 0;
-  // Never more than the rated torque (0x6071 is relative to it), and within int16.
+  // Never more than the rated torque (0x6071 is relative to it).
   const double lim = cfg_.rated_torque_Nm;
-  const double t = torque_Nm > lim ? lim : (torque_Nm < -lim ? -lim : torque_Nm);
-  const double r = std::round(t / cfg_.rated_torque_Nm * cfg_.torque_actual_units_per_rated);
-  return static_cast<std::int32_t>(r > 32767.0 ? 32767.0 : (r < -32768.0 ? -32768.0 : r));
+  return scaling_.torque_units_from_Nm(torque_Nm > lim ? lim : (torque_Nm < -lim ? -lim : torque_Nm));
 }
 double CanRig::radps_from_velocity_units(std::int64_t units) const {
-  return static_cast<double>(units) / cfg_.velocity_units_per_count_per_s / cfg_.steer_encoder_counts_per_rev * kTwoPi;
+  return scaling_.radps_from_velocity_units(units);
 }
-double CanRig::rad_from_position_counts(std::int64_t counts) const {
-  return static_cast<double>(counts - cfg_.steer_angle_zero_counts) / cfg_.steer_encoder_counts_per_rev * kTwoPi;
-}
-double CanRig::torque_Nm_from_units(std::int64_t units) const {
-  return static_cast<double>(units) / cfg_.torque_actual_units_per_rated * cfg_.rated_torque_Nm;
-}
+double CanRig::rad_from_position_counts(std::int64_t counts) const { return scaling_.rad_from_position_counts(counts); }
+double CanRig::torque_Nm_from_units(std::int64_t units) const { return scaling_.torque_Nm_from_units(units); }
 double CanRig::steer_torque_Nm_from_counts(std::int64_t counts) const {
   return static_cast<double>(counts - cfg_.steer_torque_zero_counts) * cfg_.steer_torque_Nm_per_count;
 }

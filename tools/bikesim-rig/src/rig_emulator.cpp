@@ -12,7 +12,6 @@ namespace bikesim::rig {
 using namespace bikesim::can;
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
 std::int64_t clamp_i64(double v, double lo, double hi) {
   if (!std::isfinite(v)) return 0;
   return static_cast<std::int64_t>(std::llround(v < lo ? lo : (v > hi ? hi : v)));
@@ -23,7 +22,8 @@ std::int64_t clamp_i64(double v, double lo, double hi) {
 DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
     : EmulatedNode(bus, rig.config().can.drive_node_id, "drive node " + std::to_string(rig.config().can.drive_node_id),
                    std::move(log)),
-      rig_(rig) {
+      rig_(rig),
+      scaling_(DriveScaling::from(rig.config().can)) {
   ObjectDictionary& o = od();
   o.add_u16(od402::kControlword, 0, OdAccess::kRw, 0);
   o.add_u16(od402::kStatusword, 0, OdAccess::kRo, 0);
@@ -74,15 +74,13 @@ void DriveNode::on_reset_application() {
 }
 
 double DriveNode::target_velocity_radps() const {
-  const auto& c = rig_.config().can;
   const auto units = static_cast<std::int32_t>(od().get_u32(od402::kTargetVelocity, 0));
-  return static_cast<double>(units) / c.velocity_units_per_count_per_s / c.steer_encoder_counts_per_rev * kTwoPi;
+  return scaling_.radps_from_velocity_units(units);
 }
 
 double DriveNode::target_torque_Nm() const {
-  const auto& c = rig_.config().can;
   const auto units = static_cast<std::int16_t>(od().get_u32(od402::kTargetTorque, 0) & 0xFFFF);
-  return static_cast<double>(units) / c.torque_actual_units_per_rated * c.rated_torque_Nm;
+  return scaling_.torque_Nm_from_units(units);
 }
 
 void DriveNode::apply_power() {
@@ -127,15 +125,13 @@ void DriveNode::on_heartbeat_lost(std::uint8_t /*producer*/, std::uint64_t now_n
 }
 
 void DriveNode::before_tpdos(std::uint64_t /*now_ns*/) {
-  const auto& c = rig_.config().can;
   const sim::SensorSample& s = rig_.plant().sensors();
   ObjectDictionary& o = od();
   o.set_u32(od402::kStatusword, 0, device_.statusword());
-  o.set_u32(od402::kPositionActual, 0, static_cast<std::uint32_t>(s.steer_counts + c.steer_angle_zero_counts));
-  const double units = s.drive_rate_radps / kTwoPi * c.steer_encoder_counts_per_rev * c.velocity_units_per_count_per_s;
-  o.set_u32(od402::kVelocityActual, 0, static_cast<std::uint32_t>(clamp_i64(units, -2147483648.0, 2147483647.0)));
-  const double torque = s.drive_torque_Nm / c.rated_torque_Nm * c.torque_actual_units_per_rated;
-  o.set_u32(od402::kTorqueActual, 0, static_cast<std::uint32_t>(clamp_i64(torque, -32768.0, 32767.0)));
+  o.set_u32(od402::kPositionActual, 0,
+            static_cast<std::uint32_t>(scaling_.position_counts_from_encoder_counts(s.steer_counts)));
+  o.set_u32(od402::kVelocityActual, 0, static_cast<std::uint32_t>(scaling_.velocity_units_from_radps(s.drive_rate_radps)));
+  o.set_u32(od402::kTorqueActual, 0, static_cast<std::uint32_t>(scaling_.torque_units_from_Nm(s.drive_torque_Nm)));
 }
 
 // ---------------- sensor ----------------

@@ -14,6 +14,7 @@
 #include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/can/cia402.hpp"
 #include "bikesim/can/clock.hpp"
+#include "bikesim/can/drive_scaling.hpp"
 #include "bikesim/can/emcy.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/pdo.hpp"
@@ -85,7 +86,7 @@ class CanRig final : public hal::Rig, private FrameListener {
   [[nodiscard]] Cia402Mode drive_mode() const { return mode_; }
   [[nodiscard]] const EmcyMessage& last_emcy() const { return last_emcy_; }
   [[nodiscard]] const CanRigConfig& config() const { return cfg_; }
-  // Conversions (exposed for tests and tools).
+  // Conversions (exposed for tests and tools); the drive's are DriveScaling's, the command's clamped to rated torque.
   [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
   [[nodiscard]] std::int32_t torque_units_from_Nm(double torque_Nm) const;
   [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
@@ -122,6 +123,7 @@ class CanRig final : public hal::Rig, private FrameListener {
   CanBus& bus_;
   Clock& clock_;
   CanRigConfig cfg_;
+  DriveScaling scaling_;
   SdoClient drive_sdo_;
   SdoClient sensor_sdo_;
   HeartbeatProducer hb_producer_;

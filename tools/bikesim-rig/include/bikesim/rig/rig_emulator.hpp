@@ -11,6 +11,7 @@
 #include "bikesim/can/can_bus.hpp"
 #include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/can/drive/cia402_device.hpp"
+#include "bikesim/can/drive_scaling.hpp"
 #include "bikesim/rig/emulated_node.hpp"
 #include "bikesim/rig/fault_script.hpp"
 #include "bikesim/sim/physical_rig.hpp"
@@ -50,6 +51,7 @@ class DriveNode final : public EmulatedNode {
  private:
   void apply_power();
   RigEmulator& rig_;
+  can::DriveScaling scaling_;  // the master's conversions, the other way round
   can::Cia402Device device_;
   can::Cia402State logged_state_ = can::Cia402State::kSwitchOnDisabled;
 };
