@@ -55,10 +55,11 @@ bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::
     value = c.value_u32();
     return true;
   }
-  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
   if (st == SdoStatus::kAborted && (c.abort_code() == kSdoAbortNoObject || c.abort_code() == kSdoAbortNoSubIndex)) {
     missing = true;
+    return false;  // no error: both callers (0x6502, 0x6061) have a fallback for an object the drive lacks
   }
+  const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
   if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
     return fail("start: SDO read 0x%04X:%02X from %s node %u %s: 0x%08X %s", index, sub, who, c.node_id(),
                 st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(), sdo_abort_name(c.abort_code()));
@@ -130,6 +131,19 @@ bool CanRig::start() {
   error_.clear();
   const std::string problem = validate_can_rig_config(cfg_);
   if (!problem.empty()) return fail("start: invalid configuration: %s", problem.c_str());
+  reset_cycle_state();
+  if (!reset_nodes() || !configure_drive() || !configure_sensor() || !start_nodes() || !wait_first_pdos()) {
+    started_ = false;
+    return false;
+  }
+  running_ = true;
+  last_bus_errors_ = bus_.errors();
+  stale_run_ = 0;
+  return true;
+}
+
+// Forget the last run: no fault, no target, no speed history, the drive commanded to disable voltage.
+void CanRig::reset_cycle_state() {
   status_ = hal::RigStatus::kDisabled;
   fault_ = {};
   disabling_ = false;
@@ -142,14 +156,14 @@ bool CanRig::start() {
   speed_average_.reset();
   speed_mps_ = 0.0;
   last_speed_sample_ns_ = 0;
-  drive_hb_.disarm();
-  sensor_hb_.disarm();
+}
+
+// NMT reset communication of both nodes, then their boot-up messages within boot_timeout_ms.
+bool CanRig::reset_nodes() {
   drain(clock_.now_ns());  // forget whatever was queued
   // Our heartbeat starts at once (pre-operational), so the drive's consumer sees it from its first enable.
   hb_producer_.set_state(NmtState::kPreOperational);
-  drive_hb_.configure(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  sensor_hb_.configure(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
-  // Forget the last heartbeat state so that the boot-up after the reset is what we wait for.
+  // Fresh consumers (after the drain): the boot-up after the reset is what we wait for, not an older state.
   drive_hb_ = HeartbeatConsumer(cfg_.drive_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
   sensor_hb_ = HeartbeatConsumer(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
   for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
@@ -159,13 +173,16 @@ bool CanRig::start() {
   }
   hb_producer_.poll(clock_.now_ns(), bus_);
   const std::uint64_t deadline = clock_.now_ns() + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
-  if (!wait_boot_up(cfg_.drive_node_id, deadline) || !wait_boot_up(cfg_.sensor_node_id, deadline)) return false;
+  return wait_boot_up(cfg_.drive_node_id, deadline) && wait_boot_up(cfg_.sensor_node_id, deadline);
+}
 
-  // Drive: mode of operation (docs/design.md §6).
+// The drive's mode of operation (docs/design.md §6), its heartbeats (it produces its own and consumes ours: a dead
+// daemon stops the motor) and its three PDOs.
+bool CanRig::configure_drive() {
   if (!choose_drive_mode()) return false;
-  bool missing = false;
   if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;
   std::uint32_t display = 0;
+  bool missing = false;
   if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {
     if (static_cast<std::int8_t>(display & 0xFF) != static_cast<std::int8_t>(mode_)) {
       return fail("start: drive node %u shows mode %d in 0x6061 after 0x6060 = %d was written", cfg_.drive_node_id,
@@ -174,20 +191,24 @@ bool CanRig::start() {
   } else if (!missing) {
     return false;
   }
-  error_.clear();
-  // Heartbeats: the drive produces its own and consumes ours (a dead daemon stops the motor).
   if (!sdo_write(drive_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
   if (!sdo_write(drive_sdo_, 0x1016, 1,
                  (std::uint32_t{cfg_.master_node_id} << 16) | (cfg_.drive_heartbeat_consumer_timeout_ms & 0xFFFF), 4)) {
     return false;
   }
-  if (!configure_pdo(drive_sdo_, false, 1, cfg_.drive_node_id, rpdo1_)) return false;
-  if (!configure_pdo(drive_sdo_, true, 1, cfg_.drive_node_id, dtpdo1_)) return false;
-  if (!configure_pdo(drive_sdo_, true, 2, cfg_.drive_node_id, dtpdo2_)) return false;
-  // Sensor node.
-  if (!sdo_write(sensor_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
-  if (cfg_.configure_sensor_pdo && !configure_pdo(sensor_sdo_, true, 1, cfg_.sensor_node_id, stpdo1_)) return false;
+  return configure_pdo(drive_sdo_, false, 1, cfg_.drive_node_id, rpdo1_) &&
+         configure_pdo(drive_sdo_, true, 1, cfg_.drive_node_id, dtpdo1_) &&
+         configure_pdo(drive_sdo_, true, 2, cfg_.drive_node_id, dtpdo2_);
+}
 
+// The sensor node's heartbeat and (unless it comes pre-configured) its TPDO1.
+bool CanRig::configure_sensor() {
+  if (!sdo_write(sensor_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
+  return !cfg_.configure_sensor_pdo || configure_pdo(sensor_sdo_, true, 1, cfg_.sensor_node_id, stpdo1_);
+}
+
+// NMT start of both nodes; from here the cyclic frames are allowed and the nodes' heartbeats watched.
+bool CanRig::start_nodes() {
   for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
     if (bus_.send(make_nmt_frame(NmtCommand::kStart, node)) != SendResult::kSent) {
       return fail("start: could not send NMT start to node %u", node);
@@ -198,12 +219,15 @@ bool CanRig::start() {
   const std::uint64_t now = clock_.now_ns();
   drive_hb_.arm(now);
   sensor_hb_.arm(now);
-  // The first PDOs prove the mappings work end to end.
-  const std::uint64_t pdo_deadline = now + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
+  return true;
+}
+
+// The first PDOs of both nodes within boot_timeout_ms prove the mappings work end to end.
+bool CanRig::wait_first_pdos() {
+  const std::uint64_t pdo_deadline = clock_.now_ns() + std::uint64_t{cfg_.boot_timeout_ms} * kMs;
   bool have_d1 = false, have_d2 = false, have_s1 = false;
   while (!(have_d1 && have_d2 && have_s1)) {
     if (clock_.now_ns() > pdo_deadline) {
-      started_ = false;
       return fail("start: no %s%s%swithin %u ms after NMT start", have_d1 ? "" : "TPDO1 from the drive, ",
                   have_d2 ? "" : "TPDO2 from the drive, ", have_s1 ? "" : "TPDO1 from the sensor node ",
                   cfg_.boot_timeout_ms);
@@ -213,10 +237,6 @@ bool CanRig::start() {
     have_d2 |= fresh_d2_;
     have_s1 |= fresh_s1_;
   }
-  running_ = true;
-  last_bus_errors_ = bus_.errors();
-  stale_run_ = 0;
-  error_.clear();
   return true;
 }
 

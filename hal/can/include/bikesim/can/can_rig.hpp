@@ -115,9 +115,17 @@ class CanRig final : public hal::Rig, private FrameListener {
   bool run_cycle_blocking();           // one boot-time cycle: send RPDO + SYNC, sleep one period, drain
   bool fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   bool sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size);
+  // False with `missing` set (and no error) when the object does not exist; false with error_ set on other failures.
   bool sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing);
   bool configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m);
   bool wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns);
+  // The steps of start(), in order; each returns false with error_ set.
+  void reset_cycle_state();
+  bool reset_nodes();
+  bool configure_drive();
+  bool configure_sensor();
+  bool start_nodes();
+  bool wait_first_pdos();
   void set_disabling();
 
   CanBus& bus_;
