@@ -9,8 +9,8 @@
 
 #include "bikesim/can/bus_load.hpp"
 #include "bikesim/can/can_rig.hpp"
-#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 
 using namespace bikesim;

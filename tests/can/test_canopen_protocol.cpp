@@ -6,10 +6,10 @@
 
 #include "bikesim/can/bus_load.hpp"
 #include "bikesim/can/emcy.hpp"
-#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/pdo.hpp"
 #include "bikesim/can/sdo_abort.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 
 using namespace bikesim::can;
 

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "bikesim/can/canopen_ids.hpp"
+#include "bikesim/can/drive/sdo_server.hpp"
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/can/sdo_blocking.hpp"
 #include "bikesim/can/sdo_client.hpp"
-#include "bikesim/can/drive/sdo_server.hpp"
 #include "test_canopen_support.hpp"
 
 using namespace bikesim::can;

@@ -1,6 +1,6 @@
-// DriveScaling (hal/can/include/bikesim/can/drive_scaling.hpp): the CiA 402 unit conversions that the master (CanRig)
-// and the drive emulator share. Round trips to within half a unit, saturation at the objects' widths, non-finite
-// input, and the defaults of rig-facts.md.
+// DriveScaling (hal/can/include/bikesim/can/drive_scaling.hpp): the CiA 402 unit conversions that the master
+// (CanRig) and the drive emulator share. Round trips to within half a unit, saturation at the objects'
+// widths, non-finite input, and the defaults of rig-facts.md.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -44,12 +44,14 @@ TEST_CASE("DriveScaling::from takes the [rig.can] scale factors") {
 
 TEST_CASE("velocity: units -> rad/s -> units is exact, rad/s -> units -> rad/s within half a unit") {
   const DriveScaling s = odd_scaling();
-  const double half_unit_radps = 0.5 / s.velocity_units_per_count_per_s / s.steer_encoder_counts_per_rev * 2 * kPi;
+  const double half_unit_radps =
+      0.5 / s.velocity_units_per_count_per_s / s.steer_encoder_counts_per_rev * 2 * kPi;
   for (std::int32_t units : {0, 1, -1, 7, -4000, 123456, -2000000}) {
     CHECK(s.velocity_units_from_radps(s.radps_from_velocity_units(units)) == units);
   }
   for (double radps : {0.0, 1e-4, -0.37, 1.0, -5.235987755982989, 12.5}) {
-    CHECK(std::abs(s.radps_from_velocity_units(s.velocity_units_from_radps(radps)) - radps) <= half_unit_radps);
+    CHECK(std::abs(s.radps_from_velocity_units(s.velocity_units_from_radps(radps)) - radps) <=
+          half_unit_radps);
   }
   // One steer revolution per second = counts_per_rev counts/s = counts_per_rev x units per count/s.
   CHECK(s.velocity_units_from_radps(2 * kPi) == 4000);
@@ -65,7 +67,8 @@ TEST_CASE("velocity: saturated to int32, a non-finite rate is 0") {
   CHECK(s.velocity_units_from_radps(-1.0) == -24192);  // -152000 / 2 pi = -24191.55, rounded to nearest
 }
 
-TEST_CASE("torque: units -> N m -> units is exact, N m -> units -> N m within half a unit, int16 saturation") {
+TEST_CASE(
+    "torque: units -> N m -> units is exact, N m -> units -> N m within half a unit, int16 saturation") {
   const DriveScaling s = odd_scaling();
   const double half_unit_Nm = 0.5 / s.torque_actual_units_per_rated * s.rated_torque_Nm;
   for (int u : {0, 1, -1, 999, -1000, 1000, 32767, -32768}) {
@@ -75,8 +78,8 @@ TEST_CASE("torque: units -> N m -> units is exact, N m -> units -> N m within ha
   for (double t : {0.0, 0.01, -1.2345, 3.5, -3.5, 100.0}) {
     CHECK(std::abs(s.torque_Nm_from_units(s.torque_units_from_Nm(t)) - t) <= half_unit_Nm);
   }
-  CHECK(s.torque_units_from_Nm(3.5) == 1000);                   // rated torque = 1000 per mille
-  CHECK(s.torque_units_from_Nm(1e6) == 32767);                  // no rated-torque limit here: the object's width
+  CHECK(s.torque_units_from_Nm(3.5) == 1000);   // rated torque = 1000 per mille
+  CHECK(s.torque_units_from_Nm(1e6) == 32767);  // no rated-torque limit here: the object's width
   CHECK(s.torque_units_from_Nm(-1e6) == -32768);
   CHECK(s.torque_units_from_Nm(std::numeric_limits<double>::quiet_NaN()) == 0);
 }

@@ -4,10 +4,10 @@
 #include <string>
 
 #include "bikesim/can/canopen_ids.hpp"
-#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/can/sdo_blocking.hpp"
+#include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/rig/fault_script.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "test_canopen_support.hpp"

@@ -67,7 +67,9 @@ std::array<std::uint32_t, CanRig::kReceiveIdCount> CanRig::receive_ids() const {
 }
 
 // --- conversions (DriveScaling, shared with the emulator; the sensor node's here) ---
-std::int32_t CanRig::velocity_units_from_radps(double radps) const { return scaling_.velocity_units_from_radps(radps); }
+std::int32_t CanRig::velocity_units_from_radps(double radps) const {
+  return scaling_.velocity_units_from_radps(radps);
+}
 std::int32_t CanRig::torque_units_from_Nm(double torque_Nm) const {
   if (!std::isfinite(torque_Nm)) return 0;
   // Never more than the rated torque (0x6071 is relative to it).
@@ -77,7 +79,9 @@ std::int32_t CanRig::torque_units_from_Nm(double torque_Nm) const {
 double CanRig::radps_from_velocity_units(std::int64_t units) const {
   return scaling_.radps_from_velocity_units(units);
 }
-double CanRig::rad_from_position_counts(std::int64_t counts) const { return scaling_.rad_from_position_counts(counts); }
+double CanRig::rad_from_position_counts(std::int64_t counts) const {
+  return scaling_.rad_from_position_counts(counts);
+}
 double CanRig::torque_Nm_from_units(std::int64_t units) const { return scaling_.torque_Nm_from_units(units); }
 double CanRig::steer_torque_Nm_from_counts(std::int64_t counts) const {
   return static_cast<double>(counts - cfg_.steer_torque_zero_counts) * cfg_.steer_torque_Nm_per_count;

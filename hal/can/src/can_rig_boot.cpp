@@ -176,8 +176,8 @@ bool CanRig::reset_nodes() {
   return wait_boot_up(cfg_.drive_node_id, deadline) && wait_boot_up(cfg_.sensor_node_id, deadline);
 }
 
-// The drive's mode of operation (docs/design.md §6), its heartbeats (it produces its own and consumes ours: a dead
-// daemon stops the motor) and its three PDOs.
+// The drive's mode of operation (docs/design.md §6), its heartbeats (it produces its own and consumes ours: a
+// dead daemon stops the motor) and its three PDOs.
 bool CanRig::configure_drive() {
   if (!choose_drive_mode()) return false;
   if (!sdo_write(drive_sdo_, od402::kModesOfOperation, 0, static_cast<std::uint8_t>(mode_), 1)) return false;

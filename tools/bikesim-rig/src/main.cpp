@@ -13,9 +13,9 @@
 
 #include "bikesim/can/clock.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
+#include "bikesim/platform/version.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
-#include "bikesim/platform/version.hpp"
 #include "bikesim/sim/input_file.hpp"
 
 namespace {
@@ -29,7 +29,6 @@ void log_line(const std::string& s) {
   std::fflush(stderr);
 }
 
-
 struct Options {
   std::string iface, config_path, fault_script;
   std::vector<std::string> rider_args, faults;
@@ -38,31 +37,36 @@ struct Options {
   bool speed_mps_given = false;
 };
 
-// Parses the command line into `o`; an exit code when the program ends here (--help, --version, a bad option).
+// Parses the command line into `o`; an exit code when the program ends here (--help, --version, a bad
+// option).
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
   CLI::App app{"bikesim-rig: CAN rig emulator (CiA 402 drive + sensor node with the hal/sim plant)"};
   app.add_option("--can", o.iface, "SocketCAN interface (vcan0, can0)")->required();
-  app.add_option("--config", o.config_path, "TOML file; its [rig.can] table gives node ids, scale factors, period");
-  app.add_option("--rider", o.rider_args, "hands-off | balance | torque-script FILE (default: [rig.virtual.rider])")
+  app.add_option("--config", o.config_path,
+                 "TOML file; its [rig.can] table gives node ids, scale factors, period");
+  app.add_option("--rider", o.rider_args,
+                 "hands-off | balance | torque-script FILE (default: [rig.virtual.rider])")
       ->expected(1, 2);
   app.add_option("--fault-script", o.fault_script, "fault injection script (see fault_script.hpp)");
   app.add_option("--fault", o.faults, "one fault line \"AT_MS ACTION [ARGS]\" (repeatable)");
   app.add_flag("--pv-only", o.pv_only, "the drive supports profile velocity only (0x6502 without CSV)");
   app.add_option("--duration-s", o.duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
-  auto* speed_opt = app.add_option("--speed-mps", o.speed_mps, "roller speed (constant; default: [rig.virtual] of --config, else 5)");
+  auto* speed_opt = app.add_option("--speed-mps", o.speed_mps,
+                                   "roller speed (constant; default: [rig.virtual] of --config, else 5)");
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-rig"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (app.exit(e) == 0) return 0;
     std::fputs(app.help().c_str(), stderr);  // the usage, after CLI11's message naming the problem
-    return bikesim::rig::kExitUsage;          // CLI11's own codes (106 for a missing option) are not ours
+    return bikesim::rig::kExitUsage;         // CLI11's own codes (106 for a missing option) are not ours
   }
   o.speed_mps_given = speed_opt->count() > 0;
   return std::nullopt;
 }
 
-// --config ([rig.can] and the plant of [rig.virtual]) with the command line's overrides; an exit code on a bad file.
+// --config ([rig.can] and the plant of [rig.virtual]) with the command line's overrides; an exit code on a
+// bad file.
 std::optional<int> load_config(const Options& o, bikesim::rig::RigEmulatorConfig& cfg) {
   using namespace bikesim;
   if (!o.config_path.empty()) {
@@ -86,7 +90,8 @@ std::optional<int> load_config(const Options& o, bikesim::rig::RigEmulatorConfig
   return std::nullopt;
 }
 
-// --rider (else the rider of [rig.virtual.rider], hands-off by default) into cfg.plant.rider; false after the message.
+// --rider (else the rider of [rig.virtual.rider], hands-off by default) into cfg.plant.rider; false after the
+// message.
 bool choose_rider(const Options& o, bikesim::sim::RiderConfig& rider) {
   using bikesim::sim::RiderConfig;
   const std::string kind = o.rider_args.empty() ? std::string("config") : o.rider_args[0];
@@ -107,12 +112,14 @@ bool choose_rider(const Options& o, bikesim::sim::RiderConfig& rider) {
   return true;
 }
 
-// The events of --fault-script and of each --fault, in that order; an exit code after the message on a bad one.
+// The events of --fault-script and of each --fault, in that order; an exit code after the message on a bad
+// one.
 std::optional<int> load_faults(const Options& o, std::vector<bikesim::rig::FaultEvent>& events) {
   using namespace bikesim;
   std::string err;
   if (!o.fault_script.empty()) {
-    const sim::InputFileResult file = sim::read_input_file(o.fault_script, std::size_t{1} << 20, "fault script");
+    const sim::InputFileResult file =
+        sim::read_input_file(o.fault_script, std::size_t{1} << 20, "fault script");
     if (!file.text) {
       std::fprintf(stderr, "bikesim-rig: %s\n", file.error.c_str());
       return rig::kExitUsage;

@@ -6,12 +6,11 @@
 //   END status=... cycles=... ...
 // Exit status: 0 when the run matched the expectation (--expect-fault / --expect-start-failure, else no fault),
 // 1 otherwise, 2 bad arguments/config, 3 the interface could not be opened.
-#include <ctime>
-
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -21,9 +20,9 @@
 #include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/simulator_step.hpp"
-#include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/platform/version.hpp"
+#include "bikesim/rig/can_config_file.hpp"
 
 using bikesim::core::kPi;
 
@@ -44,7 +43,8 @@ struct Options {
   bool closed_loop = false, expect_fault = false, expect_start_failure = false, no_enable = false;
 };
 
-// Parses the command line into `o`; an exit code when the program ends here (--help, --version, a bad option).
+// Parses the command line into `o`; an exit code when the program ends here (--help, --version, a bad
+// option).
 std::optional<int> parse_options(int argc, char** argv, Options& o) {
   CLI::App app{"bikesim-can-master: CanRig in a plain loop (tests, benchmarks)"};
   app.add_option("--can", o.iface, "SocketCAN interface");
@@ -56,7 +56,8 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_flag("--closed-loop", o.closed_loop, "run core::SimulatorStep (benchmark bicycle) in the loop");
   app.add_option("--speed-mps", o.speed, "closed loop: fixed forward speed");
   app.add_option("--roll0-deg", o.roll0_deg, "closed loop: initial roll angle");
-  app.add_option("--csv", o.csv_path, "write t_s,steer_rad,steer_rate_radps,torque_Nm,command_radps,roll_rad,health");
+  app.add_option("--csv", o.csv_path,
+                 "write t_s,steer_rad,steer_rate_radps,torque_Nm,command_radps,roll_rad,health");
   app.add_flag("--expect-fault", o.expect_fault, "success = a fault is detected and the drive ends disabled");
   app.add_flag("--expect-start-failure", o.expect_start_failure, "success = start() fails with an error");
   app.add_flag("--no-enable", o.no_enable, "start only, never enable");
@@ -64,14 +65,17 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : bikesim::rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+    return app.exit(e) == 0
+               ? 0
+               : bikesim::rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
   }
   return std::nullopt;
 }
 
-// The closed-loop model, built (and its covariance primed) before the rig starts: once enabled, the drive expects our
-// heartbeat and SYNCs without a gap.
-std::optional<bikesim::core::SimulatorStep> make_model(const Options& o, const bikesim::core::SimulatorConfig& scfg) {
+// The closed-loop model, built (and its covariance primed) before the rig starts: once enabled, the drive
+// expects our heartbeat and SYNCs without a gap.
+std::optional<bikesim::core::SimulatorStep> make_model(const Options& o,
+                                                       const bikesim::core::SimulatorConfig& scfg) {
   using namespace bikesim;
   std::optional<core::SimulatorStep> step;
   if (o.closed_loop) {
@@ -83,8 +87,8 @@ std::optional<bikesim::core::SimulatorStep> make_model(const Options& o, const b
   return step;
 }
 
-// start() and (unless --no-enable) enable_blocking(), printing START / BUSLOAD / ENABLE; an exit code when the run
-// ends here.
+// start() and (unless --no-enable) enable_blocking(), printing START / BUSLOAD / ENABLE; an exit code when
+// the run ends here.
 std::optional<int> boot(bikesim::can::CanRig& rig, const Options& o, const bikesim::can::CanRigConfig& cfg) {
   using namespace bikesim;
   if (!rig.start()) {
@@ -111,13 +115,14 @@ std::optional<int> boot(bikesim::can::CanRig& rig, const Options& o, const bikes
 }
 
 struct RunResult {
-  long cycles = 0;          // loop iterations run
-  long fault_cycle = -1;    // the cycle the rig first reported a fault, -1 none
-  long disabled_cycle = -1; // the first cycle after the fault with disable voltage and zero target, -1 none
+  long cycles = 0;           // loop iterations run
+  long fault_cycle = -1;     // the cycle the rig first reported a fault, -1 none
+  long disabled_cycle = -1;  // the first cycle after the fault with disable voltage and zero target, -1 none
 };
 
-// The cyclic part: read -> command (constant + sine, or the model's) -> end_cycle at the configured period, with the
-// FAULT and DISABLED lines and the optional CSV, until --cycles (or, with --expect-fault, until the disable is seen).
+// The cyclic part: read -> command (constant + sine, or the model's) -> end_cycle at the configured period,
+// with the FAULT and DISABLED lines and the optional CSV, until --cycles (or, with --expect-fault, until the
+// disable is seen).
 RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const Options& o,
                    std::optional<bikesim::core::SimulatorStep>& step, double dt_s, std::uint64_t period) {
   using namespace bikesim;
@@ -150,7 +155,8 @@ RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const 
     rig.end_cycle(period);
     if (csv.is_open()) {
       csv << static_cast<double>(k) * dt_s << ',' << m.steer_angle_rad << ',' << m.steer_rate_radps << ','
-          << m.motor_torque_Nm << ',' << m.steer_torque_Nm << ',' << cmd << ',' << roll << ',' << m.health << '\n';
+          << m.motor_torque_Nm << ',' << m.steer_torque_Nm << ',' << cmd << ',' << roll << ',' << m.health
+          << '\n';
     }
     if (r.fault_cycle < 0 && rig.status() == hal::RigStatus::kFault) {
       r.fault_cycle = k;
@@ -162,11 +168,12 @@ RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const 
     if (r.fault_cycle >= 0 && r.disabled_cycle < 0 && rig.controlword() == can::cw::kDisableVoltage &&
         rig.target_velocity_units() == 0) {
       r.disabled_cycle = k;
-      std::printf("DISABLED cycle=%ld after_fault_ms=%.1f controlword=0x%04X target=%d last_statusword=0x%04X "
-                  "last_state=%s%s\n",
-                  k, static_cast<double>(clock.now_ns() - fault_ns) / 1e6, rig.controlword(),
-                  rig.target_velocity_units(), rig.statusword(), can::cia402_state_name(rig.drive_state()),
-                  can::cia402_powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
+      std::printf(
+          "DISABLED cycle=%ld after_fault_ms=%.1f controlword=0x%04X target=%d last_statusword=0x%04X "
+          "last_state=%s%s\n",
+          k, static_cast<double>(clock.now_ns() - fault_ns) / 1e6, rig.controlword(),
+          rig.target_velocity_units(), rig.statusword(), can::cia402_state_name(rig.drive_state()),
+          can::cia402_powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
     }
     // Normally stop after --cycles; with --expect-fault keep going (up to 2000 more cycles) until the fault came.
     if (k >= o.cycles && !o.expect_fault && (r.fault_cycle < 0 || r.disabled_cycle >= 0)) break;
@@ -180,14 +187,16 @@ RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const 
 void print_end(const bikesim::can::CanRig& rig, long cycles) {
   using namespace bikesim;
   const auto& c = rig.counters();
-  std::printf("END status=%s cycles=%ld drive_state=%s stale_cycles=%llu bad_dlc=%llu unexpected=%llu emcy=%llu "
-              "tx_failures=%llu tpdo1=%llu sensor_tpdo=%llu\n",
-              rig.status() == hal::RigStatus::kFault ? "FAULT"
-              : rig.status() == hal::RigStatus::kEnabled ? "ENABLED" : "DISABLED",
-              cycles, can::cia402_state_name(rig.drive_state()), static_cast<unsigned long long>(c.stale_cycles),
-              static_cast<unsigned long long>(c.bad_dlc_frames), static_cast<unsigned long long>(c.unexpected_frames),
-              static_cast<unsigned long long>(c.emcy_received), static_cast<unsigned long long>(c.tx_failures),
-              static_cast<unsigned long long>(c.drive_tpdo1), static_cast<unsigned long long>(c.sensor_tpdo1));
+  std::printf(
+      "END status=%s cycles=%ld drive_state=%s stale_cycles=%llu bad_dlc=%llu unexpected=%llu emcy=%llu "
+      "tx_failures=%llu tpdo1=%llu sensor_tpdo=%llu\n",
+      rig.status() == hal::RigStatus::kFault     ? "FAULT"
+      : rig.status() == hal::RigStatus::kEnabled ? "ENABLED"
+                                                 : "DISABLED",
+      cycles, can::cia402_state_name(rig.drive_state()), static_cast<unsigned long long>(c.stale_cycles),
+      static_cast<unsigned long long>(c.bad_dlc_frames), static_cast<unsigned long long>(c.unexpected_frames),
+      static_cast<unsigned long long>(c.emcy_received), static_cast<unsigned long long>(c.tx_failures),
+      static_cast<unsigned long long>(c.drive_tpdo1), static_cast<unsigned long long>(c.sensor_tpdo1));
 }
 }  // namespace
 

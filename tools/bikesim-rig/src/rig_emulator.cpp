@@ -20,8 +20,8 @@ std::int64_t clamp_i64(double v, double lo, double hi) {
 
 // ---------------- drive ----------------
 DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
-    : EmulatedNode(bus, rig.config().can.drive_node_id, "drive node " + std::to_string(rig.config().can.drive_node_id),
-                   std::move(log)),
+    : EmulatedNode(bus, rig.config().can.drive_node_id,
+                   "drive node " + std::to_string(rig.config().can.drive_node_id), std::move(log)),
       rig_(rig),
       scaling_(DriveScaling::from(rig.config().can)) {
   ObjectDictionary& o = od();
@@ -130,8 +130,10 @@ void DriveNode::before_tpdos(std::uint64_t /*now_ns*/) {
   o.set_u32(od402::kStatusword, 0, device_.statusword());
   o.set_u32(od402::kPositionActual, 0,
             static_cast<std::uint32_t>(scaling_.position_counts_from_encoder_counts(s.steer_counts)));
-  o.set_u32(od402::kVelocityActual, 0, static_cast<std::uint32_t>(scaling_.velocity_units_from_radps(s.drive_rate_radps)));
-  o.set_u32(od402::kTorqueActual, 0, static_cast<std::uint32_t>(scaling_.torque_units_from_Nm(s.drive_torque_Nm)));
+  o.set_u32(od402::kVelocityActual, 0,
+            static_cast<std::uint32_t>(scaling_.velocity_units_from_radps(s.drive_rate_radps)));
+  o.set_u32(od402::kTorqueActual, 0,
+            static_cast<std::uint32_t>(scaling_.torque_units_from_Nm(s.drive_torque_Nm)));
 }
 
 // ---------------- sensor ----------------

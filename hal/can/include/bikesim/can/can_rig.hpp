@@ -86,7 +86,8 @@ class CanRig final : public hal::Rig, private FrameListener {
   [[nodiscard]] Cia402Mode drive_mode() const { return mode_; }
   [[nodiscard]] const EmcyMessage& last_emcy() const { return last_emcy_; }
   [[nodiscard]] const CanRigConfig& config() const { return cfg_; }
-  // Conversions (exposed for tests and tools); the drive's are DriveScaling's, the command's clamped to rated torque.
+  // Conversions (exposed for tests and tools); the drive's are DriveScaling's, the command's clamped to rated
+  // torque.
   [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
   [[nodiscard]] std::int32_t torque_units_from_Nm(double torque_Nm) const;
   [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
@@ -115,7 +116,8 @@ class CanRig final : public hal::Rig, private FrameListener {
   bool run_cycle_blocking();           // one boot-time cycle: send RPDO + SYNC, sleep one period, drain
   bool fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   bool sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size);
-  // False with `missing` set (and no error) when the object does not exist; false with error_ set on other failures.
+  // False with `missing` set (and no error) when the object does not exist; false with error_ set on other
+  // failures.
   bool sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing);
   bool configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m);
   bool wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns);

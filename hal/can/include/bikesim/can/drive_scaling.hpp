@@ -1,9 +1,9 @@
 #pragma once
-// The CiA 402 unit conversions of the drive (docs/design.md §6): one definition for both ends of the bus, the master
-// (CanRig) and the drive emulator (tools/bikesim-rig). Position actual 0x6064 is in encoder counts
-// (steer_encoder_counts_per_rev per steer revolution, steer_angle_zero_counts at angle 0); velocity 0x60FF/0x606C in
-// velocity units (velocity_units_per_count_per_s per encoder count/s); torque 0x6071/0x6077 in
-// torque_actual_units_per_rated per rated torque (CiA 402: per mille). Pure arithmetic: RT-safe.
+// The CiA 402 unit conversions of the drive (docs/design.md §6): one definition for both ends of the bus, the
+// master (CanRig) and the drive emulator (tools/bikesim-rig). Position actual 0x6064 is in encoder counts
+// (steer_encoder_counts_per_rev per steer revolution, steer_angle_zero_counts at angle 0); velocity
+// 0x60FF/0x606C in velocity units (velocity_units_per_count_per_s per encoder count/s); torque 0x6071/0x6077
+// in torque_actual_units_per_rated per rated torque (CiA 402: per mille). Pure arithmetic: RT-safe.
 #include <cstdint>
 
 namespace bikesim::can {
@@ -23,8 +23,8 @@ struct DriveScaling {
   // 0x60FF / 0x606C: rounded to the nearest unit, saturated to int32; a non-finite rate gives 0.
   [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
   [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
-  // 0x6071 / 0x6077: rounded, saturated to int16 (their width); a non-finite torque gives 0. No limit at the rated
-  // torque here: the master clamps its command to it first, while the drive reports what it measures.
+  // 0x6071 / 0x6077: rounded, saturated to int16 (their width); a non-finite torque gives 0. No limit at the
+  // rated torque here: the master clamps its command to it first, while the drive reports what it measures.
   [[nodiscard]] std::int16_t torque_units_from_Nm(double torque_Nm) const;
   [[nodiscard]] double torque_Nm_from_units(std::int64_t units) const;
   // 0x6064: the steer angle of a position actual, and the position actual of an encoder count from angle 0.

@@ -9,9 +9,9 @@
 
 #include "bikesim/can/can_bus.hpp"
 #include "bikesim/can/canopen_ids.hpp"
+#include "bikesim/can/drive/sdo_server.hpp"
 #include "bikesim/can/nmt.hpp"
 #include "bikesim/can/pdo.hpp"
-#include "bikesim/can/drive/sdo_server.hpp"
 
 namespace bikesim::rig {
 
