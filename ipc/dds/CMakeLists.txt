@@ -33,6 +33,7 @@ bikesim_add_library(bikesim_dds
     src/pose_publisher.cpp
     src/subscribers.cpp
     src/pose_stream_stats.cpp
+    src/sample_json.cpp
     src/commands.cpp
   DEPS bikesim_dds_types Threads::Threads nlohmann_json::nlohmann_json
 )

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bikesim/dds/sample_json.hpp"
+
 namespace bikesim::bridge {
 namespace {
 
@@ -80,36 +82,16 @@ std::vector<ChannelInfo> channel_table(bool with_cycle) {
 }
 
 std::string pose_payload(const std::string& rig_id, const bikesim::Pose& p) {
-  return json{{"rig_id", rig_id},
-              {"stamp_ns", p.stamp_ns()},
-              {"cycle", p.cycle()},
-              {"x_m", p.x_m()},
-              {"y_m", p.y_m()},
-              {"pitch_rad", p.pitch_rad()},
-              {"yaw_rad", p.yaw_rad()},
-              {"roll_rad", p.roll_rad()},
-              {"steer_rad", p.steer_rad()},
-              {"rear_wheel_angle_rad", p.rear_wheel_angle_rad()},
-              {"speed_mps", p.speed_mps()}}
-      .dump();
+  return dds::pose_json(rig_id, p).dump();
 }
 
 std::string status_payload(const std::string& rig_id, const bikesim::Status& s, const std::string& source) {
-  return json{{"rig_id", rig_id},
-              {"stamp_ns", s.stamp_ns()},
-              {"state", s.state()},
-              {"state_name", s.state_name().to_string()},
-              {"fault_code", s.fault_code()},
-              {"fault_text", s.fault_text().to_string()},
-              {"speed_mps", s.speed_mps()},
-              {"cycles", s.cycles()},
-              {"overruns", s.overruns()},
-              {"wake_latency_p50_us", s.wake_latency_p50_us()},
-              {"wake_latency_p99_us", s.wake_latency_p99_us()},
-              {"wake_latency_max_us", s.wake_latency_max_us()},
-              {"uptime_s", s.uptime_s()},
-              {"source", source}}
-      .dump();
+  auto j = dds::status_json_without_latency(rig_id, s);
+  j.update({{"wake_latency_p50_us", s.wake_latency_p50_us()},
+            {"wake_latency_p99_us", s.wake_latency_p99_us()},
+            {"wake_latency_max_us", s.wake_latency_max_us()},
+            {"source", source}});
+  return j.dump();
 }
 
 std::string cycle_payload(const std::string& rig_id, const core::CycleRecord& r) {

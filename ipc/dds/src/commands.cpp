@@ -13,6 +13,7 @@
 #include <string>
 
 #include "bikesim/dds/pose_stream_stats.hpp"
+#include "bikesim/dds/sample_json.hpp"
 #include "bikesim/dds/subscribers.hpp"
 
 namespace bikesim::dds {
@@ -74,24 +75,13 @@ void print_summary(std::ostream& out, const PoseStreamSummary& s, bool json, con
 void print_pose(std::ostream& out, const ReceivedPose& r, const PoseObservation& o, bool json) {
   const Pose& p = r.pose;
   if (json) {
-    out << nlohmann::json{{"type", "pose"},
-                          {"rig_id", rig_id_of(p)},
-                          {"stamp_ns", p.stamp_ns()},
-                          {"cycle", p.cycle()},
-                          {"x_m", p.x_m()},
-                          {"y_m", p.y_m()},
-                          {"pitch_rad", p.pitch_rad()},
-                          {"yaw_rad", p.yaw_rad()},
-                          {"roll_rad", p.roll_rad()},
-                          {"steer_rad", p.steer_rad()},
-                          {"rear_wheel_angle_rad", p.rear_wheel_angle_rad()},
-                          {"speed_mps", p.speed_mps()},
-                          {"age_us", o.age_us},
-                          {"stale", o.stale},
-                          {"lost_before", o.lost_before},
-                          {"sequence_number", r.sequence_number}}
-               .dump()
-        << '\n';
+    auto j = pose_json(rig_id_of(p), p);
+    j.update({{"type", "pose"},
+              {"age_us", o.age_us},
+              {"stale", o.stale},
+              {"lost_before", o.lost_before},
+              {"sequence_number", r.sequence_number}});
+    out << j.dump() << '\n';
     return;
   }
   out << (o.stale ? "STALE " : "") << "rig " << rig_id_of(p) << "  cycle " << p.cycle() << "  x "
@@ -219,23 +209,12 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
     last = Clock::now();
     ++printed;
     if (options.json) {
-      out << nlohmann::json{{"type", "status"},
-                            {"rig_id", rig_id_of(s)},
-                            {"stamp_ns", s.stamp_ns()},
-                            {"state", s.state()},
-                            {"state_name", s.state_name().to_string()},
-                            {"fault_code", s.fault_code()},
-                            {"fault_text", s.fault_text().to_string()},
-                            {"speed_mps", s.speed_mps()},
-                            {"cycles", s.cycles()},
-                            {"overruns", s.overruns()},
-                            {"wake_latency_us",
-                             {{"p50", s.wake_latency_p50_us()},
+      auto j = status_json_without_latency(rig_id_of(s), s);
+      j["type"] = "status";
+      j["wake_latency_us"] = {{"p50", s.wake_latency_p50_us()},
                               {"p99", s.wake_latency_p99_us()},
-                              {"max", s.wake_latency_max_us()}}},
-                            {"uptime_s", s.uptime_s()}}
-                 .dump()
-          << '\n';
+                              {"max", s.wake_latency_max_us()}};
+      out << j.dump() << '\n';
     } else {
       out << "rig " << rig_id_of(s) << "  state " << s.state_name().to_string() << "  fault "
           << s.fault_code()
