@@ -325,6 +325,8 @@ ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOu
       break;
     case CommandKind::kClearFault: return clear_fault(o);
     case CommandKind::kShutdown: shutdown_ = true; break;
+    case CommandKind::kCancel:  // the loop's schedule handles it (RtLoop::cancel); the table never lets it
+                                // here
     case CommandKind::kNone: break;
   }
   return o;

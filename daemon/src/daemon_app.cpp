@@ -134,6 +134,7 @@ int run_daemon(const DaemonOptions& options) {
   } startup_heartbeat_guard{startup_done, startup_heartbeat};
 
   ipc::CommandQueue commands;
+  ipc::OutcomeQueue outcomes;  // the loop's decisions back to the control server (its replies)
   std::atomic<bool> shutdown_requested{false};
   OwnRingStatus own_status(cfg.ipc.ring_path);
   ipc::ControlServerOptions server_options;
@@ -144,9 +145,8 @@ int run_daemon(const DaemonOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(cfg.ipc.control_socket).parent_path(), ec);
   ipc::ControlServer server(
-      server_options, commands,
-      [&own_status]() -> nlohmann::json { return own_status.json(); },
-      [&shutdown_requested]() { shutdown_requested.store(true); });
+      server_options, commands, [&own_status]() -> nlohmann::json { return own_status.json(); },
+      [&shutdown_requested]() { shutdown_requested.store(true); }, &outcomes);
   if (auto started = server.start(); !started) {
     spdlog::critical("control socket: {}", started.error().message);
     spdlog::shutdown();
@@ -190,7 +190,7 @@ int run_daemon(const DaemonOptions& options) {
   if (options.duration_s > 0.0) {
     loop_options.max_cycles = static_cast<std::uint64_t>(std::llround(options.duration_s * cfg.loop.rate_hz));
   }
-  RtLoop loop(controller, loop_options, &ring.value(), &commands);
+  RtLoop loop(controller, loop_options, &ring.value(), &commands, &outcomes);
   std::uint64_t stall_at = 0;
   if (const char* s = std::getenv("BIKESIM_TEST_STALL_AT_CYCLE")) {
     stall_at = std::strtoull(s, nullptr, 10);

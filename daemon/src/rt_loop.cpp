@@ -34,6 +34,46 @@ void RtLoop::publish_outcome(const ipc::CommandOutcome& outcome) {
   if (!outcomes_->try_push(outcome)) ++outcomes_dropped_;
 }
 
+// The gate every command passes when the loop takes it off the queue (docs/design.md §14): past its deadline
+// it is dropped; with an at_cycle it waits in the schedule (or is rejected when that cycle cannot be kept);
+// otherwise the Controller decides it now.
+void RtLoop::take_command(const ipc::ControlCommand& c, std::uint64_t now_ns, std::uint64_t cycle) {
+  using ipc::RejectReason;
+  ipc::CommandOutcome rejected{c.seq, cycle, ipc::OutcomeKind::kRejected, RejectReason::kNone};
+  if (c.deadline_ns != 0 && now_ns > c.deadline_ns) {
+    rejected.reason = RejectReason::kDeadlinePassed;
+  } else if (c.kind == ipc::CommandKind::kCancel) {
+    cancel(c, cycle);
+    return;
+  } else if (!c.has_at_cycle) {
+    publish_outcome(controller_.apply(c));
+    return;
+  } else if (c.kind == ipc::CommandKind::kClearFault || c.kind == ipc::CommandKind::kShutdown) {
+    rejected.reason = RejectReason::kNotSchedulable;
+  } else if (c.at_cycle < cycle) {
+    rejected.reason = RejectReason::kCyclePassed;
+  } else if (c.at_cycle - cycle > ipc::kMaxScheduleAheadCycles) {
+    rejected.reason = RejectReason::kTooFarAhead;
+  } else if (!schedule_.insert(c)) {
+    rejected.reason = RejectReason::kScheduleFull;
+  } else {  // decided before the sample of its cycle; until then the client learns that it waits
+    publish_outcome({c.seq, c.at_cycle, ipc::OutcomeKind::kScheduled, RejectReason::kNone});
+    return;
+  }
+  publish_outcome(rejected);
+}
+
+// `cancel`: applied when it took its command out of the schedule (that one is then rejected, cancelled), no
+// change when the command was not waiting there (already applied, or never scheduled).
+void RtLoop::cancel(const ipc::ControlCommand& c, std::uint64_t cycle) {
+  if (!schedule_.remove(c.cancel_seq)) {
+    publish_outcome({c.seq, cycle, ipc::OutcomeKind::kNoChange, ipc::RejectReason::kNone});
+    return;
+  }
+  publish_outcome({c.cancel_seq, cycle, ipc::OutcomeKind::kRejected, ipc::RejectReason::kCancelled});
+  publish_outcome({c.seq, cycle, ipc::OutcomeKind::kApplied, ipc::RejectReason::kNone});
+}
+
 void RtLoop::publish_progress(const hal::RigFault& f) {
   progress_.cycles.store(counters_.cycles, std::memory_order_relaxed);
   progress_.overruns.store(counters_.overruns, std::memory_order_relaxed);
@@ -71,7 +111,8 @@ void RtLoop::run() {
 
     // Commands first so that an acknowledged command is visible in this cycle's sample.
     ipc::ControlCommand command;
-    while (commands_ != nullptr && commands_->try_pop(command)) publish_outcome(controller_.apply(command));
+    while (commands_ != nullptr && commands_->try_pop(command)) take_command(command, woke, k);
+    while (schedule_.pop_due(k, command)) publish_outcome(controller_.apply(command));
 
     CycleTiming timing;
     timing.cycle = k;

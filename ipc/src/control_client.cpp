@@ -59,7 +59,7 @@ ControlClient::~ControlClient() {
   if (fd_ >= 0) close(fd_);
 }
 
-Result<std::string> ControlClient::request_line(const std::string& line, std::chrono::milliseconds timeout) {
+Result<void> ControlClient::send_line(const std::string& line) {
   const std::string out = line + "\n";
   std::size_t sent = 0;
   while (sent < out.size()) {
@@ -70,21 +70,37 @@ Result<std::string> ControlClient::request_line(const std::string& line, std::ch
     }
     sent += static_cast<std::size_t>(n);
   }
+  return {};
+}
+
+Result<void> ControlClient::send_only(const nlohmann::json& request) { return send_line(request.dump()); }
+
+Result<std::string> ControlClient::request_line(const std::string& line, std::chrono::milliseconds timeout) {
+  if (auto sent = send_line(line); !sent) return sent.error();
+  auto got = read_line(timeout);
+  if (!got) return got.error();
+  if (!got.value()) {
+    return Error{ErrorCode::kIo,
+                 "no answer from " + path_ + " within " + std::to_string(timeout.count()) + " ms"};
+  }
+  return std::move(*got.value());
+}
+
+Result<std::optional<std::string>> ControlClient::read_line(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   char buffer[4096];
   for (;;) {
     if (const auto nl = pending_.find('\n'); nl != std::string::npos) {
       std::string response = pending_.substr(0, nl);
       pending_.erase(0, nl + 1);
-      return response;
+      return std::optional<std::string>(std::move(response));
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) {
-      return Error{ErrorCode::kIo, "no answer from " + path_ + " within " + std::to_string(timeout.count()) + " ms"};
-    }
+    if (left.count() < 0) return std::optional<std::string>{};
     pollfd p{fd_, POLLIN, 0};
     const int r = poll(&p, 1, static_cast<int>(left.count()));
     if (r < 0 && errno != EINTR) return Error{ErrorCode::kIo, detail::errno_message("poll failed on", path_, errno)};
+    if (r == 0 && left.count() == 0) return std::optional<std::string>{};
     if (r <= 0) continue;
     const ssize_t n = recv(fd_, buffer, sizeof(buffer), 0);
     if (n == 0) return Error{ErrorCode::kIo, "control socket " + path_ + " closed the connection"};
@@ -94,6 +110,19 @@ Result<std::string> ControlClient::request_line(const std::string& line, std::ch
     }
     pending_.append(buffer, static_cast<std::size_t>(n));
   }
+}
+
+Result<std::optional<nlohmann::json>> ControlClient::receive(std::chrono::milliseconds timeout) {
+  auto line = read_line(timeout);
+  if (!line) return line.error();
+  if (!line.value()) return std::optional<nlohmann::json>{};
+  auto j = nlohmann::json::parse(*line.value(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    return Error{ErrorCode::kIo,
+                 "control socket " + path_ +
+                     " answered with something that is not a JSON object: " + line.value()->substr(0, 200)};
+  }
+  return std::optional<nlohmann::json>(std::move(j));
 }
 
 Result<nlohmann::json> ControlClient::request(const nlohmann::json& request, std::chrono::milliseconds timeout) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
+#include <optional>
 
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
@@ -21,17 +22,66 @@ using nlohmann::json;
 
 Error invalid(std::string message) { return Error{ErrorCode::kInvalidArgument, std::move(message)}; }
 
-// Every key of `request` other than "cmd" must be in `allowed`.
+// Fields every command may carry (docs/design.md §14); status takes only "id".
+constexpr std::string_view kCommonFields[] = {"id", "deadline_ns", "at_cycle"};
+
+bool is_common(std::string_view key, bool status) {
+  if (status) return key == "id";
+  for (auto f : kCommonFields) {
+    if (key == f) return true;
+  }
+  return false;
+}
+
+// Every key of `request` other than "cmd" and the common fields must be in `allowed`.
 Result<void> only_fields(const json& request, std::string_view cmd, std::initializer_list<std::string_view> allowed) {
+  const bool status = cmd == "status";
   for (const auto& [key, value] : request.items()) {
-    if (key == "cmd") continue;
+    if (key == "cmd" || is_common(key, status)) continue;
     bool ok = false;
     for (auto a : allowed) ok = ok || key == a;
     if (!ok) {
       std::string list;
       for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      return invalid(fmt::format("unknown field \"{}\" for {} (allowed: {})", key, cmd, list.empty() ? "none" : list));
+      for (auto f : kCommonFields) {
+        if (!status || f == "id") list += (list.empty() ? "" : ", ") + std::string(f);
+      }
+      return invalid(fmt::format("unknown field \"{}\" for {} (allowed: {})", key, cmd, list));
     }
+  }
+  return {};
+}
+
+// An optional unsigned integer field in [lo, hi] (JSON numbers are doubles to many clients: 2^53 at most).
+Result<std::optional<std::uint64_t>> optional_count(const json& request, const char* field, std::uint64_t lo,
+                                                    std::uint64_t hi) {
+  const auto it = request.find(field);
+  if (it == request.end()) return std::optional<std::uint64_t>{};
+  if (!it->is_number_unsigned() || it->get<std::uint64_t>() < lo || it->get<std::uint64_t>() > hi) {
+    return invalid(
+        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, it->dump().substr(0, 64), lo, hi));
+  }
+  return std::optional<std::uint64_t>{it->get<std::uint64_t>()};
+}
+
+// "id" (echoed in the reply), "deadline_ns" and "at_cycle".
+Result<void> parse_common(const json& request, ControlRequest& out) {
+  if (const auto it = request.find("id"); it != request.end()) {
+    const bool ok =
+        it->is_number_integer() || (it->is_string() && it->get_ref<const std::string&>().size() <= 64);
+    if (!ok)
+      return invalid("\"id\" must be an integer or a string of at most 64 bytes (it is echoed in the reply)");
+    out.id = *it;
+  }
+  constexpr std::uint64_t kMaxJsonInteger = std::uint64_t{1} << 53;
+  auto deadline = optional_count(request, "deadline_ns", 1, kMaxJsonInteger);
+  if (!deadline) return deadline.error();
+  if (deadline.value()) out.command.deadline_ns = *deadline.value();
+  auto at = optional_count(request, "at_cycle", 0, kMaxJsonInteger);
+  if (!at) return at.error();
+  if (at.value()) {
+    out.command.has_at_cycle = true;
+    out.command.at_cycle = *at.value();
   }
   return {};
 }
@@ -58,6 +108,27 @@ std::string error_response(std::string_view message) {
   return json{{"ok", false}, {"error", std::string(message)}}.dump();
 }
 
+nlohmann::json outcome_response(CommandKind kind, const CommandOutcome& o, const nlohmann::json& id) {
+  const bool rejected = o.kind == OutcomeKind::kRejected;
+  json j{{"ok", !rejected},
+         {"cmd", std::string(to_string(kind))},
+         {"seq", o.seq},
+         {"outcome", std::string(to_string(o.kind))},
+         {"cycle", o.cycle}};
+  if (rejected) {
+    j["reason_code"] = std::string(reason_name(o.reason));
+    j["error"] = std::string(to_string(o.reason));
+  }
+  if (!id.is_null()) j["id"] = id;
+  return j;
+}
+
+namespace {
+
+Result<ControlRequest> parse_command(const json& request, const ControlLimits& limits);
+
+}  // namespace
+
 Result<ControlRequest> parse_control_request(std::string_view line, const ControlLimits& limits) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line.size() > kMaxControlLineBytes) {
@@ -73,16 +144,83 @@ Result<ControlRequest> parse_control_request(std::string_view line, const Contro
     return invalid("missing string field \"cmd\" (one of: status, set_speed, reset, pause, resume, perturb, "
                    "clear_fault, shutdown)");
   }
-  const std::string cmd = cmd_it->get<std::string>();
+  auto parsed = parse_command(request, limits);
+  if (!parsed) return parsed.error();
+  if (auto r = parse_common(request, parsed.value()); !r) return r.error();
+  return parsed;
+}
+
+namespace {
+
+// reset [x0_deg]: the state to restart from, in degrees (converted to radians).
+Result<ControlRequest> parse_reset(const json& request, const ControlLimits& limits) {
+  if (auto r = only_fields(request, "reset", {"x0_deg"}); !r) return r.error();
   ControlRequest out;
   ControlCommand& c = out.command;
+  c.kind = CommandKind::kReset;
+  const auto it = request.find("x0_deg");
+  if (it == request.end()) return out;
+  const char* shape =
+      "\"x0_deg\" must be an array of 4 numbers [phi_deg, delta_deg, phidot_degps, deltadot_degps]";
+  if (!it->is_array() || it->size() != 4) return invalid(shape);
+  static constexpr const char* kNames[4] = {"phi_deg", "delta_deg", "phidot_degps", "deltadot_degps"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const json& e = (*it)[i];
+    const double limit = i < 2 ? limits.max_reset_angle_deg : limits.max_reset_rate_degps;
+    if (!e.is_number()) return invalid(shape);
+    const double v = e.get<double>();
+    if (!std::isfinite(v) || std::fabs(v) > limit) {
+      return invalid(fmt::format("\"x0_deg\"[{}] ({}) = {} is out of range [{}, {}]", i, kNames[i], e.dump(),
+                                 -limit, limit));
+    }
+    c.x0[i] = v * kRadPerDeg;
+  }
+  c.has_x0 = true;
+  return out;
+}
 
+// perturb kind amplitude_Nm duration_s [shape]
+Result<ControlRequest> parse_perturb(const json& request, const ControlLimits& limits) {
+  const std::string_view cmd = "perturb";
+  if (auto r = only_fields(request, cmd, {"kind", "amplitude_Nm", "duration_s", "shape"}); !r)
+    return r.error();
+  const auto kind_it = request.find("kind");
+  if (kind_it == request.end() || !kind_it->is_string() ||
+      (kind_it->get<std::string>() != "roll" && kind_it->get<std::string>() != "steer")) {
+    return invalid("perturb needs \"kind\": \"roll\" (roll-torque pulse) or \"steer\" (steer-torque pulse)");
+  }
+  const bool roll = kind_it->get<std::string>() == "roll";
+  const double max_amp = roll ? limits.max_roll_perturbation_Nm : limits.max_steer_perturbation_Nm;
+  auto amp = number_in(request, cmd, "amplitude_Nm", -max_amp, max_amp);
+  if (!amp) return amp.error();
+  auto dur = number_in(request, cmd, "duration_s", 0.0, limits.max_perturbation_duration_s);
+  if (!dur) return dur.error();
+  if (dur.value() <= 0.0) {
+    return invalid(fmt::format("\"duration_s\" must be > 0 and <= {}", limits.max_perturbation_duration_s));
+  }
+  ControlRequest out;
+  ControlCommand& c = out.command;
+  if (const auto it = request.find("shape"); it != request.end()) {
+    const auto shape = it->is_string() ? core::pulse_shape_from(it->get<std::string>()) : std::nullopt;
+    if (!shape) return invalid("\"shape\" must be \"rectangular\" or \"half-sine\"");
+    c.perturb_shape = *shape;
+  }
+  c.kind = CommandKind::kPerturb;
+  c.perturb_axis = roll ? PerturbAxis::kRoll : PerturbAxis::kSteer;
+  c.amplitude_Nm = amp.value();
+  c.duration_s = dur.value();
+  return out;
+}
+
+// The command's own fields (the common ones are parse_common's).
+Result<ControlRequest> parse_command(const json& request, const ControlLimits& limits) {
+  const std::string cmd = request.at("cmd").get<std::string>();
+  ControlRequest out;
   auto no_params = [&](CommandKind kind) -> Result<ControlRequest> {
     if (auto r = only_fields(request, cmd, {}); !r) return r.error();
-    c.kind = kind;
+    out.command.kind = kind;
     return out;
   };
-
   if (cmd == "status") {
     if (auto r = only_fields(request, cmd, {}); !r) return r.error();
     out.is_status = true;
@@ -96,58 +234,29 @@ Result<ControlRequest> parse_control_request(std::string_view line, const Contro
     if (auto r = only_fields(request, cmd, {"speed_mps"}); !r) return r.error();
     auto v = number_in(request, cmd, "speed_mps", limits.min_speed_mps, limits.max_speed_mps);
     if (!v) return v.error();
-    c.kind = CommandKind::kSetSpeed;
-    c.speed_mps = v.value();
+    out.command.kind = CommandKind::kSetSpeed;
+    out.command.speed_mps = v.value();
     return out;
   }
-  if (cmd == "reset") {
-    if (auto r = only_fields(request, cmd, {"x0_deg"}); !r) return r.error();
-    c.kind = CommandKind::kReset;
-    const auto it = request.find("x0_deg");
-    if (it == request.end()) return out;
-    const char* shape = "\"x0_deg\" must be an array of 4 numbers [phi_deg, delta_deg, phidot_degps, deltadot_degps]";
-    if (!it->is_array() || it->size() != 4) return invalid(shape);
-    static constexpr const char* kNames[4] = {"phi_deg", "delta_deg", "phidot_degps", "deltadot_degps"};
-    for (std::size_t i = 0; i < 4; ++i) {
-      const json& e = (*it)[i];
-      const double limit = i < 2 ? limits.max_reset_angle_deg : limits.max_reset_rate_degps;
-      if (!e.is_number()) return invalid(shape);
-      const double v = e.get<double>();
-      if (!std::isfinite(v) || std::fabs(v) > limit) {
-        return invalid(fmt::format("\"x0_deg\"[{}] ({}) = {} is out of range [{}, {}]", i, kNames[i], e.dump(),
-                                   -limit, limit));
-      }
-      c.x0[i] = v * kRadPerDeg;
+  if (cmd == "cancel") {
+    if (auto r = only_fields(request, cmd, {"seq"}); !r) return r.error();
+    const auto it = request.find("seq");
+    if (it == request.end() || !it->is_number_unsigned() || it->get<std::uint64_t>() == 0) {
+      return invalid("cancel needs \"seq\": the seq (an integer >= 1) of a command scheduled with at_cycle");
     }
-    c.has_x0 = true;
+    out.command.kind = CommandKind::kCancel;
+    out.command.cancel_seq = it->get<std::uint64_t>();
     return out;
   }
-  if (cmd == "perturb") {
-    if (auto r = only_fields(request, cmd, {"kind", "amplitude_Nm", "duration_s"}); !r) return r.error();
-    const auto kind_it = request.find("kind");
-    if (kind_it == request.end() || !kind_it->is_string() ||
-        (kind_it->get<std::string>() != "roll" && kind_it->get<std::string>() != "steer")) {
-      return invalid("perturb needs \"kind\": \"roll\" (roll-torque pulse) or \"steer\" (steer-torque pulse)");
-    }
-    const bool roll = kind_it->get<std::string>() == "roll";
-    const double max_amp = roll ? limits.max_roll_perturbation_Nm : limits.max_steer_perturbation_Nm;
-    auto amp = number_in(request, cmd, "amplitude_Nm", -max_amp, max_amp);
-    if (!amp) return amp.error();
-    auto dur = number_in(request, cmd, "duration_s", 0.0, limits.max_perturbation_duration_s);
-    if (!dur) return dur.error();
-    if (dur.value() <= 0.0) {
-      return invalid(fmt::format("\"duration_s\" must be > 0 and <= {}", limits.max_perturbation_duration_s));
-    }
-    c.kind = CommandKind::kPerturb;
-    c.perturb_axis = roll ? PerturbAxis::kRoll : PerturbAxis::kSteer;
-    c.amplitude_Nm = amp.value();
-    c.duration_s = dur.value();
-    return out;
-  }
-  return invalid(fmt::format("unknown command \"{}\" (known: status, set_speed, reset, pause, resume, perturb, "
-                             "clear_fault, shutdown)",
-                             cmd));
+  if (cmd == "reset") return parse_reset(request, limits);
+  if (cmd == "perturb") return parse_perturb(request, limits);
+  return invalid(
+      fmt::format("unknown command \"{}\" (known: status, set_speed, reset, pause, resume, perturb, "
+                  "clear_fault, shutdown, cancel)",
+                  cmd.substr(0, 64)));
 }
+
+}  // namespace
 
 nlohmann::json command_to_json(const ControlCommand& c) {
   json j{{"cmd", std::string(to_string(c.kind))}};
@@ -160,9 +269,15 @@ nlohmann::json command_to_json(const ControlCommand& c) {
       j["kind"] = c.perturb_axis == PerturbAxis::kRoll ? "roll" : "steer";
       j["amplitude_Nm"] = c.amplitude_Nm;
       j["duration_s"] = c.duration_s;
+      j["shape"] = std::string(core::to_string(c.perturb_shape));
+      break;
+    case CommandKind::kCancel:
+      j["seq"] = c.cancel_seq;
       break;
     default: break;
   }
+  if (c.has_at_cycle) j["at_cycle"] = c.at_cycle;
+  if (c.deadline_ns != 0) j["deadline_ns"] = c.deadline_ns;
   return j;
 }
 

@@ -11,6 +11,7 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <exception>
@@ -54,9 +55,10 @@ using detail::Client;
 using detail::Clock;
 
 ControlServer::ControlServer(ControlServerOptions options, CommandQueue& to_loop, StatusProvider status,
-                             ShutdownCallback on_shutdown)
+                             ShutdownCallback on_shutdown, OutcomeQueue* from_loop)
     : options_(std::move(options)),
       to_loop_(to_loop),
+      from_loop_(from_loop),
       status_(std::move(status)),
       on_shutdown_(std::move(on_shutdown)),
       conn_(std::make_unique<detail::ConnectionState>(options_)) {
@@ -154,38 +156,101 @@ void ControlServer::stop() {
   if (lstat(options_.socket_path.c_str(), &st) == 0 && st.st_ino == inode_) unlink(options_.socket_path.c_str());
 }
 
-std::string ControlServer::handle_line(std::string_view line) {
+std::string ControlServer::handle_line(std::string_view line, int client_fd) {
   // Nothing may escape the server thread (std::terminate would take the daemon, and the motor, down uncleanly).
   try {
-    return handle_line_unchecked(line);
+    return handle_line_unchecked(line, client_fd);
   } catch (const std::exception& e) {
     spdlog::error("control: internal error while handling a request: {}", e.what());
     return error_response(std::string("internal error: ") + e.what());
   }
 }
 
-std::string ControlServer::handle_line_unchecked(std::string_view line) {
+std::string ControlServer::handle_line_unchecked(std::string_view line, int client_fd) {
   auto parsed = parse_control_request(line, options_.limits);
   if (!parsed) return error_response(parsed.error().message);
   if (parsed->is_status) {
     nlohmann::json j = status_ ? status_() : nlohmann::json::object();
     j["ok"] = true;
+    if (!parsed->id.is_null()) j["id"] = parsed->id;
     return j.dump();
   }
-  ControlCommand command = parsed->command;
+  return queue_command(parsed.value(), client_fd);
+}
+
+// The deadline is checked here (a command that arrives late is not even queued) and again by the loop.
+std::string ControlServer::queue_command(const ControlRequest& request, int client_fd) {
+  ControlCommand command = request.command;
+  const std::uint64_t now = detail::monotonic_ns();
+  if (command.deadline_ns == 0) command.deadline_ns = now + options_.default_deadline_ns;
+  auto server_rejects = [&](RejectReason reason) {
+    nlohmann::json j = outcome_response(command.kind, {0, 0, OutcomeKind::kRejected, reason}, request.id);
+    j.erase("seq");
+    j.erase("cycle");  // decided by the server: the loop never saw it
+    return j.dump();
+  };
+  if (now > command.deadline_ns) return server_rejects(RejectReason::kDeadlinePassed);
+  const bool waits = from_loop_ != nullptr && command.kind != CommandKind::kShutdown;
+  if (waits && waiting_.size() >= kMaxWaitingReplies) return server_rejects(RejectReason::kTooManyWaiting);
   command.seq = seq_.load(std::memory_order_relaxed) + 1;
   if (!to_loop_.try_push(command)) {
-    return error_response("command queue is full (the loop is not taking commands); try again");
+    return error_response("command queue is full (the loop is not taking commands); not applied, try again");
   }
   seq_.store(command.seq, std::memory_order_relaxed);
+  if (waits) {
+    waiting_.push_back({command.seq, client_fd, command.kind, request.id});
+    return {};
+  }
   if (command.kind == CommandKind::kShutdown && on_shutdown_) on_shutdown_();
-  return nlohmann::json{{"ok", true}, {"cmd", std::string(to_string(command.kind))}, {"seq", command.seq}}.dump();
+  // Shutdown: the daemon's main thread stops the loop (and the drive) whatever the loop's state; unit tests
+  // without an outcome queue only learn that the loop has it.
+  nlohmann::json j{{"ok", true},
+                   {"cmd", std::string(to_string(command.kind))},
+                   {"seq", command.seq},
+                   {"outcome", command.kind == CommandKind::kShutdown ? "accepted" : "queued"}};
+  if (!request.id.is_null()) j["id"] = request.id;
+  return j.dump();
+}
+
+void ControlServer::deliver_outcomes(const ReplySink& sink) {
+  if (from_loop_ == nullptr) return;
+  CommandOutcome outcome;
+  while (from_loop_->try_pop(outcome)) {
+    const auto it = std::find_if(waiting_.begin(), waiting_.end(),
+                                 [&](const WaitingReply& w) { return w.seq == outcome.seq; });
+    if (it == waiting_.end())
+      continue;  // its client left; the outcome is in the log of the ring (command_ack)
+    if (it->client_fd >= 0) sink(it->client_fd, outcome_response(it->kind, outcome, it->id).dump());
+    if (outcome.kind != OutcomeKind::kScheduled)
+      waiting_.erase(it);  // the final outcome follows at its cycle
+  }
+}
+
+// After the loop has ended nothing can apply a queued command any more: say so, rather than close silently.
+void ControlServer::answer_waiting_on_stop(const ReplySink& sink) {
+  deliver_outcomes(sink);
+  for (const WaitingReply& w : waiting_) {
+    const CommandOutcome stopped{w.seq, 0, OutcomeKind::kRejected, RejectReason::kStopping};
+    nlohmann::json j = outcome_response(w.kind, stopped, w.id);
+    j.erase("cycle");
+    if (w.client_fd >= 0) sink(w.client_fd, j.dump());
+  }
+  waiting_.clear();
+}
+
+void ControlServer::forget_client(int client_fd) {
+  std::erase_if(waiting_, [&](const WaitingReply& w) { return w.client_fd == client_fd; });
 }
 
 void ControlServer::run() {
   pthread_setname_np(pthread_self(), "bikesim-ctl");
   std::vector<Client> clients;
   std::vector<pollfd> fds;
+  const ReplySink to_client = [&clients](int fd, std::string reply) {
+    for (auto& c : clients) {
+      if (c.fd == fd) c.out += reply + "\n";
+    }
+  };
   for (;;) {
     fds.clear();
     fds.push_back({wake_fd_, POLLIN, 0});
@@ -196,13 +261,18 @@ void ControlServer::run() {
       fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
       if (!next_idle || c.slot.deadline < *next_idle) next_idle = c.slot.deadline;
     }
-    if (poll(fds.data(), fds.size(), conn_->poll_timeout_ms(next_idle, Clock::now())) < 0) {
+    // The connection policy's timeout (idle deadlines, accept back-off), and at most 2 ms while replies wait for
+    // the loop's outcomes (the loop never signals: it must not block).
+    int timeout_ms = conn_->poll_timeout_ms(next_idle, Clock::now());
+    if (!waiting_.empty() && (timeout_ms < 0 || timeout_ms > 2)) timeout_ms = 2;
+    if (poll(fds.data(), fds.size(), timeout_ms) < 0) {
       if (errno == EINTR) continue;
       spdlog::error("control socket: poll failed: {}", std::strerror(errno));
       break;
     }
     conn_->counters.poll_wakeups.fetch_add(1, std::memory_order_relaxed);
     if (fds[0].revents != 0) break;  // stop()
+    deliver_outcomes(to_client);
     if (fds[1].revents & POLLIN) accept_new(clients);
     // Clients (indices shifted by the two fixed entries). New clients appended above were not polled yet;
     // clients closed by accept_new (evicted) have fd -1.
@@ -214,7 +284,13 @@ void ControlServer::run() {
     std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
     conn_->report_logs(Clock::now(), false);
   }
-  for (auto& c : clients) close_client(c, "");
+  answer_waiting_on_stop(to_client);
+  for (auto& c : clients) {
+    if (!c.out.empty()) {
+      [[maybe_unused]] const auto n = send(c.fd, c.out.data(), c.out.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    }
+    close_client(c, "");
+  }
   conn_->report_logs(Clock::now(), true);  // the suppressed counts are not lost at shutdown
 }
 
@@ -230,7 +306,9 @@ bool ControlServer::serve_client(Client& c, short rev) {
       for (ssize_t b = 0; b < n; ++b) {
         const char ch = buffer[b];
         if (ch == '\n') {
-          if (!c.discarding) c.out += answer(c, c.in) + "\n";
+          if (!c.discarding) {
+            if (std::string reply = answer(c, c.in); !reply.empty()) c.out += reply + "\n";
+          }
           c.in.clear();
           c.discarding = false;
         } else if (!c.discarding) {
@@ -273,7 +351,7 @@ std::string ControlServer::answer(Client& c, std::string_view line) {
           " per user): this connection may only send shutdown, pause or status; nothing was done");
     }
   }
-  return handle_line(line);
+  return handle_line(line, c.fd);
 }
 
 void ControlServer::accept_new(std::vector<Client>& clients) {
@@ -386,6 +464,7 @@ void ControlServer::close_client(Client& c, std::string_view farewell) {
     const std::string line = std::string(farewell) + "\n";
     [[maybe_unused]] const auto n = send(c.fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
   }
+  forget_client(c.fd);
   close(c.fd);
   c.fd = -1;
   conn_->policy.release(c.slot);

@@ -10,35 +10,12 @@
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/daemon/rt_loop.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
-#include "bikesim/sim/rider.hpp"
-#include "bikesim/sim/virtual_rig.hpp"
 #include "child_process.hpp"
+#include "virtual_loop_fixture.hpp"
 
 using namespace bikesim;
 
-namespace {
-
-// Starts the rig (the controller enables it; throws, failing the test, when it cannot); returns `cfg` for the next member.
-const config::Config& enable_rig(sim::VirtualRig& rig, const config::Config& cfg) {
-  if (!rig.start()) throw std::runtime_error("virtual rig: " + rig.error());
-  return cfg;
-}
-
-// A controller on the in-process virtual rig, started (the first cycle enables the drive).
-struct VirtualLoopFixture {
-  config::Config cfg;
-  std::string error;
-  sim::VirtualRig rig;
-  daemon::Controller controller;
-  explicit VirtualLoopFixture(const std::string& toml = "")
-      : cfg(config::parse_config(toml, "test.toml")),
-        rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error)),
-        controller(enable_rig(rig, cfg), rig) {
-    controller.begin();
-  }
-};
-
-}  // namespace
+using test::VirtualLoopFixture;
 
 TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
   VirtualLoopFixture f("[run]\ninitial_state_deg = [5, 0, 0, 0]\n");

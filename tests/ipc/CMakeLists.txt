@@ -19,7 +19,7 @@ bikesim_add_test(test_ipc_spsc_queue SOURCES test_spsc_queue.cpp DEPS bikesim_ip
 bikesim_add_test(test_ipc_ring_stress SOURCES test_ring_stress.cpp DEPS bikesim_ipc LABELS ipc)
 target_compile_definitions(test_ipc_ring_stress PRIVATE ${_peer_def})
 add_dependencies(test_ipc_ring_stress ring_test_peer)
-bikesim_add_test(test_ipc_control SOURCES test_control.cpp test_control_connections.cpp DEPS bikesim_ipc spdlog::spdlog LABELS ipc)
+bikesim_add_test(test_ipc_control SOURCES test_control.cpp test_control_connections.cpp test_control_outcomes.cpp DEPS bikesim_ipc spdlog::spdlog LABELS ipc)
 bikesim_add_test(test_ipc_csv SOURCES test_csv_record_writer.cpp DEPS bikesim_ipc LABELS ipc)
 bikesim_add_test(test_ipc_command_table SOURCES test_command_table.cpp DEPS bikesim_ipc LABELS ipc)
 

@@ -142,11 +142,13 @@ int run_fake_daemon(const std::string& ring_path, const std::string& socket_path
   auto status_reader = StateRingReader::attach(ring_path, {});
   if (!status_reader) return fail(status_reader.error().message);
   CommandQueue queue;
+  OutcomeQueue outcomes;
   std::atomic<bool> shutdown{false};
   ControlServerOptions sopt;
   sopt.socket_path = socket_path;
   ControlServer server(
-      sopt, queue, [&] { return ring_status_json(status_reader.value()); }, [&] { shutdown = true; });
+      sopt, queue, [&] { return ring_status_json(status_reader.value()); }, [&] { shutdown = true; },
+      &outcomes);
   if (auto r = server.start(); !r) return fail(r.error().message);
   std::printf("ready\n");
   std::fflush(stdout);
@@ -168,6 +170,13 @@ int run_fake_daemon(const std::string& ring_path, const std::string& socket_path
     deadline += period;
     ControlCommand c;
     while (queue.try_pop(c)) {
+      // As the real loop: past its deadline a command is dropped, else it is applied at once (no state table
+      // here).
+      if (c.deadline_ns != 0 && woke > c.deadline_ns) {
+        outcomes.try_push({c.seq, k, OutcomeKind::kRejected, RejectReason::kDeadlinePassed});
+        continue;
+      }
+      outcomes.try_push({c.seq, k, OutcomeKind::kApplied, RejectReason::kNone});
       switch (c.kind) {
         case CommandKind::kSetSpeed: speed = c.speed_mps; break;
         case CommandKind::kPause: state = core::RunState::kPaused; break;

@@ -93,21 +93,11 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   const std::uint64_t first_cycle = 1;  // cycle 0 is the initial state; the trial's first computed cycle is 1
   trial::TrialRecorder recorder(std::move(folder.value()), schedule, first_cycle, dt);
   const std::uint64_t start_ns = trial::realtime_now_ns();
-  nlohmann::json run{
-      {"format", "bikesim run folder 1"},
-      {"kind", "offline"},
-      {"rig", "virtual"},
-      {"subject", o.subject},
-      {"build", trial::build_json()},
-      {"start_utc", trial::utc_iso8601(start_ns)},
-      {"start_cycle", first_cycle},
-      {"time_base", "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
-      {"rider", rider_json(cfg, o.rider)},
-      {"config", trial::config_json(cfg)},
-      {"parameters", trial::parameters_json(cfg.parameters)},
-      {"protocol", trial::protocol_json(protocol, schedule, dt)},
-      {"codes", trial::codes_json()},
-      {"completed", false}};
+  nlohmann::json run =
+      trial::run_header({"offline", "virtual", o.subject, start_ns, first_cycle,
+                         "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
+                        cfg, protocol, schedule);
+  run["rider"] = rider_json(cfg, o.rider);
   if (auto r = recorder.folder().write_run_json(run); !r) throw std::runtime_error(r.error().message);
 
   daemon::Controller controller(cfg, *rig);

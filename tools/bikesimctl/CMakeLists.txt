@@ -9,10 +9,11 @@ add_executable(bikesimctl
   main.cpp
   status_commands.cpp
   record_command.cpp
+  trial_command.cpp
   control_commands.cpp
   calibrate_command.cpp
   ${_bikesimctl_dds})
-target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config CLI11::CLI11 fmt::fmt)
+target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config bikesim_trial CLI11::CLI11 fmt::fmt)
 if(TARGET bikesim_dds)
   target_link_libraries(bikesimctl PRIVATE bikesim_dds)
 endif()

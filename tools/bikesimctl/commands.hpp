@@ -13,6 +13,7 @@ namespace bikesim::ctl {
 
 void add_status_commands(CLI::App& app, CtlContext& ctx);   // status, watch, stats
 void add_record_command(CLI::App& app, CtlContext& ctx);    // record
+void add_trial_command(CLI::App& app, CtlContext& ctx);     // trial run
 void add_control_commands(CLI::App& app, CtlContext& ctx);  // set-speed, reset, pause, resume, perturb, ...
 void add_calibrate_commands(CLI::App& app, CtlContext& ctx);  // calibrate torque-zero, calibrate torque-sign
 

@@ -1,10 +1,13 @@
-// bikesimctl set-speed | reset | pause | resume | perturb | clear-fault | shutdown: one request on the control
-// socket, then (unless --no-wait) wait until the loop acknowledges the command's seq in the state ring.
+// bikesimctl set-speed | reset | pause | resume | perturb | clear-fault | shutdown: one request on the
+// control socket with a deadline, then (unless --no-wait) the loop's decision: applied / no change /
+// rejected, or, when no reply comes, "outcome unknown" (docs/design.md §14).
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -21,10 +24,48 @@ using nlohmann::json;
 struct AckOptions {
   bool no_wait = false;
   double ack_timeout_s = 2.0;
+  std::optional<std::uint64_t> at_cycle;
 };
 AckOptions g_ack;
 
-int send_command(CtlContext& ctx, const json& request, bool wait_for_ack) {
+constexpr std::chrono::milliseconds kReplyGrace{
+    500};  // the loop's decision reaches us this long after a deadline
+
+std::uint64_t monotonic_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+// The reply is the loop's decision (docs/design.md §14); each outcome has its own wording and exit code.
+int report_outcome(const CtlContext& ctx, const std::string& cmd, const json& r) {
+  if (ctx.json) std::printf("%s\n", r.dump().c_str());
+  const std::string outcome = r.value("outcome", "");
+  const auto cycle = static_cast<unsigned long long>(r.value("cycle", std::uint64_t{0}));
+  const auto seq = static_cast<unsigned long long>(r.value("seq", std::uint64_t{0}));
+  if (!r.value("ok", false)) {
+    if (!ctx.json)
+      std::fprintf(stderr, "bikesimctl: %s rejected (not applied): %s\n", cmd.c_str(),
+                   r.value("error", "?").c_str());
+    return kExitRejected;
+  }
+  if (ctx.json) return outcome == "no change" ? kExitNoChange : kExitOk;
+  if (outcome == "applied") {
+    std::printf("%s: applied by the loop at cycle %llu (seq %llu)\n", cmd.c_str(), cycle, seq);
+  } else if (outcome == "no change") {
+    std::printf("%s: no change: the daemon already is in the state it asks for (cycle %llu, seq %llu)\n",
+                cmd.c_str(), cycle, seq);
+    return kExitNoChange;
+  } else if (outcome == "accepted") {
+    std::printf("%s: accepted (seq %llu): the daemon is stopping (motor stopped, drive disabled)\n",
+                cmd.c_str(), seq);
+  } else {
+    std::printf("%s: %s (seq %llu)\n", cmd.c_str(), outcome.c_str(), seq);
+  }
+  return kExitOk;
+}
+
+int send_command(CtlContext& ctx, json request, bool wait_for_outcome) {
   auto client = ipc::ControlClient::connect(ctx.socket_path);
   if (!client) {
     const auto code = client.error().code;
@@ -33,48 +74,48 @@ int send_command(CtlContext& ctx, const json& request, bool wait_for_ack) {
                  client.error().message.c_str());
     return not_running ? kExitNotRunning : kExitError;
   }
-  auto response = client->request(request);
-  if (!response) {
-    std::fprintf(stderr, "bikesimctl: %s\n", response.error().message.c_str());
-    return kExitError;
-  }
-  const json& r = response.value();
   const std::string cmd = request.value("cmd", "");
-  if (ctx.json) std::printf("%s\n", r.dump().c_str());
-  if (!r.value("ok", false)) {
-    if (!ctx.json) std::fprintf(stderr, "bikesimctl: %s rejected: %s\n", cmd.c_str(), r.value("error", "?").c_str());
-    return kExitRejected;
-  }
-  const std::uint64_t seq = r.value("seq", std::uint64_t{0});
-  if (!wait_for_ack || g_ack.no_wait || seq == 0) {
-    if (!ctx.json) std::printf("%s: accepted (seq %llu)\n", cmd.c_str(), static_cast<unsigned long long>(seq));
+  const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(g_ack.ack_timeout_s * 1000.0));
+  // The loop drops the command if it takes it after this: a reply that never comes can mean "not applied
+  // yet".
+  request["deadline_ns"] = monotonic_now_ns() + static_cast<std::uint64_t>(timeout.count()) * 1'000'000ull;
+  if (g_ack.at_cycle) request["at_cycle"] = *g_ack.at_cycle;
+  if (!wait_for_outcome || g_ack.no_wait) {
+    auto sent = client->send_only(request);
+    if (!sent) {
+      std::fprintf(stderr, "bikesimctl: %s\n", sent.error().message.c_str());
+      return kExitError;
+    }
+    if (!ctx.json) std::printf("%s: sent; its outcome was not awaited (--no-wait)\n", cmd.c_str());
     return kExitOk;
   }
-  // The loop writes the highest applied seq into every sample (CycleRecord::command_ack).
-  auto reader = ipc::StateRingReader::attach(ctx.ring_path, default_reader_options(ctx));
-  if (!reader) {
+  auto response = client->request(request, timeout + kReplyGrace);
+  // at_cycle: first "scheduled" (the loop holds it for that cycle), then its final outcome at that cycle.
+  while (response && response.value().value("outcome", "") == "scheduled") {
     if (!ctx.json) {
-      std::printf("%s: accepted (seq %llu); cannot confirm that the loop applied it: %s\n", cmd.c_str(),
-                  static_cast<unsigned long long>(seq), reader.error().message.c_str());
+      std::printf("%s: scheduled by the loop for cycle %llu (seq %llu)\n", cmd.c_str(),
+                  static_cast<unsigned long long>(response.value().value("cycle", std::uint64_t{0})),
+                  static_cast<unsigned long long>(response.value().value("seq", std::uint64_t{0})));
+      std::fflush(stdout);
     }
-    return kExitOk;
-  }
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::milliseconds(static_cast<std::int64_t>(g_ack.ack_timeout_s * 1000.0));
-  core::CycleRecord latest;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (reader->latest(latest) && latest.command_ack >= seq) {
-      if (!ctx.json) {
-        std::printf("%s: applied by the loop at cycle %llu (seq %llu)\n", cmd.c_str(),
-                    static_cast<unsigned long long>(latest.cycle), static_cast<unsigned long long>(seq));
-      }
-      return kExitOk;
+    auto next = client->receive(timeout + kReplyGrace);
+    if (!next) {
+      response = next.error();
+    } else if (!next.value()) {
+      response = ipc::Error{ipc::ErrorCode::kIo, "no decision within the wait after it was scheduled"};
+    } else {
+      response = std::move(*next.value());
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::fprintf(stderr, "bikesimctl: %s was accepted (seq %llu) but the loop did not acknowledge it within %.1f s\n",
-               cmd.c_str(), static_cast<unsigned long long>(seq), g_ack.ack_timeout_s);
-  return kExitNotApplied;
+  if (!response) {
+    std::fprintf(
+        stderr,
+        "bikesimctl: %s: outcome unknown: %s. The loop drops the command if it takes it after its "
+        "deadline (%.1f s after sending), but it may have applied it before; check `bikesimctl status`\n",
+        cmd.c_str(), response.error().message.c_str(), g_ack.ack_timeout_s);
+    return kExitUnknown;
+  }
+  return report_outcome(ctx, cmd, response.value());
 }
 
 }  // namespace
@@ -97,8 +138,11 @@ CLI::Validator finite_in_range(double lo, bool lo_inclusive, double hi) {
 
 void add_control_commands(CLI::App& app, CtlContext& ctx) {
   auto add_wait_options = [](CLI::App* sub) {
-    sub->add_flag("--no-wait", g_ack.no_wait, "Do not wait for the loop to acknowledge the command");
-    sub->add_option("--ack-timeout-s", g_ack.ack_timeout_s, "How long to wait for the acknowledgement (0, 3600] [s]")
+    sub->add_flag("--no-wait", g_ack.no_wait, "Send the command and do not wait for the loop's decision");
+    sub->add_option(
+           "--ack-timeout-s", g_ack.ack_timeout_s,
+           "The command's deadline: the loop must take it within this time, else it is dropped, never "
+           "applied; also how long to wait for the decision (0, 3600] [s]")
         ->capture_default_str()
         ->check(finite_in_range(0.0, false, kMaxAckTimeout_s));
   };
@@ -134,10 +178,11 @@ void add_control_commands(CLI::App& app, CtlContext& ctx) {
   }
 
   auto* shutdown = app.add_subcommand("shutdown", "Stop the daemon (motor stopped, drive disabled)");
-  shutdown->callback([&ctx] { ctx.exit_code = send_command(ctx, json{{"cmd", "shutdown"}}, false); });
+  shutdown->callback([&ctx] { ctx.exit_code = send_command(ctx, json{{"cmd", "shutdown"}}, true); });
 
   static bool roll = false, steer = false;
   static double amplitude_Nm = 0.0, duration_s = 0.0;
+  static std::string perturb_shape = "rectangular";
   auto* perturb = app.add_subcommand("perturb", "Apply a torque pulse to the virtual bicycle");
   auto* roll_flag = perturb->add_flag("--roll", roll, "Roll-torque pulse (T_phi: a push sideways)");
   auto* steer_flag = perturb->add_flag("--steer", steer, "Steer-torque pulse (added to T_delta)");
@@ -145,6 +190,15 @@ void add_control_commands(CLI::App& app, CtlContext& ctx) {
   perturb->add_option("--amplitude-nm", amplitude_Nm, "Torque [N m] (sign = direction)")->required();
   perturb->add_option("--duration-s", duration_s, "Pulse length [s]")->required();
   add_wait_options(perturb);
+  perturb->add_option("--shape", perturb_shape, "Pulse shape: rectangular or half-sine")
+      ->check(CLI::IsMember({"rectangular", "half-sine"}))
+      ->capture_default_str();
+  for (CLI::App* sub : {perturb, set_speed}) {
+    sub->add_option(
+        "--at-cycle", g_ack.at_cycle,
+        "Apply it before the sample of this loop cycle (rejected if the loop is past it); the reply "
+        "comes then, so --ack-timeout-s must reach that far");
+  }
   perturb->callback([&ctx] {
     if (!roll && !steer) {
       std::fprintf(stderr, "bikesimctl perturb: choose --roll or --steer\n");
@@ -155,7 +209,8 @@ void add_control_commands(CLI::App& app, CtlContext& ctx) {
                                  json{{"cmd", "perturb"},
                                       {"kind", roll ? "roll" : "steer"},
                                       {"amplitude_Nm", amplitude_Nm},
-                                      {"duration_s", duration_s}},
+                                      {"duration_s", duration_s},
+                                      {"shape", perturb_shape}},
                                  true);
   });
 }

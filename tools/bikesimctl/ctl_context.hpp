@@ -8,13 +8,16 @@ namespace bikesim::ctl {
 // Exit codes (also listed in `bikesimctl --help`).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitError = 1,          // I/O or unexpected error
-  kExitUsage = 2,          // bad command line (CLI11)
-  kExitNotRunning = 3,     // no daemon: no ring / stale heartbeat / socket refused
-  kExitRejected = 4,       // the daemon answered {"ok":false,...}
-  kExitSamplesLost = 5,    // record: samples were overwritten before they could be written
-  kExitRestarted = 6,      // record: the daemon restarted during the recording
-  kExitNotApplied = 7,     // a command was accepted but the loop did not acknowledge it in time
+  kExitError = 1,        // I/O or unexpected error
+  kExitUsage = 2,        // bad command line (CLI11)
+  kExitNotRunning = 3,   // no daemon: no ring / stale heartbeat / socket refused
+  kExitRejected = 4,     // the daemon answered {"ok":false,...}
+  kExitSamplesLost = 5,  // record: samples were overwritten before they could be written
+  kExitRestarted = 6,    // record: the daemon restarted during the recording
+  kExitUnknown = 7,      // no reply in time: the command's outcome is unknown (check status)
+  kExitNoChange = 8,     // the command was allowed, but the daemon already was in the state it asks for
+  kExitAborted = 9,      // trial run: aborted (Ctrl-C); the run folder says so
+  kExitConfig = 78,      // the --config file is bad (EX_CONFIG)
 };
 
 struct CtlContext {

@@ -80,7 +80,8 @@ int bikesim::ctl::run(int argc, char** argv) {
   CLI::App app{
       "bikesimctl: watch and control a running bikesimd (the 1 kHz bicycle simulator daemon).\n"
       "\n"
-      "Reading (status, watch, stats, record) uses the daemon's state ring in shared memory; it never disturbs\n"
+      "Reading (status, watch, stats, record) uses the daemon's state ring in shared memory; it never "
+      "disturbs\n"
       "the daemon. Commands (set-speed, reset, pause, ...) go to its control socket and need membership in\n"
       "group bikesim.\n"
       "\n"
@@ -92,12 +93,14 @@ int bikesim::ctl::run(int argc, char** argv) {
       "  bikesimctl perturb --roll --amplitude-nm 20 --duration-s 0.1   a roll-torque push\n"
       "  bikesimctl calibrate torque-zero --write   the torque sensor's zero into /etc/bikesim/rig.toml.d/\n"
       "\n"
-      "Finding the daemon: --ring/--socket (or BIKESIM_RING/BIKESIM_SOCKET) if given; else the [ipc] keys of\n"
+      "Finding the daemon: --ring/--socket (or BIKESIM_RING/BIKESIM_SOCKET) if given; else the [ipc] keys "
+      "of\n"
       "--config FILE (or BIKESIM_CONFIG); else the defaults of bikesimd, /run/bikesim/state and\n"
       "/run/bikesim/control.sock, which the installed service and tools/run-main use.\n"
       "\n"
       "Exit codes: 0 ok, 1 error, 2 bad command line, 3 bikesimd not running, 4 command rejected,\n"
-      "5 record lost samples, 6 daemon restarted during record, 7 command not acknowledged by the loop,\n"
+      "5 record lost samples, 6 daemon restarted during record, 7 no reply in time: outcome unknown,\n"
+      "8 no change (the daemon already was in the state the command asks for), 9 trial aborted,\n"
       "78 the --config file is bad.",
       "bikesimctl"};
   app.require_subcommand(1);
@@ -121,6 +124,7 @@ int bikesim::ctl::run(int argc, char** argv) {
 
   add_status_commands(app, ctx);
   add_record_command(app, ctx);
+  add_trial_command(app, ctx);
   add_control_commands(app, ctx);
   add_calibrate_commands(app, ctx);
   add_dds_commands(app, ctx);  // extension point: tools/bikesimctl/dds_commands.cpp

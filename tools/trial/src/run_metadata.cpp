@@ -123,4 +123,21 @@ json protocol_json(const config::ProtocolFile& file, const core::TrialSchedule& 
           {"text", file.text}};
 }
 
+json run_header(const RunHeader& h, const config::Config& cfg, const config::ProtocolFile& file,
+                const core::TrialSchedule& schedule) {
+  return {{"format", "bikesim run folder 1"},
+          {"kind", h.kind},
+          {"rig", h.rig},
+          {"subject", h.subject},
+          {"build", build_json()},
+          {"start_utc", utc_iso8601(h.start_realtime_ns)},
+          {"start_cycle", h.start_cycle},
+          {"time_base", h.time_base},
+          {"config", config_json(cfg)},
+          {"parameters", parameters_json(cfg.parameters)},
+          {"protocol", protocol_json(file, schedule, cfg.simulator.dt_s)},
+          {"codes", codes_json()},
+          {"completed", false}};
+}
+
 }  // namespace bikesim::trial

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "bikesim/core/loop_counters.hpp"
+#include "bikesim/daemon/command_schedule.hpp"
 #include "bikesim/daemon/controller.hpp"
 #include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
@@ -41,8 +42,10 @@ struct LoopOptions {
 
 class RtLoop {
  public:
-  // `ring`, `commands` and `outcomes` may be null (tests, tools). Each command's outcome (applied / rejected /
-  // no change; pending ones when they resolve) is pushed to `outcomes`.
+  // `ring`, `commands` and `outcomes` may be null (tests, tools). Each command's outcome (applied / rejected
+  // / no change; pending ones when they resolve; scheduled ones at their cycle) is pushed to `outcomes`. A
+  // command past its deadline_ns is rejected, never applied; one with at_cycle is applied before that cycle's
+  // sample.
   RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring, ipc::CommandQueue* commands,
          ipc::OutcomeQueue* outcomes = nullptr);
 
@@ -64,6 +67,8 @@ class RtLoop {
  private:
   void record_latency(std::uint64_t latency_ns);
   void publish_outcome(const ipc::CommandOutcome& outcome);
+  void take_command(const ipc::ControlCommand& command, std::uint64_t now_ns, std::uint64_t cycle);
+  void cancel(const ipc::ControlCommand& command, std::uint64_t cycle);
   void publish_progress(const hal::RigFault& rig_fault);
 
   Controller& controller_;
@@ -73,6 +78,7 @@ class RtLoop {
   ipc::OutcomeQueue* outcomes_;
   std::atomic<bool> stop_{false};
   LoopProgress progress_;
+  CommandSchedule schedule_;
   std::uint64_t outcomes_dropped_ = 0;
   core::LoopCounters counters_{};
   void (*hook_)(void*, std::uint64_t) = nullptr;

@@ -3,6 +3,7 @@
 // no change (the state already was what the command asks for). The RT loop decides it from the state table
 // (command_table.hpp) and hands it back to the control thread; the reply, its wording and the exit code come
 // from it. Fixed size, no strings: the loop produces it without allocating.
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 
@@ -11,10 +12,11 @@
 namespace bikesim::ipc {
 
 enum class OutcomeKind : std::uint8_t {
-  kPending = 0,   // accepted by the loop, decided in a later cycle (clear_fault while the drive enables)
-  kApplied = 1,   // the loop changed its state or parameters at `cycle`
-  kRejected = 2,  // not applied, never will be; `reason` says why
-  kNoChange = 3,  // allowed, but the state already is what the command asks for
+  kPending = 0,    // accepted by the loop, decided in a later cycle (clear_fault while the drive enables)
+  kApplied = 1,    // the loop changed its state or parameters at `cycle`
+  kRejected = 2,   // not applied, never will be; `reason` says why
+  kNoChange = 3,   // allowed, but the state already is what the command asks for
+  kScheduled = 4,  // at_cycle: in the loop's schedule for `cycle`; its final outcome follows at that cycle
 };
 
 enum class RejectReason : std::uint8_t {
@@ -31,7 +33,18 @@ enum class RejectReason : std::uint8_t {
   kHoming = 10,         // resume: the handlebars are still moving to x0 after reset / clear-fault
   kDriveDisabled =
       11,  // run.enable_drive = false: resume cannot start a run; clear_fault cannot reset the drive
+  kCyclePassed = 12,     // at_cycle was already computed when the loop took the command: never applied late
+  kScheduleFull = 13,    // kScheduleCapacity scheduled commands are waiting already
+  kTooFarAhead = 14,     // at_cycle more than kMaxScheduleAheadCycles after the loop's current cycle
+  kNotSchedulable = 15,  // clear_fault and shutdown act at once; they take no at_cycle
+  kStopping = 16,  // the daemon stopped before the loop decided it (the control server says so at its stop)
+  kTooManyWaiting = 17,  // the control server holds kMaxWaitingReplies commands the loop has not decided yet
+  kCancelled = 18,       // a `cancel` took it out of the schedule before its cycle
 };
+
+// Scheduled commands (ControlCommand::has_at_cycle) wait in the loop's fixed-size schedule.
+inline constexpr std::size_t kScheduleCapacity = 256;
+inline constexpr std::uint64_t kMaxScheduleAheadCycles = 3'600'000;  // one hour at 1 kHz
 
 struct CommandOutcome {
   std::uint64_t seq = 0;    // ControlCommand::seq it answers
@@ -54,6 +67,8 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
       return "rejected";
     case OutcomeKind::kNoChange:
       return "no change";
+    case OutcomeKind::kScheduled:
+      return "scheduled";
   }
   return "unknown";
 }
@@ -85,6 +100,65 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
       return "the handlebars are still moving to x0 after reset / clear-fault; retry when they are there";
     case RejectReason::kDriveDisabled:
       return "run.enable_drive = false: the drive stays disabled (no run, no fault reset of the drive)";
+    case RejectReason::kCyclePassed:
+      return "its at_cycle had already passed when the loop took it; dropped, never applied late";
+    case RejectReason::kScheduleFull:
+      return "the loop's schedule is full (256 commands wait already); send fewer ahead";
+    case RejectReason::kTooFarAhead:
+      return "at_cycle is more than 3600000 cycles (one hour) ahead of the loop";
+    case RejectReason::kNotSchedulable:
+      return "clear_fault and shutdown act at once and take no at_cycle";
+    case RejectReason::kStopping:
+      return "the daemon stopped before the loop took it; never applied";
+    case RejectReason::kTooManyWaiting:
+      return "too many commands are waiting for the loop's decision; send fewer ahead";
+    case RejectReason::kCancelled:
+      return "cancelled before its cycle; never applied";
+  }
+  return "unknown";
+}
+
+// The reason's stable name in replies and run.json ("reason_code"), e.g. "deadline_passed".
+[[nodiscard]] constexpr std::string_view reason_name(RejectReason r) {
+  switch (r) {
+    case RejectReason::kNone:
+      return "none";
+    case RejectReason::kFaultLatched:
+      return "fault_latched";
+    case RejectReason::kFallen:
+      return "fallen";
+    case RejectReason::kNotRunning:
+      return "not_running";
+    case RejectReason::kNotStarted:
+      return "not_started";
+    case RejectReason::kEnableFailed:
+      return "enable_failed";
+    case RejectReason::kBusy:
+      return "busy";
+    case RejectReason::kDeadlinePassed:
+      return "deadline_passed";
+    case RejectReason::kUnknownCommand:
+      return "unknown_command";
+    case RejectReason::kStillFaulty:
+      return "still_faulty";
+    case RejectReason::kHoming:
+      return "homing";
+    case RejectReason::kDriveDisabled:
+      return "drive_disabled";
+    case RejectReason::kCyclePassed:
+      return "cycle_passed";
+    case RejectReason::kScheduleFull:
+      return "schedule_full";
+    case RejectReason::kTooFarAhead:
+      return "too_far_ahead";
+    case RejectReason::kNotSchedulable:
+      return "not_schedulable";
+    case RejectReason::kStopping:
+      return "stopping";
+    case RejectReason::kTooManyWaiting:
+      return "too_many_waiting";
+    case RejectReason::kCancelled:
+      return "cancelled";
   }
   return "unknown";
 }

@@ -11,13 +11,14 @@ namespace bikesim::ipc {
 
 enum class CommandKind : std::uint32_t {
   kNone = 0,
-  kSetSpeed = 1,    // speed_mps
-  kReset = 2,       // has_x0 ? x0 : the configured initial state
+  kSetSpeed = 1,  // speed_mps
+  kReset = 2,     // has_x0 ? x0 : the configured initial state
   kPause = 3,
   kResume = 4,
-  kPerturb = 5,     // perturb_axis, perturb_shape, amplitude_Nm, duration_s
+  kPerturb = 5,  // perturb_axis, perturb_shape, amplitude_Nm, duration_s
   kClearFault = 6,
   kShutdown = 7,
+  kCancel = 8,  // cancel_seq: take a scheduled (at_cycle) command out of the loop's schedule before its cycle
 };
 
 enum class PerturbAxis : std::uint32_t {
@@ -37,6 +38,14 @@ struct ControlCommand {
   bool has_x0 = false;
   // x0 = [phi_rad, delta_rad, phidot_radps, deltadot_radps] (converted from the request's degrees).
   double x0[4] = {0.0, 0.0, 0.0, 0.0};
+  // The loop drops (rejects, never applies) a command it takes off the queue after this CLOCK_MONOTONIC time
+  // (docs/design.md §14). 0: no deadline (in-process callers, tests).
+  std::uint64_t deadline_ns = 0;
+  // Scheduled: applied before the sample of loop cycle `at_cycle` (not earlier, never later; rejected if that
+  // cycle has passed when the loop takes it).
+  bool has_at_cycle = false;
+  std::uint64_t at_cycle = 0;
+  std::uint64_t cancel_seq = 0;  // kCancel
 };
 
 inline constexpr std::size_t kCommandQueueCapacity = 64;
@@ -52,6 +61,8 @@ using CommandQueue = SpscQueue<ControlCommand, kCommandQueueCapacity>;
     case CommandKind::kPerturb: return "perturb";
     case CommandKind::kClearFault: return "clear_fault";
     case CommandKind::kShutdown: return "shutdown";
+    case CommandKind::kCancel:
+      return "cancel";
   }
   return "unknown";
 }

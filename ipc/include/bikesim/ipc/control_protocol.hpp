@@ -1,19 +1,26 @@
 #pragma once
 // The control protocol (docs/design.md §8): one JSON object per line, e.g.
 //   {"cmd":"set_speed","speed_mps":4.5}
-//   {"cmd":"reset"}                      {"cmd":"reset","x0_deg":[5,0,0,0]}   (phi, delta [deg], phidot, deltadot [deg/s])
+//   {"cmd":"reset"}                      {"cmd":"reset","x0_deg":[5,0,0,0]}   (phi, delta [deg], phidot,
+//   deltadot [deg/s])
 //   {"cmd":"perturb","kind":"roll","amplitude_Nm":20,"duration_s":0.1}
 //   {"cmd":"pause"} {"cmd":"resume"} {"cmd":"clear_fault"} {"cmd":"shutdown"} {"cmd":"status"}
-// Responses: {"ok":true,"cmd":"set_speed","seq":7} or {"ok":false,"error":"..."} naming the field and allowed range.
+// Every command may also carry "id" (an integer or short string, echoed in its reply), "deadline_ns"
+// (CLOCK_MONOTONIC of the host: the loop drops the command if it takes it later) and "at_cycle" (applied
+// before that cycle's sample); docs/design.md §14. The reply comes when the loop has decided
+// (outcome_response):
+//   {"ok":true,"cmd":"pause","seq":7,"outcome":"applied","cycle":1234}   ("no change" likewise)
+//   {"ok":false,"cmd":"resume","seq":8,"outcome":"rejected","reason_code":"fault_latched","error":"..."}
+// A request that cannot be parsed: {"ok":false,"error":"..."} naming the field and allowed range.
 // Unknown fields are errors (never silently ignored).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
-#include <nlohmann/json.hpp>
-
 #include "bikesim/core/cycle_record.hpp"
 #include "bikesim/core/loop_counters.hpp"
+#include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/result.hpp"
 
@@ -35,6 +42,7 @@ inline constexpr std::size_t kMaxControlLineBytes = 4096;
 struct ControlRequest {
   bool is_status = false;  // answered by the socket thread, not queued
   ControlCommand command;  // kind != kNone unless is_status; seq still 0 (the server assigns it)
+  nlohmann::json id;       // the request's "id" (null if none), echoed in its reply
 };
 
 // Parses and validates one line (without its '\n'). Errors are ready to send as {"ok":false,"error":message}.
@@ -45,6 +53,10 @@ struct ControlRequest {
 
 // {"ok":false,"error":message}
 [[nodiscard]] std::string error_response(std::string_view message);
+
+// The reply to a command once the loop decided it (see the top of this file); `id` null: none.
+[[nodiscard]] nlohmann::json outcome_response(CommandKind kind, const CommandOutcome& outcome,
+                                              const nlohmann::json& id);
 
 // --- status
 

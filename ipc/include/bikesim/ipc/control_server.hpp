@@ -1,8 +1,10 @@
 #pragma once
-// The control socket server (docs/design.md §8): a non-RT thread with poll(), a Unix stream socket, several clients,
-// one JSON request per line. Validated commands go to the RT loop through the SPSC queue; `status` is answered from
-// the daemon's StatusProvider; `shutdown` is also queued and additionally calls the shutdown callback (to wake the
-// daemon's main thread). The server knows nothing about the loop.
+// The control socket server (docs/design.md §8): a non-RT thread with poll(), a Unix stream socket, several
+// clients, one JSON request per line. Validated commands go to the RT loop through the SPSC queue; `status`
+// is answered from the daemon's StatusProvider; `shutdown` is also queued and additionally calls the shutdown
+// callback (to wake the daemon's main thread). A command's reply waits for the loop's outcome (the
+// OutcomeQueue back from the loop, docs/design.md §14): applied / no change / rejected, never a guess. The
+// server knows nothing else of the loop.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -13,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/result.hpp"
@@ -33,7 +36,12 @@ struct ControlServerOptions {
   double idle_timeout_s = 5.0;
   std::string group = "bikesim";  // chgrp the socket to this group when it exists
   unsigned mode = 0660;
+  // A command without "deadline_ns" must reach the loop within this time of its arrival, or it is dropped.
+  std::uint64_t default_deadline_ns = 2'000'000'000;
 };
+
+// Commands whose reply waits for the loop (the loop's queue plus its schedule).
+inline constexpr std::size_t kMaxWaitingReplies = kCommandQueueCapacity + kScheduleCapacity;
 
 // The most recent peer (SO_PEERCRED), for logs and tests.
 struct PeerCredentials {
@@ -65,8 +73,10 @@ class ControlServer {
   // Called on the server thread after a shutdown command was queued.
   using ShutdownCallback = std::function<void()>;
 
+  // `from_loop` null: no outcomes come back (unit tests); a command's reply then says "queued", not its
+  // outcome.
   ControlServer(ControlServerOptions options, CommandQueue& to_loop, StatusProvider status,
-                ShutdownCallback on_shutdown);
+                ShutdownCallback on_shutdown, OutcomeQueue* from_loop = nullptr);
   ~ControlServer();  // stop()
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
@@ -74,7 +84,9 @@ class ControlServer {
   // Binds the socket (removing a stale socket file; refusing if another server answers on it or the path is not a
   // socket), sets its mode/group and starts the thread.
   [[nodiscard]] Result<void> start();
-  // Stops the thread, closes every client, removes the socket file. Idempotent.
+  // Stops the thread, closes every client, removes the socket file. Idempotent. Call it after the loop has
+  // ended: the commands still waiting for an outcome are then answered "rejected: stopping" (they can no
+  // longer apply).
   void stop();
 
   [[nodiscard]] bool running() const noexcept { return thread_.joinable(); }
@@ -85,11 +97,22 @@ class ControlServer {
   [[nodiscard]] PeerCredentials last_peer() const noexcept;
   [[nodiscard]] ControlCounters counters() const noexcept;
 
-  // One request line -> one response line (without '\n'). Runs on the server thread; call it directly only while the
+  // One request line -> its response line (without '\n'), or "" when the reply waits for the loop's outcome
+  // (then it comes from deliver_outcomes()). Runs on the server thread; call it directly only while the
   // server is not running (tests), because it is the queue's single producer.
-  [[nodiscard]] std::string handle_line(std::string_view line);
+  [[nodiscard]] std::string handle_line(std::string_view line, int client_fd = -1);
 
  private:
+  // A command queued to the loop whose reply waits for its outcome.
+  struct WaitingReply {
+    std::uint64_t seq = 0;
+    int client_fd = -1;
+    CommandKind kind = CommandKind::kNone;
+    nlohmann::json id;
+  };
+  // Called with (client fd, reply line) for each decided command whose client is still connected.
+  using ReplySink = std::function<void(int, std::string)>;
+
   void run();
   // Connection handling (accept, limits, idle timeout: connection_state.hpp). Server thread only.
   void accept_new(std::vector<detail::Client>& clients);
@@ -98,10 +121,16 @@ class ControlServer {
   [[nodiscard]] std::string answer(detail::Client& c, std::string_view line);
   void close_idle(std::vector<detail::Client>& clients);
   void close_client(detail::Client& c, std::string_view farewell);
-  std::string handle_line_unchecked(std::string_view line);
+  std::string handle_line_unchecked(std::string_view line, int client_fd);
+  std::string queue_command(const ControlRequest& request, int client_fd);
+  void deliver_outcomes(const ReplySink& sink);
+  void answer_waiting_on_stop(const ReplySink& sink);
+  void forget_client(int client_fd);
 
   ControlServerOptions options_;
   CommandQueue& to_loop_;
+  OutcomeQueue* from_loop_;
+  std::vector<WaitingReply> waiting_;  // server thread only
   StatusProvider status_;
   ShutdownCallback on_shutdown_;
   int listen_fd_ = -1;

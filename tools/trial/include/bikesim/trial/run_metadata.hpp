@@ -11,6 +11,16 @@
 
 namespace bikesim::trial {
 
+// What differs between an offline and a daemon run in run.json's common part.
+struct RunHeader {
+  std::string kind;  // "offline" | "daemon"
+  std::string rig;   // "virtual" | the daemon's ring path
+  std::string subject;
+  std::uint64_t start_realtime_ns = 0;
+  std::uint64_t start_cycle = 0;
+  std::string time_base;
+};
+
 // "2026-12-15T14:08:20.123456Z"
 [[nodiscard]] std::string utc_iso8601(std::uint64_t realtime_ns);
 [[nodiscard]] std::uint64_t realtime_now_ns();
@@ -29,6 +39,11 @@ namespace bikesim::trial {
                                            const core::TrialSchedule& schedule, double dt_s);
 // The requested command (kind and parameters) of a schedule action.
 [[nodiscard]] nlohmann::json action_json(const core::TrialAction& a, double dt_s);
+// run.json without its end: format, kind, rig, subject, build, start, config, parameters, protocol, codes;
+// "completed": false until the caller finishes it.
+[[nodiscard]] nlohmann::json run_header(const RunHeader& h, const config::Config& cfg,
+                                        const config::ProtocolFile& file,
+                                        const core::TrialSchedule& schedule);
 // "amplitude_Nm=20;duration_cycles=100;..." for events.csv.
 [[nodiscard]] std::string action_detail(const core::TrialAction& a);
 

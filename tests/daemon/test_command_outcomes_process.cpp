@@ -1,0 +1,125 @@
+// Replies that tell the truth, against a real bikesimd on the virtual rig (docs/design.md §14): `resume`
+// while RUNNING is "no change" (exit 8), `perturb` while PAUSED "rejected" (exit 4); a command sent to a
+// stopped daemon gets "outcome unknown" (exit 7) and is NOT applied when the daemon continues (it used to
+// be); a perturbation with --at-cycle shows in the recording from exactly that cycle, for exactly its cycles.
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "csv_table.hpp"
+#include "daemon_fixture.hpp"
+
+using namespace bikesim::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+struct Ctl {
+  int code = -1;
+  std::string text;
+};
+
+// bikesimctl --ring --socket ARGS..., its exit code and output.
+Ctl ctl(const DaemonFiles& files, const std::vector<std::string>& args) {
+  static int n = 0;
+  const std::string log = files.dir + "/ctl-" + std::to_string(++n) + ".log";
+  std::vector<std::string> argv{bikesimctl_path(), "--ring", files.ring, "--socket", files.socket};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess p(argv, {}, log);
+  const auto rc = p.wait_for(20s);
+  return {rc.value_or(-1), read_file(log)};
+}
+
+nlohmann::json status(const DaemonFiles& files) {
+  const Ctl s = ctl(files, {"status", "--json"});
+  return nlohmann::json::parse(s.text, nullptr, false);
+}
+
+bool wait_for_state(const DaemonFiles& files, const std::string& state) {
+  for (int i = 0; i < 200; ++i) {
+    const auto j = status(files);
+    if (j.is_object() && j.value("state", "") == state) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+struct RunningDaemon {
+  DaemonFiles files;
+  ChildProcess daemon;
+  explicit RunningDaemon(const std::string& extra = "")
+      : files(extra), daemon({bikesimd_path(), "--config", files.config}, {}, files.log) {
+    REQUIRE(wait_for_state(files, "RUNNING"));
+  }
+  ~RunningDaemon() {
+    daemon.signal(SIGCONT);
+    daemon.signal(SIGTERM);
+    CHECK(daemon.wait_for(10s).value_or(-1) == 0);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("applied, no change, rejected; and a command whose outcome was unknown is never applied later") {
+  RunningDaemon d;
+  const Ctl unchanged = ctl(d.files, {"resume"});
+  CHECK_MESSAGE(unchanged.code == 8, unchanged.text);
+  CHECK(contains(unchanged.text, "resume: no change"));
+  const Ctl paused = ctl(d.files, {"pause"});
+  CHECK_MESSAGE(paused.code == 0, paused.text);
+  CHECK(contains(paused.text, "pause: applied by the loop at cycle"));
+  const Ctl refused = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.1"});
+  CHECK_MESSAGE(refused.code == 4, refused.text);
+  CHECK(contains(refused.text, "perturb rejected (not applied): only while RUNNING"));
+
+  d.daemon.signal(SIGSTOP);
+  const Ctl unknown = ctl(d.files, {"resume", "--ack-timeout-s", "0.5"});
+  d.daemon.signal(SIGCONT);
+  CHECK_MESSAGE(unknown.code == 7, unknown.text);
+  CHECK(contains(unknown.text, "resume: outcome unknown"));
+  CHECK(contains(unknown.text, "check `bikesimctl status`"));
+  // The loop takes commands in order: when this pause is decided, the late resume was taken (and dropped)
+  // before.
+  const Ctl after = ctl(d.files, {"pause"});
+  CHECK_MESSAGE(after.code == 8, after.text);
+  CHECK(status(d.files)["state"] == "PAUSED");
+}
+
+TEST_CASE("perturb --at-cycle: in the recording from exactly that cycle, for exactly its cycles") {
+  RunningDaemon d;
+  const std::string csv = d.files.dir + "/run.csv";
+  const std::string record_log = d.files.dir + "/record.log";
+  ChildProcess record({bikesimctl_path(), "--ring", d.files.ring, "--socket", d.files.socket, "record", csv,
+                       "--duration", "4"},
+                      {}, record_log);
+  const std::uint64_t now = status(d.files)["cycle"].get<std::uint64_t>();
+  const std::uint64_t at = now + 1500;
+  const Ctl p = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.05",
+                              "--at-cycle", std::to_string(at), "--ack-timeout-s", "10"});
+  CHECK_MESSAGE(p.code == 0, p.text);
+  CHECK(contains(p.text, "applied by the loop at cycle " + std::to_string(at) + " "));
+  const Ctl passed = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.05",
+                                   "--at-cycle", std::to_string(now)});
+  CHECK_MESSAGE(passed.code == 4, passed.text);
+  CHECK(contains(passed.text, "had already passed"));
+  REQUIRE(record.wait_for(20s).value_or(-1) == 0);
+
+  const CsvTable table = read_csv(csv);
+  const std::size_t cycle = table.column("cycle"), t_phi = table.column("T_phi_Nm");
+  std::size_t pushed = 0, checked = 0;
+  for (const auto& row : table.rows) {
+    const auto k = static_cast<std::uint64_t>(row[cycle]);
+    const double torque = row[t_phi];
+    if (k >= at - 1 && k <= at + 50) {
+      ++checked;
+      CHECK_MESSAGE((torque == 5.0) == (k >= at && k < at + 50), "cycle " << k << " T_phi " << torque);
+    }
+    pushed += torque != 0.0;
+  }
+  CHECK(checked == 52);  // the recording holds every cycle around the pulse
+  CHECK(pushed == 50);   // and no other torque (the rejected one never acted)
+}

@@ -1,0 +1,32 @@
+#pragma once
+// A Controller on the in-process virtual rig, started (its first cycles enable the drive), for RT loop tests.
+#include <stdexcept>
+#include <string>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/daemon/controller.hpp"
+#include "bikesim/sim/rider.hpp"
+#include "bikesim/sim/virtual_rig.hpp"
+
+namespace bikesim::test {
+
+// Starts the rig (throws, failing the test, when it cannot); returns `cfg` for the next member's initialiser.
+inline const config::Config& enable_rig(sim::VirtualRig& rig, const config::Config& cfg) {
+  if (!rig.start()) throw std::runtime_error("virtual rig: " + rig.error());
+  return cfg;
+}
+
+struct VirtualLoopFixture {
+  config::Config cfg;
+  std::string error;
+  sim::VirtualRig rig;
+  daemon::Controller controller;
+  explicit VirtualLoopFixture(const std::string& toml = "")
+      : cfg(config::parse_config(toml, "test.toml")),
+        rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error)),
+        controller(enable_rig(rig, cfg), rig) {
+    controller.begin();
+  }
+};
+
+}  // namespace bikesim::test
