@@ -238,6 +238,10 @@ void ControlServer::answer_waiting_on_stop(const ReplySink& sink) {
   waiting_.clear();
 }
 
+bool ControlServer::has_waiting(int client_fd) const {
+  return std::any_of(waiting_.begin(), waiting_.end(), [&](const WaitingReply& w) { return w.client_fd == client_fd; });
+}
+
 void ControlServer::forget_client(int client_fd) {
   std::erase_if(waiting_, [&](const WaitingReply& w) { return w.client_fd == client_fd; });
 }
@@ -259,6 +263,7 @@ void ControlServer::run() {
     std::optional<Clock::time_point> next_idle;
     for (const auto& c : clients) {
       fds.push_back({c.fd, static_cast<short>(POLLIN | (c.out.empty() ? 0 : POLLOUT)), 0});
+      if (has_waiting(c.fd)) continue;  // not idle (close_idle): its deadline must not make poll() spin
       if (!next_idle || c.slot.deadline < *next_idle) next_idle = c.slot.deadline;
     }
     // The connection policy's timeout (idle deadlines, accept back-off), and at most 2 ms while replies wait for
@@ -446,6 +451,7 @@ void ControlServer::close_idle(std::vector<Client>& clients) {
   const auto now = Clock::now();
   for (auto& c : clients) {
     if (c.fd < 0 || !detail::ConnectionPolicy::is_idle(c.slot, now)) continue;
+    if (has_waiting(c.fd)) continue;  // waiting for the loop's decision (a scheduled command) is not idle
     conn_->counters.idle_closed.fetch_add(1, std::memory_order_relaxed);
     conn_->log_idle.log(now, [&] {
       return fmt::format("control: closed the idle connection of pid {} uid {}", c.peer.pid, c.peer.uid);

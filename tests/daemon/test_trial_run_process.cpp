@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bikesim/ipc/control_client.hpp"
 #include "csv_table.hpp"
 #include "daemon_fixture.hpp"
 
@@ -18,16 +19,7 @@ using nlohmann::json;
 
 namespace {
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-bool wait_for_text(const std::string& file, const std::string& text, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (contains(read_file(file), text)) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
 
 // Two phases, random roll pulses (seeded, random sign) and a fixed one.
 std::string protocol_text(double phase_s) {
@@ -45,8 +37,10 @@ std::string protocol_text(double phase_s) {
          "[[phase.pulse]]\naxis = \"roll\"\namplitude_Nm = 3\nduration_s = 0.03\ntimes_s = [0.5]\n";
 }
 
+// An idle timeout of 1 s: the trial's connection must stay open through the seconds without commands (its
+// keep-alive) and while its scheduled commands wait.
 struct Daemon {
-  DaemonFiles files;
+  DaemonFiles files{"", "control_idle_timeout_s = 1.0\n"};
   ChildProcess process;
   Daemon() : process({bikesimd_path(), "--config", files.config}, {}, files.log) {
     REQUIRE(wait_for_text(files.log, "ready: loop running", 30s));
@@ -107,6 +101,15 @@ TEST_CASE("trial run: every cycle recorded, each command applied at its requeste
   std::size_t pushed = 0;
   for (const auto& row : cycles.rows) pushed += row[t_phi] != 0.0;
   CHECK(pushed == pulse_cycles);  // no other torque in the whole trial
+
+  // The server polls every 2 ms while replies wait, never busier: a spin (an idle deadline in the past) would
+  // count millions of wake-ups over the trial.
+  auto control = bikesim::ipc::ControlClient::connect(d.files.socket);
+  REQUIRE(control.ok());
+  auto status = control->request(json{{"cmd", "status"}}, 5s);
+  REQUIRE(status.ok());
+  CHECK(status.value()["control"]["poll_wakeups"].get<std::uint64_t>() < 20000);
+  CHECK(status.value()["control"]["idle_closed"] == 0);
 
   ChildProcess again(d.ctl({"trial", "run", protocol, "--subject", "S01", "--out", out}), {}, log + "2");
   CHECK(again.wait_for(20s).value_or(-1) == 2);

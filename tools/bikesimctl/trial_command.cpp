@@ -30,6 +30,9 @@ constexpr std::uint64_t kSendAheadCycles =
     2000;                                    // at most this far ahead of the loop (cancellable on Ctrl-C)
 constexpr std::size_t kMaxInFlight = 48;     // below the daemon's queue (64) and schedule (256)
 constexpr std::uint64_t kLeadCycles = 1000;  // the trial's first cycle: this far after the newest sample
+// The daemon closes connections that send nothing for ipc.control_idle_timeout_s (default 5 s): a status request
+// now and then keeps the trial's connection, between commands that may be many seconds apart.
+constexpr auto kKeepAlive = std::chrono::milliseconds(500);
 
 struct TrialOptions {
   std::string protocol;
@@ -182,7 +185,7 @@ void TrialSession::record_outcome(std::size_t index, const json& reply) {
   const core::TrialAction& a = schedule_.actions[index];
   const std::string outcome = reply.value("outcome", "?");
   const auto cycle = reply.value("cycle", std::uint64_t{0});
-  const bool applied = outcome == "applied" || outcome == "no change";
+  const bool applied = outcome == "applied";  // as offline: "no change" has no applied cycle
   recorder_->command({a, first_cycle_ + a.offset_cycle, applied ? std::optional(cycle) : std::nullopt,
                       outcome, reply.value("error", ""), reply.value("seq", std::uint64_t{0})});
   sent_[index].decided = true;
@@ -231,7 +234,7 @@ int TrialSession::run() {
                protocol_.protocol.name.c_str(), schedule_.actions.size(),
                static_cast<unsigned long long>(schedule_.total_cycles),
                static_cast<unsigned long long>(first_cycle_), o_.out.c_str());
-  auto last_check = std::chrono::steady_clock::now();
+  auto last_check = std::chrono::steady_clock::now(), last_ping = last_check;
   while (!done_ && write_ok_) {
     if (g_interrupted) {
       end_reason_ = "aborted by the operator (Ctrl-C); the commands still scheduled were cancelled";
@@ -244,6 +247,10 @@ int TrialSession::run() {
       end_reason_ = "the control socket failed: the daemon stopped?";
       exit_code_ = kExitError;
       break;
+    }
+    if (std::chrono::steady_clock::now() - last_ping > kKeepAlive) {
+      last_ping = std::chrono::steady_clock::now();
+      (void)client_->send_only(json{{"cmd", "status"}, {"id", "keep-alive"}});  // its reply has no number id
     }
     if (std::chrono::steady_clock::now() - last_check > std::chrono::milliseconds(200)) {
       last_check = std::chrono::steady_clock::now();

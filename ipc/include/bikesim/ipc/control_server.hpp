@@ -126,6 +126,7 @@ class ControlServer {
   void deliver_outcomes(const ReplySink& sink);
   void answer_waiting_on_stop(const ReplySink& sink);
   void forget_client(int client_fd);
+  [[nodiscard]] bool has_waiting(int client_fd) const;
 
   ControlServerOptions options_;
   CommandQueue& to_loop_;
