@@ -9,6 +9,7 @@
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/hal/rig.hpp"
+#include "bikesim/ipc/command_outcome.hpp"
 
 using namespace bikesim;
 
@@ -62,4 +63,17 @@ TEST_CASE("rig-health names: the bits of hal::RigHealth, each in docs/codes.md")
   CHECK(core::rig_health_names(0) == "ok");
   CHECK(core::rig_health_names(hal::kSteerAngleStale | hal::kSpeedStale) == "steer_angle_stale|speed_stale");
   CHECK(core::rig_health_names(std::uint64_t{1} << 40) == "bit_40");
+}
+
+TEST_CASE("control replies: every reject reason in docs/codes.md with its name and text, as the code says") {
+  const std::string doc = codes_doc();
+  for (int r = 1; r < 256; ++r) {
+    const auto reason = static_cast<ipc::RejectReason>(r);
+    const std::string_view name = ipc::reason_name(reason);
+    if (name == "unknown") continue;
+    const std::string row = "| `reason_code` | " + std::to_string(r) + " | `" + std::string(name) + "` | " +
+                            std::string(ipc::to_string(reason)) + " |";
+    INFO(row);
+    CHECK(doc.find(row) != std::string::npos);
+  }
 }
