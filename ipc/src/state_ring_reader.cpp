@@ -54,136 +54,148 @@ std::string hex(std::uint64_t v) {
 
 }  // namespace
 
+namespace {
+
+// The file at `path`, opened read-only and checked before a byte of it is believed: a regular file, not a symlink,
+// its owner trusted (§13), at least a header long. `retry` when waiting for a starting writer may help.
+Result<int> open_ring_file(const std::string& path, struct stat& st, bool& retry) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    retry = err == ENOENT;
+    if (err == ENOENT) return Error{ErrorCode::kMissing, "state ring " + path + " does not exist: is bikesimd running?"};
+    if (err == EACCES || err == EPERM) {
+      return Error{ErrorCode::kPermission,
+                   detail::errno_message("cannot open state ring", path, err) + " (readers need to be in group bikesim)"};
+    }
+    if (err == ELOOP) {
+      return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is a symbolic link; refusing to follow it"};
+    }
+    return Error{ErrorCode::kIo, detail::errno_message("cannot open state ring", path, err)};
+  }
+  auto fail = [&](Error e) {
+    close(fd);
+    return e;
+  };
+  if (fstat(fd, &st) != 0) return fail({ErrorCode::kIo, detail::errno_message("cannot stat state ring", path, errno)});
+  if (!S_ISREG(st.st_mode)) return fail({ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"});
+  if (std::string why = untrusted_ring_owner(path, st.st_uid); !why.empty()) {
+    return fail({ErrorCode::kUntrustedOwner, std::move(why)});
+  }
+  const auto file_size = static_cast<std::size_t>(st.st_size);
+  if (file_size < kRingHeaderSize) {
+    // A writer creates the file empty and sizes it right away: an empty file may be a writer starting.
+    retry = true;
+    return fail({file_size == 0 ? ErrorCode::kNotReady : ErrorCode::kTooSmall,
+                 "state ring " + path + " is " + std::to_string(file_size) + " bytes, smaller than the " +
+                     std::to_string(kRingHeaderSize) + "-byte header" +
+                     (file_size == 0 ? " (the writer may still be creating it)" : " (truncated or not a ring)")});
+  }
+  return fd;
+}
+
+// The header's ABI: magic, version, geometry, the size it declares, the record schema.
+Result<void> check_ring_header(const std::string& path, const RingHeader& h, std::size_t file_size, bool& retry) {
+  const std::uint64_t magic = h.magic.load(kAcquire);
+  if (magic == 0) {
+    retry = true;
+    return Error{ErrorCode::kNotReady, "state ring " + path + " is not initialized yet (magic is 0)"};
+  }
+  if (magic != kRingMagic) {
+    return Error{ErrorCode::kBadMagic, "state ring " + path + " has magic " + hex(magic) + ", expected " +
+                                           hex(kRingMagic) + " (\"BKSIMRNG\"): not a bikesim state ring"};
+  }
+  const std::uint64_t major = h.version_major.load(kRelaxed), minor = h.version_minor.load(kRelaxed);
+  if (major != kRingVersionMajor) {
+    return Error{ErrorCode::kIncompatibleVersion,
+                 "state ring " + path + " has ABI version " + std::to_string(major) + "." + std::to_string(minor) +
+                     "; this tool reads major version " + std::to_string(kRingVersionMajor) +
+                     " (update bikesimctl or bikesimd)"};
+  }
+  const std::uint64_t header_size = h.header_size.load(kRelaxed), slot_size = h.slot_size.load(kRelaxed);
+  const std::uint64_t slot_count = h.slot_count.load(kRelaxed), payload_words = h.payload_words.load(kRelaxed);
+  if (header_size < sizeof(RingHeader) || header_size % kRingPageSize != 0 || slot_size < 8 * (1 + payload_words) ||
+      slot_size % 64 != 0 || slot_count < 2 || !std::has_single_bit(slot_count) ||
+      payload_words != core::kCycleRecordWords || slot_count > (std::uint64_t{1} << 30) ||
+      slot_size > (std::uint64_t{1} << 20)) {
+    return Error{ErrorCode::kBadLayout,
+                 "state ring " + path + " has an inconsistent header: header_size " + std::to_string(header_size) +
+                     ", slot_size " + std::to_string(slot_size) + ", slot_count " + std::to_string(slot_count) +
+                     ", payload_words " + std::to_string(payload_words) + " (expected " +
+                     std::to_string(core::kCycleRecordWords) + ")"};
+  }
+  const std::uint64_t declared = header_size + slot_size * slot_count;
+  if (file_size < declared) {
+    return Error{ErrorCode::kTooSmall, "state ring " + path + " is " + std::to_string(file_size) +
+                                           " bytes but its header declares " + std::to_string(declared) +
+                                           " (truncated)"};
+  }
+  if (h.schema_hash.load(kRelaxed) != kSchemaHash) {
+    return Error{ErrorCode::kSchemaMismatch,
+                 "state ring " + path + " has record schema " + hex(h.schema_hash.load(kRelaxed)) +
+                     ", this tool expects " + hex(kSchemaHash) +
+                     " (bikesimd and this tool were built from different CycleRecord definitions)"};
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<StateRingReader> StateRingReader::attach(const std::string& path, const RingReaderOptions& options) {
   const auto deadline = std::chrono::steady_clock::now() + options.wait_for_writer;
   for (;;) {
-    Error error;
-    const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-    if (fd < 0) {
-      const int err = errno;
-      if (err == ENOENT) {
-        error = {ErrorCode::kMissing, "state ring " + path + " does not exist: is bikesimd running?"};
-      } else if (err == EACCES || err == EPERM) {
-        return Error{ErrorCode::kPermission, detail::errno_message("cannot open state ring", path, err) +
-                                                 " (readers need to be in group bikesim)"};
-      } else if (err == ELOOP) {
-        return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is a symbolic link; refusing to follow it"};
-      } else {
-        return Error{ErrorCode::kIo, detail::errno_message("cannot open state ring", path, err)};
-      }
-    } else {
-      struct stat st {};
-      if (fstat(fd, &st) != 0) {
-        const int err = errno;
-        close(fd);
-        return Error{ErrorCode::kIo, detail::errno_message("cannot stat state ring", path, err)};
-      }
-      const auto file_size = static_cast<std::size_t>(st.st_size);
-      if (!S_ISREG(st.st_mode)) {
-        close(fd);
-        return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"};
-      }
-      // Before a single byte is believed: a file someone else put at the path is not the daemon's (§13).
-      if (std::string why = untrusted_ring_owner(path, st.st_uid); !why.empty()) {
-        close(fd);
-        return Error{ErrorCode::kUntrustedOwner, std::move(why)};
-      }
-      if (file_size < kRingHeaderSize) {
-        close(fd);
-        // A writer creates the file empty and sizes it right away: an empty file may be a writer starting.
-        error = {file_size == 0 ? ErrorCode::kNotReady : ErrorCode::kTooSmall,
-                 "state ring " + path + " is " + std::to_string(file_size) + " bytes, smaller than the " +
-                     std::to_string(kRingHeaderSize) + "-byte header" +
-                     (file_size == 0 ? " (the writer may still be creating it)" : " (truncated or not a ring)")};
-      } else {
-        void* map = mmap(nullptr, file_size, PROT_READ, MAP_SHARED, fd, 0);
-        const int err = errno;
-        close(fd);
-        if (map == MAP_FAILED) return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
-        StateRingReader r;
-        r.path_ = path;
-        r.map_ = map;
-        r.map_size_ = file_size;
-        r.guard_ = detail::MappingGuard::guard(map, file_size, false);
-        r.header_ = static_cast<const RingHeader*>(map);
-        r.inode_ = st.st_ino;
-        r.device_ = st.st_dev;
-        r.max_heartbeat_age_ = options.max_heartbeat_age;
-        const RingHeader& h = *r.header_;
-        const std::uint64_t magic = h.magic.load(kAcquire);
-        if (magic == 0) {
-          error = {ErrorCode::kNotReady, "state ring " + path + " is not initialized yet (magic is 0)"};
-        } else if (magic != kRingMagic) {
-          return Error{ErrorCode::kBadMagic, "state ring " + path + " has magic " + hex(magic) + ", expected " +
-                                                 hex(kRingMagic) + " (\"BKSIMRNG\"): not a bikesim state ring"};
-        } else {
-          const std::uint64_t major = h.version_major.load(kRelaxed);
-          const std::uint64_t minor = h.version_minor.load(kRelaxed);
-          const std::uint64_t header_size = h.header_size.load(kRelaxed);
-          const std::uint64_t slot_size = h.slot_size.load(kRelaxed);
-          const std::uint64_t slot_count = h.slot_count.load(kRelaxed);
-          const std::uint64_t payload_words = h.payload_words.load(kRelaxed);
-          if (major != kRingVersionMajor) {
-            return Error{ErrorCode::kIncompatibleVersion,
-                         "state ring " + path + " has ABI version " + std::to_string(major) + "." +
-                             std::to_string(minor) + "; this tool reads major version " +
-                             std::to_string(kRingVersionMajor) + " (update bikesimctl or bikesimd)"};
-          }
-          if (header_size < sizeof(RingHeader) || header_size % kRingPageSize != 0 || slot_size < 8 * (1 + payload_words) ||
-              slot_size % 64 != 0 || slot_count < 2 || !std::has_single_bit(slot_count) ||
-              payload_words != core::kCycleRecordWords || slot_count > (std::uint64_t{1} << 30) ||
-              slot_size > (std::uint64_t{1} << 20)) {
-            return Error{ErrorCode::kBadLayout,
-                         "state ring " + path + " has an inconsistent header: header_size " +
-                             std::to_string(header_size) + ", slot_size " + std::to_string(slot_size) +
-                             ", slot_count " + std::to_string(slot_count) + ", payload_words " +
-                             std::to_string(payload_words) + " (expected " + std::to_string(core::kCycleRecordWords) +
-                             ")"};
-          }
-          const std::uint64_t declared = header_size + slot_size * slot_count;
-          if (file_size < declared) {
-            return Error{ErrorCode::kTooSmall, "state ring " + path + " is " + std::to_string(file_size) +
-                                                   " bytes but its header declares " + std::to_string(declared) +
-                                                   " (truncated)"};
-          }
-          if (h.schema_hash.load(kRelaxed) != kSchemaHash) {
-            return Error{ErrorCode::kSchemaMismatch,
-                         "state ring " + path + " has record schema " + hex(h.schema_hash.load(kRelaxed)) +
-                             ", this tool expects " + hex(kSchemaHash) +
-                             " (bikesimd and this tool were built from different CycleRecord definitions)"};
-          }
-          r.slots_ = static_cast<const unsigned char*>(map) + header_size;
-          r.slot_size_ = slot_size;
-          r.slot_count_ = slot_count;
-          r.mask_ = slot_count - 1;
-          r.generation_ = h.generation.load(kRelaxed);
-          const bool live_check = options.max_heartbeat_age.count() > 0 && !h.writer_closed.load(kRelaxed);
-          if (live_check && !r.writer_alive()) {
-            // A killed daemon's heartbeat stays fresh for up to max_heartbeat_age: its pid is the faster
-            // truth.
-            return Error{ErrorCode::kStale, "state ring " + path + ": writer pid " +
-                                                std::to_string(h.writer_pid.load(kRelaxed)) +
-                                                " is gone (bikesimd was killed or crashed)"};
-          }
-          if (live_check &&
-              r.heartbeat_age_ns() > static_cast<std::uint64_t>(options.max_heartbeat_age.count())) {
-            return Error{ErrorCode::kStale,
-                         "state ring " + path + ": heartbeat is " +
-                             std::to_string(r.heartbeat_age_ns() / 1'000'000) + " ms old (writer pid " +
-                             std::to_string(h.writer_pid.load(kRelaxed)) + "): bikesimd is not running or hung"};
-          }
-          if (options.from_oldest) {
-            r.seek_to_oldest();
-          } else {
-            r.seek_to_newest();
-          }
-          return r;
-        }
-      }
-    }
-    if (std::chrono::steady_clock::now() >= deadline) return error;
+    bool retry = false;
+    auto attached = attach_once(path, options, retry);
+    if (attached || !retry || std::chrono::steady_clock::now() >= deadline) return attached;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+}
+
+Result<StateRingReader> StateRingReader::attach_once(const std::string& path, const RingReaderOptions& options,
+                                                     bool& retry) {
+  struct stat st {};
+  auto fd = open_ring_file(path, st, retry);
+  if (!fd) return fd.error();
+  const auto file_size = static_cast<std::size_t>(st.st_size);
+  void* map = mmap(nullptr, file_size, PROT_READ, MAP_SHARED, fd.value(), 0);
+  const int err = errno;
+  close(fd.value());
+  if (map == MAP_FAILED) return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
+  StateRingReader r;  // from here its destructor unmaps on every error
+  r.path_ = path;
+  r.map_ = map;
+  r.map_size_ = file_size;
+  r.guard_ = detail::MappingGuard::guard(map, file_size, false);
+  r.header_ = static_cast<const RingHeader*>(map);
+  r.inode_ = st.st_ino;
+  r.device_ = st.st_dev;
+  r.max_heartbeat_age_ = options.max_heartbeat_age;
+  const RingHeader& h = *r.header_;
+  if (auto ok = check_ring_header(path, h, file_size, retry); !ok) return ok.error();
+  r.slots_ = static_cast<const unsigned char*>(map) + h.header_size.load(kRelaxed);
+  r.slot_size_ = h.slot_size.load(kRelaxed);
+  r.slot_count_ = h.slot_count.load(kRelaxed);
+  r.mask_ = r.slot_count_ - 1;
+  r.generation_ = h.generation.load(kRelaxed);
+  const bool live_check = options.max_heartbeat_age.count() > 0 && !h.writer_closed.load(kRelaxed);
+  if (live_check && !r.writer_alive()) {
+    // A killed daemon's heartbeat stays fresh for up to max_heartbeat_age: its pid is the faster truth.
+    return Error{ErrorCode::kStale, "state ring " + path + ": writer pid " +
+                                        std::to_string(h.writer_pid.load(kRelaxed)) +
+                                        " is gone (bikesimd was killed or crashed)"};
+  }
+  if (live_check && r.heartbeat_age_ns() > static_cast<std::uint64_t>(options.max_heartbeat_age.count())) {
+    return Error{ErrorCode::kStale, "state ring " + path + ": heartbeat is " +
+                                        std::to_string(r.heartbeat_age_ns() / 1'000'000) + " ms old (writer pid " +
+                                        std::to_string(h.writer_pid.load(kRelaxed)) +
+                                        "): bikesimd is not running or hung"};
+  }
+  if (options.from_oldest) {
+    r.seek_to_oldest();
+  } else {
+    r.seek_to_newest();
+  }
+  return r;
 }
 
 StateRingReader::StateRingReader(StateRingReader&& other) noexcept { *this = std::move(other); }

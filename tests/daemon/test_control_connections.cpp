@@ -30,7 +30,6 @@ namespace {
 // machine must not change what is counted).
 const std::string kLongIdle = "control_idle_timeout_s = 600\n";
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // A connected, blocking socket; -1 if connect() failed.
 int connect_to(const std::string& path) {

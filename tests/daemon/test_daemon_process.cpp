@@ -10,9 +10,6 @@
 using namespace bikesim::test;
 using namespace std::chrono_literals;
 
-namespace {
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-}  // namespace
 
 TEST_CASE("a bad config exits 78 (EX_CONFIG) naming the key, its value and the allowed range") {
   DaemonFiles files;

@@ -24,7 +24,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 std::size_t count_of(const std::string& s, const std::string& part) {
   std::size_t n = 0;
@@ -32,14 +31,6 @@ std::size_t count_of(const std::string& s, const std::string& part) {
   return n;
 }
 
-bool wait_for_text(const std::string& file, const std::string& text, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (contains(read_file(file), text)) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
 
 void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

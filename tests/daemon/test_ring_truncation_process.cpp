@@ -14,18 +14,6 @@
 using namespace bikesim::test;
 using namespace std::chrono_literals;
 
-namespace {
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-bool wait_for_text(const std::string& file, const std::string& text, std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (contains(read_file(file), text)) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
-}  // namespace
 
 TEST_CASE(
     "truncating the live ring: the daemon runs on with a new ring, record stops and keeps what it wrote") {

@@ -21,6 +21,65 @@ struct RecordOptions {
   bool force = false;        // replace an existing file
 };
 
+// Why a recording stops, and with which exit code.
+struct RecordEnd {
+  std::string reason = "stopped";
+  int exit_code = kExitOk;
+  bool draining = false;  // the writer is gone: read what is left, then stop
+};
+
+// The writer's state every 100 ms: a truncated ring, a restart or a stopped daemon ends the recording.
+void check_writer(ipc::StateRingReader& reader, const CtlContext& ctx, RecordEnd& end) {
+  const auto liveness = reader.check();
+  if (liveness == ipc::WriterLiveness::kTruncated) {
+    end = {"the state ring " + ctx.ring_path +
+               " was truncated under the recording by another process; what was recorded is kept",
+           kExitError, true};
+  } else if (liveness == ipc::WriterLiveness::kRestarted) {
+    // Another daemon run is a different experiment: do not splice it into this file.
+    end = {"the daemon restarted (new generation at " + ctx.ring_path +
+               "); stopping so runs are not mixed, start a new recording",
+           kExitRestarted, true};
+  } else if (liveness != ipc::WriterLiveness::kAlive) {
+    end = {"the daemon stopped (" + std::string(ipc::to_string(liveness)) + ")", kExitOk, true};
+  }
+}
+
+struct Written {
+  std::uint64_t count = 0, first_cycle = 0, last_cycle = 0;
+};
+
+// Reads samples into the CSV until the target, Ctrl-C, the wall-clock end or the writer's end.
+RecordEnd record_samples(ipc::StateRingReader& reader, ipc::CsvRecordWriter& csv, const CtlContext& ctx,
+                         const RecordOptions& opt, std::uint64_t target, Written& w) {
+  const auto wall_end = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<std::int64_t>(opt.duration_s * 1000.0));
+  RecordEnd end;
+  core::CycleRecord rec;
+  auto last_check = std::chrono::steady_clock::now();
+  for (;;) {
+    if (target != 0 && w.count >= target) return {"duration reached"};
+    if (g_interrupted) return {"interrupted"};
+    const ipc::ReadResult res = reader.read_next(rec);
+    if (res.status == ipc::ReadStatus::kOk) {
+      if (w.count == 0) w.first_cycle = rec.cycle;
+      w.last_cycle = rec.cycle;
+      if (!csv.write(rec)) return end;  // reported by close()
+      ++w.count;
+      continue;
+    }
+    if (res.status != ipc::ReadStatus::kEmpty) continue;  // lapped / torn: counted by the reader
+    if (end.draining) return end;
+    const auto now = std::chrono::steady_clock::now();
+    if (target == 0 && opt.duration_s > 0 && now >= wall_end) return {"duration reached"};
+    if (now - last_check > std::chrono::milliseconds(100)) {
+      last_check = now;
+      check_writer(reader, ctx, end);
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+}
+
 int run_record(CtlContext& ctx, const RecordOptions& opt) {
   ipc::RingReaderOptions ro = default_reader_options(ctx);
   ro.wait_for_writer = std::chrono::milliseconds(static_cast<std::int64_t>(opt.wait_s * 1000.0));
@@ -47,69 +106,17 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
   if (opt.duration_s > 0 && period_ns > 0) {
     target = static_cast<std::uint64_t>(std::llround(opt.duration_s * 1e9 / static_cast<double>(period_ns)));
   }
-  const auto wall_end = std::chrono::steady_clock::now() +
-                        std::chrono::milliseconds(static_cast<std::int64_t>(opt.duration_s * 1000.0));
   std::fprintf(stderr, "bikesimctl record: recording %s from %s (generation %llu)%s\n", opt.file.c_str(),
                ctx.ring_path.c_str(), static_cast<unsigned long long>(reader->generation()),
                target ? (" for " + std::to_string(target) + " cycles").c_str() : ", Ctrl-C to stop");
-
-  core::CycleRecord rec;
-  std::uint64_t written = 0, first_cycle = 0, last_cycle = 0;
-  int exit_code = kExitOk;
-  std::string end_reason = "stopped";
-  auto last_check = std::chrono::steady_clock::now();
-  bool draining = false;  // the writer is gone: read what is left, then stop
-  for (;;) {
-    if (target != 0 && written >= target) {
-      end_reason = "duration reached";
-      break;
-    }
-    if (g_interrupted) {
-      end_reason = "interrupted";
-      break;
-    }
-    const ipc::ReadResult res = reader->read_next(rec);
-    if (res.status == ipc::ReadStatus::kOk) {
-      if (written == 0) first_cycle = rec.cycle;
-      last_cycle = rec.cycle;
-      if (!csv.write(rec)) break;  // reported by close()
-      ++written;
-      continue;
-    }
-    if (res.status != ipc::ReadStatus::kEmpty) continue;  // lapped / torn: counted by the reader
-    if (draining) break;
-    if (target == 0 && opt.duration_s > 0 && std::chrono::steady_clock::now() >= wall_end) {
-      end_reason = "duration reached";
-      break;
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check > std::chrono::milliseconds(100)) {
-      last_check = now;
-      const auto liveness = reader->check();
-      if (liveness == ipc::WriterLiveness::kTruncated) {
-        end_reason = "the state ring " + ctx.ring_path +
-                     " was truncated under the recording by another process; what was recorded is kept";
-        exit_code = kExitError;
-        draining = true;
-      } else if (liveness == ipc::WriterLiveness::kRestarted) {
-        // Another daemon run is a different experiment: do not splice it into this file.
-        end_reason = "the daemon restarted (new generation at " + ctx.ring_path +
-                     "); stopping so runs are not mixed, start a new recording";
-        exit_code = kExitRestarted;
-        draining = true;
-      } else if (liveness != ipc::WriterLiveness::kAlive) {
-        end_reason = "the daemon stopped (" + std::string(ipc::to_string(liveness)) + ")";
-        draining = true;
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
+  Written w;
+  const RecordEnd end = record_samples(*reader, csv, ctx, opt, target, w);
   auto closed = csv.close();
-  std::fprintf(stderr, "bikesimctl record: %s\n", end_reason.c_str());
+  std::fprintf(stderr, "bikesimctl record: %s\n", end.reason.c_str());
   std::FILE* summary = opt.file == "-" ? stderr : stdout;  // keep a CSV on stdout clean
   std::fprintf(summary, "wrote %llu samples (cycles %llu..%llu) to %s; lost %llu to laps\n",
-               static_cast<unsigned long long>(written), static_cast<unsigned long long>(first_cycle),
-               static_cast<unsigned long long>(last_cycle), opt.file.c_str(),
+               static_cast<unsigned long long>(w.count), static_cast<unsigned long long>(w.first_cycle),
+               static_cast<unsigned long long>(w.last_cycle), opt.file.c_str(),
                static_cast<unsigned long long>(reader->lost()));
   if (!closed) {
     std::fprintf(stderr, "bikesimctl record: %s\n", closed.error().message.c_str());
@@ -122,7 +129,7 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
                  static_cast<unsigned long long>(reader->lost()));
     return kExitSamplesLost;
   }
-  return exit_code;
+  return end.exit_code;
 }
 
 }  // namespace
