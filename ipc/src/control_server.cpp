@@ -239,7 +239,8 @@ void ControlServer::answer_waiting_on_stop(const ReplySink& sink) {
 }
 
 bool ControlServer::has_waiting(int client_fd) const {
-  return std::any_of(waiting_.begin(), waiting_.end(), [&](const WaitingReply& w) { return w.client_fd == client_fd; });
+  return std::any_of(waiting_.begin(), waiting_.end(),
+                     [&](const WaitingReply& w) { return w.client_fd == client_fd; });
 }
 
 void ControlServer::forget_client(int client_fd) {
@@ -266,8 +267,8 @@ void ControlServer::run() {
       if (has_waiting(c.fd)) continue;  // not idle (close_idle): its deadline must not make poll() spin
       if (!next_idle || c.slot.deadline < *next_idle) next_idle = c.slot.deadline;
     }
-    // The connection policy's timeout (idle deadlines, accept back-off), and at most 2 ms while replies wait for
-    // the loop's outcomes (the loop never signals: it must not block).
+    // The connection policy's timeout (idle deadlines, accept back-off), and at most 2 ms while replies wait
+    // for the loop's outcomes (the loop never signals: it must not block).
     int timeout_ms = conn_->poll_timeout_ms(next_idle, Clock::now());
     if (!waiting_.empty() && (timeout_ms < 0 || timeout_ms > 2)) timeout_ms = 2;
     if (poll(fds.data(), fds.size(), timeout_ms) < 0) {

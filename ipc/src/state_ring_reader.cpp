@@ -56,20 +56,23 @@ std::string hex(std::uint64_t v) {
 
 namespace {
 
-// The file at `path`, opened read-only and checked before a byte of it is believed: a regular file, not a symlink,
-// its owner trusted (§13), at least a header long. `retry` when waiting for a starting writer may help.
+// The file at `path`, opened read-only and checked before a byte of it is believed: a regular file, not a
+// symlink, its owner trusted (§13), at least a header long. `retry` when waiting for a starting writer may
+// help.
 Result<int> open_ring_file(const std::string& path, struct stat& st, bool& retry) {
   const int fd = open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
     retry = err == ENOENT;
-    if (err == ENOENT) return Error{ErrorCode::kMissing, "state ring " + path + " does not exist: is bikesimd running?"};
+    if (err == ENOENT)
+      return Error{ErrorCode::kMissing, "state ring " + path + " does not exist: is bikesimd running?"};
     if (err == EACCES || err == EPERM) {
-      return Error{ErrorCode::kPermission,
-                   detail::errno_message("cannot open state ring", path, err) + " (readers need to be in group bikesim)"};
+      return Error{ErrorCode::kPermission, detail::errno_message("cannot open state ring", path, err) +
+                                               " (readers need to be in group bikesim)"};
     }
     if (err == ELOOP) {
-      return Error{ErrorCode::kInvalidArgument, "state ring " + path + " is a symbolic link; refusing to follow it"};
+      return Error{ErrorCode::kInvalidArgument,
+                   "state ring " + path + " is a symbolic link; refusing to follow it"};
     }
     return Error{ErrorCode::kIo, detail::errno_message("cannot open state ring", path, err)};
   }
@@ -77,8 +80,10 @@ Result<int> open_ring_file(const std::string& path, struct stat& st, bool& retry
     close(fd);
     return e;
   };
-  if (fstat(fd, &st) != 0) return fail({ErrorCode::kIo, detail::errno_message("cannot stat state ring", path, errno)});
-  if (!S_ISREG(st.st_mode)) return fail({ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"});
+  if (fstat(fd, &st) != 0)
+    return fail({ErrorCode::kIo, detail::errno_message("cannot stat state ring", path, errno)});
+  if (!S_ISREG(st.st_mode))
+    return fail({ErrorCode::kInvalidArgument, "state ring " + path + " is not a regular file"});
   if (std::string why = untrusted_ring_owner(path, st.st_uid); !why.empty()) {
     return fail({ErrorCode::kUntrustedOwner, std::move(why)});
   }
@@ -86,16 +91,18 @@ Result<int> open_ring_file(const std::string& path, struct stat& st, bool& retry
   if (file_size < kRingHeaderSize) {
     // A writer creates the file empty and sizes it right away: an empty file may be a writer starting.
     retry = true;
-    return fail({file_size == 0 ? ErrorCode::kNotReady : ErrorCode::kTooSmall,
-                 "state ring " + path + " is " + std::to_string(file_size) + " bytes, smaller than the " +
-                     std::to_string(kRingHeaderSize) + "-byte header" +
-                     (file_size == 0 ? " (the writer may still be creating it)" : " (truncated or not a ring)")});
+    return fail(
+        {file_size == 0 ? ErrorCode::kNotReady : ErrorCode::kTooSmall,
+         "state ring " + path + " is " + std::to_string(file_size) + " bytes, smaller than the " +
+             std::to_string(kRingHeaderSize) + "-byte header" +
+             (file_size == 0 ? " (the writer may still be creating it)" : " (truncated or not a ring)")});
   }
   return fd;
 }
 
 // The header's ABI: magic, version, geometry, the size it declares, the record schema.
-Result<void> check_ring_header(const std::string& path, const RingHeader& h, std::size_t file_size, bool& retry) {
+Result<void> check_ring_header(const std::string& path, const RingHeader& h, std::size_t file_size,
+                               bool& retry) {
   const std::uint64_t magic = h.magic.load(kAcquire);
   if (magic == 0) {
     retry = true;
@@ -108,21 +115,23 @@ Result<void> check_ring_header(const std::string& path, const RingHeader& h, std
   const std::uint64_t major = h.version_major.load(kRelaxed), minor = h.version_minor.load(kRelaxed);
   if (major != kRingVersionMajor) {
     return Error{ErrorCode::kIncompatibleVersion,
-                 "state ring " + path + " has ABI version " + std::to_string(major) + "." + std::to_string(minor) +
-                     "; this tool reads major version " + std::to_string(kRingVersionMajor) +
-                     " (update bikesimctl or bikesimd)"};
+                 "state ring " + path + " has ABI version " + std::to_string(major) + "." +
+                     std::to_string(minor) + "; this tool reads major version " +
+                     std::to_string(kRingVersionMajor) + " (update bikesimctl or bikesimd)"};
   }
   const std::uint64_t header_size = h.header_size.load(kRelaxed), slot_size = h.slot_size.load(kRelaxed);
-  const std::uint64_t slot_count = h.slot_count.load(kRelaxed), payload_words = h.payload_words.load(kRelaxed);
-  if (header_size < sizeof(RingHeader) || header_size % kRingPageSize != 0 || slot_size < 8 * (1 + payload_words) ||
-      slot_size % 64 != 0 || slot_count < 2 || !std::has_single_bit(slot_count) ||
-      payload_words != core::kCycleRecordWords || slot_count > (std::uint64_t{1} << 30) ||
-      slot_size > (std::uint64_t{1} << 20)) {
-    return Error{ErrorCode::kBadLayout,
-                 "state ring " + path + " has an inconsistent header: header_size " + std::to_string(header_size) +
-                     ", slot_size " + std::to_string(slot_size) + ", slot_count " + std::to_string(slot_count) +
-                     ", payload_words " + std::to_string(payload_words) + " (expected " +
-                     std::to_string(core::kCycleRecordWords) + ")"};
+  const std::uint64_t slot_count = h.slot_count.load(kRelaxed),
+                      payload_words = h.payload_words.load(kRelaxed);
+  if (header_size < sizeof(RingHeader) || header_size % kRingPageSize != 0 ||
+      slot_size < 8 * (1 + payload_words) || slot_size % 64 != 0 || slot_count < 2 ||
+      !std::has_single_bit(slot_count) || payload_words != core::kCycleRecordWords ||
+      slot_count > (std::uint64_t{1} << 30) || slot_size > (std::uint64_t{1} << 20)) {
+    return Error{ErrorCode::kBadLayout, "state ring " + path + " has an inconsistent header: header_size " +
+                                            std::to_string(header_size) + ", slot_size " +
+                                            std::to_string(slot_size) + ", slot_count " +
+                                            std::to_string(slot_count) + ", payload_words " +
+                                            std::to_string(payload_words) + " (expected " +
+                                            std::to_string(core::kCycleRecordWords) + ")"};
   }
   const std::uint64_t declared = header_size + slot_size * slot_count;
   if (file_size < declared) {
@@ -151,8 +160,8 @@ Result<StateRingReader> StateRingReader::attach(const std::string& path, const R
   }
 }
 
-Result<StateRingReader> StateRingReader::attach_once(const std::string& path, const RingReaderOptions& options,
-                                                     bool& retry) {
+Result<StateRingReader> StateRingReader::attach_once(const std::string& path,
+                                                     const RingReaderOptions& options, bool& retry) {
   struct stat st {};
   auto fd = open_ring_file(path, st, retry);
   if (!fd) return fd.error();
@@ -160,7 +169,8 @@ Result<StateRingReader> StateRingReader::attach_once(const std::string& path, co
   void* map = mmap(nullptr, file_size, PROT_READ, MAP_SHARED, fd.value(), 0);
   const int err = errno;
   close(fd.value());
-  if (map == MAP_FAILED) return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
+  if (map == MAP_FAILED)
+    return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
   StateRingReader r;  // from here its destructor unmaps on every error
   r.path_ = path;
   r.map_ = map;
@@ -186,8 +196,8 @@ Result<StateRingReader> StateRingReader::attach_once(const std::string& path, co
   }
   if (live_check && r.heartbeat_age_ns() > static_cast<std::uint64_t>(options.max_heartbeat_age.count())) {
     return Error{ErrorCode::kStale, "state ring " + path + ": heartbeat is " +
-                                        std::to_string(r.heartbeat_age_ns() / 1'000'000) + " ms old (writer pid " +
-                                        std::to_string(h.writer_pid.load(kRelaxed)) +
+                                        std::to_string(r.heartbeat_age_ns() / 1'000'000) +
+                                        " ms old (writer pid " + std::to_string(h.writer_pid.load(kRelaxed)) +
                                         "): bikesimd is not running or hung"};
   }
   if (options.from_oldest) {

@@ -42,10 +42,13 @@ struct DaemonFiles {
 inline std::string bikesimd_path() { return std::string(BIKESIM_BINARY_DIR) + "/daemon/bikesimd"; }
 inline std::string bikesimctl_path() { return std::string(BIKESIM_BINARY_DIR) + "/tools/bikesimctl/bikesimctl"; }
 
-inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // Waits until the file `path` contains `text` (a log line of a child process).
-inline bool wait_for_text(const std::string& path, const std::string& text, std::chrono::milliseconds timeout) {
+inline bool wait_for_text(const std::string& path, const std::string& text,
+                          std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < until) {
     if (contains(read_file(path), text)) return true;

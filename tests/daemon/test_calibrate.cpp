@@ -33,7 +33,6 @@ Ctl calibrate(const DaemonFiles& files, const std::vector<std::string>& args) {
   return r;
 }
 
-
 // The number after `label` in `text` (NaN when absent).
 double number_after(const std::string& text, const std::string& label) {
   const auto at = text.find(label);

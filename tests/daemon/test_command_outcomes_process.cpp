@@ -16,7 +16,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-
 struct Ctl {
   int code = -1;
   std::string text;

@@ -30,7 +30,6 @@ namespace {
 // machine must not change what is counted).
 const std::string kLongIdle = "control_idle_timeout_s = 600\n";
 
-
 // A connected, blocking socket; -1 if connect() failed.
 int connect_to(const std::string& path) {
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);

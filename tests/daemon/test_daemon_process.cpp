@@ -10,7 +10,6 @@
 using namespace bikesim::test;
 using namespace std::chrono_literals;
 
-
 TEST_CASE("a bad config exits 78 (EX_CONFIG) naming the key, its value and the allowed range") {
   DaemonFiles files;
   {

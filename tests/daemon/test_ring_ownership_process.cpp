@@ -24,13 +24,11 @@ using namespace std::chrono_literals;
 
 namespace {
 
-
 std::size_t count_of(const std::string& s, const std::string& part) {
   std::size_t n = 0;
   for (auto at = s.find(part); at != std::string::npos; at = s.find(part, at + 1)) ++n;
   return n;
 }
-
 
 void write_bytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -14,7 +14,6 @@
 using namespace bikesim::test;
 using namespace std::chrono_literals;
 
-
 TEST_CASE(
     "truncating the live ring: the daemon runs on with a new ring, record stops and keeps what it wrote") {
   DaemonFiles files;

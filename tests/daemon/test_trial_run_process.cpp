@@ -19,8 +19,6 @@ using nlohmann::json;
 
 namespace {
 
-
-
 // Two phases, random roll pulses (seeded, random sign) and a fixed one.
 std::string protocol_text(double phase_s) {
   return "[protocol]\nname = \"test-trial\"\nseed = 11\n"

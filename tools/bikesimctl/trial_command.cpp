@@ -30,8 +30,8 @@ constexpr std::uint64_t kSendAheadCycles =
     2000;                                    // at most this far ahead of the loop (cancellable on Ctrl-C)
 constexpr std::size_t kMaxInFlight = 48;     // below the daemon's queue (64) and schedule (256)
 constexpr std::uint64_t kLeadCycles = 1000;  // the trial's first cycle: this far after the newest sample
-// The daemon closes connections that send nothing for ipc.control_idle_timeout_s (default 5 s): a status request
-// now and then keeps the trial's connection, between commands that may be many seconds apart.
+// The daemon closes connections that send nothing for ipc.control_idle_timeout_s (default 5 s): a status
+// request now and then keeps the trial's connection, between commands that may be many seconds apart.
 constexpr auto kKeepAlive = std::chrono::milliseconds(500);
 
 struct TrialOptions {

@@ -105,7 +105,8 @@ class StateRingReader {
  private:
   StateRingReader() = default;
   // One try of attach(); `retry` when the file is missing or not ready yet (a starting writer).
-  static Result<StateRingReader> attach_once(const std::string& path, const RingReaderOptions& options, bool& retry);
+  static Result<StateRingReader> attach_once(const std::string& path, const RingReaderOptions& options,
+                                             bool& retry);
   void release() noexcept;
   [[nodiscard]] const RingSlot& slot(std::uint64_t index) const noexcept;
 
