@@ -163,7 +163,10 @@ TEST_CASE("20 idle connections from one user do not lock out pause and shutdown"
   // slot while these were accepted).
   CHECK(before.value("regular", 0) >= 7);
   CHECK(before.value("regular", 0) <= 8);
-  CHECK(before.value("probation", 0) == 4);
+  // The 4 probation slots, counting this status request's own connection; 3 when the previous status
+  // connection had not been seen closing yet, so that this one displaced one more idle connection (seen once).
+  CHECK(before.value("probation", 0) >= 3);
+  CHECK(before.value("probation", 0) <= 4);
   CHECK(before.value("evicted", 0) >= 8);
   // On probation, commands that move the rig are refused, and say so.
   const json resume = request(files.socket, R"({"cmd":"resume"})");
