@@ -156,7 +156,11 @@ TEST_CASE("20 idle connections from one user do not lock out pause and shutdown"
   REQUIRE(wait_running(files));
   Sockets idle;
   open_idle(idle, files.socket, 20);
+  // The server accepts a new connection before it reads an old one's hang-up: give it time to see the status
+  // connection of open_idle close, so that the next one takes that slot instead of displacing an idle one.
+  std::this_thread::sleep_for(200ms);
   const json before = control_status(files.socket);
+  std::this_thread::sleep_for(200ms);
   INFO("control: ", before.dump());
   CHECK(before.is_object());
   // The per-user limit, not the 16 in all (7 when the last status connection of wait_running still held a
