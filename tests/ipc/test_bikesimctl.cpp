@@ -241,9 +241,14 @@ TEST_CASE("bikesimctl record: the daemon restarting under it stops the recording
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path})));
   REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
   std::this_thread::sleep_for(300ms);
+  // The recorder checks the writer every 100 ms; a restart it sees as one step (not first "writer gone") is one
+  // that happens while it is not looking. Stopping it makes that deterministic: on a loaded machine the new
+  // daemon's start took longer than 100 ms and the recorder rightly reported "the daemon stopped" instead.
+  kill(rec->pid, SIGSTOP);
   kill(d.child->pid, SIGKILL);  // crash: ring file stays behind
   d.child->wait();
   d.start();  // a new daemon replaces the file (new generation)
+  kill(rec->pid, SIGCONT);
   const int code = test::exit_code(rec->wait(10s));
   CHECK_MESSAGE(code == 6, rec->output);
   CHECK(contains(rec->output, "restarted"));
