@@ -105,7 +105,7 @@ std::string TableReader::string(std::string_view key, std::string fallback) {
 }
 
 std::string TableReader::choice(std::string_view key, std::string fallback,
-                                std::initializer_list<std::string_view> allowed) {
+                                std::span<const std::string_view> allowed) {
   const bool present = has(key);
   std::string value = string(key, std::move(fallback));
   for (const auto a : allowed)

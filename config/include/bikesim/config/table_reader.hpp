@@ -2,12 +2,14 @@
 // Typed, validated access to one TOML table: every read names a key, a default and an allowed range; every key
 // that was not read is an error at finish() (so typos never pass silently). Also records the effective values so
 // `--check-config` can print them.
+#include <toml++/toml.h>
+
 #include <cstdint>
 #include <initializer_list>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "bikesim/config/config_error.hpp"
@@ -25,7 +27,12 @@ class TableReader {
   std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max);
   bool boolean(std::string_view key, bool fallback);
   std::string string(std::string_view key, std::string fallback);
-  std::string choice(std::string_view key, std::string fallback, std::initializer_list<std::string_view> allowed);
+  std::string choice(std::string_view key, std::string fallback, std::span<const std::string_view> allowed);
+  std::string choice(std::string_view key, std::string fallback,
+                     std::initializer_list<std::string_view> allowed) {
+    return choice(key, std::move(fallback),
+                  std::span<const std::string_view>(allowed.begin(), allowed.size()));
+  }
   // An array of numbers of fixed length, each within [min, max].
   std::vector<double> numbers(std::string_view key, std::vector<double> fallback, std::size_t length, double min,
                               double max);

@@ -1,0 +1,87 @@
+#include "bikesim/config/schema.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "schema_builders.hpp"
+#include "schema_tables.hpp"
+
+namespace bikesim::config {
+
+namespace schema_detail {
+
+std::string doc_number(double v) {
+  const double a = std::abs(v);
+  if (a != 0.0 && (a >= 1e5 || a < 1e-3)) {
+    const int e = static_cast<int>(std::lround(std::log10(a)));
+    if (std::pow(10.0, e) == a) return fmt::format("{}1e{}", v < 0 ? "-" : "", e);
+  }
+  return fmt::format("{:.10g}", v);
+}
+
+}  // namespace schema_detail
+
+std::span<const Section> schema() {
+  using namespace schema_detail;
+  static const std::array<Section, 18> sections{{
+      {"", top_keys()},
+      {"loop", loop_keys()},
+      {"safety", safety_keys()},
+      {"simulator", simulator_keys()},
+      {"run", run_keys()},
+      {"ipc", ipc_keys()},
+      {"dds", dds_keys()},
+      {"log", log_keys()},
+      {"rig", rig_keys()},
+      {"rig.virtual", virtual_rig_keys()},
+      {"rig.virtual.steering", steering_keys()},
+      {"rig.virtual.drive", drive_keys()},
+      {"rig.virtual.torque_sensor", torque_sensor_keys()},
+      {"rig.virtual.steer_encoder", steer_encoder_keys()},
+      {"rig.virtual.rear_wheel", rear_wheel_keys()},
+      {"rig.virtual.speed_profile", speed_profile_keys()},
+      {"rig.virtual.rider", rider_keys()},
+      {"rig.can", can_rig_keys()},
+  }};
+  return sections;
+}
+
+std::span<const Key> keys_of(std::string_view path) {
+  for (const Section& s : schema())
+    if (s.path == path) return s.keys;
+  throw std::out_of_range("the config schema has no table [" + std::string(path) + "]");
+}
+
+void read_keys(TableReader& table, std::span<const Key> keys, Config& c) {
+  for (const Key& k : keys) k.read(table, k, c);
+}
+
+std::string allowed_text(const Key& k) {
+  using schema_detail::doc_number;
+  std::string range;
+  switch (k.type) {
+    case KeyType::kNumber:
+      range = fmt::format("[{}, {}]", doc_number(k.min), doc_number(k.max));
+      break;
+    case KeyType::kNumbers:
+      range = fmt::format("each in [{}, {}]", doc_number(k.min), doc_number(k.max));
+      break;
+    case KeyType::kInteger:
+      range = fmt::format("[{}, {}]", k.int_min, k.int_max);
+      break;
+    case KeyType::kBoolean:
+      range = "true, false";
+      break;
+    case KeyType::kChoice:
+      for (const auto name : k.choices)
+        range += (range.empty() ? "`\"" : ", `\"") + std::string(name) + "\"`";
+      break;
+    case KeyType::kString:
+      break;
+  }
+  if (k.notes.allowed.empty()) return range;
+  return range.empty() ? std::string(k.notes.allowed) : range + "; " + std::string(k.notes.allowed);
+}
+
+}  // namespace bikesim::config
