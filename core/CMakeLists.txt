@@ -1,4 +1,5 @@
-# core: the Whipple model, discretization, Kalman filter, virtual torque, kinematics + pitch and the Algorithm-1 step.
+# core: the Whipple model, discretization, Kalman filter, virtual torque, kinematics + pitch and the Algorithm-1 step,
+# the FOAW speed estimator and its moving average (both rig backends use them).
 # Eigen only, no I/O; fixed-size types, no allocation after construction.
 bikesim_add_library(bikesim_core
   SOURCES
@@ -13,4 +14,6 @@ bikesim_add_library(bikesim_core
     src/simulator_step.cpp
     src/trial_protocol.cpp
     src/torque_calibration.cpp
+    src/foaw_estimator.cpp
+    src/moving_average.cpp
   DEPS Eigen3::Eigen)

@@ -56,7 +56,7 @@ BENCHMARK(BM_PhysicalRig)->Arg(10000)->Arg(20000);
 
 // The rear-wheel speed estimator alone (32-sample FOAW at constant speed: the full O(N^2) window check every cycle).
 void BM_Foaw(benchmark::State& state) {
-  FoawEstimator foaw(32, 3.0);
+  core::FoawEstimator foaw(32, 3.0);
   double k = 0.0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(foaw.update(std::floor(k * 16.7), 1e-3));

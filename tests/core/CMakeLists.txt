@@ -8,4 +8,5 @@ bikesim_add_test(test_core
     test_kinematics.cpp
     test_simulator_step.cpp
     test_haptic_law.cpp
+    test_foaw_estimator.cpp
   DEPS bikesim_core bikesim_allocation_counter)

@@ -1,4 +1,5 @@
-// Components of hal/sim: encoders, FOAW, torque sensor ADC, drive velocity loop, steering assembly, rollers, config checks.
+// Components of hal/sim: encoders (the FOAW itself: tests/core), torque sensor ADC, drive velocity loop,
+// steering assembly, rollers, config checks.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -96,40 +97,6 @@ TEST_CASE("FOAW on a constant-speed ramp: error below one count over the full wi
     // Curvature over the window a (31 T)^2 / 8 = 0.18 counts < 3 counts: the window does not shrink.
     CHECK(max_speed_error(cfg, 0.5, 2.5, 0.0, 1800, 32) < bound + 2.5 * 31.0 * 0.001 / 2.0);
   }
-}
-
-TEST_CASE("FOAW: the O(N) implementation equals the textbook O(N^2) end-fit check") {
-  // Reference: for n = 1, 2, ... the line through y_0 and y_n must pass within d of every y_j, 0 < j < n.
-  const int N = 32;
-  const double d = 2.7183;  // not a ratio p/n with n < 64: no exact ties between the two formulations
-  FoawEstimator foaw(N, d);
-  std::vector<double> history;  // newest last
-  GaussianNoise rng(3);
-  double pos = 0.0;
-  int short_windows = 0, long_windows = 0;
-  for (int k = 0; k < 5000; ++k) {
-    // Integer steps: a trend that changes, one count of jitter, occasional jumps of 6 counts.
-    pos += (k % 700 < 350 ? 2.0 : 5.0) + std::floor(rng.uniform() * 2.0) + (rng.uniform() < 0.03 ? 6.0 : 0.0);
-    history.push_back(pos);
-    const double v = foaw.update(pos, 1e-3);
-    const int size = std::min<int>(N, static_cast<int>(history.size()));
-    if (size < 2) continue;
-    auto y = [&](int age) { return history[history.size() - 1 - static_cast<std::size_t>(age)]; };
-    int best_n = 1;
-    for (int n = 2; n < size; ++n) {
-      const double slope = (y(0) - y(n)) / n;
-      bool fits = true;
-      for (int j = 1; j < n; ++j) fits = fits && std::abs(y(j) - (y(0) - slope * j)) <= d;
-      if (!fits) break;
-      best_n = n;
-    }
-    REQUIRE(foaw.last_window() == best_n);
-    short_windows += best_n < 8 ? 1 : 0;
-    long_windows += best_n > 20 ? 1 : 0;
-    REQUIRE(v == doctest::Approx((y(0) - y(best_n)) / (best_n * 1e-3)).epsilon(1e-12));
-  }
-  CHECK(short_windows > 100);  // the data exercise both outcomes of the check
-  CHECK(long_windows > 100);
 }
 
 TEST_CASE("torque sensor ADC: T = (adc - zero) * 43/2048, saturation at the rails, seeded noise") {

@@ -20,8 +20,9 @@
 #include "bikesim/can/pdo.hpp"
 #include "bikesim/can/sdo_blocking.hpp"
 #include "bikesim/can/sdo_client.hpp"
+#include "bikesim/core/foaw_estimator.hpp"
+#include "bikesim/core/moving_average.hpp"
 #include "bikesim/hal/rig.hpp"
-#include "bikesim/sim/encoders.hpp"
 
 namespace bikesim::can {
 
@@ -141,8 +142,8 @@ class CanRig final : public hal::Rig, private FrameListener {
   HeartbeatConsumer sensor_hb_;
   PdoMapping rpdo1_, dtpdo1_, dtpdo2_, stpdo1_;
   // Rear-wheel speed: the firmware's end-fit FOAW estimator (rig-facts.md), shared with hal/sim.
-  sim::FoawEstimator speed_;
-  sim::MovingAverage speed_average_;  // after the FOAW (speed_average_samples; 1 = none)
+  core::FoawEstimator speed_;
+  core::MovingAverage speed_average_;  // after the FOAW (speed_average_samples; 1 = none)
   double speed_mps_ = 0.0;
   std::uint64_t last_speed_sample_ns_ = 0;
 

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+
+#include "bikesim/core/foaw_estimator.hpp"
 #include "bikesim/core/units.hpp"
 
 namespace bikesim::sim {
@@ -121,7 +123,7 @@ struct RearWheelEncoderConfig {
   int average_samples = 1;
 };
 
-inline constexpr std::size_t kMaxFoawWindow = 64;
+using core::kMaxFoawWindow;  // the estimator's own limit (core/foaw_estimator.hpp)
 inline constexpr std::size_t kMaxSpeedTablePoints = 64;
 
 // Speed of the rollers (= rear-wheel surface speed).
