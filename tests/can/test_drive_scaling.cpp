@@ -1,6 +1,6 @@
-// DriveScaling (hal/can/include/bikesim/can/drive_scaling.hpp): the CiA 402 unit conversions that the master
-// (CanRig) and the drive emulator share. Round trips to within half a unit, saturation at the objects'
-// widths, non-finite input, and the defaults of rig-facts.md.
+// DriveScaling and SteerTorqueScaling (hal/can/include/bikesim/can/drive_scaling.hpp): the unit conversions
+// that the master (CanRig) and the drive emulator share. Round trips to within half a unit, saturation at the
+// objects' widths, non-finite input, and the defaults of rig-facts.md.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 
 using bikesim::can::CanRigConfig;
 using bikesim::can::DriveScaling;
+using bikesim::can::SteerTorqueScaling;
 using bikesim::core::kPi;
 
 namespace {
@@ -93,4 +94,31 @@ TEST_CASE("position: the zero offset is added one way and removed the other") {
   }
   CHECK(s.rad_from_position_counts(s.steer_angle_zero_counts) == 0.0);
   CHECK(s.rad_from_position_counts(s.steer_angle_zero_counts + 10000) == doctest::Approx(kPi / 2));
+}
+
+TEST_CASE(
+    "steer torque: counts -> N m -> counts is exact, N m -> counts -> N m within half a count, int16 "
+    "saturation") {
+  CanRigConfig c;
+  c.steer_torque_Nm_per_count = -0.015;  // a negative scale (the sensor mounted the other way) and an offset
+  c.steer_torque_zero_counts = 37;
+  const SteerTorqueScaling s = SteerTorqueScaling::from(c);
+  CHECK(s.Nm_per_count == -0.015);
+  CHECK(s.zero_counts == 37);
+  for (int n : {37, 0, 1, -1, 2047, -2048, 32767, -32768}) {
+    const auto counts = static_cast<std::int16_t>(n);
+    CHECK(s.counts_from_Nm(s.Nm_from_counts(counts)) == counts);
+  }
+  for (double t : {0.0, 0.004, -1.2345, 10.0, -43.0}) {
+    CHECK(std::abs(s.Nm_from_counts(s.counts_from_Nm(t)) - t) <= 0.5 * 0.015);
+  }
+  CHECK(s.Nm_from_counts(37) == 0.0);  // the zero offset is removed
+  CHECK(s.counts_from_Nm(0.0) == 37);
+  CHECK(s.Nm_from_counts(137) == doctest::Approx(-1.5));
+  CHECK(s.counts_from_Nm(1e6) == -32768);  // the negative scale turns a large torque into the low rail
+  CHECK(s.counts_from_Nm(-1e6) == 32767);
+  CHECK(s.counts_from_Nm(std::numeric_limits<double>::quiet_NaN()) == 0);
+  CHECK(s.counts_from_Nm(std::numeric_limits<double>::infinity()) == 0);
+  // The defaults are rig-facts.md's: 43 N m at 2048 counts.
+  CHECK(SteerTorqueScaling{}.Nm_from_counts(2048) == doctest::Approx(43.0));
 }

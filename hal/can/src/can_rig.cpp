@@ -15,6 +15,7 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       clock_(clock),
       cfg_(config),
       scaling_(DriveScaling::from(config)),
+      torque_scaling_(SteerTorqueScaling::from(config)),
       drive_sdo_(bus, config.drive_node_id),
       sensor_sdo_(bus, config.sensor_node_id),
       hb_producer_(config.master_node_id, std::uint64_t{config.master_heartbeat_period_ms} * kMs),
@@ -66,7 +67,7 @@ std::array<std::uint32_t, CanRig::kReceiveIdCount> CanRig::receive_ids() const {
           tpdo_cob(1, d), tpdo_cob(2, d), tpdo_cob(1, s)};
 }
 
-// --- conversions (DriveScaling, shared with the emulator; the sensor node's here) ---
+// --- conversions (DriveScaling and SteerTorqueScaling, shared with the emulator) ---
 std::int32_t CanRig::velocity_units_from_radps(double radps) const {
   return scaling_.velocity_units_from_radps(radps);
 }
@@ -84,7 +85,7 @@ double CanRig::rad_from_position_counts(std::int64_t counts) const {
 }
 double CanRig::torque_Nm_from_units(std::int64_t units) const { return scaling_.torque_Nm_from_units(units); }
 double CanRig::steer_torque_Nm_from_counts(std::int64_t counts) const {
-  return static_cast<double>(counts - cfg_.steer_torque_zero_counts) * cfg_.steer_torque_Nm_per_count;
+  return torque_scaling_.Nm_from_counts(counts);
 }
 
 BusLoad CanRig::bus_load(double period_s) const {

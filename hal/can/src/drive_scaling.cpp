@@ -46,4 +46,14 @@ double DriveScaling::rad_from_position_counts(std::int64_t counts) const {
   return static_cast<double>(counts - steer_angle_zero_counts) / steer_encoder_counts_per_rev * kTwoPi;
 }
 
+SteerTorqueScaling SteerTorqueScaling::from(const CanRigConfig& c) {
+  return {c.steer_torque_Nm_per_count, c.steer_torque_zero_counts};
+}
+
+std::int16_t SteerTorqueScaling::counts_from_Nm(double torque_Nm) const {
+  const double counts = std::round(torque_Nm / Nm_per_count) + static_cast<double>(zero_counts);
+  if (!std::isfinite(counts)) return 0;
+  return static_cast<std::int16_t>(counts > 32767.0 ? 32767.0 : (counts < -32768.0 ? -32768.0 : counts));
+}
+
 }  // namespace bikesim::can

@@ -11,13 +11,6 @@ namespace bikesim::rig {
 
 using namespace bikesim::can;
 
-namespace {
-std::int64_t clamp_i64(double v, double lo, double hi) {
-  if (!std::isfinite(v)) return 0;
-  return static_cast<std::int64_t>(std::llround(v < lo ? lo : (v > hi ? hi : v)));
-}
-}  // namespace
-
 // ---------------- drive ----------------
 DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
     : EmulatedNode(bus, rig.config().can.drive_node_id,
@@ -140,7 +133,8 @@ void DriveNode::before_tpdos(std::uint64_t /*now_ns*/) {
 SensorNode::SensorNode(CanBus& bus, RigEmulator& rig, LogSink log)
     : EmulatedNode(bus, rig.config().can.sensor_node_id,
                    "sensor node " + std::to_string(rig.config().can.sensor_node_id), std::move(log)),
-      rig_(rig) {
+      rig_(rig),
+      torque_scaling_(SteerTorqueScaling::from(rig.config().can)) {
   const auto& c = rig.config().can;
   od().add_u16(c.sensor_torque_index, c.sensor_torque_sub, OdAccess::kRo, 0);
   od().add_u32(c.sensor_wheel_count_index, c.sensor_wheel_count_sub, OdAccess::kRo, 0);
@@ -149,12 +143,10 @@ SensorNode::SensorNode(CanBus& bus, RigEmulator& rig, LogSink log)
 void SensorNode::before_tpdos(std::uint64_t /*now_ns*/) {
   const auto& c = rig_.config().can;
   const sim::SensorSample& s = rig_.plant().sensors();
-  // The sensor node sends the averaged reading (rig-facts.md: 5-sample mean of the 10 kHz ADC) in counts of
-  // steer_torque_Nm_per_count about steer_torque_zero_counts.
-  const double counts =
-      std::round(s.steer_torque_Nm / c.steer_torque_Nm_per_count) + static_cast<double>(c.steer_torque_zero_counts);
+  // The sensor node sends the averaged reading (rig-facts.md: 5-sample mean of the 10 kHz ADC) in the counts
+  // the master converts back (SteerTorqueScaling).
   od().set_u32(c.sensor_torque_index, c.sensor_torque_sub,
-               static_cast<std::uint32_t>(clamp_i64(counts, -32768.0, 32767.0)));
+               static_cast<std::uint32_t>(torque_scaling_.counts_from_Nm(s.steer_torque_Nm)));
   od().set_u32(c.sensor_wheel_count_index, c.sensor_wheel_count_sub, static_cast<std::uint32_t>(s.rear_wheel_counts));
 }
 

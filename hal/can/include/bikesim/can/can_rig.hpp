@@ -88,7 +88,7 @@ class CanRig final : public hal::Rig, private FrameListener {
   [[nodiscard]] const EmcyMessage& last_emcy() const { return last_emcy_; }
   [[nodiscard]] const CanRigConfig& config() const { return cfg_; }
   // Conversions (exposed for tests and tools); the drive's are DriveScaling's, the command's clamped to rated
-  // torque.
+  // torque, the sensor node's SteerTorqueScaling's.
   [[nodiscard]] std::int32_t velocity_units_from_radps(double radps) const;
   [[nodiscard]] std::int32_t torque_units_from_Nm(double torque_Nm) const;
   [[nodiscard]] double radps_from_velocity_units(std::int64_t units) const;
@@ -135,6 +135,7 @@ class CanRig final : public hal::Rig, private FrameListener {
   Clock& clock_;
   CanRigConfig cfg_;
   DriveScaling scaling_;
+  SteerTorqueScaling torque_scaling_;  // the sensor node's counts
   SdoClient drive_sdo_;
   SdoClient sensor_sdo_;
   HeartbeatProducer hb_producer_;

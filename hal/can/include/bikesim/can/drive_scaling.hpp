@@ -34,4 +34,21 @@ struct DriveScaling {
   }
 };
 
+// The sensor node's steer torque (TPDO1): signed counts about a zero, T = (counts - zero) * Nm_per_count
+// (rig-facts.md: 43 N m per half range of 2048). One definition for the master (CanRig) and the emulator's
+// sensor node.
+struct SteerTorqueScaling {
+  double Nm_per_count = 43.0 / 2048.0;  // != 0
+  std::int32_t zero_counts = 0;
+
+  // steer_torque_Nm_per_count and steer_torque_zero_counts of [rig.can].
+  static SteerTorqueScaling from(const CanRigConfig& c);
+
+  [[nodiscard]] double Nm_from_counts(std::int64_t counts) const {
+    return static_cast<double>(counts - zero_counts) * Nm_per_count;
+  }
+  // Rounded to the nearest count, saturated to int16 (the TPDO's width); a non-finite torque gives 0.
+  [[nodiscard]] std::int16_t counts_from_Nm(double torque_Nm) const;
+};
+
 }  // namespace bikesim::can

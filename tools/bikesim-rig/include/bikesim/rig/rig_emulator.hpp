@@ -65,6 +65,7 @@ class SensorNode final : public EmulatedNode {
 
  private:
   RigEmulator& rig_;
+  can::SteerTorqueScaling torque_scaling_;  // the master's conversion, the other way round
 };
 
 class RigEmulator {
