@@ -34,7 +34,6 @@ bikesim_add_library(bikesim_dds
     src/subscribers.cpp
     src/pose_stream_stats.cpp
     src/sample_json.cpp
-    src/commands.cpp
   DEPS bikesim_dds_types Threads::Threads nlohmann_json::nlohmann_json
 )
 # The core contracts used here (cycle_record.hpp, loop_counters.hpp, run_state.hpp) are header-only;

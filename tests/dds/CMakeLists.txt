@@ -17,7 +17,7 @@ bikesim_add_test(test_dds_stream_stats SOURCES test_stream_stats.cpp DEPS bikesi
 bikesim_add_test(test_dds_guard SOURCES test_guard.cpp DEPS bikesim_dds LABELS dds)
 bikesim_add_test(test_dds_profiles SOURCES test_profiles.cpp DEPS bikesim_dds LABELS dds)
 bikesim_add_test(test_dds_publisher SOURCES test_publisher.cpp DEPS bikesim_dds bikesim_core LABELS dds)
-bikesim_add_test(test_dds_pubsub SOURCES test_pubsub.cpp DEPS bikesim_dds bikesim_core LABELS dds)
+bikesim_add_test(test_dds_pubsub SOURCES test_pubsub.cpp DEPS bikesim_dds bikesimctl_dds_output bikesim_core LABELS dds)
 target_compile_definitions(test_dds_pubsub PRIVATE BIKESIM_DDS_TESTPUB="$<TARGET_FILE:bikesim-dds-testpub>")
 add_dependencies(test_dds_pubsub bikesim-dds-testpub)
 

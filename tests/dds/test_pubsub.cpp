@@ -11,11 +11,11 @@
 #include <thread>
 #include <vector>
 
-#include "bikesim/dds/commands.hpp"
 #include "bikesim/dds/pose_mapping.hpp"
 #include "bikesim/dds/pose_stream_stats.hpp"
 #include "bikesim/dds/subscribers.hpp"
 #include "child_process.hpp"
+#include "dds_output.hpp"
 #include "synthetic_source.hpp"
 
 using namespace bikesim;
@@ -145,16 +145,16 @@ TEST_CASE("back-dated samples are reported stale - not live") {
   CHECK(stats.total().live == 0);
 }
 
-TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a summary - exit 0") {
+TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a summary - done") {
   auto pub = start_testpub(113);
   expect_ready(pub);
-  dds::PoseCommandOptions options;
+  ctl::PoseCommandOptions options;
   options.participant = local(113);
   options.count = 60;
   options.json = true;
   options.timeout_s = 5.0;
   std::ostringstream out, err;
-  CHECK(dds::run_pose_command(options, out, err) == 0);
+  CHECK(ctl::run_pose_command(options, out, err) == ctl::StreamEnd::kDone);
   std::istringstream lines(out.str());
   std::string line;
   int poses = 0;
@@ -182,7 +182,7 @@ TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a s
 TEST_CASE("bikesimctl pose logic: --summary prints one line per second - stale samples are counted - not live") {
   auto pub = start_testpub(114, {"--stamp-offset-ms", "300"});
   expect_ready(pub);
-  dds::PoseCommandOptions options;
+  ctl::PoseCommandOptions options;
   options.participant = local(114);
   options.summary = true;
   options.json = true;
@@ -193,9 +193,9 @@ TEST_CASE("bikesimctl pose logic: --summary prints one line per second - stale s
     interrupted = true;
   });
   std::ostringstream out, err;
-  const int rc = dds::run_pose_command(options, out, err, &interrupted);
+  const auto end = ctl::run_pose_command(options, out, err, &interrupted);
   stopper.join();
-  CHECK(rc == 0);
+  CHECK(end == ctl::StreamEnd::kDone);
   std::istringstream lines(out.str());
   std::string line;
   int windows = 0;
@@ -214,31 +214,31 @@ TEST_CASE("bikesimctl pose logic: --summary prints one line per second - stale s
   CHECK(summary["live"] == 0);
 }
 
-TEST_CASE("dds-status logic prints the status - pose and status time out with exit 1 when nobody publishes") {
+TEST_CASE("dds-status logic prints the status - pose and status time out when nobody publishes") {
   {
     auto pub = start_testpub(115);
     expect_ready(pub);
-    dds::StatusCommandOptions options;
+    ctl::StatusCommandOptions options;
     options.participant = local(115);
     options.json = true;
     std::ostringstream out, err;
-    CHECK(dds::run_status_command(options, out, err) == 0);
+    CHECK(ctl::run_status_command(options, out, err) == ctl::StreamEnd::kDone);
     const auto j = nlohmann::json::parse(out.str());
     CHECK(j["state_name"] == "RUNNING");
     CHECK(j["cycles"].get<std::uint64_t>() > 0);
   }
-  dds::PoseCommandOptions pose;
+  ctl::PoseCommandOptions pose;
   pose.participant = local(116);  // nobody publishes here
   pose.count = 1;
   pose.timeout_s = 0.5;
   std::ostringstream out, err;
-  CHECK(dds::run_pose_command(pose, out, err) == 1);
+  CHECK(ctl::run_pose_command(pose, out, err) == ctl::StreamEnd::kTimedOut);
   CHECK(err.str().find("no sample") != std::string::npos);
-  dds::StatusCommandOptions status;
+  ctl::StatusCommandOptions status;
   status.participant = local(116);
   status.timeout_s = 0.5;
   std::ostringstream out2, err2;
-  CHECK(dds::run_status_command(status, out2, err2) == 1);
+  CHECK(ctl::run_status_command(status, out2, err2) == ctl::StreamEnd::kTimedOut);
 }
 
 TEST_CASE("a SIGKILLed publisher: the subscriber sees the stream stop - no crash") {
@@ -253,4 +253,17 @@ TEST_CASE("a SIGKILLed publisher: the subscriber sees the stream stop - no crash
   }  // drain what was in flight
   CHECK_FALSE(sub.take(r, 500ms));
   // Its /dev/shm/fastrtps_* segments are removed by netns-run once nothing maps them.
+}
+
+TEST_CASE("bikesimctl pose / dds-status logic: bad options throw, naming the command and the option") {
+  ctl::PoseCommandOptions pose;
+  pose.max_age_ms = 0.0;
+  std::ostringstream out, err;
+  CHECK_THROWS_WITH_AS(ctl::run_pose_command(pose, out, err), doctest::Contains("bikesimctl pose: --max-age-ms"),
+                       std::runtime_error);
+  ctl::StatusCommandOptions status;
+  status.timeout_s = 0.0;
+  CHECK_THROWS_WITH_AS(ctl::run_status_command(status, out, err),
+                       doctest::Contains("bikesimctl dds-status: --timeout-s"), std::runtime_error);
+  CHECK(out.str().empty());
 }

@@ -15,7 +15,12 @@ add_executable(bikesimctl
   ${_bikesimctl_dds})
 target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config bikesim_trial CLI11::CLI11 fmt::fmt)
 if(TARGET bikesim_dds)
-  target_link_libraries(bikesimctl PRIVATE bikesim_dds)
+  # The output of `pose` and `dds-status`, a library of its own so that tests/dds can run it in-process.
+  add_library(bikesimctl_dds_output STATIC dds_output.cpp)
+  target_include_directories(bikesimctl_dds_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(bikesimctl_dds_output PUBLIC bikesim_dds PRIVATE nlohmann_json::nlohmann_json)
+  bikesim_target_defaults(bikesimctl_dds_output)
+  target_link_libraries(bikesimctl PRIVATE bikesimctl_dds_output)
 endif()
 target_link_libraries(bikesimctl PRIVATE bikesim_tool_common)
 bikesim_target_defaults(bikesimctl)

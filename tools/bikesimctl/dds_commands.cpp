@@ -10,22 +10,24 @@
 #include <iostream>
 
 #include "bikesim/config/rig_id.hpp"
-#include "bikesim/dds/commands.hpp"
 #include "commands.hpp"
+#include "dds_output.hpp"
 
 namespace bikesim::ctl {
 namespace {
 
-// Library result (0 ok, 1 nothing received in time, 2 DDS setup error) -> bikesimctl exit code.
-int to_exit_code(int rc) {
-  switch (rc) {
-    case 0:
-      return kExitOk;
-    case 1:
-      return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
-    default:
-      return kExitError;
+// How the read ended, or its set-up error -> bikesimctl exit code.
+template <typename Run>
+int exit_code_of(Run&& run) {
+  try {
+    switch (run()) {
+      case StreamEnd::kDone: return kExitOk;
+      case StreamEnd::kTimedOut: return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
+    }
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
   }
+  return kExitError;
 }
 
 // --rig ID: only that rig's samples (the DDS key rig_id, the daemon's dds.rig_id).
@@ -56,8 +58,8 @@ void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
 
 void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   // Parsed options live as long as the App (main() keeps it until exit).
-  static dds::PoseCommandOptions pose;
-  static dds::StatusCommandOptions status;
+  static PoseCommandOptions pose;
+  static StatusCommandOptions status;
 
   auto* p = app.add_subcommand(
       "pose",
@@ -84,7 +86,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   p->callback([&ctx] {
     pose.json = ctx.json;
     install_interrupt_handler();
-    ctx.exit_code = to_exit_code(dds::run_pose_command(pose, std::cout, std::cerr, &g_interrupted));
+    ctx.exit_code = exit_code_of([] { return run_pose_command(pose, std::cout, std::cerr, &g_interrupted); });
   });
 
   auto* s =
@@ -101,7 +103,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   s->callback([&ctx] {
     status.json = ctx.json;
     install_interrupt_handler();
-    ctx.exit_code = to_exit_code(dds::run_status_command(status, std::cout, std::cerr, &g_interrupted));
+    ctx.exit_code = exit_code_of([] { return run_status_command(status, std::cout, std::cerr, &g_interrupted); });
   });
 
   // `status --dds`: after the ring status, the status as published on DDS (same options as dds-status).
@@ -117,7 +119,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
       auto options = status;
       options.json = c.json;
       options.count = 1;
-      return to_exit_code(dds::run_status_command(options, std::cout, std::cerr, &g_interrupted));
+      return exit_code_of([&options] { return run_status_command(options, std::cout, std::cerr, &g_interrupted); });
     };
   }
 }

@@ -1,4 +1,4 @@
-#include "bikesim/dds/commands.hpp"
+#include "dds_output.hpp"
 
 #include <time.h>
 
@@ -16,8 +16,10 @@
 #include "bikesim/dds/sample_json.hpp"
 #include "bikesim/dds/subscribers.hpp"
 
-namespace bikesim::dds {
+namespace bikesim::ctl {
 namespace {
+
+using namespace dds;
 
 using Clock = std::chrono::steady_clock;
 constexpr auto kSlice =
@@ -128,11 +130,10 @@ class PerRigStats {
 
 }  // namespace
 
-int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::ostream& err,
-                     const std::atomic<bool>* interrupted) {
+StreamEnd run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::ostream& err,
+                           const std::atomic<bool>* interrupted) {
   if (!(options.max_age_ms > 0.0) || !(options.timeout_s >= 0.0) || !(options.pose_rate_hz > 0.0)) {
-    err << "bikesimctl pose: --max-age-ms and --rate-hz must be > 0, --timeout-s >= 0\n";
-    return 2;
+    throw std::runtime_error("bikesimctl pose: --max-age-ms and --rate-hz must be > 0, --timeout-s >= 0");
   }
   std::unique_ptr<PoseSubscriber> subscriber;
   PoseStreamOptions stream_options;
@@ -145,14 +146,13 @@ int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::
     sub_options.participant = options.participant;
     subscriber = std::make_unique<PoseSubscriber>(sub_options);
   } catch (const std::exception& e) {
-    err << "bikesimctl pose: " << e.what() << '\n';
-    return 2;
+    throw std::runtime_error(std::string("bikesimctl pose: ") + e.what());
   }
 
   std::uint64_t live = 0;
   auto last_sample = Clock::now();
   auto next_window = Clock::now() + std::chrono::seconds(1);
-  int rc = 0;
+  StreamEnd end = StreamEnd::kDone;
   while (!is_interrupted(interrupted) && (options.count == 0 || live < options.count)) {
     ReceivedPose r;
     if (subscriber->take(r, kSlice) && (options.rig_id.empty() || rig_id_of(r.pose) == options.rig_id)) {
@@ -165,7 +165,7 @@ int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::
       err << "bikesimctl pose: no sample on " << kPoseTopic << " (domain " << options.participant.domain_id
           << (options.rig_id.empty() ? std::string() : ", rig_id \"" + options.rig_id + "\"") << ") for "
           << options.timeout_s << " s\n";
-      rc = 1;
+      end = StreamEnd::kTimedOut;
       break;
     }
     if (options.summary && Clock::now() >= next_window) {
@@ -175,21 +175,17 @@ int run_pose_command(const PoseCommandOptions& options, std::ostream& out, std::
   }
   stats->print_totals(out, options.json);
   out.flush();
-  return rc;
+  return end;
 }
 
-int run_status_command(const StatusCommandOptions& options, std::ostream& out, std::ostream& err,
-                       const std::atomic<bool>* interrupted) {
-  if (!(options.timeout_s > 0.0)) {
-    err << "bikesimctl dds-status: --timeout-s must be > 0\n";
-    return 2;
-  }
+StreamEnd run_status_command(const StatusCommandOptions& options, std::ostream& out, std::ostream& err,
+                             const std::atomic<bool>* interrupted) {
+  if (!(options.timeout_s > 0.0)) throw std::runtime_error("bikesimctl dds-status: --timeout-s must be > 0");
   std::unique_ptr<StatusSubscriber> subscriber;
   try {
     subscriber = std::make_unique<StatusSubscriber>(options.participant);
   } catch (const std::exception& e) {
-    err << "bikesimctl dds-status: " << e.what() << '\n';
-    return 2;
+    throw std::runtime_error(std::string("bikesimctl dds-status: ") + e.what());
   }
   std::uint64_t printed = 0;
   auto last = Clock::now();
@@ -202,7 +198,7 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
             << options.participant.domain_id
             << (options.rig_id.empty() ? std::string() : ", rig_id \"" + options.rig_id + "\"") << ") within "
             << options.timeout_s << " s\n";
-        return 1;
+        return StreamEnd::kTimedOut;
       }
       continue;
     }
@@ -226,7 +222,7 @@ int run_status_command(const StatusCommandOptions& options, std::ostream& out, s
     }
   }
   out.flush();
-  return 0;
+  return StreamEnd::kDone;
 }
 
-}  // namespace bikesim::dds
+}  // namespace bikesim::ctl
