@@ -47,6 +47,98 @@ void add_dds_options(CLI::App& app, dds::ParticipantOptions& p) {
       "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
 }
 
+// The options that only take effect after the config file is read (they override it).
+struct CommandLine {
+  std::string listen = "127.0.0.1:8765";
+  std::string config_file;
+  std::string ring_path;
+  std::string rig_id;
+  std::string web_root;
+  int max_clients = 8;
+};
+
+void add_source_options(CLI::App& app, BridgeOptions& o, CommandLine& c) {
+  app.add_option("--source", o.source,
+                 "Where samples come from: dds (any host) or ring (the local state ring)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"dds", "ring"}));
+  app.add_option("--listen", c.listen,
+                 "ADDR:PORT to serve on (0.0.0.0 = every interface; port 0 = any free port)")
+      ->capture_default_str();
+  app.add_option("--config", c.config_file,
+                 "bikesimd config file: bicycle geometry, ring path, DDS domain, rig id")
+      ->check(CLI::ExistingFile);
+  app.add_option("--ring", c.ring_path, "State ring path (--source ring; default: the config's ipc.ring_path)")
+      ->envname("BIKESIM_RING");
+  app.add_option("--rig-id", c.rig_id,
+                 "Rig id of --source ring samples, and of DDS samples that carry none\n"
+                 "(default: the config's dds.rig_id, else the host name)");
+  app.add_option("--web-root", c.web_root, "Folder of the viewer's files")->capture_default_str();
+}
+
+void add_server_options(CLI::App& app, BridgeOptions& o, CommandLine& c) {
+  app.add_option("--max-clients", c.max_clients, "WebSocket clients served at once")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--cycle-rate-hz", o.ring.cycle_rate_hz, "Rate of bikesim/cycle (decimated 1 kHz records)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--pose-rate-hz", o.ring.pose_rate_hz, "Rate of bikesim/pose with --source ring")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--stall-timeout-s", o.server.stall_timeout_s,
+                 "Close a client that has taken nothing for this long while data waits for it")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 3600.0));
+  app.add_option("--client-queue", o.server.client_queue_frames,
+                 "Frames queued per client; beyond that its oldest data frames are dropped (counted)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 100000));
+}
+
+// --config: the geometry, ring path, DDS domain and rig id (unless --rig-id) from bikesimd's config file; false
+// (message on stderr) when it is bad.
+bool apply_config_file(const CommandLine& c, BridgeOptions& o, core::BicycleParameters& parameters,
+                       std::string& rig_id) {
+  o.ring.ring_path = config::IpcConfig{}.ring_path;  // bikesimd's default (docs/design.md §16)
+  if (c.config_file.empty()) return true;
+  try {
+    const auto cfg = config::load_config(c.config_file);
+    parameters = cfg.parameters;
+    o.ring.ring_path = cfg.ipc.ring_path;
+    o.dds.participant.domain_id = static_cast<std::uint32_t>(cfg.dds.domain_id);
+    if (rig_id.empty()) rig_id = cfg.dds.rig_id;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bikesim-bridge: bad configuration: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
+
+// The parsed command line over the config file's values; returns -1 to go on, else the exit code.
+int resolve_options(const CommandLine& c, BridgeOptions& o) {
+  if (!split_listen(c.listen, o.server.address, o.server.port)) {
+    std::fprintf(stderr, "bikesim-bridge: --listen %s: expected ADDR:PORT, e.g. 127.0.0.1:8765\n",
+                 c.listen.c_str());
+    return 2;
+  }
+  core::BicycleParameters parameters = core::BicycleParameters::benchmark();
+  std::string rig_id = c.rig_id;
+  if (!apply_config_file(c, o, parameters, rig_id)) return 78;
+  if (!c.ring_path.empty()) o.ring.ring_path = c.ring_path;
+  if (rig_id.empty()) rig_id = config::host_rig_id();
+  if (const std::string why = config::rig_id_problem(rig_id); !why.empty()) {
+    std::fprintf(stderr, "bikesim-bridge: --rig-id \"%s\": %s\n", rig_id.c_str(), why.c_str());
+    return 2;
+  }
+  o.ring.rig_id = o.dds.rig_id = rig_id;
+  o.server.web_root = c.web_root;
+  o.server.max_clients = static_cast<std::size_t>(c.max_clients);
+  o.server.with_cycle = o.source == "ring";
+  o.server.metadata = {{"bicycle_geometry", geometry_json(parameters)}, {"source", o.source}};
+  return -1;
+}
+
 }  // namespace
 
 std::string default_web_root() {
@@ -64,83 +156,18 @@ int parse_bridge_options(int argc, char** argv, BridgeOptions& o) {
       "on one port. Read-only: nothing a client sends reaches the daemon.\n"
       "Open http://127.0.0.1:8765/ in a browser, or connect Foxglove to ws://127.0.0.1:8765.",
       "bikesim-bridge"};
-  std::string listen = "127.0.0.1:8765";
-  std::string config_file;
-  std::string ring_path;
-  std::string rig_id;
-  std::string web_root = default_web_root();
-  int max_clients = 8;
+  CommandLine c;
+  c.web_root = default_web_root();
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-bridge"));
-  app.add_option("--source", o.source,
-                 "Where samples come from: dds (any host) or ring (the local state ring)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"dds", "ring"}));
-  app.add_option("--listen", listen,
-                 "ADDR:PORT to serve on (0.0.0.0 = every interface; port 0 = any free port)")
-      ->capture_default_str();
-  app.add_option("--config", config_file,
-                 "bikesimd config file: bicycle geometry, ring path, DDS domain, rig id")
-      ->check(CLI::ExistingFile);
-  app.add_option("--ring", ring_path, "State ring path (--source ring; default: the config's ipc.ring_path)")
-      ->envname("BIKESIM_RING");
-  app.add_option("--rig-id", rig_id,
-                 "Rig id of --source ring samples, and of DDS samples that carry none\n"
-                 "(default: the config's dds.rig_id, else the host name)");
-  app.add_option("--web-root", web_root, "Folder of the viewer's files")->capture_default_str();
-  app.add_option("--max-clients", max_clients, "WebSocket clients served at once")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
-  app.add_option("--cycle-rate-hz", o.ring.cycle_rate_hz, "Rate of bikesim/cycle (decimated 1 kHz records)")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--pose-rate-hz", o.ring.pose_rate_hz, "Rate of bikesim/pose with --source ring")
-      ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
-  app.add_option("--stall-timeout-s", o.server.stall_timeout_s,
-                 "Close a client that has taken nothing for this long while data waits for it")
-      ->capture_default_str()
-      ->check(CLI::Range(0.5, 3600.0));
-  app.add_option("--client-queue", o.server.client_queue_frames,
-                 "Frames queued per client; beyond that its oldest data frames are dropped (counted)")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 100000));
+  add_source_options(app, o, c);
+  add_server_options(app, o, c);
   add_dds_options(app, o.dds.participant);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (!split_listen(listen, o.server.address, o.server.port)) {
-    std::fprintf(stderr, "bikesim-bridge: --listen %s: expected ADDR:PORT, e.g. 127.0.0.1:8765\n",
-                 listen.c_str());
-    return 2;
-  }
-  core::BicycleParameters parameters = core::BicycleParameters::benchmark();
-  o.ring.ring_path = config::IpcConfig{}.ring_path;  // bikesimd's default (docs/design.md §16)
-  if (!config_file.empty()) {
-    try {
-      const auto cfg = config::load_config(config_file);
-      parameters = cfg.parameters;
-      o.ring.ring_path = cfg.ipc.ring_path;
-      o.dds.participant.domain_id = static_cast<std::uint32_t>(cfg.dds.domain_id);
-      if (rig_id.empty()) rig_id = cfg.dds.rig_id;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "bikesim-bridge: bad configuration: %s\n", e.what());
-      return 78;
-    }
-  }
-  if (!ring_path.empty()) o.ring.ring_path = ring_path;
-  if (rig_id.empty()) rig_id = config::host_rig_id();
-  if (const std::string why = config::rig_id_problem(rig_id); !why.empty()) {
-    std::fprintf(stderr, "bikesim-bridge: --rig-id \"%s\": %s\n", rig_id.c_str(), why.c_str());
-    return 2;
-  }
-  o.ring.rig_id = o.dds.rig_id = rig_id;
-  o.server.web_root = web_root;
-  o.server.max_clients = static_cast<std::size_t>(max_clients);
-  o.server.with_cycle = o.source == "ring";
-  o.server.metadata = {{"bicycle_geometry", geometry_json(parameters)}, {"source", o.source}};
-  return -1;
+  return resolve_options(c, o);
 }
 
 }  // namespace bikesim::bridge
