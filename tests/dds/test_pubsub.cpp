@@ -259,8 +259,8 @@ TEST_CASE("bikesimctl pose / dds-status logic: bad options throw, naming the com
   ctl::PoseCommandOptions pose;
   pose.max_age_ms = 0.0;
   std::ostringstream out, err;
-  CHECK_THROWS_WITH_AS(ctl::run_pose_command(pose, out, err), doctest::Contains("bikesimctl pose: --max-age-ms"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(ctl::run_pose_command(pose, out, err),
+                       doctest::Contains("bikesimctl pose: --max-age-ms"), std::runtime_error);
   ctl::StatusCommandOptions status;
   status.timeout_s = 0.0;
   CHECK_THROWS_WITH_AS(ctl::run_status_command(status, out, err),

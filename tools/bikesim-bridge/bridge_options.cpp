@@ -68,7 +68,8 @@ void add_source_options(CLI::App& app, BridgeOptions& o, CommandLine& c) {
   app.add_option("--config", c.config_file,
                  "bikesimd config file: bicycle geometry, ring path, DDS domain, rig id")
       ->check(CLI::ExistingFile);
-  app.add_option("--ring", c.ring_path, "State ring path (--source ring; default: the config's ipc.ring_path)")
+  app.add_option("--ring", c.ring_path,
+                 "State ring path (--source ring; default: the config's ipc.ring_path)")
       ->envname("BIKESIM_RING");
   app.add_option("--rig-id", c.rig_id,
                  "Rig id of --source ring samples, and of DDS samples that carry none\n"
@@ -96,8 +97,8 @@ void add_server_options(CLI::App& app, BridgeOptions& o, CommandLine& c) {
       ->check(CLI::Range(16, 100000));
 }
 
-// --config: the geometry, ring path, DDS domain and rig id (unless --rig-id) from bikesimd's config file; false
-// (message on stderr) when it is bad.
+// --config: the geometry, ring path, DDS domain and rig id (unless --rig-id) from bikesimd's config file;
+// false (message on stderr) when it is bad.
 bool apply_config_file(const CommandLine& c, BridgeOptions& o, core::BicycleParameters& parameters,
                        std::string& rig_id) {
   o.ring.ring_path = config::IpcConfig{}.ring_path;  // bikesimd's default (docs/design.md §16)

@@ -74,15 +74,21 @@ void add_simulate_command(CLI::App& app, SimulateCli& c) {
       "simulate from an initial state and write one CSV row per step (columns: docs/design.md §10).\n"
       "Example (the paper's Fig. 3b): bikesim simulate --rig none --speed 5 --x0-deg 22.72,13.15,29.94,42.86 "
       "--duration 3 --out fig3b.csv");
-  c.rig_opt = sim_cmd->add_option("--rig", sim.rig, "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")
-      ->capture_default_str();
-  c.rider_opt = sim_cmd->add_option("--rider", c.rider, "virtual rig only: hands-off | torque-script FILE | balance")
-      ->expected(1, 2);
-  c.column_opt = sim_cmd->add_option("--torque-column", sim.torque_column, "torque-script column (default T_Nm, else T_delta_Nm)");
+  c.rig_opt = sim_cmd
+                  ->add_option("--rig", sim.rig,
+                               "none: the Whipple model alone; virtual: the daemon's loop on the virtual rig")
+                  ->capture_default_str();
+  c.rider_opt =
+      sim_cmd->add_option("--rider", c.rider, "virtual rig only: hands-off | torque-script FILE | balance")
+          ->expected(1, 2);
+  c.column_opt = sim_cmd->add_option("--torque-column", sim.torque_column,
+                                     "torque-script column (default T_Nm, else T_delta_Nm)");
   sim_cmd->add_option("--config", sim.config_path, "base TOML configuration (parameters, rig, limits)");
-  c.speed_opt = sim_cmd->add_option("--speed", c.speed, "forward speed v in m/s (default: run.speed_mps = 5)");
-  c.x0_opt = sim_cmd->add_option("--x0-deg", c.x0_text,
-                                 "initial PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s (default: run.initial_state_deg)");
+  c.speed_opt =
+      sim_cmd->add_option("--speed", c.speed, "forward speed v in m/s (default: run.speed_mps = 5)");
+  c.x0_opt = sim_cmd->add_option(
+      "--x0-deg", c.x0_text,
+      "initial PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s (default: run.initial_state_deg)");
   sim_cmd->add_option("--duration", sim.duration_s, "simulated time in s")->capture_default_str();
   c.dt_opt = sim_cmd->add_option("--dt", c.dt, "step in s (default: the loop period, 0.001)");
   c.seed_opt = sim_cmd->add_option("--seed", c.seed, "virtual rig noise seed");
@@ -90,12 +96,12 @@ void add_simulate_command(CLI::App& app, SimulateCli& c) {
   sim_cmd->add_flag("--no-csv", sim.no_csv, "write nothing (benchmarks: the loop without the CSV)");
   sim_cmd->add_flag("--quiet", sim.quiet, "no summary line on stderr");
   sim_cmd->add_flag("--force", sim.force, "replace an existing --out file or run folder");
-  c.protocol_opt = sim_cmd->add_option(
-      "--protocol", c.protocol_path,
-      "run a trial protocol (docs/protocols.md) on the virtual rig; --out is then a run folder (docs/run-folder.md)");
+  c.protocol_opt = sim_cmd->add_option("--protocol", c.protocol_path,
+                                       "run a trial protocol (docs/protocols.md) on the virtual rig; --out "
+                                       "is then a run folder (docs/run-folder.md)");
   sim_cmd->add_option("--subject", c.subject, "--protocol: subject id for run.json")->capture_default_str();
-  c.pseed_opt =
-      sim_cmd->add_option("--protocol-seed", c.protocol_seed, "--protocol: seed of the random pulses (default [protocol].seed)");
+  c.pseed_opt = sim_cmd->add_option("--protocol-seed", c.protocol_seed,
+                                    "--protocol: seed of the random pulses (default [protocol].seed)");
 }
 
 CLI::App* add_sweep_command(CLI::App& app, bikesim::tools::SweepOptions& sweep) {
@@ -169,12 +175,13 @@ int exit_code_of_current_exception() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"bikesim: the Whipple bicycle model of bikesim, offline.\n"
-               "  bikesim model      matrices, eigenvalues per speed, weave and capsize speeds\n"
-               "  bikesim simulate   a run of the model alone (--rig none) or closed through the virtual rig "
-               "(--rig virtual), to CSV, or a trial protocol (--protocol) to a run folder\n"
-               "  bikesim sweep      a trial protocol over a grid of speeds, parameter files, seeds and riders",
-               "bikesim"};
+  CLI::App app{
+      "bikesim: the Whipple bicycle model of bikesim, offline.\n"
+      "  bikesim model      matrices, eigenvalues per speed, weave and capsize speeds\n"
+      "  bikesim simulate   a run of the model alone (--rig none) or closed through the virtual rig "
+      "(--rig virtual), to CSV, or a trial protocol (--protocol) to a run folder\n"
+      "  bikesim sweep      a trial protocol over a grid of speeds, parameter files, seeds and riders",
+      "bikesim"};
   app.require_subcommand(1);
   bikesim::tools::ModelOptions model;
   auto* model_cmd = add_model_command(app, model);

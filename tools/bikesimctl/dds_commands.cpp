@@ -21,8 +21,10 @@ template <typename Run>
 int exit_code_of(Run&& run) {
   try {
     switch (run()) {
-      case StreamEnd::kDone: return kExitOk;
-      case StreamEnd::kTimedOut: return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
+      case StreamEnd::kDone:
+        return kExitOk;
+      case StreamEnd::kTimedOut:
+        return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
     }
   } catch (const std::exception& e) {
     std::cerr << e.what() << '\n';
@@ -103,7 +105,8 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   s->callback([&ctx] {
     status.json = ctx.json;
     install_interrupt_handler();
-    ctx.exit_code = exit_code_of([] { return run_status_command(status, std::cout, std::cerr, &g_interrupted); });
+    ctx.exit_code =
+        exit_code_of([] { return run_status_command(status, std::cout, std::cerr, &g_interrupted); });
   });
 
   // `status --dds`: after the ring status, the status as published on DDS (same options as dds-status).
@@ -119,7 +122,8 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
       auto options = status;
       options.json = c.json;
       options.count = 1;
-      return exit_code_of([&options] { return run_status_command(options, std::cout, std::cerr, &g_interrupted); });
+      return exit_code_of(
+          [&options] { return run_status_command(options, std::cout, std::cerr, &g_interrupted); });
     };
   }
 }
