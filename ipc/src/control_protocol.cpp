@@ -256,6 +256,14 @@ Result<ControlRequest> parse_command(const json& request, const ControlLimits& l
                   cmd.substr(0, 64)));
 }
 
+// The degrees of x0 that the parser turns back into exactly these radians, as a person writes them where that
+// exists: rad / kRadPerDeg alone gives 29.999999999999996 for 30 (which a limit of 30 would then refuse).
+double degrees_for_json(double rad) {
+  const double deg = rad / kRadPerDeg;
+  const double rounded = std::round(deg * 1e9) / 1e9;
+  return rounded * kRadPerDeg == rad ? rounded : deg;
+}
+
 }  // namespace
 
 nlohmann::json command_to_json(const ControlCommand& c) {
@@ -263,7 +271,10 @@ nlohmann::json command_to_json(const ControlCommand& c) {
   switch (c.kind) {
     case CommandKind::kSetSpeed: j["speed_mps"] = c.speed_mps; break;
     case CommandKind::kReset:
-      if (c.has_x0) j["x0_deg"] = {c.x0[0] / kRadPerDeg, c.x0[1] / kRadPerDeg, c.x0[2] / kRadPerDeg, c.x0[3] / kRadPerDeg};
+      if (c.has_x0) {
+        j["x0_deg"] = {degrees_for_json(c.x0[0]), degrees_for_json(c.x0[1]), degrees_for_json(c.x0[2]),
+                       degrees_for_json(c.x0[3])};
+      }
       break;
     case CommandKind::kPerturb:
       j["kind"] = c.perturb_axis == PerturbAxis::kRoll ? "roll" : "steer";

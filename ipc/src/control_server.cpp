@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "bikesim/ipc/clock.hpp"
 #include "connection_state.hpp"
 #include "posix_util.hpp"
 
@@ -34,6 +35,17 @@ bool make_address(const std::string& path, sockaddr_un& addr) {
   if (path.empty() || path.size() >= sizeof(addr.sun_path)) return false;
   std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
   return true;
+}
+
+// A rejection the server decides (deadline passed, too many waiting, stopping): no cycle (the loop never
+// decided it), no seq when none was given yet, and the request's at_cycle when it had one.
+nlohmann::json server_rejection(CommandKind kind, const CommandOutcome& outcome, const nlohmann::json& id,
+                                const nlohmann::json& at_cycle) {
+  nlohmann::json j = outcome_response(kind, outcome, id);
+  j.erase("cycle");
+  if (outcome.seq == 0) j.erase("seq");
+  if (!at_cycle.is_null()) j["at_cycle"] = at_cycle;
+  return j;
 }
 
 }  // namespace
@@ -181,13 +193,14 @@ std::string ControlServer::handle_line_unchecked(std::string_view line, int clie
 // The deadline is checked here (a command that arrives late is not even queued) and again by the loop.
 std::string ControlServer::queue_command(const ControlRequest& request, int client_fd) {
   ControlCommand command = request.command;
-  const std::uint64_t now = detail::monotonic_ns();
+  const std::uint64_t now = monotonic_ns();
   if (command.deadline_ns == 0) command.deadline_ns = now + options_.default_deadline_ns;
+  const nlohmann::json at_cycle = command.has_at_cycle ? nlohmann::json(command.at_cycle) : nlohmann::json();
   auto server_rejects = [&](RejectReason reason) {
-    nlohmann::json j = outcome_response(command.kind, {0, 0, OutcomeKind::kRejected, reason}, request.id);
-    j.erase("seq");
-    j.erase("cycle");  // decided by the server: the loop never saw it
-    return j.dump();
+    // Decided by the server, the loop never saw it: no seq, no cycle; the request's id and at_cycle say which
+    // it was.
+    return server_rejection(command.kind, {0, 0, OutcomeKind::kRejected, reason}, request.id, at_cycle)
+        .dump();
   };
   if (now > command.deadline_ns) return server_rejects(RejectReason::kDeadlinePassed);
   const bool waits = from_loop_ != nullptr && command.kind != CommandKind::kShutdown;
@@ -198,7 +211,7 @@ std::string ControlServer::queue_command(const ControlRequest& request, int clie
   }
   seq_.store(command.seq, std::memory_order_relaxed);
   if (waits) {
-    waiting_.push_back({command.seq, client_fd, command.kind, request.id});
+    waiting_.push_back({command.seq, client_fd, command.kind, request.id, at_cycle});
     return {};
   }
   if (command.kind == CommandKind::kShutdown && on_shutdown_) on_shutdown_();
@@ -231,9 +244,7 @@ void ControlServer::answer_waiting_on_stop(const ReplySink& sink) {
   deliver_outcomes(sink);
   for (const WaitingReply& w : waiting_) {
     const CommandOutcome stopped{w.seq, 0, OutcomeKind::kRejected, RejectReason::kStopping};
-    nlohmann::json j = outcome_response(w.kind, stopped, w.id);
-    j.erase("cycle");
-    if (w.client_fd >= 0) sink(w.client_fd, j.dump());
+    if (w.client_fd >= 0) sink(w.client_fd, server_rejection(w.kind, stopped, w.id, w.at_cycle).dump());
   }
   waiting_.clear();
 }

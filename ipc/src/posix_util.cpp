@@ -11,7 +11,9 @@
 #include <sstream>
 #include <vector>
 
-namespace bikesim::ipc::detail {
+#include "bikesim/ipc/clock.hpp"
+
+namespace bikesim::ipc {
 
 namespace {
 std::uint64_t clock_ns(clockid_t clock) noexcept {
@@ -23,6 +25,10 @@ std::uint64_t clock_ns(clockid_t clock) noexcept {
 
 std::uint64_t monotonic_ns() noexcept { return clock_ns(CLOCK_MONOTONIC); }
 std::uint64_t realtime_ns() noexcept { return clock_ns(CLOCK_REALTIME); }
+
+}  // namespace bikesim::ipc
+
+namespace bikesim::ipc::detail {
 
 std::string errno_message(const std::string& what, const std::string& path, int err) {
   return what + " " + path + ": " + std::strerror(err);

@@ -8,8 +8,6 @@
 
 namespace bikesim::ipc::detail {
 
-[[nodiscard]] std::uint64_t monotonic_ns() noexcept;
-[[nodiscard]] std::uint64_t realtime_ns() noexcept;
 // "<what> PATH: strerror(errno)".
 [[nodiscard]] std::string errno_message(const std::string& what, const std::string& path, int err);
 // starttime (field 22 of /proc/<pid>/stat, clock ticks since boot); nullopt if the process does not exist or /proc is

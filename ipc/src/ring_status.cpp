@@ -1,5 +1,6 @@
 #include "bikesim/ipc/ring_status.hpp"
 
+#include "bikesim/ipc/clock.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -12,7 +13,7 @@ nlohmann::json ring_status_json(const StateRingReader& reader) {
   ctx.writer_pid = reader.writer_pid();
   ctx.heartbeat_age_ns = reader.heartbeat_age_ns();
   ctx.period_ns = reader.period_ns();
-  ctx.now_realtime_ns = detail::realtime_ns();
+  ctx.now_realtime_ns = realtime_ns();
   ctx.published = reader.head();
   return status_json(latest, reader.counters(), ctx);
 }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <thread>
 
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/ring_owner.hpp"
 #include "mapping_guard.hpp"
 #include "posix_util.hpp"
@@ -258,7 +259,7 @@ std::uint64_t StateRingReader::version_minor() const noexcept { return header_->
 
 std::uint64_t StateRingReader::heartbeat_age_ns() const noexcept {
   const std::uint64_t beat = header_->heartbeat_ns.load(kRelaxed);
-  const std::uint64_t now = detail::monotonic_ns();
+  const std::uint64_t now = monotonic_ns();
   return now > beat ? now - beat : 0;
 }
 

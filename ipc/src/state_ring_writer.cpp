@@ -14,6 +14,7 @@
 #include <cstring>
 #include <new>
 
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/ring_owner.hpp"
 #include "mapping_guard.hpp"
 #include "posix_util.hpp"
@@ -214,7 +215,7 @@ Result<void> StateRingWriter::map_new_file(void* at, std::uint64_t previous_gene
   map_size_ = size;
   inode_ = st.st_ino;
   device_ = st.st_dev;
-  generation_ = std::max(previous_generation + 1, detail::realtime_ns());
+  generation_ = std::max(previous_generation + 1, realtime_ns());
   init_header(bytes, at == nullptr, head);
   return {};
 }
@@ -239,7 +240,7 @@ void StateRingWriter::init_header(unsigned char* bytes, bool construct, std::uin
   h.payload_words.store(core::kCycleRecordWords, relaxed);
   h.schema_hash.store(kSchemaHash, relaxed);
   h.generation.store(generation_, relaxed);
-  h.created_realtime_ns.store(detail::realtime_ns(), relaxed);
+  h.created_realtime_ns.store(realtime_ns(), relaxed);
   h.period_ns.store(options_.period_ns, relaxed);
   // The head the private pages had: unless the RT loop's next publish() already set it (it owns head from then on).
   std::uint64_t unset = 0;
@@ -343,6 +344,6 @@ void StateRingWriter::heartbeat(std::uint64_t monotonic_ns, std::uint64_t realti
   header_->heartbeat_realtime_ns.store(realtime_ns, std::memory_order_relaxed);
 }
 
-void StateRingWriter::heartbeat_now() noexcept { heartbeat(detail::monotonic_ns(), detail::realtime_ns()); }
+void StateRingWriter::heartbeat_now() noexcept { heartbeat(monotonic_ns(), realtime_ns()); }
 
 }  // namespace bikesim::ipc

@@ -48,6 +48,13 @@ struct Daemon {
     process.signal(SIGTERM);
     CHECK(process.wait_for(10s).value_or(-1) == 0);
   }
+  // `bikesimctl trial run` of protocol_text(phase_s) (written into the daemon's folder) for SUBJECT into OUT.
+  [[nodiscard]] std::vector<std::string> trial_run(double phase_s, const std::string& subject,
+                                                   const std::string& out) const {
+    const std::string protocol = files.dir + "/trial-" + subject + ".toml";
+    std::ofstream(protocol) << protocol_text(phase_s);
+    return ctl({"trial", "run", protocol, "--subject", subject, "--out", out});
+  }
   [[nodiscard]] std::vector<std::string> ctl(const std::vector<std::string>& args) const {
     std::vector<std::string> argv{bikesimctl_path(), "--ring",   files.ring,  "--socket",
                                   files.socket,      "--config", files.config};
@@ -62,10 +69,8 @@ json read_json(const std::string& path) { return json::parse(read_file(path)); }
 
 TEST_CASE("trial run: every cycle recorded, each command applied at its requested cycle, pulses exact") {
   Daemon d;
-  const std::string protocol = d.files.dir + "/trial.toml";
-  std::ofstream(protocol) << protocol_text(2.0);
   const std::string out = d.files.dir + "/run1", log = d.files.dir + "/trial.log";
-  ChildProcess trial(d.ctl({"trial", "run", protocol, "--subject", "S01", "--out", out}), {}, log);
+  ChildProcess trial(d.trial_run(2.0, "S01", out), {}, log);
   const auto rc = trial.wait_for(60s);
   REQUIRE(rc.has_value());
   CHECK_MESSAGE(*rc == 0, read_file(log));
@@ -109,17 +114,15 @@ TEST_CASE("trial run: every cycle recorded, each command applied at its requeste
   CHECK(status.value()["control"]["poll_wakeups"].get<std::uint64_t>() < 20000);
   CHECK(status.value()["control"]["idle_closed"] == 0);
 
-  ChildProcess again(d.ctl({"trial", "run", protocol, "--subject", "S01", "--out", out}), {}, log + "2");
+  ChildProcess again(d.trial_run(2.0, "S01", out), {}, log + "2");
   CHECK(again.wait_for(20s).value_or(-1) == 2);
   CHECK(contains(read_file(log + "2"), "exists"));
 }
 
 TEST_CASE("trial run: Ctrl-C cancels what is scheduled, marks the run aborted, and nothing acts afterwards") {
   Daemon d;
-  const std::string protocol = d.files.dir + "/trial.toml";
-  std::ofstream(protocol) << protocol_text(6.0);
   const std::string out = d.files.dir + "/aborted", log = d.files.dir + "/trial.log";
-  ChildProcess trial(d.ctl({"trial", "run", protocol, "--subject", "S02", "--out", out}), {}, log);
+  ChildProcess trial(d.trial_run(6.0, "S02", out), {}, log);
   REQUIRE(wait_for_text(log, "Ctrl-C", 10s));
   std::this_thread::sleep_for(1500ms);
   trial.signal(SIGINT);

@@ -131,6 +131,24 @@ TEST_CASE("command_to_json round-trips through the parser") {
   CHECK(back->command.x0[2] == doctest::Approx(-0.3));
 }
 
+TEST_CASE("command_to_json writes x0 in the degrees a person wrote, which convert back to the same radians") {
+  ControlCommand c;
+  c.kind = CommandKind::kReset;
+  c.has_x0 = true;
+  // 30 and 15 deg in radians: rad / (pi / 180) alone gives 29.999999999999996 and 14.999999999999998.
+  const double degrees[4] = {30.0, -15.0, 0.1, 1.0 / 3.0};
+  for (int i = 0; i < 4; ++i) c.x0[i] = degrees[i] * bikesim::core::kRadPerDeg;
+  const nlohmann::json j = command_to_json(c);
+  CHECK(j["x0_deg"][0].get<double>() == 30.0);
+  CHECK(j["x0_deg"][1].get<double>() == -15.0);
+  CHECK(j["x0_deg"][2].get<double>() == 0.1);
+  ControlLimits limits;
+  limits.max_reset_angle_deg = 30.0;  // the angle at the limit is still allowed
+  auto back = parse_control_request(j.dump(), limits);
+  REQUIRE(back.ok());
+  for (int i = 0; i < 4; ++i) CHECK(back->command.x0[i] == c.x0[i]);  // exactly: 1/3 deg has no short form
+}
+
 TEST_CASE("latency percentiles from the histogram") {
   core::LoopCounters c;
   CHECK(latency_percentile_us(c, 0.5) == 0.0);

@@ -4,12 +4,12 @@
 // client; the test plays the loop (it pops commands and pushes outcomes).
 #include <doctest/doctest.h>
 #include <spdlog/spdlog.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <thread>
 
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "ring_test_support.hpp"
@@ -29,12 +29,6 @@ std::string error_of(const std::string& line) {
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::uint64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 struct LoopPlayingFixture {
   std::string path = test::unique_socket_path("outcome");
@@ -146,11 +140,15 @@ TEST_CASE("server: no reply before the loop decides; a command past its deadline
 
   auto fresh = ControlClient::connect(f.path);  // (the status reply still waits on the first connection)
   REQUIRE(fresh.ok());
-  auto expired = fresh->request(json{{"cmd", "resume"}, {"deadline_ns", 1}}, 5s);
+  auto expired =
+      fresh->request(json{{"cmd", "resume"}, {"deadline_ns", 1}, {"at_cycle", 777}, {"id", "r1"}}, 5s);
   REQUIRE(expired.ok());
   CHECK(expired.value()["outcome"] == "rejected");
   CHECK(expired.value()["reason_code"] == "deadline_passed");
   CHECK_FALSE(expired.value().contains("cycle"));  // the loop never saw it
+  CHECK_FALSE(expired.value().contains("seq"));    // nor numbered it
+  CHECK(expired.value()["at_cycle"] == 777);       // which request it was: its at_cycle and id
+  CHECK(expired.value()["id"] == "r1");
   ControlCommand none;
   CHECK_FALSE(f.commands.try_pop(none));
 }
@@ -164,11 +162,14 @@ TEST_CASE("server: at stop, commands still waiting for the loop are answered 're
     CHECK(c.kind == CommandKind::kSetSpeed);
     f->server.stop();
   });
-  auto reply = client->request(json{{"cmd", "set_speed"}, {"speed_mps", 3.0}}, 5s);
+  auto reply = client->request(json{{"cmd", "set_speed"}, {"speed_mps", 3.0}, {"at_cycle", 4321}}, 5s);
   stopper.join();
   REQUIRE(reply.ok());
   CHECK(reply.value()["outcome"] == "rejected");
   CHECK(reply.value()["reason_code"] == "stopping");
+  CHECK(reply.value()["seq"].get<std::uint64_t>() > 0);  // the server had numbered it
+  CHECK(reply.value()["at_cycle"] == 4321);
+  CHECK_FALSE(reply.value().contains("cycle"));
 }
 
 TEST_CASE("server: a client that leaves before its outcome does not disturb the others") {

@@ -78,6 +78,14 @@ name = "go"
 time_s = 1.5
 )";
 
+// `bikesim simulate --protocol PROTOCOL --rider balance --out OUT --quiet` plus `extra`.
+Run simulate_trial(const std::string& protocol, const std::string& out, std::vector<std::string> extra = {}) {
+  std::vector<std::string> args{"simulate", "--protocol", protocol, "--rider",
+                                "balance",  "--out",      out,      "--quiet"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run(args);
+}
+
 nlohmann::json run_json(const std::string& dir) {
   return nlohmann::json::parse(read_file(dir + "/run.json"));
 }
@@ -93,11 +101,9 @@ TEST_CASE("a random-perturbation protocol run offline twice with one seed gives 
   const std::string protocol = write_protocol(kRandomTrial);
   const std::string a = "/tmp/" + unique_name("trial-a"), b = "/tmp/" + unique_name("trial-b"),
                     c = "/tmp/" + unique_name("trial-c");
-  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", a, "--quiet"}).status == 0);
-  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", b, "--quiet"}).status == 0);
-  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--protocol-seed", "12", "--out", c,
-               "--quiet"})
-              .status == 0);
+  REQUIRE(simulate_trial(protocol, a).status == 0);
+  REQUIRE(simulate_trial(protocol, b).status == 0);
+  REQUIRE(simulate_trial(protocol, c, {"--protocol-seed", "12"}).status == 0);
   CHECK(read_file(a + "/cycles.csv") == read_file(b + "/cycles.csv"));
   CHECK(read_file(a + "/events.csv") == read_file(b + "/events.csv"));
   CHECK(without_wall_clock(run_json(a)) == without_wall_clock(run_json(b)));
@@ -130,8 +136,7 @@ TEST_CASE(
     "offline: each perturbation is in cycles.csv at exactly its applied cycle, for exactly its cycles") {
   const std::string protocol = write_protocol(kRandomTrial);
   const std::string dir = "/tmp/" + unique_name("trial-pulses");
-  REQUIRE(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--quiet"}).status ==
-          0);
+  REQUIRE(simulate_trial(protocol, dir).status == 0);
   const CsvTable t = read_csv(dir + "/cycles.csv");
   const nlohmann::json j = run_json(dir);
   const auto first = static_cast<std::uint64_t>(t.rows.front()[t.column("cycle")]);
@@ -186,8 +191,7 @@ TEST_CASE(
   CHECK(r.output.find(dir + " exists") != std::string::npos);
   CHECK(read_file(dir + "/keep.txt") == "yesterday");
   CHECK(!fs::exists(dir + "/cycles.csv"));
-  CHECK(run({"simulate", "--protocol", protocol, "--rider", "balance", "--out", dir, "--force", "--quiet"})
-            .status == 0);
+  CHECK(simulate_trial(protocol, dir, {"--force"}).status == 0);
   CHECK(fs::exists(dir + "/cycles.csv"));
 
   const std::string csv = "/tmp/" + unique_name("keep") + ".csv";

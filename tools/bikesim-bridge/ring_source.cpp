@@ -1,4 +1,3 @@
-#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -7,6 +6,7 @@
 
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/dds/pose_mapping.hpp"
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "sources.hpp"
 
@@ -14,12 +14,6 @@ namespace bikesim::bridge {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::uint64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 Clock::duration period_of(double rate_hz) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
@@ -86,7 +80,7 @@ struct RingPump {
     const std::string fault =
         newest.fault_code != 0 ? std::string(core::to_string(static_cast<core::FaultCode>(newest.fault_code)))
                                : "";
-    const auto now = realtime_ns();
+    const auto now = ipc::realtime_ns();
     hub.push({ChannelId::kStatus, now,
               status_payload(options.rig_id, dds::status_from(&newest, &counters, fault, now), "ring")});
   }

@@ -1,28 +1,16 @@
 #include "ws_server.hpp"
 
 #include <libwebsockets.h>
-#include <time.h>
 
 #include <stdexcept>
 
+#include "bikesim/ipc/clock.hpp"
 #include "channels.hpp"
 
 namespace bikesim::bridge {
 namespace {
 
 constexpr std::size_t kMaxClientMessageBytes = 64 * 1024;
-
-std::uint64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
-std::uint64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 int lws_entry(lws* wsi, lws_callback_reasons reason, void* user, void* in, std::size_t len) {
   auto* server = static_cast<WsServer*>(lws_context_user(lws_get_context(wsi)));
@@ -54,7 +42,7 @@ struct WsServer::Mount {
 
 WsServer::WsServer(ServerOptions options, Hub& hub)
     : options_(std::move(options)), hub_(hub), channels_(channel_table(options_.with_cycle)) {
-  server_info_ = server_info_json(options_.name, options_.metadata, std::to_string(realtime_ns()));
+  server_info_ = server_info_json(options_.name, options_.metadata, std::to_string(ipc::realtime_ns()));
   advertise_ = advertise_json(channels_);
   lws_set_log_level(LLL_ERR | LLL_WARN, nullptr);
 
@@ -121,7 +109,7 @@ int WsServer::on_event(lws* wsi, int reason_int, void* user, void* in, std::size
 int WsServer::on_established(lws* wsi) {
   auto client = std::make_unique<ClientState>(options_.client_queue_frames);
   client->wsi = wsi;
-  client->last_progress_ns = monotonic_ns();
+  client->last_progress_ns = ipc::monotonic_ns();
   char peer[128] = {};
   lws_get_peer_simple(wsi, peer, sizeof peer);
   client->peer = peer;
@@ -178,13 +166,13 @@ int WsServer::on_writeable(lws* wsi) {
     if (lws_write(wsi, data, n, f.binary ? LWS_WRITE_BINARY : LWS_WRITE_TEXT) < static_cast<int>(n))
       return -1;
     c.queue.pop();
-    c.last_progress_ns = monotonic_ns();
+    c.last_progress_ns = ipc::monotonic_ns();
   }
   if (!c.queue.empty()) {
     lws_callback_on_writable(wsi);
     return 0;
   }
-  c.last_progress_ns = monotonic_ns();
+  c.last_progress_ns = ipc::monotonic_ns();
   if (c.closing) {
     static const char kReason[] = "closed by bikesim-bridge";
     lws_close_reason(wsi, LWS_CLOSE_STATUS_POLICY_VIOLATION,
@@ -198,7 +186,7 @@ void WsServer::on_wake() {
   hub_.drain(batch_);
   for (const auto& sample : batch_) dispatch(sample);
   batch_.clear();
-  if (tick_requested_.exchange(false)) tick(monotonic_ns());
+  if (tick_requested_.exchange(false)) tick(ipc::monotonic_ns());
 }
 
 }  // namespace bikesim::bridge

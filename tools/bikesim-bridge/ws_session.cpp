@@ -1,18 +1,12 @@
 // WsServer's per-client protocol work: client ops, fan-out of samples, time messages, slow-client handling.
 #include <libwebsockets.h>
-#include <time.h>
 
+#include "bikesim/ipc/clock.hpp"
 #include "channels.hpp"
 #include "ws_server.hpp"
 
 namespace bikesim::bridge {
 namespace {
-
-std::uint64_t realtime_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 constexpr std::uint64_t kDropReportPeriodNs = 1'000'000'000ull;
 
@@ -116,7 +110,7 @@ void WsServer::tick(std::uint64_t now_ns) {
   const auto stall_ns = static_cast<std::uint64_t>(options_.stall_timeout_s * 1e9);
   const bool send_time = now_ns >= next_time_ns_;
   if (send_time) next_time_ns_ = now_ns + static_cast<std::uint64_t>(1e9 / options_.time_rate_hz);
-  const std::uint64_t stamp = realtime_now_ns();
+  const std::uint64_t stamp = ipc::realtime_ns();
   for (auto& [wsi, client] : clients_) {
     ClientState& c = *client;
     if (!c.queue.empty() && now_ns - c.last_progress_ns > stall_ns) {

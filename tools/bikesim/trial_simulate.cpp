@@ -6,39 +6,16 @@
 #include <stdexcept>
 
 #include "bikesim/config/protocol_file.hpp"
-#include "bikesim/core/units.hpp"
 #include "bikesim/daemon/controller.hpp"
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/command_table.hpp"
 #include "bikesim/trial/run_metadata.hpp"
+#include "bikesim/trial/trial_command.hpp"
 #include "simulate_command.hpp"
 
 namespace bikesim::tools {
 
 namespace {
-
-ipc::ControlCommand to_command(const core::TrialAction& a, std::uint64_t seq, double dt_s) {
-  ipc::ControlCommand c;
-  c.seq = seq;
-  switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed:
-      c.kind = ipc::CommandKind::kSetSpeed;
-      c.speed_mps = a.speed_mps;
-      break;
-    case core::TrialActionKind::kReset:
-      c.kind = ipc::CommandKind::kReset;
-      c.has_x0 = a.has_x0;
-      for (int i = 0; i < 4; ++i) c.x0[i] = a.x0_deg[static_cast<std::size_t>(i)] * core::kRadPerDeg;
-      break;
-    case core::TrialActionKind::kPerturb:
-      c.kind = ipc::CommandKind::kPerturb;
-      c.perturb_axis = a.axis == core::PulseAxis::kRoll ? ipc::PerturbAxis::kRoll : ipc::PerturbAxis::kSteer;
-      c.perturb_shape = a.shape;
-      c.amplitude_Nm = a.amplitude_Nm;
-      c.duration_s = static_cast<double>(a.duration_cycles) * dt_s;
-      break;
-  }
-  return c;
-}
 
 // The sweep's speed: every phase runs at it (profiles replaced by the set-point).
 void override_speed(core::TrialProtocol& p, double v) {
@@ -92,7 +69,7 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   const double dt = cfg.simulator.dt_s;
   const std::uint64_t first_cycle = 1;  // cycle 0 is the initial state; the trial's first computed cycle is 1
   trial::TrialRecorder recorder(std::move(folder.value()), schedule, first_cycle, dt);
-  const std::uint64_t start_ns = trial::realtime_now_ns();
+  const std::uint64_t start_ns = ipc::realtime_ns();
   nlohmann::json run =
       trial::run_header({"offline", "virtual", o.subject, start_ns, first_cycle,
                          "virtual time: t_s = cycle * dt_s; start_utc is the wall clock at the start"},
@@ -110,7 +87,8 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
     const std::uint64_t cycle = first_cycle + k;
     for (; next < schedule.actions.size() && schedule.actions[next].offset_cycle == k; ++next) {
       const core::TrialAction& a = schedule.actions[next];
-      const ipc::ControlCommand command = to_command(a, ++seq, dt);
+      ipc::ControlCommand command = trial::command_for(a, dt);
+      command.seq = ++seq;
       // The Controller's own outcome (its state x command table, docs/design.md §15), as the loop replies.
       const ipc::CommandOutcome outcome = controller.apply(command);
       const bool applied = outcome.kind == ipc::OutcomeKind::kApplied;
@@ -127,7 +105,7 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   run["completed"] = write_ok;
   run["end_reason"] = write_ok ? "protocol completed" : "cycles.csv could not be written";
-  run["end_utc"] = trial::utc_iso8601(trial::realtime_now_ns());
+  run["end_utc"] = trial::utc_iso8601(ipc::realtime_ns());
   run["wall_time_s"] = wall_s;
   TrialSimResult result{recorder.stats(), std::string(core::to_string(controller.state())), o.out_dir};
   if (auto r = recorder.finish(run, 0); !r) throw std::runtime_error(r.error().message);

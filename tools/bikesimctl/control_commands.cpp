@@ -6,11 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <optional>
 #include <thread>
 #include <vector>
 
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "commands.hpp"
@@ -30,12 +30,6 @@ AckOptions g_ack;
 
 constexpr std::chrono::milliseconds kReplyGrace{
     500};  // the loop's decision reaches us this long after a deadline
-
-std::uint64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 // The reply is the loop's decision (docs/design.md §14); each outcome has its own wording and exit code.
 int report_outcome(const CtlContext& ctx, const std::string& cmd, const json& r) {
@@ -78,7 +72,7 @@ int send_command(CtlContext& ctx, json request, bool wait_for_outcome) {
   const auto timeout = std::chrono::milliseconds(static_cast<std::int64_t>(g_ack.ack_timeout_s * 1000.0));
   // The loop drops the command if it takes it after this: a reply that never comes can mean "not applied
   // yet".
-  request["deadline_ns"] = monotonic_now_ns() + static_cast<std::uint64_t>(timeout.count()) * 1'000'000ull;
+  request["deadline_ns"] = ipc::monotonic_ns() + static_cast<std::uint64_t>(timeout.count()) * 1'000'000ull;
   if (g_ack.at_cycle) request["at_cycle"] = *g_ack.at_cycle;
   if (!wait_for_outcome || g_ack.no_wait) {
     auto sent = client->send_only(request);

@@ -3,6 +3,8 @@
 // to kSendAheadCycles ahead; every cycle of the trial is recorded from the state ring into the run folder
 // (docs/run-folder.md), with each command's requested and applied cycle as the loop replied. Ctrl-C cancels
 // what is still scheduled, ends the recording and marks the run aborted.
+#include "bikesim/trial/trial_command.hpp"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -14,7 +16,7 @@
 
 #include "bikesim/config/protocol_file.hpp"
 #include "bikesim/core/run_state.hpp"
-#include "bikesim/core/units.hpp"
+#include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/trial/run_metadata.hpp"
 #include "bikesim/trial/trial_recorder.hpp"
@@ -48,25 +50,13 @@ struct Sent {
   bool decided = false;
 };
 
+// The action's command at its cycle, with the trial's id for its replies.
 json request_for(const core::TrialAction& a, std::uint64_t at_cycle, std::size_t id, double dt_s) {
-  json j{{"at_cycle", at_cycle}, {"id", id}};
-  switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed:
-      j["cmd"] = "set_speed";
-      j["speed_mps"] = a.speed_mps;
-      break;
-    case core::TrialActionKind::kReset:
-      j["cmd"] = "reset";
-      if (a.has_x0) j["x0_deg"] = a.x0_deg;
-      break;
-    case core::TrialActionKind::kPerturb:
-      j["cmd"] = "perturb";
-      j["kind"] = a.axis == core::PulseAxis::kRoll ? "roll" : "steer";
-      j["amplitude_Nm"] = a.amplitude_Nm;
-      j["duration_s"] = static_cast<double>(a.duration_cycles) * dt_s;
-      j["shape"] = std::string(core::to_string(a.shape));
-      break;
-  }
+  ipc::ControlCommand c = trial::command_for(a, dt_s);
+  c.has_at_cycle = true;
+  c.at_cycle = at_cycle;
+  json j = ipc::command_to_json(c);
+  j["id"] = id;
   return j;
 }
 
@@ -227,7 +217,7 @@ void TrialSession::cancel_scheduled() {
 int TrialSession::run() {
   if (const int rc = prepare(); rc != kExitOk) return rc;
   install_interrupt_handler();
-  start_ns_ = trial::realtime_now_ns();
+  start_ns_ = ipc::realtime_ns();
   std::fprintf(stderr,
                "bikesimctl trial run: %s, %zu commands over %llu cycles from cycle %llu into %s (Ctrl-C "
                "aborts)\n",
@@ -283,7 +273,7 @@ int TrialSession::finish() {
                         cfg_, protocol_, schedule_);
   run["completed"] = completed;
   run["end_reason"] = end_reason_;
-  run["end_utc"] = trial::utc_iso8601(trial::realtime_now_ns());
+  run["end_utc"] = trial::utc_iso8601(ipc::realtime_ns());
   const std::uint64_t lost = reader_->lost();
   if (auto r = recorder_->finish(run, lost); !r) {
     std::fprintf(stderr, "bikesimctl trial run: %s\n", r.error().message.c_str());

@@ -14,12 +14,6 @@ namespace bikesim::trial {
 
 using nlohmann::json;
 
-std::uint64_t realtime_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 std::string utc_iso8601(std::uint64_t ns) {
   const std::time_t s = static_cast<std::time_t>(ns / 1000000000ull);
   std::tm tm{};

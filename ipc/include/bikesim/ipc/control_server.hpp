@@ -109,6 +109,7 @@ class ControlServer {
     int client_fd = -1;
     CommandKind kind = CommandKind::kNone;
     nlohmann::json id;
+    nlohmann::json at_cycle;  // the request's, null if none: echoed when the server itself rejects it
   };
   // Called with (client fd, reply line) for each decided command whose client is still connected.
   using ReplySink = std::function<void(int, std::string)>;

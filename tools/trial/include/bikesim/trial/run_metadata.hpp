@@ -23,7 +23,6 @@ struct RunHeader {
 
 // "2026-12-15T14:08:20.123456Z"
 [[nodiscard]] std::string utc_iso8601(std::uint64_t realtime_ns);
-[[nodiscard]] std::uint64_t realtime_now_ns();
 [[nodiscard]] std::string host_name();
 
 // {"version", "commit", "host"}: commit is the short hash of --version, "-dirty" if the tree had changes.
