@@ -43,7 +43,7 @@ install(DIRECTORY python/bikesim DESTINATION lib/python3/dist-packages PATTERN _
 install(PROGRAMS python/bikesim-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Layers, dependencies pointing down only (docs/design.md §2).
-foreach(layer platform core config hal ipc daemon tools web systemd packaging)
+foreach(layer platform core config hal ipc loop daemon tools web systemd packaging)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

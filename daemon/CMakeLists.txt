@@ -1,13 +1,8 @@
-# bikesim_loop: the cycle (Controller), RT set-up and the RT loop, shared by bikesimd and `bikesim simulate`.
-bikesim_add_library(bikesim_loop
-  SOURCES src/controller.cpp src/rt_setup.cpp src/rt_loop.cpp
-  DEPS bikesim_core bikesim_config bikesim_hal bikesim_ipc)
-
 # bikesimd: the daemon.
 add_executable(bikesimd
   src/main.cpp src/daemon_app.cpp src/systemd_notify.cpp src/rig_factory.cpp src/supervisor.cpp
   src/pose_bridge.cpp src/ring_keeper.cpp src/ring_setup.cpp)
 target_include_directories(bikesimd PRIVATE src)
-target_link_libraries(bikesimd PRIVATE bikesim_platform bikesim_loop bikesim_sim bikesim_can bikesim_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
+target_link_libraries(bikesimd PRIVATE bikesim_platform bikesim_loop_from_config bikesim_sim bikesim_can bikesim_dds spdlog::spdlog CLI11::CLI11 PkgConfig::SYSTEMD Threads::Threads)
 bikesim_target_defaults(bikesimd)
 bikesim_program(bikesimd SECTION 8 COMPLETION UNIT ${PROJECT_SOURCE_DIR}/systemd/bikesimd.service.in)

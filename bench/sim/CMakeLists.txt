@@ -5,5 +5,5 @@ bikesim_target_defaults(bench_sim)
 
 # Noise of T_delta from the speed estimate: default vs firmware speed handling, fixed speed as the baseline.
 add_executable(bench_speed_noise speed_noise.cpp)
-target_link_libraries(bench_speed_noise PRIVATE bikesim_loop bikesim_sim bikesim_config)
+target_link_libraries(bench_speed_noise PRIVATE bikesim_loop_from_config bikesim_sim bikesim_config)
 bikesim_target_defaults(bench_speed_noise)

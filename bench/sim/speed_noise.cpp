@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
@@ -41,13 +42,13 @@ Result run(const std::string& extra_toml, double seconds) {
   std::string error;
   sim::VirtualRig rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error));
   if (!rig.start()) throw std::runtime_error(rig.error());  // controller.begin() requests the enable
-  daemon::Controller controller(cfg, rig);
+  loop::Controller controller(loop::controller_config(cfg), rig);
   controller.begin();
   std::vector<double> torque, steps, speed;
   const auto cycles = static_cast<std::uint64_t>(seconds * cfg.loop.rate_hz);
   double previous = 0.0;
   for (std::uint64_t k = 1; k <= cycles; ++k) {
-    daemon::CycleTiming t;
+    loop::CycleTiming t;
     t.cycle = k;
     const core::CycleRecord& r = controller.cycle(t);
     if (k > 1000) {  // after 1 s: the FOAW window and the average are full

@@ -11,9 +11,10 @@
 #include <thread>
 
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
-#include "bikesim/daemon/rt_loop.hpp"
-#include "bikesim/daemon/rt_setup.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/rt_loop.hpp"
+#include "bikesim/loop/rt_setup.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "bikesim/ipc/ring_status.hpp"
@@ -30,6 +31,10 @@
 #include "systemd_notify.hpp"
 
 namespace bikesim::daemon {
+
+using loop::Controller;
+using loop::LoopOptions;
+using loop::RtSetupResult;
 
 namespace {
 
@@ -78,7 +83,7 @@ int run_daemon(const DaemonOptions& options) {
                platform::build_info().git_dirty ? ", dirty" : "", cfg.source,
                cfg.rig_backend, cfg.loop.rate_hz, cfg.run.speed_mps, cfg.run.speed_source);
 
-  const RtSetupResult memory = prepare_process_memory(cfg.loop);
+  const RtSetupResult memory = loop::prepare_process_memory(loop::rt_setup_config(cfg.loop));
   if (!memory.memory_locked) {
     if (cfg.loop.require_rt) {
       spdlog::critical("cannot lock memory: {}; loop.require_rt = true, refusing to run", memory.problems);
@@ -171,7 +176,7 @@ int run_daemon(const DaemonOptions& options) {
 
   // The model (and its primed covariance) exists before the rig starts: once a CAN drive is configured it expects
   // our heartbeat and SYNCs, so nothing slow may sit between rig start, enable and the first RT cycle.
-  Controller controller(cfg, *rig);
+  Controller controller(loop::controller_config(cfg), *rig);
   notifier.status("starting the rig");
   if (!rig->start()) {
     spdlog::critical("rig start failed: {}", rig->error());
@@ -204,7 +209,7 @@ int run_daemon(const DaemonOptions& options) {
   std::atomic<int> rt_status{0};  // 0 pending, 1 running, 2 refused
   RtSetupResult rt_setup;
   std::thread rt_thread([&] {
-    rt_setup = prepare_rt_thread(cfg.loop);
+    rt_setup = loop::prepare_rt_thread(loop::rt_setup_config(cfg.loop));
     if (!rt_setup.complete() && cfg.loop.require_rt) {
       rt_status.store(2);
       return;
@@ -221,7 +226,7 @@ int run_daemon(const DaemonOptions& options) {
     return kExitNoPermission;
   }
   if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
-  if (!kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
+  if (!loop::kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
 
   int boot_signal = 0;
   if (const auto boot = await_enabled(loop, boot_signal); boot == core::RunState::kFault ||

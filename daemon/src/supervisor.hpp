@@ -4,11 +4,14 @@
 #include <cstdint>
 
 #include "bikesim/core/run_state.hpp"
-#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 #include "bikesim/hal/rig.hpp"
 #include "systemd_notify.hpp"
 
 namespace bikesim::daemon {
+
+using loop::LoopProgress;
+using loop::RtLoop;
 
 struct SupervisorResult {
   int signal = 0;  // the signal that ended the run (0: the loop ended by itself)

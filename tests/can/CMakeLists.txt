@@ -27,4 +27,4 @@ bikesim_add_vcan_test(test_canopen_sdo_vcan SOURCES test_canopen_sdo_vcan.cpp DE
 target_compile_definitions(test_canopen_sdo_vcan PRIVATE BIKESIM_RIG_EXE="$<TARGET_FILE:bikesim-rig>")
 add_dependencies(test_canopen_sdo_vcan bikesim-rig)
 bikesim_add_test(test_can_rig_rt_contract SOURCES test_can_rig_rt_contract.cpp
-                 DEPS bikesim_can_testing bikesim_loop bikesim_can bikesim_rig_emulator bikesim_allocation_counter)
+                 DEPS bikesim_can_testing bikesim_loop_from_config bikesim_can bikesim_rig_emulator bikesim_allocation_counter)

@@ -10,7 +10,8 @@
 #include "allocation_counter.hpp"
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "contract_rig.hpp"
 #include "test_canopen_support.hpp"
@@ -29,7 +30,7 @@ struct Bench {
   std::unique_ptr<can::CanRig> can_rig;
   std::unique_ptr<test::ContractRig> rig;
   config::Config cfg;
-  std::unique_ptr<daemon::Controller> controller;
+  std::unique_ptr<loop::Controller> controller;
   std::uint64_t k = 0, allocations = 0, seq = 0;
   int states_seen = 0;
 
@@ -49,7 +50,7 @@ struct Bench {
     can_rig = std::make_unique<can::CanRig>(medium.endpoint(0), clock, ecfg.can);
     rig = std::make_unique<test::ContractRig>(*can_rig);
     REQUIRE_MESSAGE(rig->start(), rig->error());  // lifecycle: boot, before the loop
-    controller = std::make_unique<daemon::Controller>(cfg, *rig);
+    controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);
     rig->arm(true);
   }
   // One loop cycle with the RT thread's calls counted; the emulator (which may allocate) runs outside.
@@ -64,7 +65,7 @@ struct Bench {
         c.seq = ++seq;
         o = controller->apply(c);
       }
-      daemon::CycleTiming t;
+      loop::CycleTiming t;
       t.cycle = k++;
       controller->cycle(t);
       if (ipc::CommandOutcome r; controller->take_resolved(r)) o = r;

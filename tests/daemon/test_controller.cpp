@@ -9,7 +9,8 @@
 
 #include "bikesim/config/config.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "bikesim/core/units.hpp"
@@ -24,7 +25,7 @@ namespace {
 struct Bench {
   config::Config cfg;
   std::unique_ptr<sim::VirtualRig> rig;
-  std::unique_ptr<daemon::Controller> controller;
+  std::unique_ptr<loop::Controller> controller;
   std::uint64_t k = 0;
 
   explicit Bench(const std::string& toml) : cfg(config::parse_config(toml, "test.toml")) {
@@ -33,11 +34,11 @@ struct Bench {
     REQUIRE(rider);
     rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
     REQUIRE(rig->start());
-    controller = std::make_unique<daemon::Controller>(cfg, *rig);
+    controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);
     controller->begin();
   }
   const core::CycleRecord& cycle() {
-    daemon::CycleTiming t;
+    loop::CycleTiming t;
     t.cycle = ++k;
     return controller->cycle(t);
   }

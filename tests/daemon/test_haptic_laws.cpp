@@ -12,7 +12,8 @@
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/state_space.hpp"
 #include "bikesim/core/units.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
@@ -31,7 +32,7 @@ const std::string kBase =
 struct Run {
   config::Config cfg;
   std::unique_ptr<sim::VirtualRig> rig;
-  std::unique_ptr<daemon::Controller> controller;
+  std::unique_ptr<loop::Controller> controller;
   std::vector<core::CycleRecord> records;
 
   explicit Run(const std::string& toml, double bars_rad = NAN)
@@ -42,13 +43,13 @@ struct Run {
     rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
     REQUIRE(rig->start());
     if (std::isfinite(bars_rad)) rig->set_steer_state(bars_rad, 0.0);
-    controller = std::make_unique<daemon::Controller>(cfg, *rig);
+    controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);
     controller
         ->begin();  // requests the enable (unless run.enable_drive = false); the first cycle carries it out
   }
   void cycles(int n) {
     for (int i = 0; i < n; ++i) {
-      daemon::CycleTiming t;
+      loop::CycleTiming t;
       t.cycle = records.size() + 1;
       records.push_back(controller->cycle(t));
     }

@@ -10,8 +10,9 @@
 
 #include "allocation_counter.hpp"
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
-#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "contract_rig.hpp"
@@ -103,16 +104,16 @@ void check_contract(const std::string& toml) {
   sim::VirtualRig virtual_rig(cfg.virtual_rig, std::move(rider));
   test::ContractRig rig(virtual_rig);
   REQUIRE(rig.start());  // lifecycle, on this (the supervisor's) thread
-  daemon::Controller controller(cfg, rig);
+  loop::Controller controller(loop::controller_config(cfg), rig);
   controller.begin();
 
   ipc::CommandQueue commands;
   ipc::OutcomeQueue outcomes;
-  daemon::LoopOptions options;
+  loop::LoopOptions options;
   options.period_ns = 200'000;  // virtual time advances 1 ms per cycle whatever the wall-clock period
   options.max_cycles = 6000;
   options.max_consecutive_overruns = 1'000'000;  // a loaded test machine must not add an overrun fault
-  daemon::RtLoop loop(controller, options, nullptr, &commands, &outcomes);
+  loop::RtLoop loop(controller, options, nullptr, &commands, &outcomes);
   Script script{&virtual_rig, &commands};
   loop.set_cycle_hook([](void* s, std::uint64_t k) { static_cast<Script*>(s)->at(k); }, &script);
 

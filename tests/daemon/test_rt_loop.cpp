@@ -7,8 +7,8 @@
 
 #include "allocation_counter.hpp"
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
-#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "child_process.hpp"
 #include "virtual_loop_fixture.hpp"
@@ -19,7 +19,7 @@ using test::VirtualLoopFixture;
 
 TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
   VirtualLoopFixture f("[run]\ninitial_state_deg = [5, 0, 0, 0]\n");
-  daemon::Controller& controller = f.controller;
+  loop::Controller& controller = f.controller;
   const std::string path = "/dev/shm/" + test::unique_name("bikesim-test-loop");
   ipc::RingWriterOptions options;
   options.slot_count = 4096;
@@ -34,10 +34,10 @@ TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, co
   perturb.seq = 1;
   REQUIRE(queue.try_push(perturb));
 
-  daemon::LoopOptions loop_options;
+  loop::LoopOptions loop_options;
   loop_options.max_cycles = 2000;
   loop_options.max_consecutive_overruns = 1000000;  // this machine is shared: do not fault on its noise
-  daemon::RtLoop loop(controller, loop_options, &ring.value(), &queue);
+  loop::RtLoop loop(controller, loop_options, &ring.value(), &queue);
   {
     test::AllocationCounter counter;
     loop.run();
@@ -62,11 +62,11 @@ void slow_cycle(void* /*context*/, std::uint64_t cycle) {
 
 TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the phase, and counts them") {
   VirtualLoopFixture f;
-  daemon::Controller& controller = f.controller;
-  daemon::LoopOptions loop_options;
+  loop::Controller& controller = f.controller;
+  loop::LoopOptions loop_options;
   loop_options.max_cycles = 100;
   loop_options.max_consecutive_overruns = 1000000;
-  daemon::RtLoop loop(controller, loop_options, nullptr, nullptr);
+  loop::RtLoop loop(controller, loop_options, nullptr, nullptr);
   loop.set_cycle_hook(slow_cycle, nullptr);
   loop.run();
   CHECK(loop.counters().cycles == 100);
@@ -77,11 +77,11 @@ TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the ph
 
 TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor stopped, drive disabled)") {
   VirtualLoopFixture f;
-  daemon::Controller& controller = f.controller;
-  daemon::LoopOptions loop_options;
+  loop::Controller& controller = f.controller;
+  loop::LoopOptions loop_options;
   loop_options.max_cycles = 10;
   loop_options.max_consecutive_overruns = 3;
-  daemon::RtLoop loop(controller, loop_options, nullptr, nullptr);
+  loop::RtLoop loop(controller, loop_options, nullptr, nullptr);
   loop.set_cycle_hook([](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); },
                       nullptr);
   loop.run();

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 #include "virtual_loop_fixture.hpp"
 
 using namespace bikesim;
@@ -34,7 +34,7 @@ ipc::ControlCommand scheduled(ipc::ControlCommand c, std::uint64_t at_cycle) {
 // Plays the control server from the loop's own thread (the cycle hook): once RUNNING, it queues one command
 // of every kind of the gate; it records each cycle's sample into preallocated arrays.
 struct Script {
-  daemon::Controller* controller = nullptr;
+  loop::Controller* controller = nullptr;
   ipc::CommandQueue* queue = nullptr;
   std::uint64_t running_at = 0;  // 0: not RUNNING yet
   std::array<double, kCycles> t_phi_Nm{}, speed_mps{};
@@ -85,10 +85,10 @@ TEST_CASE(
   Script script;
   script.controller = &f.controller;
   script.queue = &queue;
-  daemon::LoopOptions options;
+  loop::LoopOptions options;
   options.max_cycles = kCycles;
   options.max_consecutive_overruns = 1000000;  // a shared machine: do not fault on its noise
-  daemon::RtLoop loop(f.controller, options, nullptr, &queue, &outcomes);
+  loop::RtLoop loop(f.controller, options, nullptr, &queue, &outcomes);
   loop.set_cycle_hook(&Script::hook, &script);
   {
     test::AllocationCounter counter;
@@ -128,7 +128,7 @@ TEST_CASE(
 }
 
 TEST_CASE("the schedule keeps arrival order within a cycle and refuses the 257th waiting command") {
-  daemon::CommandSchedule schedule;
+  loop::CommandSchedule schedule;
   for (std::uint64_t i = 0; i < ipc::kScheduleCapacity; ++i) {
     ipc::ControlCommand c = scheduled(command(ipc::CommandKind::kPerturb, i + 1), 1000 - (i % 3));
     REQUIRE(schedule.insert(c));

@@ -4,7 +4,8 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
@@ -20,11 +21,11 @@ struct VirtualLoopFixture {
   config::Config cfg;
   std::string error;
   sim::VirtualRig rig;
-  daemon::Controller controller;
+  loop::Controller controller;
   explicit VirtualLoopFixture(const std::string& toml = "")
       : cfg(config::parse_config(toml, "test.toml")),
         rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error)),
-        controller(enable_rig(rig, cfg), rig) {
+        controller(loop::controller_config(enable_rig(rig, cfg)), rig) {
     controller.begin();
   }
 };

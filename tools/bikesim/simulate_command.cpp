@@ -15,7 +15,8 @@
 #include "bikesim/config/config.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/ipc/csv_record_writer.hpp"
 #include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/rider.hpp"
@@ -122,7 +123,7 @@ std::unique_ptr<sim::VirtualRig> prepare_virtual_rig(config::Config& cfg, const 
 void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint64_t steps, CsvPipeline& csv,
                       std::string& final_state) {
 
-  daemon::Controller controller(cfg, rig);
+  loop::Controller controller(loop::controller_config(cfg), rig);
   controller.begin();  // the virtual drive enables at the first cycle's read()
   // Row 0 is the initial state, as in --rig none; then one row per cycle.
   core::CycleRecord first = controller.record();
@@ -136,7 +137,7 @@ void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint
   first.pitch_rad = cfg.parameters.lambda;
   csv.write(first);
   for (std::uint64_t k = 1; k <= steps; ++k) {
-    daemon::CycleTiming t;
+    loop::CycleTiming t;
     t.cycle = k;
     // Recording goes on after FALLEN/FAULT: the held handlebars after a fall are part of the experiment.
     if (!csv.write(controller.cycle(t))) break;

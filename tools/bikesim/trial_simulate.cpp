@@ -6,8 +6,9 @@
 #include <stdexcept>
 
 #include "bikesim/config/protocol_file.hpp"
-#include "bikesim/daemon/controller.hpp"
 #include "bikesim/ipc/clock.hpp"
+#include "bikesim/loop/controller.hpp"
+#include "bikesim/loop/from_config.hpp"
 #include "bikesim/ipc/command_table.hpp"
 #include "bikesim/trial/run_metadata.hpp"
 #include "bikesim/trial/trial_command.hpp"
@@ -77,7 +78,7 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   run["rider"] = rider_json(cfg, o.rider);
   if (auto r = recorder.folder().write_run_json(run); !r) throw std::runtime_error(r.error().message);
 
-  daemon::Controller controller(cfg, *rig);
+  loop::Controller controller(loop::controller_config(cfg), *rig);
   controller.begin();
   std::size_t next = 0;
   std::uint64_t seq = 0;
@@ -97,7 +98,7 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
       const std::string verdict(ipc::to_string(outcome.kind));
       recorder.command({a, cycle, applied ? std::optional(cycle) : std::nullopt, verdict, why, seq});
     }
-    daemon::CycleTiming t;
+    loop::CycleTiming t;
     t.cycle = cycle;
     write_ok = recorder.record(controller.cycle(t));
   }

@@ -7,13 +7,13 @@
 #include <cstdint>
 
 #include "bikesim/core/loop_counters.hpp"
-#include "bikesim/daemon/command_schedule.hpp"
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/command_schedule.hpp"
+#include "bikesim/loop/controller.hpp"
 #include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 // What other threads may read while the loop runs (relaxed atomics; the supervisor polls them).
 struct LoopProgress {
@@ -85,4 +85,4 @@ class RtLoop {
   void* hook_context_ = nullptr;
 };
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

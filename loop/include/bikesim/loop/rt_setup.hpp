@@ -3,9 +3,16 @@
 // configured priority and CPU affinity. Not RT itself: runs once before the loop.
 #include <string>
 
-#include "bikesim/config/config.hpp"
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
+
+// The RT thread's set-up (bikesimd's [loop] section; loop::rt_setup_config() in bikesim/loop/from_config.hpp).
+struct RtSetupConfig {
+  int priority = 0;            // SCHED_FIFO priority [1, 99]
+  int cpu = -1;                // CPU to pin the RT thread to; -1 = no affinity
+  int prefault_stack_kib = 0;  // stack pre-faulted before the loop
+  int prefault_heap_mib = 0;   // heap pre-faulted and kept
+};
 
 struct RtSetupResult {
   bool memory_locked = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
@@ -17,11 +24,11 @@ struct RtSetupResult {
 
 // Process-wide, before any thread that must not be paged out starts: mallopt (no trimming, no mmap'd chunks),
 // pre-faulted heap, mlockall.
-RtSetupResult prepare_process_memory(const config::LoopConfig& loop);
+RtSetupResult prepare_process_memory(const RtSetupConfig& loop);
 // On the RT thread itself: pre-faults its stack, sets SCHED_FIFO + priority and the CPU affinity.
-RtSetupResult prepare_rt_thread(const config::LoopConfig& loop);
+RtSetupResult prepare_rt_thread(const RtSetupConfig& loop);
 
 // True when the running kernel is PREEMPT_RT (/sys/kernel/realtime = 1).
 bool kernel_is_preempt_rt();
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

@@ -1,4 +1,4 @@
-#include "bikesim/daemon/rt_setup.hpp"
+#include "bikesim/loop/rt_setup.hpp"
 
 #include <malloc.h>
 #include <pthread.h>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <vector>
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 namespace {
 
@@ -36,7 +36,7 @@ bool kernel_is_preempt_rt() {
   return f >> value && value == 1;
 }
 
-RtSetupResult prepare_process_memory(const config::LoopConfig& loop) {
+RtSetupResult prepare_process_memory(const RtSetupConfig& loop) {
   RtSetupResult r;
   // Keep freed memory in the process (no trim), and serve large blocks from the heap, not fresh mmaps, so that
   // nothing the loop touches later page-faults (cactus-rt and the RT wiki's "HOWTO build a simple RT application").
@@ -65,7 +65,7 @@ RtSetupResult prepare_process_memory(const config::LoopConfig& loop) {
   return r;
 }
 
-RtSetupResult prepare_rt_thread(const config::LoopConfig& loop) {
+RtSetupResult prepare_rt_thread(const RtSetupConfig& loop) {
   RtSetupResult r;
   r.memory_locked = true;  // process-wide, see prepare_process_memory
   prefault_stack(loop.prefault_stack_kib);
@@ -92,4 +92,4 @@ RtSetupResult prepare_rt_thread(const config::LoopConfig& loop) {
   return r;
 }
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

@@ -1,4 +1,4 @@
-#include "bikesim/daemon/controller.hpp"
+#include "bikesim/loop/controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@ using bikesim::core::kRadPerDeg;
 
 #include "bikesim/ipc/command_table.hpp"
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 namespace {
 constexpr double kHomingGain_per_s = 5.0;      // P gain of the move to x0 (rate = gain x error, clamped)
@@ -18,13 +18,13 @@ constexpr double kHomingTolerance_rad = 0.5 * kRadPerDeg;  // arrived: |delta_me
 constexpr std::uint32_t kStaleBits = hal::kSteerAngleStale | hal::kSteerTorqueStale | hal::kSpeedStale;
 }  // namespace
 
-Controller::Controller(const config::Config& cfg, hal::Rig& rig)
+Controller::Controller(const ControllerConfig& cfg, hal::Rig& rig)
     : cfg_(cfg),
       rig_(rig),
       step_(cfg.parameters, cfg.simulator),
       pitch_solver_(core::MooreGeometry::from_benchmark(cfg.parameters), 3, 1e-12),
       speed_mps_(cfg.run.speed_mps),
-      speed_measured_(cfg.run.speed_source == "measured"),
+      speed_measured_(cfg.run.speed_measured),
       pitch_rad_(cfg.parameters.lambda),
       torque_law_(core::needs_torque_mode(cfg.simulator.haptic_law)),
       waiting_for_bars_(cfg.run.start_from_measured_steer) {
@@ -52,8 +52,8 @@ void Controller::begin() {
 void Controller::start_homing(const core::Vector5& x0) {
   homing_ = true;
   homing_x0_ = x0;
-  const double max_travel_rad = 4.0 * cfg_.safety.steer_angle_max_deg * kRadPerDeg;
-  const double seconds = max_travel_rad / (cfg_.safety.homing_rate_deg_s * kRadPerDeg) + 1.0;
+  const double max_travel_rad = 4.0 * cfg_.limits.steer_angle_max_deg * kRadPerDeg;
+  const double seconds = max_travel_rad / (cfg_.limits.homing_rate_deg_s * kRadPerDeg) + 1.0;
   homing_cycles_left_ = static_cast<std::uint64_t>(std::llround(seconds / cfg_.simulator.dt_s));
   reset_model(x0);
   state_ = core::RunState::kReady;
@@ -72,7 +72,7 @@ double Controller::homing_command(const hal::RigMeasurement& m) {
     enter_fault(core::FaultCode::kSteerEndStop);
     return 0.0;
   }
-  const double max_rate = cfg_.safety.homing_rate_deg_s * kRadPerDeg;
+  const double max_rate = cfg_.limits.homing_rate_deg_s * kRadPerDeg;
   return std::clamp(kHomingGain_per_s * error_rad, -max_rate, max_rate);
 }
 
@@ -164,7 +164,7 @@ bool Controller::take_resolved(ipc::CommandOutcome& outcome) {
 
 core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
   stale_cycles_ = (m.health & kStaleBits) ? stale_cycles_ + 1 : 0;
-  if (stale_cycles_ >= cfg_.safety.stale_cycles_max) return core::FaultCode::kStaleRigData;
+  if (stale_cycles_ >= cfg_.limits.stale_cycles_max) return core::FaultCode::kStaleRigData;
   if (m.health & hal::kDriveFault) return core::FaultCode::kDriveFault;
   if (m.health & (hal::kBusError | hal::kNodeLost)) return core::FaultCode::kRigFault;
   if (rig_.status() == hal::RigStatus::kFault) return core::FaultCode::kRigFault;
@@ -172,7 +172,7 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
     return core::FaultCode::kNonFiniteState;
   // While homing the bars move towards x0 (from beyond the limit, after an end-stop fault); the move's own timeout
   // guards it.
-  if (!homing_ && std::abs(m.steer_angle_rad) > cfg_.safety.steer_angle_max_deg * kRadPerDeg) {
+  if (!homing_ && std::abs(m.steer_angle_rad) > cfg_.limits.steer_angle_max_deg * kRadPerDeg) {
     return core::FaultCode::kSteerEndStop;
   }
   return core::FaultCode::kNone;
@@ -209,7 +209,7 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     if (!out.x.allFinite()) {
       enter_fault(core::FaultCode::kNonFiniteState);
       step_.reset_state(x0_, speed_mps_);  // never carry NaN into the next cycle
-    } else if (std::abs(out.x(core::kRoll)) > cfg_.safety.fall_roll_deg * kRadPerDeg) {
+    } else if (std::abs(out.x(core::kRoll)) > cfg_.limits.fall_roll_deg * kRadPerDeg) {
       state_ = core::RunState::kFallen;  // handlebars held still until `reset`
     } else {
       command = out.steer_rate_command_radps;
@@ -374,4 +374,4 @@ bool Controller::fault_cause_persists() const {
   return !std::isfinite(m.steer_angle_rad) || !std::isfinite(m.steer_torque_Nm);
 }
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

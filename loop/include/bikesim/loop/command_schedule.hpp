@@ -10,7 +10,7 @@
 #include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 class CommandSchedule {
  public:
@@ -56,4 +56,4 @@ class CommandSchedule {
   std::size_t size_ = 0;
 };
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

@@ -7,7 +7,6 @@
 // docs/design.md §15); each gets an ipc::CommandOutcome.
 #include <cstdint>
 
-#include "bikesim/config/config.hpp"
 #include "bikesim/core/cycle_record.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/run_state.hpp"
@@ -15,8 +14,9 @@
 #include "bikesim/hal/rig.hpp"
 #include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
+#include "bikesim/loop/controller_config.hpp"
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 struct CycleTiming {
   std::uint64_t cycle = 0;              // index since start (t = cycle * dt)
@@ -27,7 +27,7 @@ struct CycleTiming {
 
 class Controller {
  public:
-  Controller(const config::Config& cfg, hal::Rig& rig);
+  Controller(const ControllerConfig& cfg, hal::Rig& rig);
 
   // The rig is started (lifecycle, done by the caller): requests the drive's enable. The state stays CONFIGURING
   // until the rig reports enabled (then RUNNING if run.autostart, else READY) or a fault (FAULT, enable failed).
@@ -72,7 +72,7 @@ class Controller {
   core::FaultCode check_faults(const hal::RigMeasurement& m);
   void fill_record(const CycleTiming& t, const hal::RigMeasurement& m, double command);
 
-  const config::Config& cfg_;
+  const ControllerConfig cfg_;  // a copy: the caller's may be a temporary
   hal::Rig& rig_;
   core::SimulatorStep step_;
   core::PitchSolver pitch_solver_;
@@ -105,4 +105,4 @@ class Controller {
   core::CycleRecord record_{};
 };
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop

@@ -1,10 +1,10 @@
-#include "bikesim/daemon/rt_loop.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 
 #include <time.h>
 
 #include <algorithm>
 
-namespace bikesim::daemon {
+namespace bikesim::loop {
 
 namespace {
 
@@ -156,4 +156,4 @@ void RtLoop::run() {
   progress_.finished.store(true, std::memory_order_release);
 }
 
-}  // namespace bikesim::daemon
+}  // namespace bikesim::loop
