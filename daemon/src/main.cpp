@@ -1,8 +1,76 @@
 // bikesimd: the bikesim daemon. Runs Algorithm 1 of Lee et al. (ICSC 2017) at 1 kHz against a rig.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
-#include "daemon_app.hpp"
+#include <cstdio>
+
+#include "bikesim/config/config.hpp"
+#include "bikesim/config/config_error.hpp"
+#include "bikesim/platform/journal.hpp"
 #include "bikesim/platform/version.hpp"
+#include "daemon.hpp"
+#include "setup_error.hpp"
+
+namespace {
+
+using bikesim::daemon::Daemon;
+using bikesim::daemon::SetupError;
+
+// Exit codes follow systemd's conventions (systemd.exec(5), sysexits.h; docs/codes.md). Only main() knows them.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;        // rig, ring or socket could not be brought up; the drive's enable failed
+constexpr int kExitNoPermission = 77;  // EX_NOPERM: loop.require_rt and no RT privileges
+// 78 = EX_CONFIG: bad configuration (config::kExitConfig)
+
+int exit_code_of(SetupError::Kind kind) {
+  switch (kind) {
+    case SetupError::Kind::kNoRtPrivilege: return kExitNoPermission;
+    case SetupError::Kind::kBadConfig: return bikesim::config::kExitConfig;
+    case SetupError::Kind::kFailure: break;
+  }
+  return kExitFailure;
+}
+
+void print_effective_config(const bikesim::config::Config& cfg) {
+  std::printf("# %s: valid; effective configuration:\n", cfg.source.c_str());
+  for (const auto& drop_in : cfg.drop_ins) std::printf("# with the drop-in %s\n", drop_in.c_str());
+  for (const auto& line : cfg.effective) std::printf("%s\n", line.c_str());
+}
+
+// The daemon from its set-up to its stop; every error becomes a logged line and the exit code. The Daemon is
+// destroyed (motor stopped, drive disabled) before the line of a set-up error is logged.
+int run_service(const bikesim::config::Config& cfg, const bikesim::daemon::DaemonOptions& options) {
+  bikesim::daemon::start_service_logging(cfg);
+  int code = kExitFailure;
+  try {
+    Daemon daemon(cfg, options);
+    code = daemon.run() == Daemon::End::kStopped ? kExitOk : kExitFailure;
+  } catch (const SetupError& e) {
+    spdlog::critical("{}", e.what());
+    code = exit_code_of(e.kind());
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+  }
+  spdlog::shutdown();
+  return code;
+}
+
+int run(const bikesim::daemon::DaemonOptions& options) {
+  bikesim::config::Config cfg;
+  try {
+    cfg = bikesim::config::load_config(options.config_path);
+  } catch (const bikesim::config::ConfigError& e) {
+    bikesim::platform::print_error_line(std::string("bikesimd: bad configuration: ") + e.what());
+    return bikesim::config::kExitConfig;
+  }
+  if (options.check_config) {
+    print_effective_config(cfg);
+    return kExitOk;
+  }
+  return run_service(cfg, options);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -33,7 +101,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? kExitOk : 2;
   }
-  return bikesim::daemon::run_daemon(options);
+  return run(options);
 }

@@ -6,9 +6,8 @@
 
 #include <vector>
 
-#include "bikesim/config/config_error.hpp"
 #include "bikesim/ipc/ring_owner.hpp"
-#include "daemon_app.hpp"
+#include "setup_error.hpp"
 
 namespace bikesim::daemon {
 
@@ -30,7 +29,7 @@ bool refused_foreign_file(ipc::ErrorCode code) {
 
 }  // namespace
 
-RingSetup create_state_ring(const config::Config& cfg, std::uint64_t period_ns) {
+ipc::StateRingWriter create_state_ring(const config::Config& cfg, std::uint64_t period_ns) {
   if (const std::string warning = ipc::ring_directory_warning(cfg.ipc.ring_path); !warning.empty()) {
     spdlog::warn("{}", warning);
   }
@@ -39,20 +38,13 @@ RingSetup create_state_ring(const config::Config& cfg, std::uint64_t period_ns) 
   options.period_ns = period_ns;
   options.group = cfg.ipc.group;
   auto ring = ipc::StateRingWriter::create(cfg.ipc.ring_path, options);
-  RingSetup setup;
-  if (ring) {
-    setup.ring.emplace(std::move(ring.value()));
-    return setup;
-  }
+  if (ring) return std::move(ring.value());
   if (refused_foreign_file(ring.error().code)) {
-    spdlog::critical("bad configuration: {}: ipc.ring_path = \"{}\": {}", cfg.source, cfg.ipc.ring_path,
-                     ring.error().message);
-    setup.exit_code = config::kExitConfig;
-  } else {
-    spdlog::critical("state ring: {}", ring.error().message);
-    setup.exit_code = kExitFailure;
+    throw SetupError(SetupError::Kind::kBadConfig,
+                     fmt::format("bad configuration: {}: ipc.ring_path = \"{}\": {}", cfg.source,
+                                 cfg.ipc.ring_path, ring.error().message));
   }
-  return setup;
+  throw SetupError(SetupError::Kind::kFailure, "state ring: " + ring.error().message);
 }
 
 void warn_if_group_missing(const config::Config& cfg) {
