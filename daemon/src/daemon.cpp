@@ -31,8 +31,8 @@ ipc::ControlLimits control_limits(const config::Config& c) {
   return l;
 }
 
-// Test hook (documented in docs/testing.md): BIKESIM_TEST_STALL_AT_CYCLE=N makes the RT loop hang at cycle N, so
-// that tests can prove that a stuck loop stops the systemd watchdog pings. Never set in production.
+// Test hook (documented in docs/testing.md): BIKESIM_TEST_STALL_AT_CYCLE=N makes the RT loop hang at cycle N,
+// so that tests can prove that a stuck loop stops the systemd watchdog pings. Never set in production.
 void stall_hook(void* context, std::uint64_t cycle) {
   const auto at = *static_cast<std::uint64_t*>(context);
   if (cycle == at) {
@@ -43,13 +43,14 @@ void stall_hook(void* context, std::uint64_t cycle) {
 }  // namespace
 
 void start_service_logging(const config::Config& cfg) {
-  block_termination_signals();  // before any thread exists (the logger's too), so every thread inherits the mask
+  block_termination_signals();  // before any thread exists (the logger's too), so every thread inherits the
+                                // mask
   // The RT thread never logs: an async logger thread; "<N>" priorities and no time stamp under the journal.
   platform::setup_service_logging("bikesimd", cfg.log.level);
   spdlog::info("bikesimd {} (git {}{}) starting: config {}, rig {}, {} Hz, speed {} m/s ({})",
                platform::build_info().version, platform::build_info().git_commit,
-               platform::build_info().git_dirty ? ", dirty" : "", cfg.source, cfg.rig_backend, cfg.loop.rate_hz,
-               cfg.run.speed_mps, cfg.run.speed_source);
+               platform::build_info().git_dirty ? ", dirty" : "", cfg.source, cfg.rig_backend,
+               cfg.loop.rate_hz, cfg.run.speed_mps, cfg.run.speed_source);
 }
 
 Daemon::Daemon(const config::Config& cfg, const DaemonOptions& options)
@@ -63,8 +64,9 @@ Daemon::Daemon(const config::Config& cfg, const DaemonOptions& options)
   startup_heartbeat_.start(*ring_);
   start_control_server();
   start_dds();
-  // The model (and its primed covariance) exists before the rig starts: once a CAN drive is configured it expects
-  // our heartbeat and SYNCs, so nothing slow may sit between rig start, enable and the first RT cycle.
+  // The model (and its primed covariance) exists before the rig starts: once a CAN drive is configured it
+  // expects our heartbeat and SYNCs, so nothing slow may sit between rig start, enable and the first RT
+  // cycle.
   controller_.emplace(loop::controller_config(cfg_), *rig_);
   start_rig();
   make_loop();
@@ -72,16 +74,17 @@ Daemon::Daemon(const config::Config& cfg, const DaemonOptions& options)
   start_rt_thread();
 }
 
-// The members' destructors, in reverse order: the RT thread stopped and joined, the DDS bridge and the control
-// socket closed, the ring removed, and the rig stopped.
+// The members' destructors, in reverse order: the RT thread stopped and joined, the DDS bridge and the
+// control socket closed, the ring removed, and the rig stopped.
 Daemon::~Daemon() = default;
 
 void Daemon::lock_memory() {
   const loop::RtSetupResult memory = loop::prepare_process_memory(loop::rt_setup_config(cfg_.loop));
   if (memory.memory_locked) return;
   if (cfg_.loop.require_rt) {
-    throw SetupError(SetupError::Kind::kNoRtPrivilege,
-                     fmt::format("cannot lock memory: {}; loop.require_rt = true, refusing to run", memory.problems));
+    throw SetupError(
+        SetupError::Kind::kNoRtPrivilege,
+        fmt::format("cannot lock memory: {}; loop.require_rt = true, refusing to run", memory.problems));
   }
   spdlog::warn("running best effort (loop.require_rt = false): {}", memory.problems);
 }
@@ -111,7 +114,8 @@ void Daemon::start_control_server() {
   warn_if_group_missing(cfg_);
 }
 
-// DDS entities and their threads exist before the RT thread switches to SCHED_FIFO (threads inherit the policy).
+// DDS entities and their threads exist before the RT thread switches to SCHED_FIFO (threads inherit the
+// policy).
 void Daemon::start_dds() {
   if (!cfg_.dds.enabled) return;
   try {
@@ -136,7 +140,8 @@ void Daemon::make_loop() {
   loop_options.period_ns = period_ns_;
   loop_options.max_consecutive_overruns = cfg_.loop.max_consecutive_overruns;
   if (options_.duration_s > 0.0) {
-    loop_options.max_cycles = static_cast<std::uint64_t>(std::llround(options_.duration_s * cfg_.loop.rate_hz));
+    loop_options.max_cycles =
+        static_cast<std::uint64_t>(std::llround(options_.duration_s * cfg_.loop.rate_hz));
   }
   loop_.emplace(*controller_, loop_options, &*ring_, &commands_, &outcomes_);
   if (const char* s = std::getenv("BIKESIM_TEST_STALL_AT_CYCLE")) {
@@ -154,8 +159,10 @@ void Daemon::start_rt_thread() {
                      fmt::format("real-time set-up failed: {}; loop.require_rt = true, refusing to run",
                                  rt_setup.problems));
   }
-  if (!rt_setup.complete()) spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
-  if (!loop::kernel_is_preempt_rt()) spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
+  if (!rt_setup.complete())
+    spdlog::warn("running best effort (loop.require_rt = false): {}", rt_setup.problems);
+  if (!loop::kernel_is_preempt_rt())
+    spdlog::info("kernel is not PREEMPT_RT: expect larger wake-up latencies");
 }
 
 Daemon::End Daemon::run() {
@@ -165,7 +172,8 @@ Daemon::End Daemon::run() {
     return stop_after_failed_boot(boot, boot_signal);
   }
   notifier_.ready(fmt::format("running: rig {} {}, {} Hz", cfg_.rig_backend,
-                              cfg_.run.enable_drive ? "enabled" : "with the drive disabled", cfg_.loop.rate_hz));
+                              cfg_.run.enable_drive ? "enabled" : "with the drive disabled",
+                              cfg_.loop.rate_hz));
   spdlog::info("ready: loop running at {} Hz", cfg_.loop.rate_hz);
 
   // A shutdown command stops the loop from inside (the loop sees it); the callback only records it.
@@ -201,10 +209,11 @@ void Daemon::log_summary(const SupervisorResult& sup) const {
                ipc::latency_percentile_us(c, 0.999), static_cast<double>(c.max_latency_ns) * 1e-3, c.cycles);
   const std::string by = sup.signal ? fmt::format(" by signal {}", sup.signal)
                                     : std::string(shutdown_requested_ ? " by command" : "");
-  spdlog::info("stopped{}: {} cycles, {} overruns, max wake-up latency {:.1f} us, final state {}{}", by, c.cycles,
-               c.overruns, static_cast<double>(c.max_latency_ns) * 1e-3, core::to_string(final_state),
-               final_state == core::RunState::kFault ? fmt::format(" ({})", core::to_string(controller_->fault_code()))
-                                                     : std::string());
+  spdlog::info(
+      "stopped{}: {} cycles, {} overruns, max wake-up latency {:.1f} us, final state {}{}", by, c.cycles,
+      c.overruns, static_cast<double>(c.max_latency_ns) * 1e-3, core::to_string(final_state),
+      final_state == core::RunState::kFault ? fmt::format(" ({})", core::to_string(controller_->fault_code()))
+                                            : std::string());
 }
 
 }  // namespace bikesim::daemon

@@ -1,8 +1,8 @@
 #pragma once
-// bikesimd's composition root: the parts of a running daemon, brought up in order by the constructor and torn down
-// in reverse by the destructor (RAII), on every path: a set-up step that throws, a failed boot, a signal, a
-// shutdown command, --duration. The rig is stopped (motor stopped, drive disabled) last, after the RT thread was
-// joined.
+// bikesimd's composition root: the parts of a running daemon, brought up in order by the constructor and torn
+// down in reverse by the destructor (RAII), on every path: a set-up step that throws, a failed boot, a
+// signal, a shutdown command, --duration. The rig is stopped (motor stopped, drive disabled) last, after the
+// RT thread was joined.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -30,8 +30,8 @@ struct DaemonOptions {
   double duration_s = 0.0;  // 0: until SIGTERM/SIGINT or a shutdown command
 };
 
-// Process-wide, before the Daemon and any thread exist: the termination signals blocked (every thread inherits
-// the mask), the service logger, the start-up line.
+// Process-wide, before the Daemon and any thread exist: the termination signals blocked (every thread
+// inherits the mask), the service logger, the start-up line.
 void start_service_logging(const config::Config& cfg);
 
 class Daemon {
@@ -67,8 +67,8 @@ class Daemon {
   const std::uint64_t period_ns_;
   SystemdNotifier notifier_;
   std::unique_ptr<hal::Rig> rig_;
-  // From here on every exit path stops the motor and disables the drive. Only the supervisor (this) thread makes
-  // the rig's lifecycle calls, and only while the RT thread is not running.
+  // From here on every exit path stops the motor and disables the drive. Only the supervisor (this) thread
+  // makes the rig's lifecycle calls, and only while the RT thread is not running.
   struct StopRig {
     std::unique_ptr<hal::Rig>& rig;
     ~StopRig() {

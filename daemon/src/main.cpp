@@ -1,7 +1,7 @@
 // bikesimd: the bikesim daemon. Runs Algorithm 1 of Lee et al. (ICSC 2017) at 1 kHz against a rig.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 
 #include "bikesim/config/config.hpp"
@@ -16,17 +16,21 @@ namespace {
 using bikesim::daemon::Daemon;
 using bikesim::daemon::SetupError;
 
-// Exit codes follow systemd's conventions (systemd.exec(5), sysexits.h; docs/codes.md). Only main() knows them.
+// Exit codes follow systemd's conventions (systemd.exec(5), sysexits.h; docs/codes.md). Only main() knows
+// them.
 constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;        // rig, ring or socket could not be brought up; the drive's enable failed
+constexpr int kExitFailure = 1;  // rig, ring or socket could not be brought up; the drive's enable failed
 constexpr int kExitNoPermission = 77;  // EX_NOPERM: loop.require_rt and no RT privileges
 // 78 = EX_CONFIG: bad configuration (config::kExitConfig)
 
 int exit_code_of(SetupError::Kind kind) {
   switch (kind) {
-    case SetupError::Kind::kNoRtPrivilege: return kExitNoPermission;
-    case SetupError::Kind::kBadConfig: return bikesim::config::kExitConfig;
-    case SetupError::Kind::kFailure: break;
+    case SetupError::Kind::kNoRtPrivilege:
+      return kExitNoPermission;
+    case SetupError::Kind::kBadConfig:
+      return bikesim::config::kExitConfig;
+    case SetupError::Kind::kFailure:
+      break;
   }
   return kExitFailure;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Until the RT loop takes over, a start-up thread keeps the ring's heartbeat fresh (rig boot can take seconds), so
-// that bikesimctl sees a starting daemon, not a dead one. Joined by stop() or on destruction.
+// Until the RT loop takes over, a start-up thread keeps the ring's heartbeat fresh (rig boot can take
+// seconds), so that bikesimctl sees a starting daemon, not a dead one. Joined by stop() or on destruction.
 #include <atomic>
 #include <thread>
 

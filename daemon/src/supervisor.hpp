@@ -4,8 +4,8 @@
 #include <cstdint>
 
 #include "bikesim/core/run_state.hpp"
-#include "bikesim/loop/rt_loop.hpp"
 #include "bikesim/hal/rig.hpp"
+#include "bikesim/loop/rt_loop.hpp"
 #include "systemd_notify.hpp"
 
 namespace bikesim::daemon {

@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
-#include "bikesim/core/units.hpp"
 
 using bikesim::core::kRadPerDeg;
 

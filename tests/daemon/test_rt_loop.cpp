@@ -7,9 +7,9 @@
 
 #include "allocation_counter.hpp"
 #include "bikesim/config/config.hpp"
+#include "bikesim/ipc/state_ring_reader.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/rt_loop.hpp"
-#include "bikesim/ipc/state_ring_reader.hpp"
 #include "child_process.hpp"
 #include "virtual_loop_fixture.hpp"
 

@@ -1,8 +1,5 @@
 #include "simulate_command.hpp"
 
-#include "csv_pipeline.hpp"
-#include "virtual_setup.hpp"
-
 #include <fmt/format.h>
 
 #include <chrono>
@@ -14,14 +11,16 @@
 
 #include "bikesim/config/config.hpp"
 #include "bikesim/core/kinematics.hpp"
+#include "bikesim/core/units.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
+#include "bikesim/ipc/csv_record_writer.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/ipc/csv_record_writer.hpp"
 #include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
-#include "bikesim/core/units.hpp"
+#include "csv_pipeline.hpp"
+#include "virtual_setup.hpp"
 
 using bikesim::core::kRadPerDeg;
 
@@ -122,7 +121,6 @@ std::unique_ptr<sim::VirtualRig> prepare_virtual_rig(config::Config& cfg, const 
 
 void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint64_t steps, CsvPipeline& csv,
                       std::string& final_state) {
-
   loop::Controller controller(loop::controller_config(cfg), rig);
   controller.begin();  // the virtual drive enables at the first cycle's read()
   // Row 0 is the initial state, as in --rig none; then one row per cycle.

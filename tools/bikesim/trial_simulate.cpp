@@ -7,9 +7,9 @@
 
 #include "bikesim/config/protocol_file.hpp"
 #include "bikesim/ipc/clock.hpp"
+#include "bikesim/ipc/command_table.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/ipc/command_table.hpp"
 #include "bikesim/trial/run_metadata.hpp"
 #include "bikesim/trial/trial_command.hpp"
 #include "simulate_command.hpp"
