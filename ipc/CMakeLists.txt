@@ -5,6 +5,7 @@ bikesim_add_library(bikesim_ipc
     src/posix_util.cpp
     src/mapping_guard.cpp
     src/state_ring_writer.cpp
+    src/ring_mapping.cpp
     src/state_ring_reader.cpp
     src/ring_status.cpp
     src/ring_owner.cpp

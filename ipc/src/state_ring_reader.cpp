@@ -13,7 +13,6 @@
 
 #include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/ring_owner.hpp"
-#include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -173,13 +172,8 @@ Result<StateRingReader> StateRingReader::attach_once(const std::string& path,
   if (map == MAP_FAILED)
     return Error{ErrorCode::kIo, detail::errno_message("cannot map state ring", path, err)};
   StateRingReader r;  // from here its destructor unmaps on every error
-  r.path_ = path;
-  r.map_ = map;
-  r.map_size_ = file_size;
-  r.guard_ = detail::MappingGuard::guard(map, file_size, false);
+  r.mapping_ = detail::RingMapping(path, map, file_size, {st.st_ino, st.st_dev}, detail::RingOwner::kReader);
   r.header_ = static_cast<const RingHeader*>(map);
-  r.inode_ = st.st_ino;
-  r.device_ = st.st_dev;
   r.max_heartbeat_age_ = options.max_heartbeat_age;
   const RingHeader& h = *r.header_;
   if (auto ok = check_ring_header(path, h, file_size, retry); !ok) return ok.error();
@@ -207,45 +201,6 @@ Result<StateRingReader> StateRingReader::attach_once(const std::string& path,
     r.seek_to_newest();
   }
   return r;
-}
-
-StateRingReader::StateRingReader(StateRingReader&& other) noexcept { *this = std::move(other); }
-
-StateRingReader& StateRingReader::operator=(StateRingReader&& other) noexcept {
-  if (this != &other) {
-    release();
-    path_ = std::move(other.path_);
-    map_ = std::exchange(other.map_, nullptr);
-    map_size_ = std::exchange(other.map_size_, 0);
-    header_ = std::exchange(other.header_, nullptr);
-    slots_ = std::exchange(other.slots_, nullptr);
-    slot_count_ = other.slot_count_;
-    slot_size_ = other.slot_size_;
-    mask_ = other.mask_;
-    cursor_ = other.cursor_;
-    accepted_ = other.accepted_;
-    lost_ = other.lost_;
-    torn_ = other.torn_;
-    generation_ = other.generation_;
-    inode_ = other.inode_;
-    device_ = other.device_;
-    max_heartbeat_age_ = other.max_heartbeat_age_;
-    hook_ = other.hook_;
-    hook_context_ = other.hook_context_;
-    guard_ = std::exchange(other.guard_, -1);
-  }
-  return *this;
-}
-
-StateRingReader::~StateRingReader() { release(); }
-
-void StateRingReader::release() noexcept {
-  detail::MappingGuard::unguard(guard_);
-  guard_ = -1;
-  if (map_ != nullptr) munmap(const_cast<void*>(map_), map_size_);
-  map_ = nullptr;
-  header_ = nullptr;
-  slots_ = nullptr;
 }
 
 const RingSlot& StateRingReader::slot(std::uint64_t index) const noexcept {
@@ -350,13 +305,14 @@ bool StateRingReader::writer_alive() const {
                                header_->writer_start_ticks.load(kRelaxed));
 }
 
-bool StateRingReader::truncated() const noexcept { return detail::MappingGuard::lost(guard_); }
+bool StateRingReader::truncated() const noexcept { return mapping_.lost(); }
 
 WriterLiveness StateRingReader::check() const {
   if (truncated()) return WriterLiveness::kTruncated;
   struct stat st {};
-  if (lstat(path_.c_str(), &st) != 0) return WriterLiveness::kRemoved;
-  if (st.st_ino != inode_ || st.st_dev != device_) return WriterLiveness::kRestarted;
+  if (lstat(path().c_str(), &st) != 0) return WriterLiveness::kRemoved;
+  if (st.st_ino != mapping_.file().inode || st.st_dev != mapping_.file().device)
+    return WriterLiveness::kRestarted;
   if (header_->writer_closed.load(kAcquire) != 0) return WriterLiveness::kClosed;
   if (max_heartbeat_age_.count() > 0 && !writer_alive()) return WriterLiveness::kGone;
   if (max_heartbeat_age_.count() > 0 && heartbeat_age_ns() > static_cast<std::uint64_t>(max_heartbeat_age_.count())) {

@@ -16,7 +16,6 @@
 
 #include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/ring_owner.hpp"
-#include "mapping_guard.hpp"
 #include "posix_util.hpp"
 
 namespace bikesim::ipc {
@@ -184,19 +183,17 @@ Result<StateRingWriter> StateRingWriter::create(const std::string& path, const R
                  "state ring slot_count " + std::to_string(n) + " must be a power of two in [2, 2^30]"};
   }
   StateRingWriter w;
-  w.path_ = path;
   w.options_ = options;
   w.slot_count_ = n;
   w.mask_ = n - 1;
-  w.unlink_on_close_ = options.unlink_on_close;
-  if (auto mapped = w.map_new_file(nullptr, 0, 0); !mapped) return mapped.error();
-  w.guard_ = detail::MappingGuard::guard(w.map_, w.map_size_, true);
+  if (auto mapped = w.map_new_file(path, nullptr, 0, 0); !mapped) return mapped.error();
   return w;
 }
 
-Result<void> StateRingWriter::map_new_file(void* at, std::uint64_t previous_generation, std::uint64_t head) {
+Result<void> StateRingWriter::map_new_file(const std::string& path, void* at,
+                                           std::uint64_t previous_generation, std::uint64_t head) {
   const std::size_t size = ring_file_size(slot_count_);
-  auto fd = create_ring_file(path_, options_, size, previous_generation);
+  auto fd = create_ring_file(path, options_, size, previous_generation);
   if (!fd) return fd.error();
   struct stat st {};
   const bool ok = fstat(fd.value(), &st) == 0;
@@ -205,18 +202,24 @@ Result<void> StateRingWriter::map_new_file(void* at, std::uint64_t previous_gene
   const int err = errno;
   close(fd.value());
   if (map == MAP_FAILED) {
-    unlink(path_.c_str());
-    return Error{ErrorCode::kIo, detail::errno_message(ok ? "cannot map state ring" : "cannot stat state ring", path_, err)};
+    unlink(path.c_str());
+    return Error{ErrorCode::kIo,
+                 detail::errno_message(ok ? "cannot map state ring" : "cannot stat state ring", path, err)};
   }
   // Touch every page now so the RT loop never takes a first-touch page fault.
   auto* bytes = static_cast<unsigned char*>(map);
-  for (std::size_t off = 0; off < size; off += kRingPageSize) static_cast<volatile unsigned char*>(bytes)[off] = 0;
-  map_ = map;
-  map_size_ = size;
-  inode_ = st.st_ino;
-  device_ = st.st_dev;
+  for (std::size_t off = 0; off < size; off += kRingPageSize)
+    static_cast<volatile unsigned char*>(bytes)[off] = 0;
   generation_ = std::max(previous_generation + 1, realtime_ns());
   init_header(bytes, at == nullptr, head);
+  const detail::RingFileId file{st.st_ino, st.st_dev};
+  if (at == nullptr) {
+    const auto owner =
+        options_.unlink_on_close ? detail::RingOwner::kWriterUnlinking : detail::RingOwner::kWriter;
+    mapping_ = detail::RingMapping(path, map, size, file, owner);
+  } else {
+    mapping_.replaced_file(file);  // the same range, now the new file's pages
+  }
   return {};
 }
 
@@ -253,60 +256,17 @@ void StateRingWriter::init_header(unsigned char* bytes, bool construct, std::uin
   h.magic.store(kRingMagic, std::memory_order_release);
 }
 
-bool StateRingWriter::lost() const noexcept { return detail::MappingGuard::lost(guard_); }
+bool StateRingWriter::lost() const noexcept { return mapping_.lost(); }
 
 Result<void> StateRingWriter::recover() {
   if (!lost()) return {};
   // The truncated file at the path is ours (same inode): remove it, so that create_ring_file makes a new one.
-  struct stat st {};
-  if (lstat(path_.c_str(), &st) == 0 && st.st_ino == inode_ && st.st_dev == device_) unlink(path_.c_str());
+  const std::string path = mapping_.path();
+  if (mapping_.path_names_file()) unlink(path.c_str());
   // The private pages hold the head the RT loop published since the truncation (an atomic load, no race).
   const std::uint64_t head = header_->head.load(std::memory_order_acquire);
-  if (auto mapped = map_new_file(map_, generation_, head); !mapped) return mapped.error();
-  detail::MappingGuard::clear_lost(guard_);
+  if (auto mapped = map_new_file(path, mapping_.address(), generation_, head); !mapped) return mapped.error();
   return {};
-}
-
-StateRingWriter::StateRingWriter(StateRingWriter&& other) noexcept { *this = std::move(other); }
-
-StateRingWriter& StateRingWriter::operator=(StateRingWriter&& other) noexcept {
-  if (this != &other) {
-    release();
-    path_ = std::move(other.path_);
-    map_ = std::exchange(other.map_, nullptr);
-    map_size_ = std::exchange(other.map_size_, 0);
-    header_ = std::exchange(other.header_, nullptr);
-    slots_ = std::exchange(other.slots_, nullptr);
-    slot_count_ = other.slot_count_;
-    mask_ = other.mask_;
-    next_ = other.next_;
-    generation_ = other.generation_;
-    histogram_cursor_ = other.histogram_cursor_;
-    inode_ = other.inode_;
-    device_ = other.device_;
-    unlink_on_close_ = other.unlink_on_close_;
-    options_ = other.options_;
-    guard_ = std::exchange(other.guard_, -1);
-  }
-  return *this;
-}
-
-StateRingWriter::~StateRingWriter() { release(); }
-
-void StateRingWriter::release() noexcept {
-  if (map_ == nullptr) return;
-  header_->writer_closed.store(1, std::memory_order_release);
-  if (unlink_on_close_) {
-    // Only remove the file if it is still ours (never someone else's new ring).
-    struct stat st {};
-    if (lstat(path_.c_str(), &st) == 0 && st.st_ino == inode_ && st.st_dev == device_) unlink(path_.c_str());
-  }
-  detail::MappingGuard::unguard(guard_);
-  guard_ = -1;
-  munmap(map_, map_size_);
-  map_ = nullptr;
-  header_ = nullptr;
-  slots_ = nullptr;
 }
 
 void StateRingWriter::publish(const core::CycleRecord& record) noexcept {

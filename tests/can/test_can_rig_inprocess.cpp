@@ -12,9 +12,9 @@
 #include "allocation_counter.hpp"
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/sdo_abort.hpp"
-#include "bikesim/rig/rig_emulator.hpp"
-#include "test_canopen_support.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/rig/rig_emulator.hpp"
+#include "in_process_rig.hpp"
 
 using bikesim::core::kPi;
 
@@ -25,23 +25,11 @@ using bikesim::test::SimClock;
 namespace {
 constexpr std::uint64_t kPeriod = 1'000'000;
 
-struct Bench {
-  LoopbackMedium medium{2};
-  SimClock clock{&medium};
-  rig::RigEmulatorConfig ecfg;
-  std::vector<std::string> log;
-  std::unique_ptr<rig::RigEmulator> emu;
-  std::unique_ptr<CanRig> rig;
-
-  explicit Bench(const std::vector<rig::FaultEvent>& faults = {}, bool pv_only = false) {
+struct Bench : test::InProcessRig {
+  explicit Bench(const std::vector<rig::FaultEvent>& faults = {}, bool pv_only = false) : InProcessRig(true) {
     ecfg.supports_csv = !pv_only;
     ecfg.plant.torque_sensor.torque_noise_std_Nm = 0.0;
-    emu = std::make_unique<rig::RigEmulator>(medium.endpoint(1), ecfg, nullptr,
-                                             [this](const std::string& s) { log.push_back(s); });
-    emu->add_faults(faults);
-    emu->power_on(clock.now_ns());
-    clock.pump = [this](std::uint64_t t) { emu->poll(t); };
-    rig = std::make_unique<CanRig>(medium.endpoint(0), clock, ecfg.can);
+    power_on(faults);
   }
   // One loop cycle as the daemon runs it.
   hal::RigMeasurement cycle(double rate_radps) {
@@ -50,12 +38,6 @@ struct Bench {
     rig->end_cycle(kPeriod);
     clock.sleep_for_ns(kPeriod);
     return m;
-  }
-  bool logged(const std::string& what) const {
-    for (const auto& l : log) {
-      if (l.find(what) != std::string::npos) return true;
-    }
-    return false;
   }
   void boot_and_enable() {
     REQUIRE_MESSAGE(rig->start(), rig->error());

@@ -14,7 +14,7 @@
 #include "bikesim/loop/from_config.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "contract_rig.hpp"
-#include "test_canopen_support.hpp"
+#include "in_process_rig.hpp"
 
 using namespace bikesim;
 using core::RunState;
@@ -23,11 +23,9 @@ namespace {
 constexpr std::uint64_t kPeriod = 1'000'000;
 
 struct Bench {
-  can::LoopbackMedium medium{2};
-  test::SimClock clock{&medium};
-  rig::RigEmulatorConfig ecfg;
-  std::unique_ptr<rig::RigEmulator> emu;
-  std::unique_ptr<can::CanRig> can_rig;
+  test::InProcessRig bus;
+  can::CanRig* can_rig = nullptr;
+  rig::RigEmulator* emu = nullptr;
   std::unique_ptr<test::ContractRig> rig;
   config::Config cfg;
   std::unique_ptr<loop::Controller> controller;
@@ -41,13 +39,11 @@ struct Bench {
             torque ? "[run]\nspeed_mps = 9.0\n[simulator]\nhaptic_law = \"kinematic-torque\"\n"
                    : "[run]\nspeed_mps = 5.0\n",
             "test.toml")) {
-    ecfg.can.torque_mode = cfg.can_rig.torque_mode;  // what the loader derives from the haptic law
-    ecfg.plant.torque_sensor.torque_noise_std_Nm = 0.0;
-    emu = std::make_unique<rig::RigEmulator>(medium.endpoint(1), ecfg, nullptr, [](const std::string&) {});
-    emu->add_faults({{3000, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
-    emu->power_on(clock.now_ns());
-    clock.pump = [this](std::uint64_t t) { emu->poll(t); };
-    can_rig = std::make_unique<can::CanRig>(medium.endpoint(0), clock, ecfg.can);
+    bus.ecfg.can.torque_mode = cfg.can_rig.torque_mode;  // what the loader derives from the haptic law
+    bus.ecfg.plant.torque_sensor.torque_noise_std_Nm = 0.0;
+    bus.power_on({{3000, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
+    can_rig = bus.rig.get();
+    emu = bus.emu.get();
     rig = std::make_unique<test::ContractRig>(*can_rig);
     REQUIRE_MESSAGE(rig->start(), rig->error());  // lifecycle: boot, before the loop
     controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);
@@ -72,7 +68,7 @@ struct Bench {
       allocations += counter.allocations();
     }
     states_seen |= 1 << static_cast<int>(controller->state());
-    clock.sleep_for_ns(kPeriod);
+    bus.clock.sleep_for_ns(kPeriod);
     return o;
   }
   bool run_until(RunState s, int limit) {

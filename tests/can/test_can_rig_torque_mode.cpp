@@ -11,7 +11,7 @@
 #include "allocation_counter.hpp"
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
-#include "test_canopen_support.hpp"
+#include "in_process_rig.hpp"
 
 using namespace bikesim;
 using namespace bikesim::can;
@@ -20,22 +20,13 @@ using bikesim::test::SimClock;
 namespace {
 constexpr std::uint64_t kPeriod = 1'000'000;
 
-struct TorqueBench {
-  LoopbackMedium medium{2};
-  SimClock clock{&medium};
-  rig::RigEmulatorConfig ecfg;
-  std::unique_ptr<rig::RigEmulator> emu;
-  std::unique_ptr<CanRig> rig;
-
+struct TorqueBench : test::InProcessRig {
   explicit TorqueBench(bool cst = true, bool tq = true) {
     ecfg.supports_cst = cst;
     ecfg.supports_tq = tq;
     ecfg.can.torque_mode = true;  // what the loader sets for haptic_law = kinematic-torque
     ecfg.plant.torque_sensor.torque_noise_std_Nm = 0.0;
-    emu = std::make_unique<rig::RigEmulator>(medium.endpoint(1), ecfg, nullptr, [](const std::string&) {});
-    emu->power_on(clock.now_ns());
-    clock.pump = [this](std::uint64_t t) { emu->poll(t); };
-    rig = std::make_unique<CanRig>(medium.endpoint(0), clock, ecfg.can);
+    power_on();
   }
   hal::RigMeasurement cycle(double torque_Nm) {
     const hal::RigMeasurement m = rig->read();

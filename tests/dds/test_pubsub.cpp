@@ -20,14 +20,14 @@
 
 using namespace bikesim;
 using namespace std::chrono_literals;
-using dds::testing::ChildProcess;
+using bikesim::test::ChildProcess;
 
 namespace {
 
 ChildProcess start_testpub(std::uint32_t domain, std::vector<std::string> extra = {}) {
   std::vector<std::string> argv{BIKESIM_DDS_TESTPUB, "--domain", std::to_string(domain)};
   argv.insert(argv.end(), extra.begin(), extra.end());
-  return ChildProcess(argv);
+  return ChildProcess(bikesim::test::PipeOutput{.with_stderr = false}, argv);  // stderr stays in the test log
 }
 
 // The next JSON line of `type` on the child's stdout (Fast DDS may log other lines there); null on timeout/EOF.

@@ -14,7 +14,7 @@
 #include <memory>
 #include <string>
 
-#include "../can/test_canopen_support.hpp"
+#include "../can/in_process_rig.hpp"
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/testing/loopback_bus.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
@@ -46,19 +46,10 @@ struct FrameStream {
   }
 };
 
-struct Bus {
-  can::LoopbackMedium medium{3};
-  test::SimClock clock{&medium};
-  rig::RigEmulatorConfig ecfg;
-  std::unique_ptr<rig::RigEmulator> emu;
-  std::unique_ptr<can::CanRig> rig;
+struct Bus : test::InProcessRig {
   can::LoopbackEndpoint& fuzzer = medium.endpoint(2);
 
-  Bus() {
-    emu = std::make_unique<rig::RigEmulator>(medium.endpoint(1), ecfg, nullptr, [](const std::string&) {});
-    emu->power_on(clock.now_ns());
-    rig = std::make_unique<can::CanRig>(medium.endpoint(0), clock, ecfg.can);
-  }
+  Bus() : InProcessRig(false, 3) { power_on(); }
   void check_command() const {
     const std::int32_t limit = rig->velocity_units_from_radps(ecfg.can.max_steer_rate_radps);
     const std::int32_t u = rig->target_velocity_units();

@@ -1,6 +1,7 @@
 # ipc tests: real shared memory (/dev/shm, unique names), real Unix sockets, real processes (ring_test_peer).
 add_executable(ring_test_peer ring_test_peer.cpp)
 target_link_libraries(ring_test_peer PRIVATE bikesim_ipc spdlog::spdlog)
+target_include_directories(ring_test_peer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 bikesim_target_defaults(ring_test_peer)
 
 set(_peer_def RING_TEST_PEER="$<TARGET_FILE:ring_test_peer>")

@@ -66,7 +66,7 @@ int run_read(const std::string& path, bool from_oldest) {
   for (;;) {
     const ReadResult res = reader.read_next(rec);
     if (res.status == ReadStatus::kOk) {
-      if (!test::record_is_intact(rec)) ++bad;
+      if (!ipc::test::record_is_intact(rec)) ++bad;
       if (rec.cycle != reader.cursor() - 1) ++misplaced;
     } else if (res.status == ReadStatus::kLapped) {
       ++laps;
@@ -102,7 +102,7 @@ int run_write(const std::string& path, double rate_hz, double seconds, std::size
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
   while (!g_stop) {
-    writer.publish(test::make_checked_record(k++));
+    writer.publish(ipc::test::make_checked_record(k++));
     if ((k & 1023) == 0 || rate_hz > 0) {
       writer.heartbeat_now();
       if (now_ns(CLOCK_MONOTONIC) >= end) break;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bikesim/core/cycle_record.hpp"
+#include "child_process.hpp"
 
 namespace bikesim::ipc::test {
 
@@ -68,99 +69,11 @@ inline std::string unique_socket_path(const std::string& tag) {
   return "/tmp/bikesim-test-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".sock";
 }
 
-// A child process with its stdout (and stderr) on a pipe.
-struct Child {
-  pid_t pid = -1;
-  int out_fd = -1;
-  std::string output;
-
-  // Reads what is available without blocking; returns true if EOF was reached.
-  bool pump() {
-    if (out_fd < 0) return true;
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = read(out_fd, buf, sizeof(buf));
-      if (n > 0) {
-        output.append(buf, static_cast<std::size_t>(n));
-        continue;
-      }
-      if (n == 0) {
-        close(out_fd);
-        out_fd = -1;
-        return true;
-      }
-      return false;  // EAGAIN
-    }
-  }
-  // Waits until `text` appears in the output (or timeout).
-  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      const bool eof = pump();
-      if (output.find(text) != std::string::npos) return true;
-      if (eof) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
-  }
-  // Waits for exit (killing with SIGKILL after the timeout); returns the wait status.
-  int wait(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    int status = 0;
-    for (;;) {
-      pump();
-      const pid_t r = waitpid(pid, &status, WNOHANG);
-      if (r == pid) break;
-      if (std::chrono::steady_clock::now() > deadline) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    while (!pump()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    pid = -1;
-    return status;
-  }
-  ~Child() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      int status = 0;
-      waitpid(pid, &status, 0);
-    }
-    if (out_fd >= 0) close(out_fd);
-  }
-};
-
+// A child process with its stdout and stderr on a pipe (tests/support/child_process.hpp).
+using Child = bikesim::test::ChildProcess;
 inline std::unique_ptr<Child> spawn(const std::vector<std::string>& argv,
                                     const std::vector<std::string>& extra_env = {}) {
-  // Everything is prepared before fork(): the parent may have threads, the child only calls async-signal-safe
-  // functions.
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::vector<std::string> env_strings(extra_env);  // first, so they win over inherited values (getenv: first match)
-  for (char** e = environ; *e != nullptr; ++e) env_strings.emplace_back(*e);
-  std::vector<char*> env;
-  for (auto& e : env_strings) env.push_back(e.data());
-  env.push_back(nullptr);
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return nullptr;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    execve(args[0], args.data(), env.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  fcntl(fds[0], F_SETFL, O_NONBLOCK);
-  auto c = std::make_unique<Child>();
-  c->pid = pid;
-  c->out_fd = fds[0];
-  return c;
+  return std::make_unique<Child>(bikesim::test::PipeOutput{}, argv, extra_env);
 }
-
-inline int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
 
 }  // namespace bikesim::ipc::test

@@ -28,8 +28,8 @@ Run ctl(const std::vector<std::string>& args, std::chrono::milliseconds timeout 
   argv.insert(argv.end(), args.begin(), args.end());
   auto child = test::spawn(argv);
   REQUIRE(child);
-  const int status = child->wait(timeout);
-  return {test::exit_code(status), child->output};
+  const int code = child->wait(timeout);
+  return {code, child->output()};
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
@@ -41,7 +41,7 @@ struct FakeDaemon {
   void start(double seconds = 30) {
     child = test::spawn({RING_TEST_PEER, "fake-daemon", ring, socket, std::to_string(seconds)});
     REQUIRE(child);
-    REQUIRE_MESSAGE(child->wait_for_output("ready", 5s), child->output);
+    REQUIRE_MESSAGE(child->wait_for_output("ready", 5s), child->output());
   }
   std::vector<std::string> paths() const { return {"--ring", ring, "--socket", socket}; }
   ~FakeDaemon() {
@@ -108,8 +108,8 @@ TEST_CASE("bikesimctl: clear message when the daemon is not running") {
   CHECK(rec.code == 3);
   // The environment variables select the paths too.
   auto child = test::spawn({BIKESIMCTL, "status"}, {"BIKESIM_RING=" + ring});
-  CHECK(test::exit_code(child->wait()) == 3);
-  CHECK(contains(child->output, ring));
+  CHECK(child->wait() == 3);
+  CHECK(contains(child->output(), ring));
 }
 
 namespace {
@@ -153,7 +153,7 @@ TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, rec
     const json j = json::parse(js.output);
     CHECK(j["state"] == "RUNNING");
     CHECK(j["loop"]["cycles"].get<std::uint64_t>() > 10);
-    CHECK(j["ring"]["writer_pid"] == d.child->pid);
+    CHECK(j["ring"]["writer_pid"] == d.child->pid());
   }
   SUBCASE("stats") {
     const Run r = ctl(cat(d.paths(), {"stats"}));
@@ -205,11 +205,11 @@ TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, rec
   SUBCASE("perturb shows in a concurrent recording as T_phi for the requested duration") {
     const std::string csv_path = test::unique_shm_path("perturb") + ".csv";
     auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path, "--duration", "1"})));
-    REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
+    REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output());  // attached
     std::this_thread::sleep_for(100ms);
     const Run p = ctl(cat(d.paths(), {"perturb", "--roll", "--amplitude-nm", "20", "--duration-s", "0.05"}));
     CHECK_MESSAGE(p.code == 0, p.output);
-    CHECK(test::exit_code(rec->wait()) == 0);
+    CHECK(rec->wait() == 0);
     const Csv csv = read_csv(csv_path);
     const std::size_t t_phi = csv.column("T_phi_Nm");
     std::size_t pushed = 0;
@@ -228,8 +228,8 @@ TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, rec
   SUBCASE("shutdown stops the daemon") {
     const Run r = ctl(cat(d.paths(), {"shutdown"}));
     CHECK(r.code == 0);
-    CHECK(test::exit_code(d.child->wait(5s)) == 0);
-    CHECK(contains(d.child->output, "done"));
+    CHECK(d.child->wait(5s) == 0);
+    CHECK(contains(d.child->output(), "done"));
     CHECK(ctl(cat(d.paths(), {"status"})).code == 3);
   }
 }
@@ -239,20 +239,20 @@ TEST_CASE("bikesimctl record: the daemon restarting under it stops the recording
   d.start();
   const std::string csv_path = test::unique_shm_path("restart") + ".csv";
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path})));
-  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
+  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output());  // attached
   std::this_thread::sleep_for(300ms);
   // The recorder checks the writer every 100 ms; a restart it sees as one step (not first "writer gone") is one
   // that happens while it is not looking. Stopping it makes that deterministic: on a loaded machine the new
   // daemon's start took longer than 100 ms and the recorder rightly reported "the daemon stopped" instead.
-  kill(rec->pid, SIGSTOP);
-  kill(d.child->pid, SIGKILL);  // crash: ring file stays behind
+  kill(rec->pid(), SIGSTOP);
+  kill(d.child->pid(), SIGKILL);  // crash: ring file stays behind
   d.child->wait();
   d.start();  // a new daemon replaces the file (new generation)
-  kill(rec->pid, SIGCONT);
-  const int code = test::exit_code(rec->wait(10s));
-  CHECK_MESSAGE(code == 6, rec->output);
-  CHECK(contains(rec->output, "restarted"));
-  CHECK(contains(rec->output, "lost 0 to laps"));
+  kill(rec->pid(), SIGCONT);
+  const int code = rec->wait(10s);
+  CHECK_MESSAGE(code == 6, rec->output());
+  CHECK(contains(rec->output(), "restarted"));
+  CHECK(contains(rec->output(), "lost 0 to laps"));
   CHECK(read_csv(csv_path).rows.size() > 100);
   unlink(csv_path.c_str());
 }
@@ -262,12 +262,12 @@ TEST_CASE("bikesimctl record: a daemon that dies ends the recording after draini
   d.start();
   const std::string csv_path = test::unique_shm_path("died") + ".csv";
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"--max-heartbeat-age-s", "0.3", "record", csv_path})));
-  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output);  // attached
+  REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output());  // attached
   std::this_thread::sleep_for(300ms);
-  kill(d.child->pid, SIGKILL);
-  const int code = test::exit_code(rec->wait(10s));
-  CHECK_MESSAGE(code == 0, rec->output);
+  kill(d.child->pid(), SIGKILL);
+  const int code = rec->wait(10s);
+  CHECK_MESSAGE(code == 0, rec->output());
   // Its pid is gone at once: the heartbeat need not age first (docs/design.md §13).
-  CHECK_MESSAGE(contains(rec->output, "daemon stopped (writer process gone)"), rec->output);
+  CHECK_MESSAGE(contains(rec->output(), "daemon stopped (writer process gone)"), rec->output());
   unlink(csv_path.c_str());
 }

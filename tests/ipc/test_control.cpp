@@ -40,7 +40,7 @@ std::string error_of(const std::string& line) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 struct ServerFixture {
-  std::string path = test::unique_socket_path("ctl");
+  std::string path = ipc::test::unique_socket_path("ctl");
   CommandQueue queue;
   int shutdowns = 0;
   ControlServer server;
@@ -303,7 +303,7 @@ TEST_CASE("server: socket mode 0660, stale socket removed, live socket and non-s
   REQUIRE_FALSE(refused.ok());
   CHECK(refused.error().code == ErrorCode::kInUse);
 
-  const std::string plain = test::unique_socket_path("plain");
+  const std::string plain = ipc::test::unique_socket_path("plain");
   { std::FILE* file = std::fopen(plain.c_str(), "w"); std::fclose(file); }
   ControlServer third(options_for(plain), other_queue, {}, {});
   auto not_socket = third.start();
@@ -318,7 +318,7 @@ TEST_CASE("server: socket mode 0660, stale socket removed, live socket and non-s
 TEST_CASE("server: the socket is given to the configured group when that group exists") {
   group* g = getgrnam("users");
   if (g == nullptr) return;
-  const std::string path = test::unique_socket_path("group");
+  const std::string path = ipc::test::unique_socket_path("group");
   CommandQueue queue;
   ControlServerOptions o = options_for(path);
   o.group = "users";
@@ -331,7 +331,7 @@ TEST_CASE("server: the socket is given to the configured group when that group e
 }
 
 TEST_CASE("client: clear errors when no daemon listens") {
-  const std::string path = test::unique_socket_path("none");
+  const std::string path = ipc::test::unique_socket_path("none");
   auto missing = ControlClient::connect(path);
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().code == ErrorCode::kMissing);

@@ -50,7 +50,7 @@ std::string answer(int fd, const std::string& line) {
 }
 
 struct Server {
-  std::string path = test::unique_socket_path("ctlconn");
+  std::string path = ipc::test::unique_socket_path("ctlconn");
   CommandQueue queue;
   ControlServer server;
   explicit Server(ControlServerOptions o)

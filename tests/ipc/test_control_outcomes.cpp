@@ -31,7 +31,7 @@ std::string error_of(const std::string& line) {
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 struct LoopPlayingFixture {
-  std::string path = test::unique_socket_path("outcome");
+  std::string path = ipc::test::unique_socket_path("outcome");
   CommandQueue commands;
   OutcomeQueue outcomes;
   ControlServer server;

@@ -27,7 +27,7 @@ TEST_CASE("CSV header starts with the docs/design.md §10 schema and lists every
 }
 
 TEST_CASE("CSV rows keep full double precision and integers exact") {
-  const std::string path = test::unique_shm_path("csv") + ".csv";
+  const std::string path = ipc::test::unique_shm_path("csv") + ".csv";
   core::CycleRecord r;
   r.t_s = 0.1 + 0.2;  // 0.30000000000000004
   r.cycle = 18446744073709551615ull;
@@ -77,7 +77,7 @@ TEST_CASE("CSV errors: unopenable path, a full disk") {
 }
 
 TEST_CASE("CSV: an existing file is never overwritten without overwrite; devices are fine") {
-  const std::string path = test::unique_shm_path("csv-keep") + ".csv";
+  const std::string path = ipc::test::unique_shm_path("csv-keep") + ".csv";
   { std::ofstream(path) << "keep\n"; }
   CsvRecordWriter w;
   auto r = w.open(path);
@@ -133,7 +133,7 @@ TEST_CASE("CSV: t_s from the cycle is written as the exact decimal (shortest rou
 TEST_CASE("CSV: the per-column cache writes the same bytes as format_row, row after row") {
   // Values that repeat, change, and differ only in bits that compare equal (0.0 and -0.0) or never compare equal
   // (NaN): each row must be exactly CsvRecordWriter::row() of its record.
-  const std::string path = test::unique_shm_path("csv-cache") + ".csv";
+  const std::string path = ipc::test::unique_shm_path("csv-cache") + ".csv";
   const std::vector<double> values = {0.0, 0.0, -0.0, -0.0, 1.5, 1.5, std::nan(""), std::nan(""), 0.1 + 0.2,
                                       -1.0 / 3.0, -1.0 / 3.0, 1e-300, HUGE_VAL, -HUGE_VAL, 123456789.125, 0.0};
   std::vector<std::string> expected;

@@ -33,7 +33,7 @@ std::map<std::string, std::uint64_t> parse_result(const std::string& output) {
 }  // namespace
 
 TEST_CASE("stress: full-speed writer, 4 reader processes, SIGSTOP and SIGKILL readers, 10 s") {
-  const std::string path = test::unique_shm_path("stress");
+  const std::string path = ipc::test::unique_shm_path("stress");
   RingWriterOptions opt;
   opt.slot_count = 1024;  // small on purpose: readers get lapped often
   opt.period_ns = 0;
@@ -41,50 +41,49 @@ TEST_CASE("stress: full-speed writer, 4 reader processes, SIGSTOP and SIGKILL re
   REQUIRE(w.ok());
   StateRingWriter& writer = w.value();
 
-  std::vector<std::unique_ptr<test::Child>> readers;
+  std::vector<std::unique_ptr<ipc::test::Child>> readers;
   for (int i = 0; i < 4; ++i) {
-    readers.push_back(test::spawn({RING_TEST_PEER, "read", path, i % 2 == 0 ? "--from-oldest" : "--newest"}));
+    readers.push_back(
+        ipc::test::spawn({RING_TEST_PEER, "read", path, i % 2 == 0 ? "--from-oldest" : "--newest"}));
   }
-  auto victim = test::spawn({RING_TEST_PEER, "read", path});
-  for (auto& r : readers) REQUIRE_MESSAGE(r->wait_for_output("ready", 5s), r->output);
+  auto victim = ipc::test::spawn({RING_TEST_PEER, "read", path});
+  for (auto& r : readers) REQUIRE_MESSAGE(r->wait_for_output("ready", 5s), r->output());
   REQUIRE(victim->wait_for_output("ready", 5s));
 
   const auto t0 = std::chrono::steady_clock::now();
   bool stopped = false, resumed = false, killed = false;
   std::uint64_t k = 0;
   for (;;) {
-    writer.publish(test::make_checked_record(k++));
+    writer.publish(ipc::test::make_checked_record(k++));
     if ((k & 4095) != 0) continue;
     writer.heartbeat_now();
     const auto t = std::chrono::steady_clock::now() - t0;
     if (!killed && t > 3s) {
-      kill(victim->pid, SIGKILL);  // almost certainly mid-read: it spins on read_next
+      kill(victim->pid(), SIGKILL);  // almost certainly mid-read: it spins on read_next
       killed = true;
     }
     if (!stopped && t > 2s) {
-      kill(readers[1]->pid, SIGSTOP);
+      kill(readers[1]->pid(), SIGSTOP);
       stopped = true;
     }
     if (stopped && !resumed && t > 4s) {
-      kill(readers[1]->pid, SIGCONT);
+      kill(readers[1]->pid(), SIGCONT);
       resumed = true;
     }
     if (t > 10s) break;
   }
   const std::uint64_t written = writer.published();
-  const int victim_status = victim->wait(5s);
-  CHECK(WIFSIGNALED(victim_status));
-  CHECK(WTERMSIG(victim_status) == SIGKILL);
+  CHECK(victim->wait(5s) == 128 + SIGKILL);
   { StateRingWriter gone = std::move(writer); }  // the writer exits: file removed, readers drain and report
   MESSAGE("written: " << written << " samples in ~10 s");
   // (Debug build, 2 shared cores, 5 busy processes: throughput figures belong to bench/ipc.)
   CHECK(written > 100'000);  // the writer kept going (no rate asserted: shared, noisy machine)
 
   for (std::size_t i = 0; i < readers.size(); ++i) {
-    const int status = readers[i]->wait(20s);
-    INFO("reader " << i << ": " << readers[i]->output);
-    REQUIRE(test::exit_code(status) == 0);
-    auto m = parse_result(readers[i]->output);
+    const int code = readers[i]->wait(20s);
+    INFO("reader " << i << ": " << readers[i]->output());
+    REQUIRE(code == 0);
+    auto m = parse_result(readers[i]->output());
     REQUIRE(m.count("accepted"));
     MESSAGE("reader " << i << ": accepted " << m["accepted"] << ", lost " << m["lost"] << " (torn " << m["torn"]
                       << "), range " << m["start"] << ".." << m["end"]);

@@ -24,7 +24,7 @@ namespace {
 // Removes the file at the end of a test whatever happens.
 struct ShmPath {
   std::string path;
-  explicit ShmPath(const std::string& tag) : path(test::unique_shm_path(tag)) {}
+  explicit ShmPath(const std::string& tag) : path(ipc::test::unique_shm_path(tag)) {}
   ~ShmPath() { unlink(path.c_str()); }
   operator const std::string&() const { return path; }  // NOLINT
 };
@@ -67,11 +67,11 @@ TEST_CASE("writer and reader agree on every sample") {
   REQUIRE_MESSAGE(r.ok(), (r.ok() ? "" : r.error().message));
   core::CycleRecord out;
   CHECK(r->read_next(out).status == ReadStatus::kEmpty);
-  for (std::uint64_t k = 0; k < 50; ++k) w->publish(test::make_checked_record(k));
+  for (std::uint64_t k = 0; k < 50; ++k) w->publish(ipc::test::make_checked_record(k));
   for (std::uint64_t k = 0; k < 50; ++k) {
     const ReadResult res = r->read_next(out);
     REQUIRE(res.status == ReadStatus::kOk);
-    CHECK(same_words(out, test::make_checked_record(k)));
+    CHECK(same_words(out, ipc::test::make_checked_record(k)));
   }
   CHECK(r->read_next(out).status == ReadStatus::kEmpty);
   CHECK(r->accepted() == 50);
@@ -80,7 +80,7 @@ TEST_CASE("writer and reader agree on every sample") {
   CHECK(r->writer_pid() == static_cast<std::uint64_t>(getpid()));
   CHECK(r->check() == WriterLiveness::kAlive);
   // latest() is the newest sample and does not move the cursor.
-  w->publish(test::make_checked_record(50));
+  w->publish(ipc::test::make_checked_record(50));
   REQUIRE(r->latest(out));
   CHECK(out.cycle == 50);
   CHECK(r->cursor() == 50);
@@ -118,7 +118,7 @@ TEST_CASE("a reader that starts late begins at the newest sample, from_oldest at
   ShmPath path("late");
   auto w = StateRingWriter::create(path, small(16));
   REQUIRE(w.ok());
-  for (std::uint64_t k = 0; k < 40; ++k) w->publish(test::make_checked_record(k));
+  for (std::uint64_t k = 0; k < 40; ++k) w->publish(ipc::test::make_checked_record(k));
   auto newest = StateRingReader::attach(path);
   REQUIRE(newest.ok());
   CHECK(newest->cursor() == 40);
@@ -138,7 +138,7 @@ TEST_CASE("laps are counted exactly: lost = samples overwritten before they were
   auto r = StateRingReader::attach(path);
   REQUIRE(r.ok());
   constexpr std::uint64_t kWritten = 3 * kSlots + 5;
-  for (std::uint64_t k = 0; k < kWritten; ++k) w->publish(test::make_checked_record(k));
+  for (std::uint64_t k = 0; k < kWritten; ++k) w->publish(ipc::test::make_checked_record(k));
   core::CycleRecord out;
   std::uint64_t lost = 0, accepted = 0, first_cycle = ~0ull;
   for (;;) {
@@ -147,7 +147,7 @@ TEST_CASE("laps are counted exactly: lost = samples overwritten before they were
     lost += res.lost;
     if (res.status == ReadStatus::kOk) {
       if (first_cycle == ~0ull) first_cycle = out.cycle;
-      CHECK(test::record_is_intact(out));
+      CHECK(ipc::test::record_is_intact(out));
       ++accepted;
     }
   }
@@ -174,14 +174,15 @@ TEST_CASE("torn read: a reader interrupted mid-copy rejects the slot") {
   REQUIRE(w.ok());
   auto r = StateRingReader::attach(path);
   REQUIRE(r.ok());
-  w->publish(test::make_checked_record(0));
+  w->publish(ipc::test::make_checked_record(0));
   // While the reader copies sample 0 the writer wraps around and overwrites its slot with sample 4.
   TornContext ctx{&w.value(), 1, 4};
   r->set_copy_hook_for_test(
       [](void* p) {
         auto* c = static_cast<TornContext*>(p);
         if (c->calls++ > 0) return;
-        for (std::uint64_t i = 0; i < c->count; ++i) c->writer->publish(test::make_checked_record(c->next++));
+        for (std::uint64_t i = 0; i < c->count; ++i)
+          c->writer->publish(ipc::test::make_checked_record(c->next++));
       },
       &ctx);
   core::CycleRecord out;
@@ -197,7 +198,7 @@ TEST_CASE("torn read: a reader interrupted mid-copy rejects the slot") {
   for (std::uint64_t k = 1; k <= 4; ++k) {
     REQUIRE(r->read_next(out).status == ReadStatus::kOk);
     CHECK(out.cycle == k);
-    CHECK(test::record_is_intact(out));
+    CHECK(ipc::test::record_is_intact(out));
   }
   CHECK(r->read_next(out).status == ReadStatus::kEmpty);
 }
@@ -208,7 +209,7 @@ TEST_CASE("a copy hook that does not disturb the slot lets the sample through") 
   REQUIRE(w.ok());
   auto r = StateRingReader::attach(path);
   REQUIRE(r.ok());
-  w->publish(test::make_checked_record(0));
+  w->publish(ipc::test::make_checked_record(0));
   int calls = 0;
   r->set_copy_hook_for_test([](void* p) { ++*static_cast<int*>(p); }, &calls);
   core::CycleRecord out;
@@ -247,7 +248,7 @@ TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version
   ShmPath path("corrupt-src");
   auto w = StateRingWriter::create(path, small(64));
   REQUIRE(w.ok());
-  for (std::uint64_t k = 0; k < 10; ++k) w->publish(test::make_checked_record(k));
+  for (std::uint64_t k = 0; k < 10; ++k) w->publish(ipc::test::make_checked_record(k));
   const std::string good = read_file(path);
   REQUIRE(good.size() == ring_file_size(64));
   ShmPath bad("corrupt");
@@ -351,18 +352,18 @@ TEST_CASE("a second writer on a live ring refuses, naming the path and the pid")
 
 TEST_CASE("a writer in another live process blocks a second writer, after SIGKILL its file is replaced") {
   ShmPath path("holder");
-  auto holder = test::spawn({RING_TEST_PEER, "hold", path.path});
+  auto holder = ipc::test::spawn({RING_TEST_PEER, "hold", path.path});
   REQUIRE(holder);
-  REQUIRE_MESSAGE(holder->wait_for_output("ready", 5s), holder->output);
+  REQUIRE_MESSAGE(holder->wait_for_output("ready", 5s), holder->output());
   auto refused = StateRingWriter::create(path, small());
   REQUIRE_FALSE(refused.ok());
   CHECK(refused.error().code == ErrorCode::kInUse);
-  CHECK(refused.error().message.find("pid " + std::to_string(holder->pid)) != std::string::npos);
+  CHECK(refused.error().message.find("pid " + std::to_string(holder->pid())) != std::string::npos);
 
   auto old_reader = StateRingReader::attach(path);
   REQUIRE(old_reader.ok());
   const std::uint64_t old_generation = old_reader->generation();
-  const pid_t holder_pid = holder->pid;
+  const pid_t holder_pid = holder->pid();
   kill(holder_pid, SIGKILL);
   holder->wait();
   // Its heartbeat is still fresh, but its process is gone: no reader may call it alive (item 14).
@@ -385,10 +386,10 @@ TEST_CASE("a writer in another live process blocks a second writer, after SIGKIL
 
 TEST_CASE("a dead writer's file (process exited without cleanup) is replaced and readers see the restart") {
   ShmPath path("dead");
-  auto dead = test::spawn({RING_TEST_PEER, "die", path.path});
+  auto dead = ipc::test::spawn({RING_TEST_PEER, "die", path.path});
   REQUIRE(dead);
-  const int status = dead->wait();
-  REQUIRE_MESSAGE(test::exit_code(status) == 0, dead->output);
+  const int code = dead->wait();
+  REQUIRE_MESSAGE(code == 0, dead->output());
   struct stat st {};
   REQUIRE(lstat(path.path.c_str(), &st) == 0);  // left behind
   RingReaderOptions lax;
@@ -410,7 +411,7 @@ TEST_CASE("writer restart under a running reader: generation changes, the new fi
     g1 = w->generation();
     auto r = StateRingReader::attach(path);
     REQUIRE(r.ok());
-    w->publish(test::make_checked_record(0));
+    w->publish(ipc::test::make_checked_record(0));
     return std::move(r.value());
   }();  // writer destroyed: clean exit, file removed
   CHECK(reader.check() == WriterLiveness::kRemoved);
@@ -523,7 +524,7 @@ TEST_CASE(
   CHECK(r.error().message.find(fake.path) != std::string::npos);
 
   // In a directory only uid 65534 can write, its file can only be its own: trusted.
-  const std::string dir = "/tmp/" + test::unique_shm_path("own").substr(9);
+  const std::string dir = "/tmp/" + ipc::test::unique_shm_path("own").substr(9);
   REQUIRE(mkdir(dir.c_str(), 0755) == 0);
   REQUIRE(chown(dir.c_str(), 65534, 65534) == 0);
   const std::string inside = dir + "/state";
@@ -549,7 +550,7 @@ TEST_CASE("a reader's mapping is read-only: writing to it kills the reader, not 
   ShmPath path("readonly");
   auto w = StateRingWriter::create(path, small());
   REQUIRE(w.ok());
-  w->publish(test::make_checked_record(0));
+  w->publish(ipc::test::make_checked_record(0));
   const pid_t pid = fork();
   if (pid == 0) {
     auto r = StateRingReader::attach(path);

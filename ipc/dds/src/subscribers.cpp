@@ -71,9 +71,11 @@ int matched(fdds::DataReader* reader) {
   return status.current_count;
 }
 
-}  // namespace
+// Per topic: the participant's options, the reader's QoS, the topic and type names.
+const ParticipantOptions& participant_of(const PoseSubscriberOptions& o) { return o.participant; }
+const ParticipantOptions& participant_of(const ParticipantOptions& o) { return o; }
 
-PoseSubscriber::PoseSubscriber(const PoseSubscriberOptions& options) : participant_(options.participant) {
+ReaderParts make_topic_reader(fdds::DomainParticipant& dp, const PoseSubscriberOptions& options) {
   if (options.depth < 1) throw std::invalid_argument("PoseSubscriber: depth must be >= 1");
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
@@ -86,23 +88,10 @@ PoseSubscriber::PoseSubscriber(const PoseSubscriberOptions& options) : participa
   q.resource_limits().max_instances = kMaxRigs;
   q.resource_limits().max_samples_per_instance = options.depth;
   q.resource_limits().allocated_samples = options.depth;
-  auto parts = make_reader(participant_.get(), kPoseTopic, "bikesim::Pose", q);
-  subscriber_ = parts.subscriber;
-  topic_ = parts.topic;
-  reader_ = parts.reader;
+  return make_reader(dp, kPoseTopic, "bikesim::Pose", q);
 }
 
-PoseSubscriber::~PoseSubscriber() = default;  // ~Participant deletes the contained entities
-
-bool PoseSubscriber::take(ReceivedPose& out, std::chrono::nanoseconds timeout) {
-  if (!take_one(reader_, out.pose, timeout, &out.sequence_number)) return false;
-  out.receive_realtime_ns = realtime_ns();
-  return true;
-}
-
-int PoseSubscriber::matched_publishers() const { return matched(reader_); }
-
-StatusSubscriber::StatusSubscriber(const ParticipantOptions& options) : participant_(options) {
+ReaderParts make_topic_reader(fdds::DomainParticipant& dp, const ParticipantOptions& /*status*/) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
@@ -111,18 +100,45 @@ StatusSubscriber::StatusSubscriber(const ParticipantOptions& options) : particip
   q.resource_limits().max_samples = kMaxRigs;
   q.resource_limits().max_instances = kMaxRigs;
   q.resource_limits().max_samples_per_instance = 1;
-  auto parts = make_reader(participant_.get(), kStatusTopic, "bikesim::Status", q);
+  return make_reader(dp, kStatusTopic, "bikesim::Status", q);
+}
+
+bool take_sample(fdds::DataReader* reader, ReceivedPose& out, std::chrono::nanoseconds timeout) {
+  if (!take_one(reader, out.pose, timeout, &out.sequence_number)) return false;
+  out.receive_realtime_ns = realtime_ns();
+  return true;
+}
+
+bool take_sample(fdds::DataReader* reader, Status& out, std::chrono::nanoseconds timeout) {
+  return take_one(reader, out, timeout);
+}
+
+}  // namespace
+
+template <typename Sample, typename Options>
+TopicSubscriber<Sample, Options>::TopicSubscriber(const Options& options)
+    : participant_(participant_of(options)) {
+  const ReaderParts parts = make_topic_reader(participant_.get(), options);
   subscriber_ = parts.subscriber;
   topic_ = parts.topic;
   reader_ = parts.reader;
 }
 
-StatusSubscriber::~StatusSubscriber() = default;
+template <typename Sample, typename Options>
+TopicSubscriber<Sample, Options>::~TopicSubscriber() =
+    default;  // ~Participant deletes the contained entities
 
-bool StatusSubscriber::take(Status& out, std::chrono::nanoseconds timeout) {
-  return take_one(reader_, out, timeout);
+template <typename Sample, typename Options>
+bool TopicSubscriber<Sample, Options>::take(Sample& out, std::chrono::nanoseconds timeout) {
+  return take_sample(reader_, out, timeout);
 }
 
-int StatusSubscriber::matched_publishers() const { return matched(reader_); }
+template <typename Sample, typename Options>
+int TopicSubscriber<Sample, Options>::matched_publishers() const {
+  return matched(reader_);
+}
+
+template class TopicSubscriber<ReceivedPose, PoseSubscriberOptions>;
+template class TopicSubscriber<Status, ParticipantOptions>;
 
 }  // namespace bikesim::dds

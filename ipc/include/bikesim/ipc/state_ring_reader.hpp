@@ -10,6 +10,7 @@
 #include "bikesim/core/loop_counters.hpp"
 #include "bikesim/ipc/result.hpp"
 #include "bikesim/ipc/ring_layout.hpp"
+#include "bikesim/ipc/ring_mapping.hpp"
 
 namespace bikesim::ipc {
 
@@ -59,11 +60,11 @@ class StateRingReader {
   // it.
   [[nodiscard]] static Result<StateRingReader> attach(const std::string& path, const RingReaderOptions& options = {});
 
-  StateRingReader(StateRingReader&& other) noexcept;
-  StateRingReader& operator=(StateRingReader&& other) noexcept;
+  StateRingReader(StateRingReader&& other) noexcept = default;
+  StateRingReader& operator=(StateRingReader&& other) noexcept = default;
   StateRingReader(const StateRingReader&) = delete;
   StateRingReader& operator=(const StateRingReader&) = delete;
-  ~StateRingReader();
+  ~StateRingReader() = default;  // the mapping unmaps itself
 
   // The next sample after the cursor; never blocks, never writes to the ring.
   ReadResult read_next(core::CycleRecord& out) noexcept;
@@ -94,7 +95,7 @@ class StateRingReader {
   [[nodiscard]] std::uint64_t period_ns() const noexcept;
   [[nodiscard]] std::uint64_t version_minor() const noexcept;
   [[nodiscard]] std::size_t slot_count() const noexcept { return slot_count_; }
-  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  [[nodiscard]] const std::string& path() const noexcept { return mapping_.path(); }
   [[nodiscard]] const RingHeader& header() const noexcept { return *header_; }
 
   void set_copy_hook_for_test(CopyHook hook, void* context) noexcept {
@@ -107,12 +108,9 @@ class StateRingReader {
   // One try of attach(); `retry` when the file is missing or not ready yet (a starting writer).
   static Result<StateRingReader> attach_once(const std::string& path, const RingReaderOptions& options,
                                              bool& retry);
-  void release() noexcept;
   [[nodiscard]] const RingSlot& slot(std::uint64_t index) const noexcept;
 
-  std::string path_;
-  const void* map_ = nullptr;
-  std::size_t map_size_ = 0;
+  detail::RingMapping mapping_;
   const RingHeader* header_ = nullptr;
   const unsigned char* slots_ = nullptr;
   std::size_t slot_count_ = 0;
@@ -123,10 +121,7 @@ class StateRingReader {
   std::uint64_t lost_ = 0;
   std::uint64_t torn_ = 0;
   std::uint64_t generation_ = 0;
-  std::uint64_t inode_ = 0;
-  std::uint64_t device_ = 0;
   std::chrono::nanoseconds max_heartbeat_age_{0};
-  int guard_ = -1;  // entry in the SIGBUS mapping guard
   CopyHook hook_ = nullptr;
   void* hook_context_ = nullptr;
 };

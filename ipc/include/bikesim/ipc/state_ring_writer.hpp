@@ -9,6 +9,7 @@
 #include "bikesim/core/loop_counters.hpp"
 #include "bikesim/ipc/result.hpp"
 #include "bikesim/ipc/ring_layout.hpp"
+#include "bikesim/ipc/ring_mapping.hpp"
 
 namespace bikesim::ipc {
 
@@ -32,11 +33,11 @@ class StateRingWriter {
   // across reboots.
   [[nodiscard]] static Result<StateRingWriter> create(const std::string& path, const RingWriterOptions& options = {});
 
-  StateRingWriter(StateRingWriter&& other) noexcept;
-  StateRingWriter& operator=(StateRingWriter&& other) noexcept;
+  StateRingWriter(StateRingWriter&& other) noexcept = default;
+  StateRingWriter& operator=(StateRingWriter&& other) noexcept = default;
   StateRingWriter(const StateRingWriter&) = delete;
   StateRingWriter& operator=(const StateRingWriter&) = delete;
-  ~StateRingWriter();
+  ~StateRingWriter() = default;  // the mapping marks the ring closed, unlinks it if asked, and unmaps
 
   // RT: publishes one sample (seqlock slot write, then head = k+1). Wait-free.
   void publish(const core::CycleRecord& record) noexcept;
@@ -62,19 +63,19 @@ class StateRingWriter {
   [[nodiscard]] std::uint64_t published() const noexcept { return next_; }
   [[nodiscard]] std::uint64_t generation() const noexcept { return generation_; }
   [[nodiscard]] std::size_t slot_count() const noexcept { return slot_count_; }
-  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  [[nodiscard]] const std::string& path() const noexcept { return mapping_.path(); }
 
   static constexpr std::size_t kHistogramChunkBins = 128;
 
  private:
   StateRingWriter() = default;
-  void release() noexcept;
-  [[nodiscard]] Result<void> map_new_file(void* at, std::uint64_t previous_generation, std::uint64_t head);
+  // Creates the ring file at `path` and maps it: a new mapping (at = nullptr), or over the old one
+  // (recover()).
+  [[nodiscard]] Result<void> map_new_file(const std::string& path, void* at,
+                                          std::uint64_t previous_generation, std::uint64_t head);
   void init_header(unsigned char* bytes, bool construct, std::uint64_t head) noexcept;
 
-  std::string path_;
-  void* map_ = nullptr;
-  std::size_t map_size_ = 0;
+  detail::RingMapping mapping_;
   RingHeader* header_ = nullptr;
   unsigned char* slots_ = nullptr;
   std::size_t slot_count_ = 0;
@@ -82,11 +83,7 @@ class StateRingWriter {
   std::uint64_t next_ = 0;
   std::uint64_t generation_ = 0;
   std::size_t histogram_cursor_ = 0;
-  std::uint64_t inode_ = 0;
-  std::uint64_t device_ = 0;
-  bool unlink_on_close_ = true;
   RingWriterOptions options_;
-  int guard_ = -1;  // entry in the SIGBUS mapping guard
 };
 
 }  // namespace bikesim::ipc

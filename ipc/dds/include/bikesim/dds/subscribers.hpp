@@ -28,16 +28,18 @@ struct PoseSubscriberOptions {
   std::int32_t depth = 16;
 };
 
-// BEST_EFFORT, VOLATILE reader of bikesim/pose.
-class PoseSubscriber {
+// A reader of one topic on its own participant: Sample is what take() fills, Options what it is made from
+// (the topic's QoS is in subscribers.cpp). Instantiated for the two aliases below only.
+template <typename Sample, typename Options>
+class TopicSubscriber {
  public:
-  explicit PoseSubscriber(const PoseSubscriberOptions& options);  // throws std::runtime_error
-  ~PoseSubscriber();
-  PoseSubscriber(const PoseSubscriber&) = delete;
-  PoseSubscriber& operator=(const PoseSubscriber&) = delete;
+  explicit TopicSubscriber(const Options& options);  // throws std::runtime_error
+  ~TopicSubscriber();
+  TopicSubscriber(const TopicSubscriber&) = delete;
+  TopicSubscriber& operator=(const TopicSubscriber&) = delete;
 
   // Takes the next sample, waiting up to `timeout`; false on timeout.
-  [[nodiscard]] bool take(ReceivedPose& out, std::chrono::nanoseconds timeout);
+  [[nodiscard]] bool take(Sample& out, std::chrono::nanoseconds timeout);
   // Number of matched publishers (writers) right now.
   [[nodiscard]] int matched_publishers() const;
 
@@ -48,22 +50,12 @@ class PoseSubscriber {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };
 
+// BEST_EFFORT, VOLATILE reader of bikesim/pose.
+using PoseSubscriber = TopicSubscriber<ReceivedPose, PoseSubscriberOptions>;
 // RELIABLE + TRANSIENT_LOCAL depth 1 reader of bikesim/status: a late joiner gets the last status at once.
-class StatusSubscriber {
- public:
-  explicit StatusSubscriber(const ParticipantOptions& options);  // throws std::runtime_error
-  ~StatusSubscriber();
-  StatusSubscriber(const StatusSubscriber&) = delete;
-  StatusSubscriber& operator=(const StatusSubscriber&) = delete;
+using StatusSubscriber = TopicSubscriber<Status, ParticipantOptions>;
 
-  [[nodiscard]] bool take(Status& out, std::chrono::nanoseconds timeout);
-  [[nodiscard]] int matched_publishers() const;
-
- private:
-  Participant participant_;
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  eprosima::fastdds::dds::Topic* topic_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-};
+extern template class TopicSubscriber<ReceivedPose, PoseSubscriberOptions>;
+extern template class TopicSubscriber<Status, ParticipantOptions>;
 
 }  // namespace bikesim::dds
