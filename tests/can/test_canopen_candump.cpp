@@ -12,25 +12,30 @@
 using namespace bikesim;
 
 TEST_CASE("candump -L lines parse, including RTR and empty data") {
-  can::CanFrame f;
-  std::string iface, err;
-  REQUIRE(rig::parse_candump_line("(1702345.123456) vcan0 181#3702000000FF", f, iface, err));
-  CHECK(iface == "vcan0");
+  const rig::CandumpParse a = rig::parse_candump_line("(1702345.123456) vcan0 181#3702000000FF");
+  REQUIRE(a.ok());
+  const can::CanFrame& f = a.value().frame;
+  CHECK(a.value().interface == "vcan0");
   CHECK(f.id == 0x181);
   CHECK(f.dlc == 6);
   CHECK(f.data[0] == 0x37);
   CHECK(f.data[5] == 0xFF);
   CHECK(f.timestamp_ns == 1702345123456000ull);
-  REQUIRE(rig::parse_candump_line("(0.000001) can0 080#", f, iface, err));
-  CHECK(f.id == 0x80);
-  CHECK(f.dlc == 0);
-  REQUIRE(rig::parse_candump_line("(1.5) can0 701#R", f, iface, err));
-  CHECK(f.rtr);
+  const rig::CandumpParse empty = rig::parse_candump_line("(0.000001) can0 080#");
+  REQUIRE(empty.ok());
+  CHECK(empty.value().frame.id == 0x80);
+  CHECK(empty.value().frame.dlc == 0);
+  CHECK(empty.value().interface == "can0");
+  const rig::CandumpParse rtr = rig::parse_candump_line("(1.5) can0 701#R");
+  REQUIRE(rtr.ok());
+  CHECK(rtr.value().frame.rtr);
   for (const char* bad : {"", "181#00", "(x) vcan0 181#00", "(1.0) vcan0 1811#00", "(1.0) vcan0 181#0", "(1.0) vcan0 181#0G",
                           "(1.0) vcan0 181#001122334455667788", "(1.0) vcan0 G81#00", "(1.0) vcan0"}) {
     CAPTURE(std::string(bad));
-    CHECK_FALSE(rig::parse_candump_line(bad, f, iface, err));
-    CHECK(err.find("allowed") != std::string::npos);
+    const rig::CandumpParse refused = rig::parse_candump_line(bad);
+    CHECK_FALSE(refused.ok());
+    CHECK(refused.error().find("allowed") != std::string::npos);
+    CHECK(refused.error().find(std::string("\"") + bad + "\"") != std::string::npos);  // names the line
   }
 }
 
@@ -60,12 +65,13 @@ TEST_CASE("a recorded in-process run replays through the parser and the decoder"
     log << rig::format_candump_line(f, "vcan0") << "\n";
   }
   std::istringstream in(log.str());
-  std::string line, iface, err;
+  std::string line;
   std::size_t n = 0;
   int syncs = 0, rpdo = 0, tpdo_enabled = 0, sdo = 0, nmt = 0, unknown = 0;
   while (std::getline(in, line)) {
-    can::CanFrame f;
-    REQUIRE_MESSAGE(rig::parse_candump_line(line, f, iface, err), err);
+    const rig::CandumpParse parsed = rig::parse_candump_line(line);
+    REQUIRE_MESSAGE(parsed.ok(), parsed.error());
+    const can::CanFrame& f = parsed.value().frame;
     const can::CanFrame& orig = tap.frames[n++];
     CHECK(f.id == orig.id);
     CHECK(f.dlc == orig.dlc);

@@ -24,11 +24,11 @@ int hex(char c) {
 }
 }  // namespace
 
-bool parse_candump_line(std::string_view line, CanFrame& out, std::string& interface, std::string& error) {
+CandumpParse parse_candump_line(std::string_view line) {
   auto bad = [&](const char* what) {
-    error = std::string("candump line \"") + std::string(line) + "\": " + what +
-            "; allowed: \"(SECONDS.MICROS) IFACE ID#HEXDATA\" with a 3-digit id and 0..8 data bytes, or ID#R";
-    return false;
+    return CandumpParse::failure(
+        std::string("candump line \"") + std::string(line) + "\": " + what +
+        "; allowed: \"(SECONDS.MICROS) IFACE ID#HEXDATA\" with a 3-digit id and 0..8 data bytes, or ID#R");
   };
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
   if (line.size() < 2 || line[0] != '(') return bad("no timestamp");
@@ -42,7 +42,7 @@ bool parse_candump_line(std::string_view line, CanFrame& out, std::string& inter
   while (p < line.size() && line[p] == ' ') ++p;
   const std::size_t sp = line.find(' ', p);
   if (sp == std::string_view::npos) return bad("no interface");
-  interface = std::string(line.substr(p, sp - p));
+  std::string interface(line.substr(p, sp - p));
   std::string_view frame = line.substr(sp + 1);
   const std::size_t hash = frame.find('#');
   if (hash != 3) return bad("not an 11-bit id of 3 hex digits before '#'");
@@ -60,8 +60,7 @@ bool parse_candump_line(std::string_view line, CanFrame& out, std::string& inter
   if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
     f.rtr = true;
     if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') f.dlc = static_cast<std::uint8_t>(data[1] - '0');
-    out = f;
-    return true;
+    return CandumpEntry{f, std::move(interface)};
   }
   if (data.size() % 2 != 0) return bad("odd number of hex digits in the data");
   if (data.size() > 16) return bad("more than 8 data bytes");
@@ -71,8 +70,7 @@ bool parse_candump_line(std::string_view line, CanFrame& out, std::string& inter
     f.data[i / 2] = static_cast<std::uint8_t>(hi * 16 + lo);
   }
   f.dlc = static_cast<std::uint8_t>(data.size() / 2);
-  out = f;
-  return true;
+  return CandumpEntry{f, std::move(interface)};
 }
 
 std::string format_candump_line(const CanFrame& f, std::string_view interface) {

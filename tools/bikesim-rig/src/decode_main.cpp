@@ -32,17 +32,19 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::map<std::string, long> counts;
-  std::string line, iface, err;
+  std::string line;
   long n = 0, bad = 0;
   while (std::getline(in, line)) {
     ++n;
     if (line.empty()) continue;
-    can::CanFrame f;
-    if (!rig::parse_candump_line(line, f, iface, err)) {
-      std::fprintf(stderr, "%s:%ld: %s\n", path.c_str(), n, err.c_str());
+    const rig::CandumpParse parsed = rig::parse_candump_line(line);
+    if (!parsed) {
+      std::fprintf(stderr, "%s:%ld: %s\n", path.c_str(), n, parsed.error().c_str());
       ++bad;
       continue;
     }
+    const can::CanFrame& f = parsed.value().frame;
+    const std::string& iface = parsed.value().interface;
     const std::string d = rig::describe_canopen_frame(f, cfg);
     if (summary) {
       ++counts[d.substr(0, d.find(' ', d.find(' ') + 1))];
