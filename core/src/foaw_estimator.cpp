@@ -49,7 +49,7 @@ double FoawEstimator::end_fit(const double* newest, double period_s) {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   for (std::size_t n = 2; n < size_; ++n) {
-    const double j = static_cast<double>(n - 1);
+    const auto j = static_cast<double>(n - 1);
     lo = std::max(lo, (y0 - y(n - 1) - error_bound_) / j);
     hi = std::min(hi, (y0 - y(n - 1) + error_bound_) / j);
     const double slope_per_sample = (y0 - y(n)) / static_cast<double>(n);
@@ -69,7 +69,7 @@ double FoawEstimator::best_fit(const double* newest, double period_s) {
   // per n; the check against all n + 1 samples makes the whole estimate O(N^2) (N <= 64).
   double sj = 1.0, sjj = 1.0, sy = y(0) + y(1), sjy = y(1);
   for (std::size_t n = 2; n < size_; ++n) {
-    const double jn = static_cast<double>(n);
+    const auto jn = static_cast<double>(n);
     sj += jn;
     sjj += jn * jn;
     sy += y(n);

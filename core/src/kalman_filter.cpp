@@ -57,6 +57,7 @@ void KalmanFilter::compute_gain_and_correct_covariance() {
 void KalmanFilter::covariance_prior(const Matrix5& Ad) {
   // A step that is not predict-then-update, or another Ad (bit for bit: -0.0 is not 0.0), starts the count
   // again.
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the bits are what is compared, on purpose
   if (prior_done_ || std::memcmp(Ad.data(), Ad_seen_.data(), sizeof(Matrix5)) != 0) {
     forget_covariance_cycle();
     Ad_seen_ = Ad;
@@ -87,6 +88,7 @@ void KalmanFilter::covariance_posterior() {
   compute_gain_and_correct_covariance();
   // P_k == P_{k-2} with the same Ad in steps k-1 and k: P_{k+1} = f(P_k) = f(P_{k-2}) = P_{k-1}, and so on.
   ++same_ad_steps_;
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bit-for-bit, as above
   if (same_ad_steps_ >= 3 && std::memcmp(P_.data(), steps_[older].P_post.data(), sizeof(Matrix5)) == 0) {
     replaying_ = true;
   }

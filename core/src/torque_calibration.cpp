@@ -29,7 +29,7 @@ TorqueSignEstimate estimate_torque_sign(const std::vector<double>& torque_Nm,
   const auto s = static_cast<std::size_t>(std::max(stride, 1));
   if (n < 2 * s + 2 || !(dt_s > 0.0)) return e;
   const double h2 = std::pow(static_cast<double>(s) * dt_s, 2);
-  const double norm = static_cast<double>(s * s);
+  const auto norm = static_cast<double>(s * s);
   std::vector<double> accel, torque;
   for (std::size_t k = s; k + s < n; ++k) {
     accel.push_back((steer_rad[k + s] - 2.0 * steer_rad[k] + steer_rad[k - s]) / h2);
@@ -40,7 +40,7 @@ TorqueSignEstimate estimate_torque_sign(const std::vector<double>& torque_Nm,
     }
     torque.push_back(t / norm);
   }
-  const double m = static_cast<double>(accel.size());
+  const auto m = static_cast<double>(accel.size());
   double ma = 0.0, mt = 0.0;
   for (std::size_t i = 0; i < accel.size(); ++i) {
     ma += accel[i];

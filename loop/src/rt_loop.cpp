@@ -1,8 +1,7 @@
 #include "bikesim/loop/rt_loop.hpp"
 
-#include <time.h>
-
 #include <algorithm>
+#include <ctime>
 
 namespace bikesim::loop {
 

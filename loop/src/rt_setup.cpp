@@ -20,6 +20,7 @@ void append(std::string& problems, const std::string& what) {
 }
 
 // Touch `kib` KiB of this thread's stack so the pages exist (and are locked) before the loop runs.
+// NOLINTNEXTLINE(misc-no-recursion): the recursion is the point (one stack chunk a level), bounded by kib
 __attribute__((noinline)) void prefault_stack(int kib) {
   // A VLA-free way: a fixed chunk per recursion level, bounded by the requested size.
   volatile unsigned char chunk[16 * 1024];

@@ -91,7 +91,7 @@ std::string excerpt_for_message(std::string_view value, std::size_t max_chars) {
     const auto c = static_cast<unsigned char>(value[i]);
     if (c < 0x20 || c == 0x7f) {
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      (void)std::snprintf(buf, sizeof buf, "\\x%02x", c);  // 4 characters always fit
       out += buf;
     } else {
       out.push_back(static_cast<char>(c));

@@ -45,7 +45,7 @@ std::string VirtualRig::describe(const hal::RigFault& f) const {
     case hal::RigFaultKind::kNotStarted: return "virtual rig: enable requested before start()";
     case hal::RigFaultKind::kInjectedDriveFault: {
       char code[16];
-      std::snprintf(code, sizeof code, "0x%04X", f.a);
+      (void)std::snprintf(code, sizeof code, "0x%04X", f.a);  // at most 10 characters: always fits
       return std::string("virtual rig: the drive reports a fault (injected, code ") + code + ")";
     }
     case hal::RigFaultKind::kInjectedEnableFailure: return "virtual rig: enable failed (injected)";

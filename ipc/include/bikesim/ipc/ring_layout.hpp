@@ -57,6 +57,7 @@ inline constexpr std::size_t kLoopCounterWords = sizeof(core::LoopCounters) / si
 
 inline constexpr std::uint64_t kSchemaHash = cycle_record_schema_hash();
 
+// NOLINTNEXTLINE(clang-analyzer-optin.performance.Padding): the cache-line padding is the layout (version 1)
 struct RingHeader {
   // Identity: written once at creation; version then magic are written LAST (release), readers check magic first.
   std::atomic<std::uint64_t> magic;               // kRingMagic
