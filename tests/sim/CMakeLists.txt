@@ -4,7 +4,7 @@ target_link_libraries(bikesim_sim_test_support PUBLIC bikesim_sim bikesim_core)
 bikesim_target_defaults(bikesim_sim_test_support)
 
 bikesim_add_test(test_sim_components
-  SOURCES test_components.cpp test_torque_script.cpp test_virtual_rig.cpp
+  SOURCES test_components.cpp test_gaussian_noise.cpp test_torque_script.cpp test_virtual_rig.cpp
   DEPS bikesim_sim
   LABELS sim)
 bikesim_add_test(test_sim_closed_loop

@@ -1,12 +1,11 @@
 #include "bikesim/sim/gaussian_noise.hpp"
 
+#include <array>
 #include <cmath>
-#include "bikesim/core/units.hpp"
-
-using bikesim::core::kPi;
 
 namespace bikesim::sim {
 namespace {
+
 std::uint64_t splitmix64(std::uint64_t& x) {
   std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
   z = (z ^ (z >> 30U)) * 0xbf58476d1ce4e5b9ULL;
@@ -14,13 +13,37 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31U);
 }
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+// The 128-layer ziggurat of the standard normal density f(x) = exp(-x^2/2) (Marsaglia & Tsang 2000, Doornik 2005):
+// layer i spans [0, x[i]] at height f(x[i]); every layer, and the base strip with the tail beyond r, has area v.
+constexpr int kLayers = 128;
+constexpr double kTailStart = 3.442619855899;      // r: where the tail begins
+constexpr double kLayerArea = 9.91256303526217e-3;  // v
+struct Ziggurat {
+  std::array<double, kLayers + 1> x{};
+  std::array<double, kLayers> ratio{};  // x[i+1] / x[i]: |u| below it is inside layer i's rectangle for sure
+};
+Ziggurat make_ziggurat() {
+  Ziggurat z;
+  double f = std::exp(-0.5 * kTailStart * kTailStart);
+  z.x[0] = kLayerArea / f;  // the base strip as a rectangle of the same area
+  z.x[1] = kTailStart;
+  z.x[kLayers] = 0.0;
+  for (int i = 2; i < kLayers; ++i) {
+    z.x[i] = std::sqrt(-2.0 * std::log(kLayerArea / z.x[i - 1] + f));
+    f = std::exp(-0.5 * z.x[i] * z.x[i]);
+  }
+  for (int i = 0; i < kLayers; ++i) z.ratio[i] = z.x[i + 1] / z.x[i];
+  return z;
+}
+// Built before main(): the RT thread only reads it.
+const Ziggurat kZiggurat = make_ziggurat();
+
 }  // namespace
 
 void GaussianNoise::reseed(std::uint64_t seed) {
   std::uint64_t x = seed;
   for (auto& s : s_) s = splitmix64(x);
-  has_spare_ = false;
-  spare_ = 0.0;
 }
 
 std::uint64_t GaussianNoise::next() {
@@ -37,20 +60,36 @@ std::uint64_t GaussianNoise::next() {
 
 double GaussianNoise::uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
 
+// Beyond r (Marsaglia 1964, as in Marsaglia & Tsang 2000): exact, and needed in about 1 of 3500 samples.
+double GaussianNoise::tail(bool negative) {
+  double x = 0.0;
+  double y = 0.0;
+  do {
+    x = std::log(1.0 - uniform()) / kTailStart;  // 1 - u is in (0, 1]: log never sees 0
+    y = std::log(1.0 - uniform());
+  } while (-2.0 * y < x * x);
+  return negative ? x - kTailStart : kTailStart - x;
+}
+
+double GaussianNoise::standard_normal() {
+  const Ziggurat& z = kZiggurat;
+  for (;;) {
+    const std::uint64_t bits = next();
+    const auto layer = static_cast<int>(bits & (kLayers - 1));  // the low 7 bits; the uniform uses the top 53
+    const double u = 2.0 * (static_cast<double>(bits >> 11U) * 0x1.0p-53) - 1.0;  // [-1, 1)
+    if (std::abs(u) < z.ratio[layer]) return u * z.x[layer];  // inside the rectangle under the curve
+    if (layer == 0) return tail(u < 0.0);
+    // The wedge between the rectangle and the curve: accept under f.
+    const double x = u * z.x[layer];
+    const double f_outer = std::exp(-0.5 * (z.x[layer] * z.x[layer] - x * x));
+    const double f_inner = std::exp(-0.5 * (z.x[layer + 1] * z.x[layer + 1] - x * x));
+    if (f_inner + uniform() * (f_outer - f_inner) < 1.0) return x;
+  }
+}
+
 double GaussianNoise::sample(double std_dev) {
   if (std_dev == 0.0) return 0.0;
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_ * std_dev;
-  }
-  double u1 = uniform();
-  while (u1 <= 0.0) u1 = uniform();
-  const double u2 = uniform();
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  const double a = 2.0 * kPi * u2;
-  spare_ = r * std::sin(a);
-  has_spare_ = true;
-  return r * std::cos(a) * std_dev;
+  return standard_normal() * std_dev;
 }
 
 }  // namespace bikesim::sim
