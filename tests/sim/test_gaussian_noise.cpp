@@ -1,5 +1,6 @@
-// GaussianNoise (the ziggurat): seeded and repeatable, and its samples are standard normal by a Kolmogorov-Smirnov
-// test against Phi(x) = erfc(-x / sqrt 2) / 2, with the tail beyond r = 3.4426 as often as the normal law says.
+// GaussianNoise (the ziggurat): seeded and repeatable, and its samples are standard normal by a
+// Kolmogorov-Smirnov test against Phi(x) = erfc(-x / sqrt 2) / 2, with the tail beyond r = 3.4426 as often as
+// the normal law says.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -46,7 +47,7 @@ TEST_CASE("Gaussian noise: the samples are N(0, 1) (Kolmogorov-Smirnov at 1 %, m
   }
   const double mean = sum / n;
   const double var = sum2 / n - mean * mean;
-  CHECK(std::abs(mean) < 5.0 / std::sqrt(double(n)));          // 5 standard errors
+  CHECK(std::abs(mean) < 5.0 / std::sqrt(double(n)));             // 5 standard errors
   CHECK(std::abs(var - 1.0) < 5.0 * std::sqrt(2.0 / double(n)));  // var of the sample variance: 2/n
   std::sort(x.begin(), x.end());
   double d_max = 0.0;

@@ -14,10 +14,11 @@ std::uint64_t splitmix64(std::uint64_t& x) {
 }
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
-// The 128-layer ziggurat of the standard normal density f(x) = exp(-x^2/2) (Marsaglia & Tsang 2000, Doornik 2005):
-// layer i spans [0, x[i]] at height f(x[i]); every layer, and the base strip with the tail beyond r, has area v.
+// The 128-layer ziggurat of the standard normal density f(x) = exp(-x^2/2) (Marsaglia & Tsang 2000, Doornik
+// 2005): layer i spans [0, x[i]] at height f(x[i]); every layer, and the base strip with the tail beyond r,
+// has area v.
 constexpr int kLayers = 128;
-constexpr double kTailStart = 3.442619855899;      // r: where the tail begins
+constexpr double kTailStart = 3.442619855899;       // r: where the tail begins
 constexpr double kLayerArea = 9.91256303526217e-3;  // v
 struct Ziggurat {
   std::array<double, kLayers + 1> x{};
