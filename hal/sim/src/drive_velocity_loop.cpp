@@ -42,42 +42,4 @@ void DriveVelocityLoop::set_torque_command(double torque_Nm) {
   torque_command_Nm_ = std::clamp(torque_Nm, -cfg_.torque_limit_Nm, cfg_.torque_limit_Nm);
 }
 
-double DriveVelocityLoop::update(double measured_rate_radps, double h_s) {
-  if (mode_ == Mode::kDisabled) {
-    torque_ = 0.0;
-    return torque_;
-  }
-  if (mode_ == Mode::kEnabled && cfg_.torque_mode) {  // cyclic synchronous torque: the target, within the limit
-    torque_ = torque_command_Nm_;
-    saturated_ = false;
-    return torque_;
-  }
-  if (mode_ == Mode::kQuickStop) {
-    quick_stop_elapsed_s_ += h_s;
-    quick_stop_still_s_ = std::abs(measured_rate_radps) < cfg_.quick_stop_rate_threshold_radps ? quick_stop_still_s_ + h_s : 0.0;
-    if (quick_stop_still_s_ >= cfg_.quick_stop_hold_s || quick_stop_elapsed_s_ >= cfg_.quick_stop_timeout_s) {
-      disable();
-      return torque_;
-    }
-  } else if (cfg_.command_lowpass_hz > 0.0) {
-    if (h_s != alpha_h_) {
-      alpha_ = 1.0 - std::exp(-2.0 * kPi * cfg_.command_lowpass_hz * h_s);
-      alpha_h_ = h_s;
-    }
-    filtered_ += alpha_ * (command_ - filtered_);
-  } else {
-    filtered_ = command_;
-  }
-  const double error = filtered_ - measured_rate_radps;
-  const double limit = cfg_.torque_limit_Nm;
-  const double unsaturated = cfg_.proportional_gain_Nm_per_radps * error + integral_Nm_;
-  torque_ = std::clamp(unsaturated, -limit, limit);
-  saturated_ = torque_ != unsaturated;
-  // Conditional integration: hold the integrator while saturated in the direction the error pushes.
-  if (!(saturated_ && unsaturated * error > 0.0)) {
-    integral_Nm_ = std::clamp(integral_Nm_ + cfg_.integral_gain_Nm_per_rad * error * h_s, -limit, limit);
-  }
-  return torque_;
-}
-
 }  // namespace bikesim::sim

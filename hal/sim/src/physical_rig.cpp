@@ -50,7 +50,7 @@ void PhysicalRig::advance(std::uint64_t period_ns, double rider_torque_Nm) {
   const double period_s = static_cast<double>(period_ns) * 1e-9;
   const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(period_s * cfg_.sub_step_rate_hz - 1e-9)));
   const double h = period_s / static_cast<double>(n);
-  const double rR = cfg_.rear_wheel.wheel_radius_m;
+  const double half_h_per_radius = 0.5 * h / cfg_.rear_wheel.wheel_radius_m;
   double t = elapsed_s();
   double v_before = rollers_.speed_mps(t);
   double motor_torque = 0.0;
@@ -59,7 +59,7 @@ void PhysicalRig::advance(std::uint64_t period_ns, double rider_torque_Nm) {
     steering_.step(rider_torque_Nm, motor_torque, h);
     t += h;
     const double v_after = rollers_.speed_mps(t);
-    truth_.rear_wheel_angle_rad += 0.5 * (v_before + v_after) / rR * h;  // trapezoid: exact for ramps
+    truth_.rear_wheel_angle_rad += (v_before + v_after) * half_h_per_radius;  // trapezoid: exact for ramps
     v_before = v_after;
     ++sub_step_count_;
     if (++adc_phase_ == adc_every_sub_steps_) {  // every adc_every_sub_steps_-th sub-step

@@ -9,6 +9,7 @@ TorqueSensor::TorqueSensor(const TorqueSensorConfig& cfg, std::uint64_t seed)
     : cfg_(cfg),
       noise_(seed),
       lsb_(cfg.full_scale_Nm / std::ldexp(1.0, cfg.adc_bits - 1)),
+      counts_per_Nm_(1.0 / lsb_),
       max_counts_(static_cast<int>(std::ldexp(1.0, cfg.adc_bits)) - 1) {
   cfg_.average_samples = std::clamp(cfg_.average_samples, 1, static_cast<int>(kMaxTorqueAverageSamples));
   reset(seed);
@@ -26,7 +27,7 @@ void TorqueSensor::reset(std::uint64_t seed) {
 
 void TorqueSensor::sample(double true_torque_Nm) {
   const double measured = cfg_.sign * true_torque_Nm + cfg_.torque_offset_Nm + noise_.sample(cfg_.torque_noise_std_Nm);
-  double counts_real = std::nearbyint(measured / lsb_) + cfg_.adc_zero_counts;
+  double counts_real = std::nearbyint(measured * counts_per_Nm_) + cfg_.adc_zero_counts;
   if (!std::isfinite(counts_real)) counts_real = measured > 0.0 ? max_counts_ : 0.0;  // NaN maps to the low rail
   const int counts = static_cast<int>(std::clamp(counts_real, 0.0, static_cast<double>(max_counts_)));
   const bool rail = counts == 0 || counts == max_counts_;

@@ -33,6 +33,7 @@ class TorqueSensor {
   TorqueSensorConfig cfg_;
   GaussianNoise noise_;
   double lsb_;
+  double counts_per_Nm_;  // 1 / lsb_: a multiply per conversion instead of a division
   int max_counts_;
   std::array<int, kMaxTorqueAverageSamples> window_{};
   std::array<bool, kMaxTorqueAverageSamples> rail_{};
