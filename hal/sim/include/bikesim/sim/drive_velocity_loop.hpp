@@ -37,8 +37,8 @@ class DriveVelocityLoop {
     torque_command_Nm_ = 0.0;
   }
 
-  // One sub-step: torque for the measured motor-side rate; advances filter, integrator and quick-stop timer by h_s
-  // (inline: called 20 000 times per simulated second).
+  // One sub-step: torque for the measured motor-side rate; advances filter, integrator and quick-stop timer
+  // by h_s (inline: called 20 000 times per simulated second).
   double update(double measured_rate_radps, double h_s);
 
   [[nodiscard]] Mode mode() const { return mode_; }
@@ -69,14 +69,17 @@ inline double DriveVelocityLoop::update(double measured_rate_radps, double h_s) 
     torque_ = 0.0;
     return torque_;
   }
-  if (mode_ == Mode::kEnabled && cfg_.torque_mode) {  // cyclic synchronous torque: the target, within the limit
+  if (mode_ == Mode::kEnabled &&
+      cfg_.torque_mode) {  // cyclic synchronous torque: the target, within the limit
     torque_ = torque_command_Nm_;
     saturated_ = false;
     return torque_;
   }
   if (mode_ == Mode::kQuickStop) {
     quick_stop_elapsed_s_ += h_s;
-    quick_stop_still_s_ = std::abs(measured_rate_radps) < cfg_.quick_stop_rate_threshold_radps ? quick_stop_still_s_ + h_s : 0.0;
+    quick_stop_still_s_ = std::abs(measured_rate_radps) < cfg_.quick_stop_rate_threshold_radps
+                              ? quick_stop_still_s_ + h_s
+                              : 0.0;
     if (quick_stop_still_s_ >= cfg_.quick_stop_hold_s || quick_stop_elapsed_s_ >= cfg_.quick_stop_timeout_s) {
       disable();
       return torque_;

@@ -32,7 +32,8 @@ class SteeringAssembly {
 
   // Both inertias at `angle_rad`, `rate_radps`, no twist.
   void reset(double angle_rad, double rate_radps);
-  // Advances by one sub-step of h_s seconds with constant torques (inline: 20 000 calls per simulated second).
+  // Advances by one sub-step of h_s seconds with constant torques (inline: 20 000 calls per simulated
+  // second).
   void step(double rider_torque_Nm, double motor_torque_Nm, double h_s);
 
   [[nodiscard]] const SteeringState& state() const { return s_; }
@@ -55,10 +56,12 @@ class SteeringAssembly {
 inline double SteeringAssembly::end_stop_torque(double angle, double rate) const {
   const double limit = cfg_.end_stop_angle_rad;
   if (angle > limit) {  // pushes back, never pulls
-    return std::min(0.0, -cfg_.end_stop_stiffness_Nm_per_rad * (angle - limit) - cfg_.end_stop_damping_Nms_per_rad * rate);
+    return std::min(0.0, -cfg_.end_stop_stiffness_Nm_per_rad * (angle - limit) -
+                             cfg_.end_stop_damping_Nms_per_rad * rate);
   }
   if (angle < -limit) {
-    return std::max(0.0, -cfg_.end_stop_stiffness_Nm_per_rad * (angle + limit) - cfg_.end_stop_damping_Nms_per_rad * rate);
+    return std::max(0.0, -cfg_.end_stop_stiffness_Nm_per_rad * (angle + limit) -
+                             cfg_.end_stop_damping_Nms_per_rad * rate);
   }
   return 0.0;
 }
@@ -72,7 +75,8 @@ inline void SteeringAssembly::step(double rider_torque_Nm, double motor_torque_N
   const double friction = -cfg_.bearing_friction_Nms_per_rad * s_.motor_rate_radps;
   s_.end_stop_torque_Nm = end_stop_torque(s_.motor_angle_rad, s_.motor_rate_radps);
   if (cfg_.coupling == SteeringAssemblyConfig::Coupling::kRigid) {
-    const double accel = (rider_torque_Nm + motor_torque_Nm + friction + s_.end_stop_torque_Nm) * inv_rigid_inertia_;
+    const double accel =
+        (rider_torque_Nm + motor_torque_Nm + friction + s_.end_stop_torque_Nm) * inv_rigid_inertia_;
     s_.motor_rate_radps += h_s * accel;
     s_.motor_angle_rad += h_s * s_.motor_rate_radps;
     s_.upper_rate_radps = s_.motor_rate_radps;
