@@ -7,7 +7,7 @@
 // numbers per 1 ms cycle.
 namespace bikesim::ipc::detail {
 
-// Writes at most 24 characters, but may touch up to 32 bytes at `out` (fixed-size moves); returns the end.
+// Writes at most 24 characters (and touches no byte after them); returns the end.
 char* to_chars_shortest(char* out, double value) noexcept;
 
 }  // namespace bikesim::ipc::detail
