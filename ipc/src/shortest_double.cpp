@@ -116,7 +116,7 @@ char* to_chars_shortest(char* out, double value) noexcept {
   p += negative ? 1 : 0;
   const int n = digit_count(dec.significand);
   const int e10 = dec.exponent + n - 1;  // value = d.ddd x 10^e10
-  if (e10 >= 0) {  // ddd.ddd or ddd (the exponent is <= 0: no zeros to append)
+  if (e10 >= 0) {                        // ddd.ddd or ddd (the exponent is <= 0: no zeros to append)
     const int integer_digits = e10 + 1;
     if (integer_digits == n) {
       put_significand(p, dec.significand, n);
