@@ -290,13 +290,14 @@ void ControlServer::run() {
     conn_->counters.poll_wakeups.fetch_add(1, std::memory_order_relaxed);
     if (fds[0].revents != 0) break;  // stop()
     deliver_outcomes(to_client);
-    if (fds[1].revents & POLLIN) accept_new(clients);
-    // Clients (indices shifted by the two fixed entries). New clients appended above were not polled yet;
-    // clients closed by accept_new (evicted) have fd -1.
-    const std::size_t polled = fds.size() - 2;
-    for (std::size_t i = 0; i < polled; ++i) {
-      if (clients[i].fd >= 0 && serve_client(clients[i], fds[i + 2].revents)) close_client(clients[i], "");
+    // Clients first (indices shifted by the two fixed entries), then new connections: a hang-up seen in this
+    // wake-up frees its slot before a newcomer is given one, so that no idle client is evicted for a slot
+    // that was already free (a client that closes and reconnects at once would otherwise displace one).
+    for (std::size_t i = 0; i + 2 < fds.size(); ++i) {
+      if (serve_client(clients[i], fds[i + 2].revents)) close_client(clients[i], "");
     }
+    std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
+    if (fds[1].revents & POLLIN) accept_new(clients);  // clients it evicts get fd -1
     close_idle(clients);
     std::erase_if(clients, [](const Client& c) { return c.fd < 0; });
     conn_->report_logs(Clock::now(), false);

@@ -156,21 +156,14 @@ TEST_CASE("20 idle connections from one user do not lock out pause and shutdown"
   REQUIRE(wait_running(files));
   Sockets idle;
   open_idle(idle, files.socket, 20);
-  // The server accepts a new connection before it reads an old one's hang-up: give it time to see the status
-  // connection of open_idle close, so that the next one takes that slot instead of displacing an idle one.
-  std::this_thread::sleep_for(200ms);
   const json before = control_status(files.socket);
-  std::this_thread::sleep_for(200ms);
   INFO("control: ", before.dump());
   CHECK(before.is_object());
-  // The per-user limit, not the 16 in all (7 when the last status connection of wait_running still held a
-  // slot while these were accepted).
-  CHECK(before.value("regular", 0) >= 7);
-  CHECK(before.value("regular", 0) <= 8);
-  // The 4 probation slots, counting this status request's own connection; 3 when the previous status
-  // connection had not been seen closing yet, so that this one displaced one more idle connection (seen once).
-  CHECK(before.value("probation", 0) >= 3);
-  CHECK(before.value("probation", 0) <= 4);
+  // The per-user limit, not the 16 in all: the server serves hang-ups before it accepts, so the status
+  // connections of wait_running and open_idle, closed before the next connect, hold no slot.
+  CHECK(before.value("regular", 0) == 8);
+  // The 4 probation slots, counting this status request's own connection.
+  CHECK(before.value("probation", 0) == 4);
   CHECK(before.value("evicted", 0) >= 8);
   // On probation, commands that move the rig are refused, and say so.
   const json resume = request(files.socket, R"({"cmd":"resume"})");
