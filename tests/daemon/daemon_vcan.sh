@@ -151,10 +151,13 @@ K = [[g * m["matrices"]["K0"][i][j] + v * v * m["matrices"]["K2"][i][j] for j in
 k = K[1][1] - K[0][1] * K[1][0] / K[0][0]
 law = max(abs(float(r["T_delta_Nm"]) - k * float(r["delta_meas_rad"])) for r in rows)
 # The torque actual answers a later SYNC than its command: one to three SYNCs at 100 Hz, more when the emulated guest
-# stalls (its SYNCs come late and the emulated drive runs on the wall clock). Each row's torque actual must be -T_delta
-# of one of the five commands before it, within 0.03 N m (three per-mille steps of the rated torque).
-best = max(min(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for lag in range(1, 6))
-           for i in range(5, len(rows)))
+# stalls (its SYNCs come late and the emulated drive runs on the wall clock; on a loaded host without KVM the lag
+# exceeded five SYNCs). The lag is timing, not asserted: each row's torque actual must be -T_delta of one of the
+# commands of the half second before it, within 0.03 N m (three per-mille steps of the rated torque), so the drive
+# applies what was commanded and nothing else.
+LAGS = range(1, 51)
+best = max(min(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for lag in LAGS)
+           for i in range(LAGS[-1], len(rows)))
 moving = max(abs(float(r["T_delta_Nm"])) for r in rows)
 motor = max(abs(float(r["motor_torque_Nm"])) for r in rows)
 print(f"{len(rows)} RUNNING rows, law error {law:.2e} N m, motor vs -T_delta {best:.4f} N m, max |T_delta| {moving:.3f}, max |motor| {motor:.3f}")
