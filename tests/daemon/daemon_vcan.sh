@@ -151,11 +151,11 @@ K = [[g * m["matrices"]["K0"][i][j] + v * v * m["matrices"]["K2"][i][j] for j in
 k = K[1][1] - K[0][1] * K[1][0] / K[0][0]
 law = max(abs(float(r["T_delta_Nm"]) - k * float(r["delta_meas_rad"])) for r in rows)
 # The torque actual answers a later SYNC than its command: one to three SYNCs at 100 Hz, more when the emulated guest
-# stalls (its SYNCs come late and the emulated drive runs on the wall clock; on a loaded host without KVM the lag
-# exceeded five SYNCs). The lag is timing, not asserted: each row's torque actual must be -T_delta of one of the
-# commands of the half second before it, within 0.03 N m (three per-mille steps of the rated torque), so the drive
-# applies what was commanded and nothing else.
-LAGS = range(1, 51)
+# stalls (its SYNCs come late and the emulated drive runs on the wall clock; on a loaded host without KVM it was six
+# to ten, and a window of five failed the test). Each row's torque actual must be -T_delta of one of the 20 commands
+# (0.2 s) before it, within 0.03 N m (three per-mille steps of the rated torque): short against the bars' period
+# (about 1 s), so a wrong sign or scale cannot match.
+LAGS = range(1, 21)
 best = max(min(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for lag in LAGS)
            for i in range(LAGS[-1], len(rows)))
 moving = max(abs(float(r["T_delta_Nm"])) for r in rows)
