@@ -154,7 +154,7 @@ law = max(abs(float(r["T_delta_Nm"]) - k * float(r["delta_meas_rad"])) for r in 
 # stalls (its SYNCs come late and the emulated drive runs on the wall clock; on a loaded host without KVM it was six
 # to ten, and a window of five failed the test). Each row's torque actual must be -T_delta of one of the 20 commands
 # (0.2 s) before it, within 0.03 N m (three per-mille steps of the rated torque): short against the bars' period
-# (about 1 s), so a wrong sign or scale cannot match.
+# (about 0.7 s in this test), so a wrong sign or scale cannot match at the peaks.
 LAGS = range(1, 21)
 best = max(min(abs(float(rows[i]["motor_torque_Nm"]) + float(rows[i - lag]["T_delta_Nm"])) for lag in LAGS)
            for i in range(LAGS[-1], len(rows)))
