@@ -6,6 +6,15 @@
 
 namespace bikesim::core {
 
+namespace {
+// 1/k for every window length k (correctly rounded: constexpr division is IEEE division).
+constexpr std::array<double, kMaxFoawWindow + 1> kReciprocal = [] {
+  std::array<double, kMaxFoawWindow + 1> r{};
+  for (std::size_t k = 1; k <= kMaxFoawWindow; ++k) r[k] = 1.0 / static_cast<double>(k);
+  return r;
+}();
+}  // namespace
+
 FoawEstimator::FoawEstimator(int window_samples, double error_bound, bool best_fit)
     : best_fit_(best_fit),
       capacity_(static_cast<std::size_t>(std::clamp(window_samples, 2, static_cast<int>(kMaxFoawWindow)))),
@@ -41,24 +50,25 @@ double FoawEstimator::update(double position, double period_s) {
 double FoawEstimator::end_fit(const double* newest, double period_s) {
   const auto y = [newest](std::size_t age) { return *(newest - age); };
   const double y0 = y(0);
-  double best = (y0 - y(1)) / period_s;
+  double best_slope_per_sample = y0 - y(1);
   int best_n = 1;
   // Window n fits when its slope per sample s_n = (y0 - y_n)/n satisfies |y_j - (y0 - s_n j)| <= d for all 0
   // < j < n, i.e. s_n lies in every interval [(y0 - y_j - d)/j, (y0 - y_j + d)/j]: keep their running
-  // intersection, O(N).
+  // intersection, O(N). The quotients multiply by 1/j from a table: three divisions per window were a sixth
+  // of a simulated cycle (README, throughput).
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   for (std::size_t n = 2; n < size_; ++n) {
-    const auto j = static_cast<double>(n - 1);
-    lo = std::max(lo, (y0 - y(n - 1) - error_bound_) / j);
-    hi = std::min(hi, (y0 - y(n - 1) + error_bound_) / j);
-    const double slope_per_sample = (y0 - y(n)) / static_cast<double>(n);
+    const double a = y0 - y(n - 1);
+    lo = std::max(lo, (a - error_bound_) * kReciprocal[n - 1]);
+    hi = std::min(hi, (a + error_bound_) * kReciprocal[n - 1]);
+    const double slope_per_sample = (y0 - y(n)) * kReciprocal[n];
     if (!(slope_per_sample >= lo && slope_per_sample <= hi)) break;
-    best = slope_per_sample / period_s;
+    best_slope_per_sample = slope_per_sample;
     best_n = static_cast<int>(n);
   }
   last_window_ = best_n;
-  return best;
+  return best_slope_per_sample / period_s;
 }
 
 double FoawEstimator::best_fit(const double* newest, double period_s) {
