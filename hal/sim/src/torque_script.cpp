@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "bikesim/sim/input_file.hpp"
@@ -47,13 +48,93 @@ std::string quoted(std::string_view s) {
   return out;
 }
 
+// The header row: where t_s and the torque column are.
+struct Header {
+  std::vector<std::string_view> names;
+  std::size_t line = 0;
+  std::size_t time_index = 0;
+  std::size_t torque_index = 0;
+};
+
+// The torque column asked for: the configured one, else 'T_Nm' when the header has it, else 'T_delta_Nm'.
+std::string_view wanted_torque_column(const std::vector<std::string_view>& names, std::string_view configured) {
+  if (!configured.empty()) return configured;
+  for (auto f : names) {
+    if (f == "T_Nm") return "T_Nm";
+  }
+  return "T_delta_Nm";
+}
+
+// Finds t_s and the torque column in the header row; a failure names what is missing and what is allowed.
+std::optional<TorqueScriptResult> read_header(Header& h, std::string_view want, std::string_view source) {
+  bool have_time = false;
+  bool have_torque = false;
+  for (std::size_t i = 0; i < h.names.size(); ++i) {
+    if (h.names[i] == "t_s") {
+      h.time_index = i;
+      have_time = true;
+    }
+    if (h.names[i] == want) {
+      h.torque_index = i;
+      have_torque = true;
+    }
+  }
+  if (!have_time) {
+    return fail(source, h.line, 0, "header has no time column 't_s'; allowed: a header row with 't_s' and a torque column");
+  }
+  if (have_torque) return std::nullopt;
+  std::string names;
+  for (auto f : h.names) {
+    if (!names.empty()) names.push_back(',');
+    names.append(f);
+  }
+  names = excerpt_for_message(names, 200);
+  return fail(source, h.line, 0,
+              "header has no torque column " + quoted(want) + " (header: " + names +
+                  "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");
+}
+
+// One data row into the script: every field a finite number, one per header column, t_s strictly increasing.
+std::optional<TorqueScriptResult> read_row(const Header& h, const std::vector<std::string_view>& fields,
+                                           std::size_t line_no, std::string_view source, TorqueScript& script) {
+  if (fields.size() != h.names.size()) {
+    return fail(source, line_no, 0,
+                "row has " + std::to_string(fields.size()) + " fields, the header (line " + std::to_string(h.line) +
+                    ") has " + std::to_string(h.names.size()) + "; allowed: exactly one value per header column");
+  }
+  double t_s = 0.0;
+  double torque_Nm = 0.0;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    const std::string_view f = fields[k];
+    double v = 0.0;
+    const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
+    if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size()) {
+      return fail(source, line_no, k + 1,
+                  "column " + quoted(h.names[k]) + ": " + quoted(f) + " is not a number; allowed: a finite decimal number");
+    }
+    if (!std::isfinite(v)) {
+      return fail(source, line_no, k + 1,
+                  "column " + quoted(h.names[k]) + ": " + quoted(f) + " is not finite; allowed: a finite decimal number");
+    }
+    if (k == h.time_index) t_s = v;
+    if (k == h.torque_index) torque_Nm = v;
+  }
+  if (!script.t_s.empty() && !(t_s > script.t_s.back())) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "column 't_s': " << t_s << " does not increase (previous row: " << script.t_s.back()
+       << "); allowed: strictly increasing times";
+    return fail(source, line_no, h.time_index + 1, os.str());
+  }
+  script.t_s.push_back(t_s);
+  script.torque_Nm.push_back(torque_Nm);
+  return std::nullopt;
+}
+
 }  // namespace
 
 TorqueScriptResult parse_torque_script(std::string_view text, std::string_view source, std::string_view column) {
-  std::vector<std::string_view> header;
-  std::size_t header_line = 0;
-  std::size_t time_index = 0;
-  std::size_t torque_index = 0;
+  Header header;
   TorqueScript script;
   script.source = std::string(source);
   std::size_t line_no = 0;
@@ -67,77 +148,20 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
     ++line_no;
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    const auto fields = split(line);
-    if (header.empty()) {
-      header = fields;
-      header_line = line_no;
-      bool have_time = false;
-      bool have_torque = false;
-      std::string_view want = column;
-      if (want.empty()) {
-        want = "T_delta_Nm";
-        for (auto f : header) {
-          if (f == "T_Nm") want = "T_Nm";
-        }
-      }
-      for (std::size_t i = 0; i < header.size(); ++i) {
-        if (header[i] == "t_s") {
-          time_index = i;
-          have_time = true;
-        }
-        if (header[i] == want) {
-          torque_index = i;
-          have_torque = true;
-        }
-      }
-      if (!have_time) return fail(source, line_no, 0, "header has no time column 't_s'; allowed: a header row with 't_s' and a torque column");
-      if (!have_torque) {
-        std::string names;
-        for (auto f : header) {
-          if (!names.empty()) names.push_back(',');
-          names.append(f);
-        }
-        names = excerpt_for_message(names, 200);
-        return fail(source, line_no, 0,
-                    "header has no torque column " + quoted(want) + " (header: " + names +
-                        "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");
-      }
+    auto fields = split(line);
+    std::optional<TorqueScriptResult> failure;
+    if (header.names.empty()) {
+      header.names = std::move(fields);
+      header.line = line_no;
+      const std::string_view want = wanted_torque_column(header.names, column);
+      failure = read_header(header, want, source);
       script.column = std::string(want);
-      continue;
+    } else {
+      failure = read_row(header, fields, line_no, source, script);
     }
-    if (fields.size() != header.size()) {
-      return fail(source, line_no, 0,
-                  "row has " + std::to_string(fields.size()) + " fields, the header (line " + std::to_string(header_line) +
-                      ") has " + std::to_string(header.size()) + "; allowed: exactly one value per header column");
-    }
-    double values[2] = {0.0, 0.0};
-    const std::size_t indices[2] = {time_index, torque_index};
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      const std::string_view f = fields[k];
-      double v = 0.0;
-      const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
-      if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size()) {
-        return fail(source, line_no, k + 1,
-                    "column " + quoted(header[k]) + ": " + quoted(f) + " is not a number; allowed: a finite decimal number");
-      }
-      if (!std::isfinite(v)) {
-        return fail(source, line_no, k + 1, "column " + quoted(header[k]) + ": " + quoted(f) + " is not finite; allowed: a finite decimal number");
-      }
-      for (int which = 0; which < 2; ++which) {
-        if (k == indices[which]) values[which] = v;
-      }
-    }
-    if (!script.t_s.empty() && !(values[0] > script.t_s.back())) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "column 't_s': " << values[0] << " does not increase (previous row: " << script.t_s.back()
-         << "); allowed: strictly increasing times";
-      return fail(source, line_no, time_index + 1, os.str());
-    }
-    script.t_s.push_back(values[0]);
-    script.torque_Nm.push_back(values[1]);
+    if (failure) return std::move(*failure);
   }
-  if (header.empty()) return fail(source, line_no, 0, "empty file; allowed: a header row 't_s,<torque column>' then data rows");
+  if (header.names.empty()) return fail(source, line_no, 0, "empty file; allowed: a header row 't_s,<torque column>' then data rows");
   if (script.t_s.empty()) return fail(source, line_no, 0, "no data rows after the header; allowed: at least one row");
   TorqueScriptResult r;
   r.script = std::move(script);
