@@ -57,7 +57,8 @@ struct Header {
 };
 
 // The torque column asked for: the configured one, else 'T_Nm' when the header has it, else 'T_delta_Nm'.
-std::string_view wanted_torque_column(const std::vector<std::string_view>& names, std::string_view configured) {
+std::string_view wanted_torque_column(const std::vector<std::string_view>& names,
+                                      std::string_view configured) {
   if (!configured.empty()) return configured;
   for (auto f : names) {
     if (f == "T_Nm") return "T_Nm";
@@ -80,7 +81,8 @@ std::optional<TorqueScriptResult> read_header(Header& h, std::string_view want, 
     }
   }
   if (!have_time) {
-    return fail(source, h.line, 0, "header has no time column 't_s'; allowed: a header row with 't_s' and a torque column");
+    return fail(source, h.line, 0,
+                "header has no time column 't_s'; allowed: a header row with 't_s' and a torque column");
   }
   if (have_torque) return std::nullopt;
   std::string names;
@@ -89,18 +91,21 @@ std::optional<TorqueScriptResult> read_header(Header& h, std::string_view want, 
     names.append(f);
   }
   names = excerpt_for_message(names, 200);
-  return fail(source, h.line, 0,
-              "header has no torque column " + quoted(want) + " (header: " + names +
-                  "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");
+  return fail(
+      source, h.line, 0,
+      "header has no torque column " + quoted(want) + " (header: " + names +
+          "); allowed: a column named as configured, or 'T_Nm' / 'T_delta_Nm' when none is configured");
 }
 
 // One data row into the script: every field a finite number, one per header column, t_s strictly increasing.
 std::optional<TorqueScriptResult> read_row(const Header& h, const std::vector<std::string_view>& fields,
-                                           std::size_t line_no, std::string_view source, TorqueScript& script) {
+                                           std::size_t line_no, std::string_view source,
+                                           TorqueScript& script) {
   if (fields.size() != h.names.size()) {
     return fail(source, line_no, 0,
-                "row has " + std::to_string(fields.size()) + " fields, the header (line " + std::to_string(h.line) +
-                    ") has " + std::to_string(h.names.size()) + "; allowed: exactly one value per header column");
+                "row has " + std::to_string(fields.size()) + " fields, the header (line " +
+                    std::to_string(h.line) + ") has " + std::to_string(h.names.size()) +
+                    "; allowed: exactly one value per header column");
   }
   double t_s = 0.0;
   double torque_Nm = 0.0;
@@ -110,11 +115,13 @@ std::optional<TorqueScriptResult> read_row(const Header& h, const std::vector<st
     const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
     if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size()) {
       return fail(source, line_no, k + 1,
-                  "column " + quoted(h.names[k]) + ": " + quoted(f) + " is not a number; allowed: a finite decimal number");
+                  "column " + quoted(h.names[k]) + ": " + quoted(f) +
+                      " is not a number; allowed: a finite decimal number");
     }
     if (!std::isfinite(v)) {
       return fail(source, line_no, k + 1,
-                  "column " + quoted(h.names[k]) + ": " + quoted(f) + " is not finite; allowed: a finite decimal number");
+                  "column " + quoted(h.names[k]) + ": " + quoted(f) +
+                      " is not finite; allowed: a finite decimal number");
     }
     if (k == h.time_index) t_s = v;
     if (k == h.torque_index) torque_Nm = v;
@@ -161,7 +168,8 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
     }
     if (failure) return std::move(*failure);
   }
-  if (header.names.empty()) return fail(source, line_no, 0, "empty file; allowed: a header row 't_s,<torque column>' then data rows");
+  if (header.names.empty())
+    return fail(source, line_no, 0, "empty file; allowed: a header row 't_s,<torque column>' then data rows");
   if (script.t_s.empty()) return fail(source, line_no, 0, "no data rows after the header; allowed: at least one row");
   TorqueScriptResult r;
   r.script = std::move(script);
