@@ -13,6 +13,8 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31U);
 }
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+// The top 53 bits of a draw as a double in [0, 1).
+double unit_interval(std::uint64_t bits) { return static_cast<double>(bits >> 11U) * 0x1.0p-53; }
 
 // The 128-layer ziggurat of the standard normal density f(x) = exp(-x^2/2) (Marsaglia & Tsang 2000, Doornik
 // 2005): layer i spans [0, x[i]] at height f(x[i]); every layer, and the base strip with the tail beyond r,
@@ -59,7 +61,7 @@ std::uint64_t GaussianNoise::next() {
   return result;
 }
 
-double GaussianNoise::uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
+double GaussianNoise::uniform() { return unit_interval(next()); }
 
 // Beyond r (Marsaglia 1964, as in Marsaglia & Tsang 2000): exact, and needed in about 1 of 3500 samples.
 double GaussianNoise::tail(bool negative) {
@@ -77,7 +79,7 @@ double GaussianNoise::standard_normal() {
   for (;;) {
     const std::uint64_t bits = next();
     const auto layer = static_cast<int>(bits & (kLayers - 1));  // the low 7 bits; the uniform uses the top 53
-    const double u = 2.0 * (static_cast<double>(bits >> 11U) * 0x1.0p-53) - 1.0;  // [-1, 1)
+    const double u = 2.0 * unit_interval(bits) - 1.0;  // [-1, 1)
     if (std::abs(u) < z.ratio[layer]) return u * z.x[layer];  // inside the rectangle under the curve
     if (layer == 0) return tail(u < 0.0);
     // The wedge between the rectangle and the curve: accept under f.

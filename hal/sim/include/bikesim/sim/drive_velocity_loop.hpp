@@ -69,8 +69,8 @@ inline double DriveVelocityLoop::update(double measured_rate_radps, double h_s) 
     torque_ = 0.0;
     return torque_;
   }
-  if (mode_ == Mode::kEnabled &&
-      cfg_.torque_mode) {  // cyclic synchronous torque: the target, within the limit
+  // Cyclic synchronous torque: the target, within the limit.
+  if (mode_ == Mode::kEnabled && cfg_.torque_mode) {
     torque_ = torque_command_Nm_;
     saturated_ = false;
     return torque_;
