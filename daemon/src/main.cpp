@@ -1,13 +1,17 @@
 // bikesimd: the bikesim daemon. Runs Algorithm 1 of Lee et al. (ICSC 2017) at 1 kHz against a rig.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "bikesim/config/config.hpp"
 #include "bikesim/config/config_error.hpp"
 #include "bikesim/platform/journal.hpp"
 #include "bikesim/platform/version.hpp"
+#include "bikesim/tools/finite_range.hpp"
 #include "daemon.hpp"
 #include "setup_error.hpp"
 
@@ -20,6 +24,7 @@ using bikesim::daemon::SetupError;
 // them.
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;  // rig, ring or socket could not be brought up; the drive's enable failed
+constexpr int kExitUsage = 2;    // bad command line
 constexpr int kExitNoPermission = 77;  // EX_NOPERM: loop.require_rt and no RT privileges
 // 78 = EX_CONFIG: bad configuration (config::kExitConfig)
 
@@ -59,6 +64,18 @@ int run_service(const bikesim::config::Config& cfg, const bikesim::daemon::Daemo
   return code;
 }
 
+constexpr double kMaxDuration_s = 31'536'000.0;  // a year
+
+// --duration counts loop cycles: 0 runs until a signal or `shutdown`; anything else must be at least one cycle
+// (a value that rounded to 0 cycles used to run forever). NaN and the infinities are refused when parsed.
+std::string duration_error(double duration_s, double rate_hz) {
+  if (duration_s == 0.0 || std::llround(duration_s * rate_hz) >= 1) return {};
+  return fmt::format(
+      "bikesimd: --duration {}: shorter than one cycle; allowed: 0 (until a signal or shutdown) or a finite "
+      "number in [{} (one cycle at loop.rate_hz = {}), {}] s",
+      duration_s, 1.0 / rate_hz, rate_hz, kMaxDuration_s);
+}
+
 int run(const bikesim::daemon::DaemonOptions& options) {
   bikesim::config::Config cfg;
   try {
@@ -66,6 +83,10 @@ int run(const bikesim::daemon::DaemonOptions& options) {
   } catch (const bikesim::config::ConfigError& e) {
     bikesim::platform::print_error_line(std::string("bikesimd: bad configuration: ") + e.what());
     return bikesim::config::kExitConfig;
+  }
+  if (const std::string why = duration_error(options.duration_s, cfg.loop.rate_hz); !why.empty()) {
+    bikesim::platform::print_error_line(why);
+    return kExitUsage;
   }
   if (options.check_config) {
     print_effective_config(cfg);
@@ -100,12 +121,12 @@ int main(int argc, char** argv) {
       ->required();
   app.add_flag("--check-config", options.check_config, "validate the configuration, print it, and exit");
   app.add_option("--duration", options.duration_s, "stop after this many seconds (default: run until SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(bikesim::tools::finite_in_range(0.0, true, kMaxDuration_s));
   app.set_version_flag("--version", bikesim::platform::version_text("bikesimd"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : 2;
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   return run(options);
 }

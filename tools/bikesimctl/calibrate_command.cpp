@@ -17,6 +17,7 @@
 #include "bikesim/core/units.hpp"
 #include "bikesim/hal/rig.hpp"
 #include "commands.hpp"
+#include "bikesim/tools/finite_range.hpp"
 
 namespace bikesim::ctl {
 
@@ -226,7 +227,7 @@ void add_calibrate_commands(CLI::App& app, CtlContext& ctx) {
         ->capture_default_str();
     c->add_option("--duration-s", opt.duration_s, "How long to measure [s]")
         ->capture_default_str()
-        ->check(CLI::Range(0.5, 120.0));
+        ->check(tools::finite_in_range(0.5, true, 120.0));
     c->add_flag("--write", opt.write,
                 "Write the values into the drop-in FILE.d/50-<name>.toml (else print them)");
   };
@@ -238,7 +239,7 @@ void add_calibrate_commands(CLI::App& app, CtlContext& ctx) {
   zero->add_option("--max-steer-motion-deg", opt.max_steer_motion_deg,
                    "Refuse if the bars move more than this")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(tools::finite_in_range(0.0, false, 360.0));
   zero->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, false); });
   auto* sign = cal->add_subcommand(
       "torque-sign",

@@ -13,6 +13,7 @@
 #include "bikesim/ipc/clock.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
+#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 
 namespace bikesim::ctl {
@@ -116,19 +117,7 @@ int send_command(CtlContext& ctx, json request, bool wait_for_outcome) {
 
 constexpr double kMaxAckTimeout_s = 3600.0;
 
-// A number in (lo, hi] or [lo, hi]; unlike CLI::Range it refuses NaN and infinities.
-CLI::Validator finite_in_range(double lo, bool lo_inclusive, double hi) {
-  const std::string allowed = (lo_inclusive ? "[" : "(") + fmt::format("{}, {}]", lo, hi);
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        double v = 0.0;
-        const bool parsed = CLI::detail::lexical_cast(text, v);
-        if (!parsed || !std::isfinite(v) || v < lo || (!lo_inclusive && v == lo) || v > hi)
-          return fmt::format("{} is not allowed; allowed: a finite number in {}", text, allowed);
-        return {};
-      },
-      "NUMBER in " + allowed);
-}
+using tools::finite_in_range;
 
 void add_control_commands(CLI::App& app, CtlContext& ctx) {
   auto add_wait_options = [](CLI::App* sub) {

@@ -11,6 +11,7 @@
 
 #include "bikesim/config/rig_id.hpp"
 #include "commands.hpp"
+#include "bikesim/tools/finite_range.hpp"
 #include "dds_output.hpp"
 
 namespace bikesim::ctl {
@@ -74,15 +75,15 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   p->add_flag("--summary", pose.summary, "One line per second instead of every sample");
   p->add_option("--max-age-ms", pose.max_age_ms, "Older samples are stale [ms]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(tools::finite_in_range(0.0, false, 3.6e6));
   pose.timeout_s = 5.0;
   p->add_option("--timeout-s", pose.timeout_s,
                 "Exit 3 when no sample arrives for this long (0: wait forever) [s]")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::finite_in_range(0.0, true, 86400.0));
   p->add_option("--rate-hz", pose.pose_rate_hz, "Nominal publish rate, for loss from cycle gaps [Hz]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(tools::finite_in_range(0.0, false, 10000.0));
   add_rig_option(p, pose.rig_id);
   add_participant_options(p, pose.participant);
   p->callback([&ctx] {
@@ -99,7 +100,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   s->add_flag("--json", ctx.json, "JSON lines");
   s->add_option("--timeout-s", status.timeout_s, "Exit 3 when no status arrives for this long [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(tools::finite_in_range(0.0, false, 86400.0));
   add_rig_option(s, status.rig_id);
   add_participant_options(s, status.participant);
   s->callback([&ctx] {

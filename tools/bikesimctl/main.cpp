@@ -9,6 +9,7 @@
 #include "bikesim/config/config_error.hpp"
 #include "bikesim/config/daemon_paths.hpp"
 #include "bikesim/tools/stdout_check.hpp"
+#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 #include "dds_commands.hpp"
 #include "bikesim/platform/version.hpp"
@@ -120,7 +121,7 @@ int bikesim::ctl::run(int argc, char** argv) {
                  "Consider the daemon dead when its heartbeat is older than this [s], or at once when its pid is gone "
                  "(0: neither check; post-mortem reads)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(bikesim::tools::finite_in_range(0.0, true, 3600.0));
 
   add_status_commands(app, ctx);
   add_record_command(app, ctx);

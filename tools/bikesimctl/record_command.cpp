@@ -7,11 +7,14 @@
 #include <thread>
 
 #include "bikesim/ipc/csv_record_writer.hpp"
+#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 
 namespace bikesim::ctl {
 
 namespace {
+
+constexpr double kMaxDuration_s = 31'536'000.0;  // a year: --duration and --wait stay well inside the clocks' range
 
 struct RecordOptions {
   std::string file;
@@ -93,6 +96,19 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
   }
   auto reader = attach_or_explain(ctx, ro);
   if (!reader) return ctx.exit_code;
+  // --duration counts cycles (period from the ring header) so a recording has exactly duration / period rows.
+  const std::uint64_t period_ns = reader->period_ns();
+  std::uint64_t target = 0;
+  if (opt.duration_s > 0 && period_ns > 0) {
+    target = static_cast<std::uint64_t>(std::llround(opt.duration_s * 1e9 / static_cast<double>(period_ns)));
+    if (target == 0) {  // it used to record until the ring was empty and say "Ctrl-C to stop"
+      std::fprintf(stderr,
+                   "bikesimctl record: --duration %g is shorter than one cycle of the daemon (%g s); allowed: 0 "
+                   "(until Ctrl-C) or at least one cycle\n",
+                   opt.duration_s, static_cast<double>(period_ns) * 1e-9);
+      return kExitUsage;
+    }
+  }
 
   ipc::CsvRecordWriter csv;
   if (auto r = csv.open(opt.file, ipc::CsvOpenOptions{opt.force}); !r) {
@@ -100,12 +116,6 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
     return r.error().code == ipc::ErrorCode::kExists ? kExitUsage : kExitError;
   }
   install_interrupt_handler();
-  // --duration counts cycles (period from the ring header) so a recording has exactly duration / period rows.
-  const std::uint64_t period_ns = reader->period_ns();
-  std::uint64_t target = 0;
-  if (opt.duration_s > 0 && period_ns > 0) {
-    target = static_cast<std::uint64_t>(std::llround(opt.duration_s * 1e9 / static_cast<double>(period_ns)));
-  }
   std::fprintf(stderr, "bikesimctl record: recording %s from %s (generation %llu)%s\n", opt.file.c_str(),
                ctx.ring_path.c_str(), static_cast<unsigned long long>(reader->generation()),
                target ? (" for " + std::to_string(target) + " cycles").c_str() : ", Ctrl-C to stop");
@@ -142,9 +152,9 @@ void add_record_command(CLI::App& app, CtlContext& ctx) {
   rec->add_option("file", opt.file, "Output CSV file ('-' for stdout)")->required();
   rec->add_option("--duration", opt.duration_s, "Record this many seconds of cycles (default: until Ctrl-C or the "
                                                 "daemon stops)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
   rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
-      ->check(CLI::NonNegativeNumber);
+      ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
   rec->add_flag("--force", opt.force, "Replace FILE if it exists (without it an existing file is never touched)");
   rec->add_flag("--from-oldest", opt.from_oldest,
                 "Start with the oldest cycle still in the ring (up to ~16 s back) instead of the next one");
