@@ -12,6 +12,7 @@
 #include "bikesim/platform/journal.hpp"
 #include "bikesim/platform/version.hpp"
 #include "bikesim/tools/finite_range.hpp"
+#include "bikesim/tools/stdout_check.hpp"
 #include "daemon.hpp"
 #include "setup_error.hpp"
 
@@ -90,7 +91,7 @@ int run(const bikesim::daemon::DaemonOptions& options) {
   }
   if (options.check_config) {
     print_effective_config(cfg);
-    return kExitOk;
+    return bikesim::tools::finish_stdout("bikesimd", kExitOk);  // a config printed to a full disk is no "valid"
   }
   return run_service(cfg, options);
 }

@@ -5,4 +5,4 @@ add_dependencies(test_trial_cli bikesim)
 bikesim_add_test(test_codes_doc SOURCES test_codes_doc.cpp DEPS bikesim_sim bikesim_ipc)
 # Every tool against bad inputs (devices, FIFOs, huge values, /dev/full, exit codes), as real processes.
 bikesim_add_test(test_tool_inputs SOURCES test_tool_inputs.cpp)
-add_dependencies(test_tool_inputs bikesim bikesimd bikesimctl bikesim-rig bikesim-can-master)
+add_dependencies(test_tool_inputs bikesim bikesimd bikesimctl bikesim-rig bikesim-can-master bikesim-can-decode)

@@ -355,3 +355,20 @@ TEST_CASE("bikesimctl record --duration below one cycle is refused (exit 2) and 
   daemon.signal(SIGTERM);
   CHECK_MESSAGE(daemon.wait_for(60s) == 0, read_file(files.log));
 }
+
+TEST_CASE("bikesimd --check-config and bikesim-can-decode report output that cannot be written (exit 1)") {
+  DaemonFiles files;
+  const Run ok = run_with_stdout({kBikesimd, "--config", files.config, "--check-config"}, "/dev/null");
+  CHECK_MESSAGE(ok.status == 0, ok.output);
+  const Run full = run_with_stdout({kBikesimd, "--config", files.config, "--check-config"}, "/dev/full");
+  CHECK(full.status == 1);
+  CHECK(has(full, "bikesimd: cannot write the output to stdout: No space left on device"));
+  Scratch s;
+  const std::string log = s.file("bus.log", "(1.000000) vcan0 080#\n");
+  const std::string decode = kBin + "/tools/bikesim-rig/bikesim-can-decode";
+  const Run decoded = run_with_stdout({decode, log}, "/dev/null");
+  CHECK_MESSAGE(decoded.status == 0, decoded.output);
+  const Run lost = run_with_stdout({decode, log}, "/dev/full");
+  CHECK(lost.status == 1);
+  CHECK(has(lost, "bikesim-can-decode: cannot write the output to stdout: No space left on device"));
+}

@@ -13,7 +13,7 @@ target_link_libraries(bikesim-can-master PRIVATE bikesim_platform bikesim_rig_em
 bikesim_target_defaults(bikesim-can-master)
 
 add_executable(bikesim-can-decode src/decode_main.cpp)
-target_link_libraries(bikesim-can-decode PRIVATE bikesim_platform bikesim_rig_emulator CLI11::CLI11)
+target_link_libraries(bikesim-can-decode PRIVATE bikesim_platform bikesim_rig_emulator bikesim_tool_common CLI11::CLI11)
 bikesim_target_defaults(bikesim-can-decode)
 
 bikesim_program(bikesim-rig SECTION 1 COMPLETION)

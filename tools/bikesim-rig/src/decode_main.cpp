@@ -8,6 +8,7 @@
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/candump_log.hpp"
 #include "bikesim/platform/version.hpp"
+#include "bikesim/tools/stdout_check.hpp"
 
 int main(int argc, char** argv) {
   using namespace bikesim;
@@ -56,5 +57,5 @@ int main(int argc, char** argv) {
     for (const auto& [k, v] : counts) std::printf("%-28s %ld\n", k.c_str(), v);
     std::printf("lines %ld malformed %ld\n", n, bad);
   }
-  return bad ? 1 : 0;
+  return tools::finish_stdout("bikesim-can-decode", bad ? 1 : 0);  // a decode lost to a full disk is an error
 }
