@@ -121,3 +121,79 @@ TEST_CASE("perturb --at-cycle: in the recording from exactly that cycle, for exa
   CHECK(checked == 52);  // the recording holds every cycle around the pulse
   CHECK(pushed == 50);   // and no other torque (the rejected one never acted)
 }
+
+namespace {
+
+// `resume` until the loop applies it; while the bars still move to x0 (after reset / clear-fault) it is
+// rejected with that reason, and that is the only other reply allowed.
+Ctl resume_when_homed(const DaemonFiles& files) {
+  Ctl r;
+  for (int i = 0; i < 200; ++i) {
+    r = ctl(files, {"resume"});
+    if (r.code != 4 || !contains(r.text, "still moving to x0")) return r;
+    std::this_thread::sleep_for(50ms);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a real bikesimd: FAULT (end-stop) from a roll pulse at 3 m/s; clear-fault, reset, resume -> RUNNING") {
+  DaemonFiles files("[run]\nautostart = false\n");
+  ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
+  REQUIRE(wait_for_state(files, "READY"));
+  const Ctl start = resume_when_homed(files);
+  REQUIRE_MESSAGE(start.code == 0, start.text);
+  REQUIRE(ctl(files, {"set-speed", "3"}).code == 0);  // below the weave speed
+  const Ctl pulse = ctl(files, {"perturb", "--roll", "--amplitude-nm", "10", "--duration-s", "0.1"});
+  REQUIRE_MESSAGE(pulse.code == 0, pulse.text);
+  REQUIRE(wait_for_state(files, "FAULT"));
+  CHECK(status(files)["fault"] == "steer beyond end-stop");
+
+  // What FAULT allows (docs/design.md §15): resume and reset are rejected, set-speed is applied.
+  const Ctl early = ctl(files, {"resume"});
+  CHECK_MESSAGE(early.code == 4, early.text);
+  CHECK(contains(early.text, "clear-fault first"));
+  CHECK(ctl(files, {"reset", "--x0-deg", "0,0,0,0"}).code == 4);
+  CHECK(ctl(files, {"set-speed", "5"}).code == 0);  // self-stable: the recovered run stays up
+
+  const Ctl clear = ctl(files, {"clear-fault"});
+  CHECK_MESSAGE(clear.code == 0, clear.text);
+  CHECK(contains(clear.text, "clear_fault: applied by the loop at cycle"));
+  CHECK(status(files)["state"] == "READY");
+  const Ctl reset = ctl(files, {"reset", "--x0-deg", "0,0,0,0"});
+  CHECK_MESSAGE(reset.code == 0, reset.text);
+  const Ctl resume = resume_when_homed(files);
+  CHECK_MESSAGE(resume.code == 0, resume.text);
+  CHECK(contains(resume.text, "resume: applied by the loop at cycle"));
+  const auto running = status(files);
+  CHECK(running["state"] == "RUNNING");
+  CHECK(running["fault"] == "none");
+  // A no-op is told apart from a change.
+  const Ctl again = ctl(files, {"clear-fault"});
+  CHECK_MESSAGE(again.code == 8, again.text);
+  CHECK(ctl(files, {"resume"}).code == 8);
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_for(10s).value_or(-1) == 0);
+  CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
+}
+
+TEST_CASE("a real bikesimd: FALLEN at 3 m/s; reset, resume -> RUNNING") {
+  DaemonFiles files("[run]\nautostart = false\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
+  ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
+  REQUIRE(wait_for_state(files, "READY"));
+  REQUIRE(resume_when_homed(files).code == 0);
+  REQUIRE(wait_for_state(files, "FALLEN"));
+  const Ctl early = ctl(files, {"resume"});
+  CHECK_MESSAGE(early.code == 4, early.text);
+  CHECK(contains(early.text, "reset first"));
+  CHECK(ctl(files, {"clear-fault"}).code == 8);  // nothing latched: no change
+  CHECK(ctl(files, {"set-speed", "5"}).code == 0);
+  const Ctl reset = ctl(files, {"reset", "--x0-deg", "0,0,0,0"});
+  CHECK_MESSAGE(reset.code == 0, reset.text);
+  const Ctl resume = resume_when_homed(files);
+  CHECK_MESSAGE(resume.code == 0, resume.text);
+  CHECK(status(files)["state"] == "RUNNING");
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_for(10s).value_or(-1) == 0);
+}
