@@ -1,12 +1,15 @@
-// Truncating the live ring file of a running bikesimd (issue: it used to die of SIGBUS with the motor driven,
-// and `record` died with it): the daemon runs on and recreates the ring, `record` stops with a clear message
-// and keeps every row it wrote, and `bikesimctl status` finds the new ring. Real processes, real files, real
-// signals.
+// Truncating or replacing the live ring file of a running bikesimd (issue 10 item 1: truncation killed it
+// with SIGBUS, the motor driven, and `record` died with it): the daemon runs on and recreates a truncated
+// ring, `record` stops with a clear message and keeps every row it wrote, and `bikesimctl status` finds the
+// new ring; a file renamed over the path is refused by readers and left alone. Real processes, real files,
+// real signals.
 #include <doctest/doctest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "daemon_fixture.hpp"
@@ -63,4 +66,33 @@ TEST_CASE(
   REQUIRE(daemon_rc.has_value());
   CHECK(*daemon_rc == 0);
   CHECK(contains(read_file(files.log), "drive disabled"));
+}
+
+TEST_CASE(
+    "replacing the live ring's path (a rename over it): the daemon runs on and obeys, readers refuse the other "
+    "file, and the daemon leaves it in place at exit") {
+  DaemonFiles files;
+  ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
+  REQUIRE(wait_for_text(files.log, "ready: loop running", 30s));
+  const std::string other = files.ring + ".other";  // same file system: rename(2) replaces the path at once
+  { std::ofstream(other) << "not a ring\n"; }
+  REQUIRE(std::rename(other.c_str(), files.ring.c_str()) == 0);
+
+  const std::string status_log = files.dir + "/status.log";
+  ChildProcess status({bikesimctl_path(), "--ring", files.ring, "status"}, {}, status_log);
+  const auto status_rc = status.wait_for(10s);
+  REQUIRE(status_rc.has_value());
+  CHECK(*status_rc == 1);
+  CHECK(contains(read_file(status_log), "not a ring"));
+  const std::string pause_log = files.dir + "/pause.log";
+  ChildProcess pause({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "pause"}, {}, pause_log);
+  CHECK_MESSAGE(pause.wait_for(10s).value_or(-1) == 0, read_file(pause_log));
+  CHECK(contains(read_file(pause_log), "pause: applied by the loop"));
+
+  daemon.signal(SIGTERM);
+  const auto daemon_rc = daemon.wait_for(10s);
+  REQUIRE(daemon_rc.has_value());
+  CHECK(*daemon_rc == 0);
+  CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
+  CHECK(read_file(files.ring) == "not a ring\n");  // not ours: never removed
 }
