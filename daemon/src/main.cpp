@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   app.add_option("--config,-c", options.config_path, "TOML configuration file (e.g. config/virtual.toml)")
       ->required();
   app.add_flag("--check-config", options.check_config, "validate the configuration, print it, and exit");
-  app.add_option("--duration", options.duration_s, "stop after this many seconds (default: run until SIGTERM)")
+  app.add_option("--duration", options.duration_s, "stop after this many seconds, at least one loop cycle (default 0: run until SIGTERM)")
       ->check(bikesim::tools::finite_in_range(0.0, true, kMaxDuration_s));
   app.set_version_flag("--version", bikesim::platform::version_text("bikesimd"));
   try {

@@ -372,3 +372,20 @@ TEST_CASE("bikesimd --check-config and bikesim-can-decode report output that can
   CHECK(lost.status == 1);
   CHECK(has(lost, "bikesim-can-decode: cannot write the output to stdout: No space left on device"));
 }
+
+#if defined(BIKESIM_HAVE_BRIDGE)
+TEST_CASE("bikesim-bridge: NaN, infinite and huge rates and timeouts are refused with the range (exit 2)") {
+  // Through netns-run: without the check the bridge would serve (in a namespace with only lo) until killed.
+  const std::string netns = std::string(BIKESIM_SOURCE_DIR) + "/tests/support/netns-run";
+  const std::string bridge = kBin + "/tools/bikesim-bridge/bikesim-bridge";
+  for (const std::string option : {"--cycle-rate-hz", "--pose-rate-hz", "--stall-timeout-s"}) {
+    for (const std::string v : {"nan", "inf", "1e308"}) {
+      CAPTURE(option);
+      CAPTURE(v);
+      const Run r = run({netns, bridge, "--source", "ring", "--ring", "/nonexistent/ring", option, v});
+      CHECK(r.status == 2);
+      CHECK(has(r, option + ": " + v + " is not allowed; allowed: a finite number in "));
+    }
+  }
+}
+#endif

@@ -9,7 +9,7 @@ bikesim_target_defaults(bikesim_bridge_core)
 
 add_executable(bikesim-bridge main.cpp bridge_options.cpp ws_server.cpp ws_session.cpp ring_source.cpp dds_source.cpp)
 target_link_libraries(bikesim-bridge PRIVATE bikesim_platform bikesim_bridge_core bikesim_ipc bikesim_config CLI11::CLI11
-                                             PkgConfig::LWS)
+                                             PkgConfig::LWS bikesim_tool_common fmt::fmt)
 target_compile_definitions(bikesim-bridge PRIVATE
   BIKESIM_WEB_BUILD_ROOT="${PROJECT_BINARY_DIR}/web/dist"
   BIKESIM_WEB_INSTALLED_ROOT="${CMAKE_INSTALL_FULL_DATADIR}/bikesim/web")

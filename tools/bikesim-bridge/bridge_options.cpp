@@ -10,6 +10,7 @@
 #include "bikesim/config/config_error.hpp"
 #include "bikesim/config/rig_id.hpp"
 #include "bikesim/platform/version.hpp"
+#include "bikesim/tools/finite_range.hpp"
 
 namespace bikesim::bridge {
 namespace {
@@ -83,14 +84,14 @@ void add_server_options(CLI::App& app, BridgeOptions& o, CommandLine& c) {
       ->check(CLI::Range(1, 256));
   app.add_option("--cycle-rate-hz", o.ring.cycle_rate_hz, "Rate of bikesim/cycle (decimated 1 kHz records)")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(tools::finite_in_range(1.0, true, 1000.0));
   app.add_option("--pose-rate-hz", o.ring.pose_rate_hz, "Rate of bikesim/pose with --source ring")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(tools::finite_in_range(1.0, true, 1000.0));
   app.add_option("--stall-timeout-s", o.server.stall_timeout_s,
                  "Close a client that has taken nothing for this long while data waits for it")
       ->capture_default_str()
-      ->check(CLI::Range(0.5, 3600.0));
+      ->check(tools::finite_in_range(0.5, true, 3600.0));
   app.add_option("--client-queue", o.server.client_queue_frames,
                  "Frames queued per client; beyond that its oldest data frames are dropped (counted)")
       ->capture_default_str()
