@@ -67,8 +67,9 @@ int run_service(const bikesim::config::Config& cfg, const bikesim::daemon::Daemo
 
 constexpr double kMaxDuration_s = 31'536'000.0;  // a year
 
-// --duration counts loop cycles: 0 runs until a signal or `shutdown`; anything else must be at least one cycle
-// (a value that rounded to 0 cycles used to run forever). NaN and the infinities are refused when parsed.
+// --duration counts loop cycles: 0 runs until a signal or `shutdown`; anything else must be at least one
+// cycle (a value that rounded to 0 cycles used to run forever). NaN and the infinities are refused when
+// parsed.
 std::string duration_error(double duration_s, double rate_hz) {
   if (duration_s == 0.0 || std::llround(duration_s * rate_hz) >= 1) return {};
   return fmt::format(
@@ -91,7 +92,8 @@ int run(const bikesim::daemon::DaemonOptions& options) {
   }
   if (options.check_config) {
     print_effective_config(cfg);
-    return bikesim::tools::finish_stdout("bikesimd", kExitOk);  // a config printed to a full disk is no "valid"
+    // A configuration printed to a full disk is not "valid, printed".
+    return bikesim::tools::finish_stdout("bikesimd", kExitOk);
   }
   return run_service(cfg, options);
 }
@@ -121,7 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("--config,-c", options.config_path, "TOML configuration file (e.g. config/virtual.toml)")
       ->required();
   app.add_flag("--check-config", options.check_config, "validate the configuration, print it, and exit");
-  app.add_option("--duration", options.duration_s, "stop after this many seconds, at least one loop cycle (default 0: run until SIGTERM)")
+  app.add_option("--duration", options.duration_s,
+                 "stop after this many seconds, at least one loop cycle (default 0: run until SIGTERM)")
       ->check(bikesim::tools::finite_in_range(0.0, true, kMaxDuration_s));
   app.set_version_flag("--version", bikesim::platform::version_text("bikesimd"));
   try {

@@ -138,7 +138,8 @@ Ctl resume_when_homed(const DaemonFiles& files) {
 
 }  // namespace
 
-TEST_CASE("a real bikesimd: FAULT (end-stop) from a roll pulse at 3 m/s; clear-fault, reset, resume -> RUNNING") {
+TEST_CASE(
+    "a real bikesimd: FAULT (end-stop) from a roll pulse at 3 m/s; clear-fault, reset, resume -> RUNNING") {
   DaemonFiles files("[run]\nautostart = false\n");
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_state(files, "READY"));

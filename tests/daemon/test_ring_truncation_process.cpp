@@ -69,8 +69,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "replacing the live ring's path (a rename over it): the daemon runs on and obeys, readers refuse the other "
-    "file, and the daemon leaves it in place at exit") {
+    "replacing the live ring's path (a rename over it): the daemon runs on and obeys, readers refuse the "
+    "other file, and the daemon leaves it in place at exit") {
   DaemonFiles files;
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_text(files.log, "ready: loop running", 30s));
@@ -85,7 +85,8 @@ TEST_CASE(
   CHECK(*status_rc == 1);
   CHECK(contains(read_file(status_log), "not a ring"));
   const std::string pause_log = files.dir + "/pause.log";
-  ChildProcess pause({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "pause"}, {}, pause_log);
+  ChildProcess pause({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "pause"}, {},
+                     pause_log);
   CHECK_MESSAGE(pause.wait_for(10s).value_or(-1) == 0, read_file(pause_log));
   CHECK(contains(read_file(pause_log), "pause: applied by the loop"));
 

@@ -303,8 +303,9 @@ TEST_CASE("bikesimd --duration: below one cycle (it ran forever), NaN, infinite 
     const Run r = run({kBikesimd, "--config", files.config, "--duration", d});
     CHECK(r.status == 2);
     CHECK(has(r, "bikesimd: --duration "));
-    CHECK(has(r, "shorter than one cycle; allowed: 0 (until a signal or shutdown) or a finite number in [0.001 "
-                 "(one cycle at loop.rate_hz = 1000), 31536000] s"));
+    CHECK(has(r,
+              "shorter than one cycle; allowed: 0 (until a signal or shutdown) or a finite number in [0.001 "
+              "(one cycle at loop.rate_hz = 1000), 31536000] s"));
     CHECK_FALSE(std::filesystem::exists(files.ring));  // refused before anything started
   }
   for (const std::string d : {"nan", "inf", "1e308", "-1"}) {
@@ -317,14 +318,18 @@ TEST_CASE("bikesimd --duration: below one cycle (it ran forever), NaN, infinite 
 }
 
 TEST_CASE("bikesimctl: NaN, infinite and huge numbers are refused with the range (exit 2), not run forever") {
-  const std::vector<std::vector<std::string>> cases = {
-      {"record", "/tmp/never.csv", "--duration"}, {"record", "/tmp/never.csv", "--wait"},
-      {"watch", "--rate-hz"},                     {"--max-heartbeat-age-s"},
-      {"pose", "--timeout-s"},                    {"pose", "--max-age-ms"},
-      {"dds-status", "--timeout-s"},              {"calibrate", "torque-zero", "--duration-s"}};
+  const std::vector<std::vector<std::string>> cases = {{"record", "/tmp/never.csv", "--duration"},
+                                                       {"record", "/tmp/never.csv", "--wait"},
+                                                       {"watch", "--rate-hz"},
+                                                       {"--max-heartbeat-age-s"},
+                                                       {"pose", "--timeout-s"},
+                                                       {"pose", "--max-age-ms"},
+                                                       {"dds-status", "--timeout-s"},
+                                                       {"calibrate", "torque-zero", "--duration-s"}};
   for (const auto& c : cases) {
     for (const std::string v : {"nan", "inf", "1e308"}) {
-      std::vector<std::string> argv = {kCtl, "--ring", "/nonexistent/ring", "--socket", "/nonexistent/socket"};
+      std::vector<std::string> argv = {kCtl, "--ring", "/nonexistent/ring", "--socket",
+                                       "/nonexistent/socket"};
       argv.insert(argv.end(), c.begin(), c.end());
       argv.push_back(v);
       if (c.size() == 1) argv.push_back("status");
@@ -346,8 +351,9 @@ TEST_CASE("bikesimctl record --duration below one cycle is refused (exit 2) and 
   const std::string csv = files.dir + "/short.csv";
   const Run r = run({kCtl, "--ring", files.ring, "record", csv, "--duration", "1e-9"});
   CHECK(r.status == 2);
-  CHECK(has(r, "--duration 1e-09 is shorter than one cycle of the daemon (0.001 s); allowed: 0 (until Ctrl-C) "
-               "or at least one cycle"));
+  CHECK(has(r,
+            "--duration 1e-09 is shorter than one cycle of the daemon (0.001 s); allowed: 0 (until Ctrl-C) "
+            "or at least one cycle"));
   CHECK_FALSE(std::filesystem::exists(csv));
   const Run one = run({kCtl, "--ring", files.ring, "record", csv, "--duration", "0.001"});
   CHECK_MESSAGE(one.status == 0, one.output);

@@ -16,8 +16,8 @@
 #include "bikesim/core/torque_calibration.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/hal/rig.hpp"
-#include "commands.hpp"
 #include "bikesim/tools/finite_range.hpp"
+#include "commands.hpp"
 
 namespace bikesim::ctl {
 

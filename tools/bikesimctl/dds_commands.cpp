@@ -10,8 +10,8 @@
 #include <iostream>
 
 #include "bikesim/config/rig_id.hpp"
-#include "commands.hpp"
 #include "bikesim/tools/finite_range.hpp"
+#include "commands.hpp"
 #include "dds_output.hpp"
 
 namespace bikesim::ctl {

@@ -1,18 +1,17 @@
 // bikesimctl: watch and control a running bikesimd (docs/design.md §7, §8, §10).
 // It reads the daemon's state ring (read-only shared memory) and talks to its control socket.
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 
 #include "bikesim/config/config_error.hpp"
 #include "bikesim/config/daemon_paths.hpp"
-#include "bikesim/tools/stdout_check.hpp"
+#include "bikesim/platform/version.hpp"
 #include "bikesim/tools/finite_range.hpp"
+#include "bikesim/tools/stdout_check.hpp"
 #include "commands.hpp"
 #include "dds_commands.hpp"
-#include "bikesim/platform/version.hpp"
 
 namespace bikesim::ctl {
 
@@ -118,7 +117,8 @@ int bikesim::ctl::run(int argc, char** argv) {
   app.parse_complete_callback([&ctx, ring, socket] { resolve_daemon_paths(ctx, *ring, *socket); });
   app.add_flag("--json", ctx.json, "Print machine-readable JSON instead of text");
   app.add_option("--max-heartbeat-age-s", ctx.max_heartbeat_age_s,
-                 "Consider the daemon dead when its heartbeat is older than this [s], or at once when its pid is gone "
+                 "Consider the daemon dead when its heartbeat is older than this [s], or at once when its "
+                 "pid is gone "
                  "(0: neither check; post-mortem reads)")
       ->capture_default_str()
       ->check(bikesim::tools::finite_in_range(0.0, true, 3600.0));

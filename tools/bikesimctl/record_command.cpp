@@ -14,7 +14,8 @@ namespace bikesim::ctl {
 
 namespace {
 
-constexpr double kMaxDuration_s = 31'536'000.0;  // a year: --duration and --wait stay well inside the clocks' range
+constexpr double kMaxDuration_s =
+    31'536'000.0;  // a year: --duration and --wait stay well inside the clocks' range
 
 struct RecordOptions {
   std::string file;
@@ -102,10 +103,11 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
   if (opt.duration_s > 0 && period_ns > 0) {
     target = static_cast<std::uint64_t>(std::llround(opt.duration_s * 1e9 / static_cast<double>(period_ns)));
     if (target == 0) {  // it used to record until the ring was empty and say "Ctrl-C to stop"
-      std::fprintf(stderr,
-                   "bikesimctl record: --duration %g is shorter than one cycle of the daemon (%g s); allowed: 0 "
-                   "(until Ctrl-C) or at least one cycle\n",
-                   opt.duration_s, static_cast<double>(period_ns) * 1e-9);
+      std::fprintf(
+          stderr,
+          "bikesimctl record: --duration %g is shorter than one cycle of the daemon (%g s); allowed: 0 "
+          "(until Ctrl-C) or at least one cycle\n",
+          opt.duration_s, static_cast<double>(period_ns) * 1e-9);
       return kExitUsage;
     }
   }
@@ -150,8 +152,9 @@ void add_record_command(CLI::App& app, CtlContext& ctx) {
                                  "Write every 1 kHz cycle to a CSV file (header row, SI units); prints how many "
                                  "samples were written and lost, exits 5 if any were lost");
   rec->add_option("file", opt.file, "Output CSV file ('-' for stdout)")->required();
-  rec->add_option("--duration", opt.duration_s, "Record this many seconds of cycles (default: until Ctrl-C or the "
-                                                "daemon stops)")
+  rec->add_option("--duration", opt.duration_s,
+                  "Record this many seconds of cycles (default: until Ctrl-C or the "
+                  "daemon stops)")
       ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
   rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
       ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));

@@ -10,8 +10,8 @@
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/ring_status.hpp"
-#include "commands.hpp"
 #include "bikesim/tools/finite_range.hpp"
+#include "commands.hpp"
 
 namespace bikesim::ctl {
 
@@ -160,7 +160,9 @@ void add_status_commands(CLI::App& app, CtlContext& ctx) {
   auto* watch = app.add_subcommand("watch", "Refreshing one-screen status view (Ctrl-C to stop)");
   static double rate_hz = 10.0;
   static long count = 0;
-  watch->add_option("--rate-hz", rate_hz, "Refresh rate")->capture_default_str()->check(tools::finite_in_range(0.1, true, 100.0));
+  watch->add_option("--rate-hz", rate_hz, "Refresh rate")
+      ->capture_default_str()
+      ->check(tools::finite_in_range(0.1, true, 100.0));
   watch->add_option("--count", count, "Stop after this many refreshes (0: until Ctrl-C)")->capture_default_str();
   watch->callback([&ctx] { ctx.exit_code = run_watch(ctx, rate_hz, count); });
 

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <map>
 
+#include "bikesim/platform/version.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/candump_log.hpp"
-#include "bikesim/platform/version.hpp"
 #include "bikesim/tools/stdout_check.hpp"
 
 int main(int argc, char** argv) {
