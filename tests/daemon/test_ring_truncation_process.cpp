@@ -11,11 +11,41 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "daemon_fixture.hpp"
 
 using namespace bikesim::test;
 using namespace std::chrono_literals;
+
+namespace {
+
+struct CtlRun {
+  int code = -1;  // -1: still running after 10 s
+  std::string output;
+};
+
+// bikesimctl ARGS... as a process; its exit code and output.
+CtlRun ctl_run(const DaemonFiles& files, const std::string& name, const std::vector<std::string>& args) {
+  const std::string log = files.dir + "/" + name + ".log";
+  std::vector<std::string> argv{bikesimctl_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess p(argv, {}, log);
+  const auto rc = p.wait_for(10s);
+  return {rc.value_or(-1), read_file(log)};
+}
+
+// SIGTERM and the clean stop: exit 0, the drive disabled.
+void stop_cleanly(ChildProcess& daemon, const DaemonFiles& files) {
+  daemon.signal(SIGTERM);
+  const auto daemon_rc = daemon.wait_for(10s);
+  REQUIRE(daemon_rc.has_value());
+  CHECK(*daemon_rc == 0);
+  CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
+}
+
+}  // namespace
 
 TEST_CASE(
     "truncating the live ring: the daemon runs on with a new ring, record stops and keeps what it wrote") {
@@ -53,19 +83,10 @@ TEST_CASE(
   REQUIRE(wait_for_text(files.log, "was truncated by another process", 5s));
   CHECK(contains(read_file(files.log), "a new ring file"));
   CHECK(std::filesystem::file_size(files.ring) > 0);
-  const std::string status_log = files.dir + "/status.log";
-  ChildProcess status({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "status"}, {},
-                      status_log);
-  const auto status_rc = status.wait_for(10s);
-  REQUIRE(status_rc.has_value());
-  CHECK(*status_rc == 0);
-  CHECK(contains(read_file(status_log), "RUNNING"));
-
-  daemon.signal(SIGTERM);
-  const auto daemon_rc = daemon.wait_for(10s);
-  REQUIRE(daemon_rc.has_value());
-  CHECK(*daemon_rc == 0);
-  CHECK(contains(read_file(files.log), "drive disabled"));
+  const CtlRun status = ctl_run(files, "status", {"--ring", files.ring, "--socket", files.socket, "status"});
+  CHECK(status.code == 0);
+  CHECK(contains(status.output, "RUNNING"));
+  stop_cleanly(daemon, files);
 }
 
 TEST_CASE(
@@ -78,22 +99,12 @@ TEST_CASE(
   { std::ofstream(other) << "not a ring\n"; }
   REQUIRE(std::rename(other.c_str(), files.ring.c_str()) == 0);
 
-  const std::string status_log = files.dir + "/status.log";
-  ChildProcess status({bikesimctl_path(), "--ring", files.ring, "status"}, {}, status_log);
-  const auto status_rc = status.wait_for(10s);
-  REQUIRE(status_rc.has_value());
-  CHECK(*status_rc == 1);
-  CHECK(contains(read_file(status_log), "not a ring"));
-  const std::string pause_log = files.dir + "/pause.log";
-  ChildProcess pause({bikesimctl_path(), "--ring", files.ring, "--socket", files.socket, "pause"}, {},
-                     pause_log);
-  CHECK_MESSAGE(pause.wait_for(10s).value_or(-1) == 0, read_file(pause_log));
-  CHECK(contains(read_file(pause_log), "pause: applied by the loop"));
-
-  daemon.signal(SIGTERM);
-  const auto daemon_rc = daemon.wait_for(10s);
-  REQUIRE(daemon_rc.has_value());
-  CHECK(*daemon_rc == 0);
-  CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
+  const CtlRun status = ctl_run(files, "status", {"--ring", files.ring, "status"});
+  CHECK(status.code == 1);
+  CHECK(contains(status.output, "not a ring"));
+  const CtlRun pause = ctl_run(files, "pause", {"--ring", files.ring, "--socket", files.socket, "pause"});
+  CHECK_MESSAGE(pause.code == 0, pause.output);
+  CHECK(contains(pause.output, "pause: applied by the loop"));
+  stop_cleanly(daemon, files);
   CHECK(read_file(files.ring) == "not a ring\n");  // not ours: never removed
 }
