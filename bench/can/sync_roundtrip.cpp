@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "bikesim/can/can_rig.hpp"
@@ -31,6 +32,28 @@ void print(const char* name, std::vector<double>& us, long lost) {
   std::printf("%-34s n=%zu p50=%.1f us p90=%.1f us p99=%.1f us max=%.1f us lost=%ld\n", name, us.size(), q(0.5),
               q(0.9), q(0.99), us.back(), lost);
 }
+// Opens the master's socket and the observer's (receiving only the TPDOs and the baseline id); false once it
+// has printed why not.
+bool open_buses(bikesim::can::SocketCanBus& master, bikesim::can::SocketCanBus& observer,
+                const std::string& iface, const bikesim::can::CanRigConfig& cfg) {
+  using namespace bikesim;
+  try {
+    master.open(iface);
+    observer.open(iface);
+  } catch (const can::SocketCanSetupError& e) {
+    std::fprintf(stderr, "open %s: %s\n", iface.c_str(), e.what());
+    return false;
+  }
+  const std::uint32_t ids[] = {can::tpdo_cob(1, cfg.drive_node_id), can::tpdo_cob(2, cfg.drive_node_id),
+                               can::tpdo_cob(1, cfg.sensor_node_id), 0x7E0};
+  try {
+    observer.set_filters(ids);
+  } catch (const can::SocketCanSetupError& e) {
+    std::fprintf(stderr, "filters: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -46,16 +69,7 @@ int main(int argc, char** argv) {
   if (!loaded) return 2;
   can::CanRigConfig cfg = *loaded;
   can::SocketCanBus master, observer;
-  if (!master.open(iface) || !observer.open(iface)) {
-    std::fprintf(stderr, "open %s: %s %s\n", iface.c_str(), master.error().c_str(), observer.error().c_str());
-    return 3;
-  }
-  const std::uint32_t ids[] = {can::tpdo_cob(1, cfg.drive_node_id), can::tpdo_cob(2, cfg.drive_node_id),
-                               can::tpdo_cob(1, cfg.sensor_node_id), 0x7E0};
-  if (!observer.set_filters(ids)) {
-    std::fprintf(stderr, "filters: %s\n", observer.error().c_str());
-    return 3;
-  }
+  if (!open_buses(master, observer, iface, cfg)) return 3;
   can::MonotonicClock clock;
   can::CanRig rig(master, clock, cfg);
   if (!rig.start() || !rig.enable_blocking()) {

@@ -19,11 +19,17 @@ namespace {
 class SocketCanRig final : public hal::Rig {
  public:
   SocketCanRig(const can::CanRigConfig& cfg, double period_s) : cfg_bitrate_(cfg.bitrate_bps), period_s_(period_s) {
-    if (!bus_.open(cfg.interface))
-      throw std::runtime_error("rig.can.interface = \"" + cfg.interface + "\": " + bus_.error());
+    try {
+      bus_.open(cfg.interface);
+    } catch (const can::SocketCanSetupError& e) {
+      throw std::runtime_error("rig.can.interface = \"" + cfg.interface + "\": " + e.what());
+    }
     rig_.emplace(bus_, clock_, cfg);
-    const auto ids = rig_->receive_ids();
-    if (!bus_.set_filters(ids)) throw std::runtime_error("rig.can: receive filters: " + bus_.error());
+    try {
+      bus_.set_filters(rig_->receive_ids());
+    } catch (const can::SocketCanSetupError& e) {
+      throw std::runtime_error(std::string("rig.can: receive filters: ") + e.what());
+    }
   }
   // Exit path: quick stop, then wait until the drive confirms "disable voltage" (or its timeout).
   ~SocketCanRig() override {

@@ -4,6 +4,7 @@ set(BIKESIM_CAN_SOURCES
   src/can_error_decoder.cpp
   src/socketcan_frame.cpp
   src/socketcan_bus.cpp
+  src/socketcan_error.cpp
 )
 # CANopen codecs and the master: SDO client, CiA 402 master side, CanRig.
 list(APPEND BIKESIM_CAN_SOURCES

@@ -4,6 +4,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/BikesimVcan.cmake)
 
 # SocketCAN wrapper (hal/can/src/socketcan_*.cpp, can_error_decoder.cpp)
 bikesim_add_test(test_socketcan_host SOURCES test_socketcan_host.cpp DEPS bikesim_can)
+bikesim_add_test(test_socketcan_error SOURCES test_socketcan_error.cpp DEPS bikesim_can)
 bikesim_add_vcan_test(test_socketcan_vcan SOURCES test_socketcan_vcan.cpp DEPS bikesim_can_testing bikesim_can)
 
 # CANopen master subset, CiA 402, CanRig and the rig emulator (canopen engineer).

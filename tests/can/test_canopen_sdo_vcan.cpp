@@ -45,7 +45,7 @@ struct Link {
   SdoBlockingOptions opt;
   Link() {
     REQUIRE(emulator().pid > 0);
-    REQUIRE_MESSAGE(bus.open("vcan0"), bus.error());
+    REQUIRE_NOTHROW(bus.open("vcan0"));
     opt.timeout_ns = 2'000'000'000;  // generous: software-emulated guest
   }
 };

@@ -9,8 +9,11 @@
 #include "bikesim/can/can_error_decoder.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/can/socketcan_frame.hpp"
+#include "socketcan_setup_error.hpp"
 
 using namespace bikesim::can;
+using bikesim::can::testing::says;
+using bikesim::can::testing::setup_error_of;
 
 namespace {
 can_frame error_frame(std::uint32_t classes, std::initializer_list<std::pair<int, std::uint8_t>> bytes = {}) {
@@ -191,27 +194,32 @@ TEST_CASE("frames to send: ids above 0x7FF and DLC above 8 are refused") {
 
 TEST_CASE("open names the interface and the cause when it fails") {
   SocketCanBus bus;
-  CHECK_FALSE(bus.open("bikesimnone0"));
+  const auto missing = setup_error_of([&] { bus.open("bikesimnone0"); });
+  REQUIRE(missing);
   CHECK_FALSE(bus.is_open());
-  const std::string& error = bus.error();
-  CHECK(error.find("'bikesimnone0'") != std::string::npos);
+  CHECK(says(missing, "'bikesimnone0'"));
   const int probe = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
   if (probe < 0) {
     // The build machines' kernel: no CAN at all.
-    CHECK(error.find("this kernel has no SocketCAN (PF_CAN) support; run the test in the VM harness") !=
-          std::string::npos);
+    CHECK(missing->error().kind == SocketCanErrorKind::kNoSocketCan);
+    CHECK(says(missing, "this kernel has no SocketCAN (PF_CAN) support; run the test in the VM harness"));
   } else {
     ::close(probe);
-    CHECK(error.find("does not exist") != std::string::npos);
+    CHECK(missing->error().kind == SocketCanErrorKind::kNoSuchInterface);
+    CHECK(says(missing, "does not exist"));
   }
-  CHECK_FALSE(bus.open(""));
-  CHECK(bus.error().find("1 to 15 characters") != std::string::npos);
-  CHECK_FALSE(bus.open("a-name-longer-than-ifnamsiz"));
+  const auto empty = setup_error_of([&] { bus.open(""); });
+  CHECK(says(empty, "1 to 15 characters"));
+  const auto too_long = setup_error_of([&] { bus.open("a-name-longer-than-ifnamsiz"); });
+  REQUIRE(too_long);
+  CHECK(too_long->error().kind == SocketCanErrorKind::kBadInterfaceName);
+  CHECK(too_long->error().value == 27);  // the name's length
   SocketCanOptions bad_mask;
   bad_mask.error_mask = CAN_ERR_FLAG;
-  CHECK_FALSE(bus.open("vcan0", bad_mask));
-  INFO("error: ", bus.error());
-  CHECK(bus.error().find("CAN_ERR_MASK") != std::string::npos);
+  const auto mask = setup_error_of([&] { bus.open("vcan0", bad_mask); });
+  INFO("error: ", mask ? mask->what() : "none");
+  CHECK(says(mask, "CAN_ERR_MASK"));
+  CHECK_FALSE(bus.is_open());
 }
 
 TEST_CASE("calls on a closed bus fail without touching the kernel") {
@@ -219,9 +227,14 @@ TEST_CASE("calls on a closed bus fail without touching the kernel") {
   CanFrame f;
   CHECK(bus.send(f) == SendResult::kError);
   CHECK(bus.stats().send_errors == 1);
+  CHECK(bus.last_io_error().kind == SocketCanErrorKind::kNotOpen);
+  CHECK(bus.last_io_error().call == SocketCanCall::kSend);
   CHECK_FALSE(bus.receive(f));
   const std::uint32_t ids[] = {0x181};
-  CHECK_FALSE(bus.set_filters(ids));
-  CHECK(bus.error().find("before a successful open") != std::string::npos);
-  CHECK_FALSE(bus.set_error_mask(CAN_ERR_MASK));
+  const auto filters = setup_error_of([&] { bus.set_filters(ids); });
+  CHECK(says(filters, "set_filters before a successful open"));
+  const auto mask = setup_error_of([&] { bus.set_error_mask(CAN_ERR_MASK); });
+  CHECK(says(mask, "set_error_mask before a successful open"));
+  const auto all = setup_error_of([&] { bus.accept_all_ids(); });
+  CHECK(says(all, "accept_all_ids before a successful open"));
 }

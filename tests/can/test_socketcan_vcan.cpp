@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <ctime>
 #include <new>
@@ -18,8 +19,11 @@
 #include <vector>
 
 #include "bikesim/can/socketcan_bus.hpp"
+#include "socketcan_setup_error.hpp"
 
 using namespace bikesim::can;
+using bikesim::can::testing::says;
+using bikesim::can::testing::setup_error_of;
 
 // Counts every operator new of this program, to check that send() and receive() never allocate.
 namespace {
@@ -94,8 +98,8 @@ int sh(const std::string& command) { return std::system(command.c_str()); }
 TEST_CASE("a frame sent on vcan0 by one bus is received by another, with its content") {
   SocketCanBus a;
   SocketCanBus b;
-  REQUIRE_MESSAGE(a.open(kInterface), a.error());
-  REQUIRE_MESSAGE(b.open(kInterface), b.error());
+  REQUIRE_NOTHROW(a.open(kInterface));
+  REQUIRE_NOTHROW(b.open(kInterface));
   CHECK(a.interface_name() == kInterface);
 
   CHECK(a.send(frame(0x181, 8, 10)) == SendResult::kSent);
@@ -123,7 +127,7 @@ TEST_CASE("receive_own_messages delivers the socket's own frames") {
   SocketCanOptions options;
   options.receive_own_messages = true;
   SocketCanBus a;
-  REQUIRE_MESSAGE(a.open(kInterface, options), a.error());
+  REQUIRE_NOTHROW(a.open(kInterface, options));
   CHECK(a.send(frame(0x222, 2)) == SendResult::kSent);
   CanFrame got;
   REQUIRE(receive_within(a, got, 1000));
@@ -133,10 +137,10 @@ TEST_CASE("receive_own_messages delivers the socket's own frames") {
 TEST_CASE("kernel receive filters deliver only the listed ids") {
   SocketCanBus tx;
   SocketCanBus rx;
-  REQUIRE_MESSAGE(tx.open(kInterface), tx.error());
-  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  REQUIRE_NOTHROW(tx.open(kInterface));
+  REQUIRE_NOTHROW(rx.open(kInterface));
   const std::uint32_t ids[] = {0x181, 0x281};
-  REQUIRE_MESSAGE(rx.set_filters(ids), rx.error());
+  REQUIRE_NOTHROW(rx.set_filters(ids));
 
   RawPeer peer(kInterface);
   can_frame extended{};
@@ -157,10 +161,10 @@ TEST_CASE("kernel receive filters deliver only the listed ids") {
   CHECK(rx.stats().rx_extended_id == 0);  // filtered in the kernel, never reached user space
 
   SUBCASE("an empty list delivers no data frames; accept_all_ids() all again") {
-    REQUIRE(rx.set_filters({}));
+    REQUIRE_NOTHROW(rx.set_filters({}));
     CHECK(tx.send(frame(0x181, 1)) == SendResult::kSent);
     CHECK_FALSE(receive_within(rx, got, 100));
-    REQUIRE(rx.accept_all_ids());
+    REQUIRE_NOTHROW(rx.accept_all_ids());
     peer.send(extended);  // now reaches user space: counted and dropped
     CHECK(tx.send(frame(0x555, 1)) == SendResult::kSent);
     REQUIRE(receive_within(rx, got, 1000));
@@ -169,11 +173,14 @@ TEST_CASE("kernel receive filters deliver only the listed ids") {
   }
   SUBCASE("invalid filter lists are refused with a reason and leave the filters as they were") {
     const std::uint32_t bad[] = {0x181, 0x800};
-    CHECK_FALSE(rx.set_filters(bad));
-    CHECK(rx.error().find("2048") != std::string::npos);
+    const auto bad_id = setup_error_of([&] { rx.set_filters(bad); });
+    REQUIRE(bad_id);
+    CHECK(bad_id->error().kind == SocketCanErrorKind::kFilterIdNot11Bit);
+    CHECK(says(bad_id, "2048"));
     std::vector<std::uint32_t> many(SocketCanBus::kMaxFilters + 1, 0x181);
-    CHECK_FALSE(rx.set_filters(many));
-    CHECK(rx.error().find("at most") != std::string::npos);
+    const auto too_many = setup_error_of([&] { rx.set_filters(many); });
+    CHECK(says(too_many, "at most"));
+    CHECK(rx.is_open());
     CHECK(tx.send(frame(0x181, 1)) == SendResult::kSent);
     REQUIRE(receive_within(rx, got, 1000));
     CHECK(got.id == 0x181);
@@ -183,8 +190,8 @@ TEST_CASE("kernel receive filters deliver only the listed ids") {
 TEST_CASE("receive timestamps are kernel stamps on CLOCK_MONOTONIC, non-zero and monotonic") {
   SocketCanBus tx;
   SocketCanBus rx;
-  REQUIRE_MESSAGE(tx.open(kInterface), tx.error());
-  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  REQUIRE_NOTHROW(tx.open(kInterface));
+  REQUIRE_NOTHROW(rx.open(kInterface));
   constexpr int kFrames = 20;
   const std::uint64_t before = monotonic_ns();
   for (int i = 0; i < kFrames; ++i) REQUIRE(tx.send(frame(0x100, 1, static_cast<std::uint8_t>(i))) == SendResult::kSent);
@@ -208,7 +215,7 @@ TEST_CASE("receive timestamps are kernel stamps on CLOCK_MONOTONIC, non-zero and
 
 TEST_CASE("error frames on the bus are decoded and counted, and the error mask selects them") {
   SocketCanBus rx;
-  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  REQUIRE_NOTHROW(rx.open(kInterface));
   RawPeer peer(kInterface);
 
   // vcan delivers an error-flagged frame from user space like a controller's error frame.
@@ -246,7 +253,7 @@ TEST_CASE("error frames on the bus are decoded and counted, and the error mask s
   CHECK(rx.bus_state() == BusState::kErrorActive);
 
   SUBCASE("a mask without CAN_ERR_BUSOFF drops bus-off frames in the kernel") {
-    REQUIRE_MESSAGE(rx.set_error_mask(CAN_ERR_CRTL), rx.error());
+    REQUIRE_NOTHROW(rx.set_error_mask(CAN_ERR_CRTL));
     peer.send(bus_off);
     peer.send(passive);
     peer.send(marker);
@@ -255,19 +262,19 @@ TEST_CASE("error frames on the bus are decoded and counted, and the error mask s
     CHECK(rx.errors().error_passive == 2);  // CAN_ERR_CRTL passes
   }
   SUBCASE("mask 0 delivers no error frames; bits outside CAN_ERR_MASK are refused") {
-    REQUIRE(rx.set_error_mask(0));
+    REQUIRE_NOTHROW(rx.set_error_mask(0));
     peer.send(bus_off);
     peer.send(marker);
     REQUIRE(receive_within(rx, got, 1000));
     CHECK(rx.errors().error_frames == 3);
-    CHECK_FALSE(rx.set_error_mask(CAN_ERR_FLAG));
-    CHECK(rx.error().find("CAN_ERR_MASK") != std::string::npos);
+    const auto refused = setup_error_of([&] { rx.set_error_mask(CAN_ERR_FLAG); });
+    CHECK(says(refused, "CAN_ERR_MASK"));
   }
 }
 
 TEST_CASE("a received frame with a DLC above 8 is counted and dropped") {
   SocketCanBus rx;
-  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  REQUIRE_NOTHROW(rx.open(kInterface));
   RawPeer peer(kInterface);
   can_frame bad{};
   bad.can_id = 0x181;
@@ -287,12 +294,14 @@ TEST_CASE("a received frame with a DLC above 8 is counted and dropped") {
 
 TEST_CASE("frames the bus cannot carry are refused with kError") {
   SocketCanBus a;
-  REQUIRE_MESSAGE(a.open(kInterface), a.error());
+  REQUIRE_NOTHROW(a.open(kInterface));
   CHECK(a.send(frame(0x800, 1)) == SendResult::kError);
   CanFrame long_frame = frame(0x100, 8);
   long_frame.dlc = 9;
   CHECK(a.send(long_frame) == SendResult::kError);
   CHECK(a.stats().send_errors == 2);
+  CHECK(a.last_io_error().kind == SocketCanErrorKind::kSendInvalidFrame);
+  CHECK(a.last_io_error().value2 == 9);  // the DLC of the last one
   CHECK(a.errors().tx_queue_full == 0);
 }
 
@@ -303,7 +312,7 @@ TEST_CASE("a full transmit queue returns kQueueFull at once and is counted") {
   REQUIRE(sh("ip link add dev vcanq0 type vcan && ip link set up vcanq0 && "
              "tc qdisc replace dev vcanq0 root tbf rate 10kbit burst 1000 limit 200") == 0);
   SocketCanBus tx;
-  REQUIRE_MESSAGE(tx.open("vcanq0"), tx.error());
+  REQUIRE_NOTHROW(tx.open("vcanq0"));
   constexpr int kAttempts = 200;
   int sent = 0;
   int full = 0;
@@ -327,8 +336,8 @@ TEST_CASE("frames the kernel drops for a full receive buffer are counted through
   small.receive_buffer_bytes = 1;  // the kernel raises it to its minimum (a few frames)
   SocketCanBus rx;
   SocketCanBus tx;
-  REQUIRE_MESSAGE(rx.open(kInterface, small), rx.error());
-  REQUIRE_MESSAGE(tx.open(kInterface), tx.error());
+  REQUIRE_NOTHROW(rx.open(kInterface, small));
+  REQUIRE_NOTHROW(tx.open(kInterface));
   constexpr int kFlood = 500;
   int sent = 0;
   for (int i = 0; i < kFlood; ++i)
@@ -348,25 +357,29 @@ TEST_CASE("frames the kernel drops for a full receive buffer are counted through
 
 TEST_CASE("open names the interface and says what is wrong") {
   SocketCanBus bus;
-  CHECK_FALSE(bus.open("vcan9"));
-  CHECK(bus.error().find("'vcan9' does not exist") != std::string::npos);
-  CHECK_FALSE(bus.open("lo"));
-  CHECK(bus.error().find("'lo' is not a CAN interface") != std::string::npos);
+  const auto missing = setup_error_of([&] { bus.open("vcan9"); });
+  REQUIRE(missing);
+  CHECK(missing->error().kind == SocketCanErrorKind::kNoSuchInterface);
+  CHECK(says(missing, "'vcan9' does not exist"));
+  const auto not_can = setup_error_of([&] { bus.open("lo"); });
+  REQUIRE(not_can);
+  CHECK(not_can->error().kind == SocketCanErrorKind::kNotCanInterface);
+  CHECK(says(not_can, "'lo' is not a CAN interface"));
   REQUIRE(sh("ip link add dev vcand0 type vcan") == 0);
-  CHECK_FALSE(bus.open("vcand0"));
-  CHECK(bus.error().find("'vcand0' is down") != std::string::npos);
+  const auto down = setup_error_of([&] { bus.open("vcand0"); });
+  CHECK(says(down, "'vcand0' is down"));
   CHECK(sh("ip link del dev vcand0") == 0);
   CHECK_FALSE(bus.is_open());
   // After a failure the same object opens fine.
-  REQUIRE_MESSAGE(bus.open(kInterface), bus.error());
+  REQUIRE_NOTHROW(bus.open(kInterface));
   CHECK(bus.is_open());
 }
 
 TEST_CASE("send and receive do not allocate (data, error and invalid frames, empty queue)") {
   SocketCanBus tx;
   SocketCanBus rx;
-  REQUIRE_MESSAGE(tx.open(kInterface), tx.error());
-  REQUIRE_MESSAGE(rx.open(kInterface), rx.error());
+  REQUIRE_NOTHROW(tx.open(kInterface));
+  REQUIRE_NOTHROW(rx.open(kInterface));
   RawPeer peer(kInterface);
   can_frame bus_off{};
   bus_off.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
@@ -398,14 +411,18 @@ TEST_CASE("send and receive do not allocate (data, error and invalid frames, emp
 TEST_CASE("an interface going down is reported as kError and a receive error, and recovers when up again") {
   REQUIRE(sh("ip link add dev vcanx0 type vcan && ip link set up vcanx0") == 0);
   SocketCanBus bus;
-  REQUIRE_MESSAGE(bus.open("vcanx0"), bus.error());
+  REQUIRE_NOTHROW(bus.open("vcanx0"));
   CHECK(bus.send(frame(0x181, 1)) == SendResult::kSent);
   REQUIRE(sh("ip link set down vcanx0") == 0);
   CanFrame got;
   CHECK_FALSE(bus.receive(got));
   CHECK(bus.stats().receive_errors == 1);  // the socket's pending ENETDOWN
+  CHECK(bus.last_io_error().kind == SocketCanErrorKind::kReceiveFailed);
+  CHECK(bus.last_io_error().sys_errno == ENETDOWN);
   CHECK(bus.send(frame(0x181, 1)) == SendResult::kError);
   CHECK(bus.stats().send_errors == 1);
+  CHECK(bus.last_io_error().kind == SocketCanErrorKind::kSendFailed);
+  CHECK(bus.last_io_error().sys_errno == ENETDOWN);
   CHECK(bus.errors().tx_queue_full == 0);  // a down interface is not a full queue
   REQUIRE(sh("ip link set up vcanx0") == 0);
   CHECK(bus.send(frame(0x181, 1)) == SendResult::kSent);

@@ -34,8 +34,6 @@ std::uint64_t realtime_now_ns() {
   return to_ns(t);
 }
 
-std::string errno_text(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
-
 }  // namespace
 
 SocketCanBus::~SocketCanBus() { close(); }
@@ -73,85 +71,92 @@ std::uint64_t SocketCanBus::to_monotonic_ns(const timespec& stamp) {
   return mono > 0 ? static_cast<std::uint64_t>(mono) : static_cast<std::uint64_t>(now);
 }
 
-bool SocketCanBus::fail(std::string message) {
-  error_ = std::move(message);
-  close();
-  return false;
+void SocketCanBus::fail(const SocketCanError& error) const { throw SocketCanSetupError(error, interface_); }
+
+void SocketCanBus::require_open(SocketCanCall call) const {
+  if (fd_ < 0) fail({.kind = SocketCanErrorKind::kNotOpen, .call = call});
 }
 
-bool SocketCanBus::set_option(int level, int name, const void* value, unsigned size, const char* what) {
-  if (setsockopt(fd_, level, name, value, size) == 0) return true;
-  error_ = "CAN interface '" + interface_ + "': setsockopt " + what + " failed: " + errno_text(errno);
-  return false;
+void SocketCanBus::set_option(int level, int name, const void* value, unsigned size,
+                              SocketCanOption option) const {
+  if (setsockopt(fd_, level, name, value, size) == 0) return;
+  fail({.kind = SocketCanErrorKind::kOptionFailed, .option = option, .sys_errno = errno});
 }
 
-bool SocketCanBus::open(std::string_view interface, const SocketCanOptions& options) {
+void SocketCanBus::open(std::string_view interface, const SocketCanOptions& options) {
   close();
   interface_ = std::string(interface);
-  error_.clear();
+  last_io_error_ = {};
   errors_ = {};
   stats_ = {};
   bus_state_ = BusState::kErrorActive;
   last_error_frame_ = {};
   last_drop_count_ = 0;
   measure_clock_offset();
+  try {
+    open_socket(options);
+  } catch (const SocketCanSetupError&) {
+    close();
+    throw;
+  }
+}
 
-  const std::string name = "CAN interface '" + interface_ + "'";
+void SocketCanBus::open_socket(const SocketCanOptions& options) {
+  using K = SocketCanErrorKind;
   if (interface_.empty() || interface_.size() >= IFNAMSIZ)
-    return fail(name + ": an interface name has 1 to " + std::to_string(IFNAMSIZ - 1) + " characters");
+    fail({.kind = K::kBadInterfaceName, .value = static_cast<std::uint32_t>(interface_.size())});
   if ((options.error_mask & ~CAN_ERR_MASK) != 0)
-    return fail(name + ": error mask has bits outside CAN_ERR_MASK (0x1FFFFFFF)");
+    fail({.kind = K::kBadErrorMask, .value = options.error_mask});
 
   fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd_ < 0) {
     const int err = errno;
-    if (err == EAFNOSUPPORT || err == EPROTONOSUPPORT)
-      return fail(name + ": this kernel has no SocketCAN (PF_CAN) support; run the test in the VM harness "
-                         "(tests/vm/run-in-vm) or load the can and can_raw modules");
-    return fail(name + ": socket(PF_CAN, SOCK_RAW, CAN_RAW) failed: " + errno_text(err));
+    fail({.kind = (err == EAFNOSUPPORT || err == EPROTONOSUPPORT) ? K::kNoSocketCan : K::kSocketFailed,
+          .sys_errno = err});
   }
-
-  ifreq ifr{};
-  std::memcpy(ifr.ifr_name, interface_.data(), interface_.size());
-  if (ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
-    const int err = errno;
-    if (err == ENODEV)
-      return fail(name + " does not exist (list them with 'ip link show'; a virtual one is made with "
-                         "'ip link add dev " + interface_ + " type vcan && ip link set up " + interface_ + "')");
-    return fail(name + ": SIOCGIFINDEX failed: " + errno_text(err));
-  }
-  const int index = ifr.ifr_ifindex;
-  if (ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) == 0)
-    return fail(name + " is down (bring it up with 'ip link set up " + interface_ +
-                "', for a real controller with its bitrate: 'ip link set " + interface_ +
-                " up type can bitrate 1000000')");
-
-  const int loopback = options.loopback ? 1 : 0;
-  const int own = options.receive_own_messages ? 1 : 0;
-  const int one = 1;
-  const can_err_mask_t mask = options.error_mask;
-  if (!set_option(SOL_CAN_RAW, CAN_RAW_LOOPBACK, &loopback, sizeof loopback, "CAN_RAW_LOOPBACK") ||
-      !set_option(SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own, "CAN_RAW_RECV_OWN_MSGS") ||
-      !set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask, "CAN_RAW_ERR_FILTER") ||
-      !set_option(SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one, "SO_TIMESTAMPNS") ||
-      !set_option(SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one, "SO_RXQ_OVFL"))
-    return fail(error_);
-  if (options.send_buffer_bytes > 0 &&
-      !set_option(SOL_SOCKET, SO_SNDBUF, &options.send_buffer_bytes, sizeof(int), "SO_SNDBUF"))
-    return fail(error_);
-  if (options.receive_buffer_bytes > 0 &&
-      !set_option(SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes, sizeof(int), "SO_RCVBUF"))
-    return fail(error_);
+  const int index = interface_index();
+  set_options(options);
 
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = index;
   if (bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) < 0) {
     const int err = errno;
-    if (err == ENODEV) return fail(name + " is not a CAN interface (its link type is not 'can')");
-    return fail(name + ": bind failed: " + errno_text(err));
+    fail({.kind = err == ENODEV ? K::kNotCanInterface : K::kBindFailed, .sys_errno = err});
   }
-  return true;
+}
+
+// The interface's index; it must exist and be up.
+int SocketCanBus::interface_index() const {
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, interface_.data(), interface_.size());
+  if (ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
+    const int err = errno;
+    fail({.kind = err == ENODEV ? SocketCanErrorKind::kNoSuchInterface
+                                : SocketCanErrorKind::kInterfaceIndexFailed,
+          .sys_errno = err});
+  }
+  const int index = ifr.ifr_ifindex;
+  if (ioctl(fd_, SIOCGIFFLAGS, &ifr) == 0 && (ifr.ifr_flags & IFF_UP) == 0)
+    fail({.kind = SocketCanErrorKind::kInterfaceDown});
+  return index;
+}
+
+void SocketCanBus::set_options(const SocketCanOptions& options) const {
+  using O = SocketCanOption;
+  const int loopback = options.loopback ? 1 : 0;
+  const int own = options.receive_own_messages ? 1 : 0;
+  const int one = 1;
+  const can_err_mask_t mask = options.error_mask;
+  set_option(SOL_CAN_RAW, CAN_RAW_LOOPBACK, &loopback, sizeof loopback, O::kLoopback);
+  set_option(SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own, O::kReceiveOwn);
+  set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof mask, O::kErrorFilter);
+  set_option(SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one, O::kTimestampNs);
+  set_option(SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof one, O::kRxQueueOverflow);
+  if (options.send_buffer_bytes > 0)
+    set_option(SOL_SOCKET, SO_SNDBUF, &options.send_buffer_bytes, sizeof(int), O::kSendBuffer);
+  if (options.receive_buffer_bytes > 0)
+    set_option(SOL_SOCKET, SO_RCVBUF, &options.receive_buffer_bytes, sizeof(int), O::kReceiveBuffer);
 }
 
 void SocketCanBus::close() {
@@ -159,73 +164,61 @@ void SocketCanBus::close() {
   fd_ = -1;
 }
 
-bool SocketCanBus::set_filters(std::span<const std::uint32_t> ids) {
-  const std::string name = "CAN interface '" + interface_ + "'";
-  if (fd_ < 0) {
-    error_ = name + ": set_filters before a successful open";
-    return false;
-  }
-  if (ids.size() > kMaxFilters) {
-    error_ = name + ": " + std::to_string(ids.size()) + " receive filters requested, at most " +
-             std::to_string(kMaxFilters) + " allowed";
-    return false;
-  }
+void SocketCanBus::set_filters(std::span<const std::uint32_t> ids) {
+  require_open(SocketCanCall::kSetFilters);
+  if (ids.size() > kMaxFilters)
+    fail({.kind = SocketCanErrorKind::kTooManyFilters, .value = static_cast<std::uint32_t>(ids.size())});
   std::array<can_filter, kMaxFilters> filters{};
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (ids[i] > CAN_SFF_MASK) {
-      error_ = name + ": receive filter id " + std::to_string(ids[i]) + " is not an 11-bit id (0..2047)";
-      return false;
-    }
+    if (ids[i] > CAN_SFF_MASK) fail({.kind = SocketCanErrorKind::kFilterIdNot11Bit, .value = ids[i]});
     // Exact 11-bit id; data and remote frames; the EFF bit in the mask excludes 29-bit frames.
     filters[i].can_id = ids[i];
     filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG;
   }
-  return set_option(SOL_CAN_RAW, CAN_RAW_FILTER, ids.empty() ? nullptr : filters.data(),
-                    static_cast<unsigned>(ids.size() * sizeof(can_filter)), "CAN_RAW_FILTER");
+  set_option(SOL_CAN_RAW, CAN_RAW_FILTER, ids.empty() ? nullptr : filters.data(),
+             static_cast<unsigned>(ids.size() * sizeof(can_filter)), SocketCanOption::kFilter);
 }
 
-bool SocketCanBus::accept_all_ids() {
-  if (fd_ < 0) {
-    error_ = "CAN interface '" + interface_ + "': accept_all_ids before a successful open";
-    return false;
-  }
+void SocketCanBus::accept_all_ids() {
+  require_open(SocketCanCall::kAcceptAllIds);
   const can_filter all{0, 0};  // mask 0: every id (the kernel's default filter)
-  return set_option(SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof all, "CAN_RAW_FILTER");
+  set_option(SOL_CAN_RAW, CAN_RAW_FILTER, &all, sizeof all, SocketCanOption::kFilter);
 }
 
-bool SocketCanBus::set_error_mask(std::uint32_t mask) {
-  if (fd_ < 0) {
-    error_ = "CAN interface '" + interface_ + "': set_error_mask before a successful open";
-    return false;
-  }
-  if ((mask & ~CAN_ERR_MASK) != 0) {
-    error_ = "CAN interface '" + interface_ + "': error mask has bits outside CAN_ERR_MASK (0x1FFFFFFF)";
-    return false;
-  }
+void SocketCanBus::set_error_mask(std::uint32_t mask) {
+  require_open(SocketCanCall::kSetErrorMask);
+  if ((mask & ~CAN_ERR_MASK) != 0) fail({.kind = SocketCanErrorKind::kBadErrorMask, .value = mask});
   const can_err_mask_t value = mask;
-  return set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &value, sizeof value, "CAN_RAW_ERR_FILTER");
+  set_option(SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &value, sizeof value, SocketCanOption::kErrorFilter);
 }
 
-SendResult SocketCanBus::send(const CanFrame& frame) {
+SendResult SocketCanBus::send_failed(const SocketCanError& error) noexcept {
+  ++stats_.send_errors;
+  last_io_error_ = error;
+  return SendResult::kError;
+}
+
+SendResult SocketCanBus::send(const CanFrame& frame) noexcept {
+  if (fd_ < 0) return send_failed({.kind = SocketCanErrorKind::kNotOpen, .call = SocketCanCall::kSend});
   can_frame raw{};
-  if (fd_ < 0 || !to_kernel_frame(frame, raw)) {
-    ++stats_.send_errors;
-    return SendResult::kError;
-  }
+  if (!to_kernel_frame(frame, raw))
+    return send_failed(
+        {.kind = SocketCanErrorKind::kSendInvalidFrame, .value = frame.id, .value2 = frame.dlc});
   const ssize_t n = ::send(fd_, &raw, sizeof raw, MSG_DONTWAIT);
   if (n == static_cast<ssize_t>(sizeof raw)) {
     ++stats_.frames_sent;
     return SendResult::kSent;
   }
-  if (n < 0 && (errno == ENOBUFS || errno == EAGAIN)) {
+  const int err = n < 0 ? errno : 0;
+  if (err == ENOBUFS || err == EAGAIN) {
     ++errors_.tx_queue_full;
     return SendResult::kQueueFull;
   }
-  ++stats_.send_errors;
-  return SendResult::kError;
+  return send_failed(
+      {.kind = SocketCanErrorKind::kSendFailed, .sys_errno = err, .value = static_cast<std::uint32_t>(n)});
 }
 
-bool SocketCanBus::receive(CanFrame& out) {
+bool SocketCanBus::receive(CanFrame& out) noexcept {
   if (fd_ < 0) return false;
   for (int attempt = 0; attempt < kMaxFramesPerReceive; ++attempt) {
     can_frame raw{};
@@ -238,7 +231,11 @@ bool SocketCanBus::receive(CanFrame& out) {
     msg.msg_controllen = control.size();
     const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (n < 0) {
-      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) ++stats_.receive_errors;  // e.g. ENETDOWN
+      const int err = errno;
+      if (err != EAGAIN && err != EWOULDBLOCK && err != EINTR) {  // e.g. ENETDOWN
+        ++stats_.receive_errors;
+        last_io_error_ = {.kind = SocketCanErrorKind::kReceiveFailed, .sys_errno = err};
+      }
       return false;
     }
 

@@ -180,8 +180,10 @@ int main(int argc, char** argv) {
   std::vector<rig::FaultEvent> events;
   if (const auto code = load_faults(o, events)) return *code;
   can::SocketCanBus bus;
-  if (!bus.open(o.iface)) {
-    std::fprintf(stderr, "bikesim-rig: %s\n", bus.error().c_str());
+  try {
+    bus.open(o.iface);
+  } catch (const can::SocketCanSetupError& e) {
+    std::fprintf(stderr, "bikesim-rig: %s\n", e.what());
     return 3;
   }
   std::signal(SIGINT, on_signal);

@@ -209,8 +209,10 @@ int main(int argc, char** argv) {
   can::CanRigConfig cfg = *loaded;
   cfg.interface = o.iface;
   can::SocketCanBus bus;
-  if (!bus.open(o.iface)) {
-    std::fprintf(stderr, "bikesim-can-master: %s\n", bus.error().c_str());
+  try {
+    bus.open(o.iface);
+  } catch (const can::SocketCanSetupError& e) {
+    std::fprintf(stderr, "bikesim-can-master: %s\n", e.what());
     return 3;
   }
   std::signal(SIGINT, on_signal);
@@ -221,8 +223,10 @@ int main(int argc, char** argv) {
   std::optional<core::SimulatorStep> step = make_model(o, scfg);
   can::MonotonicClock clock;
   can::CanRig rig(bus, clock, cfg);
-  if (!bus.set_filters(rig.receive_ids())) {
-    std::fprintf(stderr, "bikesim-can-master: %s\n", bus.error().c_str());
+  try {
+    bus.set_filters(rig.receive_ids());
+  } catch (const can::SocketCanSetupError& e) {
+    std::fprintf(stderr, "bikesim-can-master: %s\n", e.what());
     return 3;
   }
   if (const auto code = boot(rig, o, cfg)) return *code;
