@@ -154,7 +154,9 @@ std::vector<std::string> drop_in_files(const std::string& path) {
   const fs::path dir = drop_in_dir(path);
   if (!fs::is_directory(dir, ec)) return files;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.path().extension() == ".toml" && entry.is_regular_file(ec)) files.push_back(entry.path().string());
+    // Every *.toml, whatever its type: read_file refuses a FIFO, a device or a directory by name (skipping it
+    // silently left the operator believing it applied).
+    if (entry.path().extension() == ".toml") files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
   return files;

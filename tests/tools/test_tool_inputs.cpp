@@ -395,3 +395,21 @@ TEST_CASE("bikesim-bridge: NaN, infinite and huge rates and timeouts are refused
   }
 }
 #endif
+
+TEST_CASE("a drop-in *.toml that is a FIFO, a device or a directory is refused with exit 78, not skipped") {
+  Scratch s;
+  const std::string config = s.file("c.toml", "[dds]\nenabled = false\n");
+  const std::string drop_ins = config + ".d";
+  for (const std::string kind : {"fifo", "device", "directory"}) {
+    CAPTURE(kind);
+    std::filesystem::remove_all(drop_ins);
+    std::filesystem::create_directories(drop_ins);
+    const std::string path = drop_ins + "/50-" + kind + ".toml";
+    if (kind == "fifo") REQUIRE(::mkfifo(path.c_str(), 0600) == 0);
+    if (kind == "device") std::filesystem::create_symlink("/dev/zero", path);
+    if (kind == "directory") std::filesystem::create_directories(path);
+    const Run r = run({kBikesimd, "--config", config, "--check-config"});
+    CHECK(r.status == 78);
+    CHECK(has(r, path + ": drop-in file is "));
+  }
+}
