@@ -1,10 +1,11 @@
 # config: the typed TOML loader/validator (toml++), its schema (every key described once: src/schema_*.cpp), and the
-# shipped config files (*.toml, dds-*.xml).
+# shipped config files (*.toml, dds-*.xml). It fills the rigs' plain structs of rig/ and includes no hal header.
+add_subdirectory(rig)
 bikesim_add_library(bikesim_config
   SOURCES src/table_reader.cpp src/config.cpp src/rig_sections.cpp src/profiles.cpp src/daemon_paths.cpp
           src/protocol_file.cpp src/rig_id.cpp src/schema.cpp src/schema_daemon.cpp src/schema_virtual_rig.cpp
           src/schema_can_rig.cpp src/config_doc.cpp
-  DEPS bikesim_core bikesim_sim bikesim_can tomlplusplus::tomlplusplus fmt::fmt)
+  DEPS bikesim_core bikesim_rig_config bikesim_platform tomlplusplus::tomlplusplus fmt::fmt)
 
 # docs/configuration.md is generated from the schema and docs/configuration.md.in (the prose around the key tables):
 # `make config-doc` rewrites it; the test config_doc_is_current fails when the checked-in file is stale.

@@ -10,7 +10,7 @@
 #include "bikesim/config/rig_sections.hpp"
 #include "bikesim/config/schema.hpp"
 #include "bikesim/core/units.hpp"
-#include "bikesim/sim/input_file.hpp"
+#include "bikesim/platform/input_file.hpp"
 
 namespace bikesim::config {
 
@@ -127,7 +127,7 @@ toml::table parse_table(std::string_view toml_text, const std::string& source) {
 
 // A regular file only, opened without blocking, at most kConfigMaxBytes (sim/input_file.hpp).
 std::string read_file(const std::string& path, const char* what) {
-  sim::InputFileResult file = sim::read_input_file(path, kConfigMaxBytes, what);
+  platform::InputFileResult file = platform::read_input_file(path, kConfigMaxBytes, what);
   if (!file.text) throw ConfigError(file.error);
   return std::move(*file.text);
 }

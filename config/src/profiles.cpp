@@ -24,18 +24,9 @@ struct Pin {
 std::string num(double v) { return fmt::format("{}", std::round(v * 1e9) / 1e9); }
 std::string str(const std::string& v) { return "\"" + v + "\""; }
 std::string law_name(core::HapticLaw law) {
-  switch (law) {
-    case core::HapticLaw::kTorqueRatio:
-      return "torque-ratio";
-    case core::HapticLaw::kKinematicTorque:
-      return "kinematic-torque";
-    case core::HapticLaw::kZeroInput:
-      return "zero-input";
-    case core::HapticLaw::kEq3:
-      break;
-  }
-  return "eq3";
+  return std::string(kHapticLawNames[static_cast<std::size_t>(law)]);
 }
+std::string fit_name(bool best_fit) { return std::string(kFoawFitNames[best_fit ? 1 : 0]); }
 
 // Shared by both eras (rig-facts.md): g = 9.80665, and the firmware's speed handling (best-fit FOAW of 32
 // samples and 3 counts, a 5-sample moving average, re-discretization when v changed by 0.1 m/s).
@@ -44,7 +35,8 @@ std::vector<Pin> firmware_pins() {
       {"model.parameters.g", num(9.80665), [](const Config& c) { return num(c.parameters.g); }},
       {"simulator.speed_quantum_mps", num(0.1),
        [](const Config& c) { return num(c.simulator.speed_quantum_mps); }},
-      {"rig.can.speed_foaw_fit", str("best"), [](const Config& c) { return str(c.can_rig.speed_foaw_fit); }},
+      {"rig.can.speed_foaw_fit", str("best"),
+       [](const Config& c) { return str(fit_name(c.can_rig.speed_foaw_best_fit)); }},
       {"rig.can.speed_window_cycles", num(32),
        [](const Config& c) { return num(c.can_rig.speed_window_cycles); }},
       {"rig.can.speed_foaw_error_counts", num(3),
@@ -52,7 +44,7 @@ std::vector<Pin> firmware_pins() {
       {"rig.can.speed_average_samples", num(5),
        [](const Config& c) { return num(c.can_rig.speed_average_samples); }},
       {"rig.virtual.rear_wheel.foaw_fit", str("best"),
-       [](const Config& c) { return str(c.virtual_rig.rear_wheel.foaw_best_fit ? "best" : "end"); }},
+       [](const Config& c) { return str(fit_name(c.virtual_rig.rear_wheel.foaw_best_fit)); }},
       {"rig.virtual.rear_wheel.average_samples", num(5),
        [](const Config& c) { return num(c.virtual_rig.rear_wheel.average_samples); }},
   };

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "bikesim/sim/input_file.hpp"
+#include "bikesim/platform/input_file.hpp"
 
 namespace bikesim::config {
 
@@ -149,7 +149,7 @@ ProtocolFile parse_protocol(std::string_view toml_text, const std::string& sourc
 
 // A regular file only, opened without blocking, at most kProtocolMaxBytes (sim/input_file.hpp), as the config.
 ProtocolFile load_protocol(const std::string& path) {
-  sim::InputFileResult file = sim::read_input_file(path, kProtocolMaxBytes, "protocol file");
+  platform::InputFileResult file = platform::read_input_file(path, kProtocolMaxBytes, "protocol file");
   if (!file.text) throw ProtocolFileError(file.error);
   return parse_protocol(*file.text, path);
 }

@@ -2,11 +2,10 @@
 
 #include <fmt/format.h>
 
-#include "bikesim/can/can_rig_config.hpp"
 #include "bikesim/config/config.hpp"
+#include "bikesim/config/rig_checks.hpp"
 #include "bikesim/config/schema.hpp"
 #include "bikesim/core/units.hpp"
-#include "bikesim/sim/config_validation.hpp"
 
 using bikesim::core::kRadPerDeg;
 
@@ -29,19 +28,27 @@ void read_torque_sensor(TableReader t, Config& c) {
 void read_rider(TableReader r, Config& c) {
   read_keys(r, keys_of("rig.virtual.rider"), c);
   const auto& rc = c.virtual_rig.rider;
-  if (rc.kind == sim::RiderConfig::Kind::kTorqueScript && rc.torque_script_path.empty())
+  if (rc.kind == RiderConfig::Kind::kTorqueScript && rc.torque_script_path.empty())
     r.fail("torque_script_path", "\"\"", "a torque-script rider needs a CSV file (columns t_s and T_Nm)");
   r.finish();
 }
 
 void read_can(TableReader t, Config& c) {
   read_keys(t, keys_of("rig.can"), c);
-  if (const std::string problem = can::validate_can_rig_config(c.can_rig); !problem.empty())
-    t.fail("", "this section", problem);
+  try {
+    check_can_rig(c.can_rig);
+  } catch (const ConfigError& e) {
+    t.fail("", "this section", e.what());
+  }
   t.finish();
 }
 
 }  // namespace
+
+void follow_initial_state(Config& c) {
+  c.virtual_rig.steering.initial_steer_rad = c.run.initial_state_deg[1] * kRadPerDeg;
+  c.virtual_rig.steering.initial_steer_rate_radps = c.run.initial_state_deg[3] * kRadPerDeg;
+}
 
 void read_rig_sections(TableReader& rig, Config& c) {
   auto& v = c.virtual_rig;
@@ -56,10 +63,12 @@ void read_rig_sections(TableReader& rig, Config& c) {
   read_table(vr.sub("rear_wheel"), "rig.virtual.rear_wheel", c);
   read_table(vr.sub("speed_profile"), "rig.virtual.speed_profile", c);
   read_rider(vr.sub("rider"), c);
-  // The rig's initial handlebar state follows the model's x0 (the paper's Fig. 3a starts the bars at delta0).
-  v.steering.initial_steer_rad = c.run.initial_state_deg[1] * kRadPerDeg;
-  v.steering.initial_steer_rate_radps = c.run.initial_state_deg[3] * kRadPerDeg;
-  if (auto problem = sim::validate(v)) vr.fail("", "this section", *problem);
+  follow_initial_state(c);
+  try {
+    check_virtual_rig(v);
+  } catch (const ConfigError& e) {
+    vr.fail("", "this section", e.what());
+  }
   vr.finish();
 
   read_can(rig.sub("can"), c);

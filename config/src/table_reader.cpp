@@ -1,17 +1,18 @@
 #include "bikesim/config/table_reader.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "bikesim/sim/input_file.hpp"
+#include <cmath>
+
+#include "bikesim/platform/input_file.hpp"
 
 namespace bikesim::config {
 
 namespace {
 
 // A string value as errors show it: shortened and with control characters escaped (never echoed whole).
-std::string quoted(std::string_view s) { return "\"" + sim::excerpt_for_message(s) + "\""; }
+std::string quoted(std::string_view s) { return "\"" + platform::excerpt_for_message(s) + "\""; }
 
 std::string describe(const toml::node& node) {
   if (const auto* s = node.as_string()) return quoted(s->get());
@@ -169,10 +170,11 @@ void TableReader::finish() const {
   if (!table_) return;
   for (const auto& [k, v] : *table_) {
     if (!read_.contains(k.str())) {
-      throw ConfigError(fmt::format("{}: unknown key '{}' (check the spelling; the keys of [{}] are documented in "
-                                    "{})",
-                                    source_, sim::excerpt_for_message(key_name(k.str())),
-                                    path_.empty() ? "the top level" : path_, doc_));
+      throw ConfigError(
+          fmt::format("{}: unknown key '{}' (check the spelling; the keys of [{}] are documented in "
+                      "{})",
+                      source_, platform::excerpt_for_message(key_name(k.str())),
+                      path_.empty() ? "the top level" : path_, doc_));
     }
   }
 }

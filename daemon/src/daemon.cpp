@@ -13,7 +13,7 @@
 #include "bikesim/loop/rt_setup.hpp"
 #include "bikesim/platform/log_setup.hpp"
 #include "bikesim/platform/version.hpp"
-#include "rig_factory.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 #include "ring_setup.hpp"
 #include "setup_error.hpp"
 

@@ -1,4 +1,4 @@
-#include "rig_factory.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -8,8 +8,6 @@
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/clock.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
-#include "bikesim/sim/rider.hpp"
-#include "bikesim/sim/virtual_rig.hpp"
 
 namespace bikesim::daemon {
 
@@ -71,14 +69,8 @@ class SocketCanRig final : public hal::Rig {
 }  // namespace
 
 std::unique_ptr<hal::Rig> make_rig(const config::Config& cfg) {
-  if (cfg.rig_backend == "virtual") {
-    std::string error;
-    auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
-    if (!rider) throw std::runtime_error("rig.virtual.rider: " + error);
-    return std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
-  }
-  if (cfg.rig_backend == "can") return std::make_unique<SocketCanRig>(cfg.can_rig, cfg.simulator.dt_s);
-  throw std::runtime_error("rig.backend = \"" + cfg.rig_backend + "\": this build has no such backend");
+  if (cfg.rig_backend == config::RigBackend::kVirtual) return make_virtual_rig(cfg);
+  return std::make_unique<SocketCanRig>(cfg.can_rig, cfg.simulator.dt_s);
 }
 
 }  // namespace bikesim::daemon

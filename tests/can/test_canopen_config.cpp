@@ -4,13 +4,26 @@
 #include <string>
 
 #include "bikesim/can/can_rig_config.hpp"
+#include "bikesim/config/rig_checks.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 
 using namespace bikesim;
 
+namespace {
+// The message of check_can_rig (a ConfigError), "" when the config is valid.
+std::string problem_of(const can::CanRigConfig& c) {
+  try {
+    config::check_can_rig(c);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return {};
+}
+}  // namespace
+
 TEST_CASE("defaults are valid and follow the rig facts") {
   const can::CanRigConfig c;
-  CHECK(can::validate_can_rig_config(c).empty());
+  CHECK(problem_of(c).empty());
   CHECK(c.bitrate_bps == 1'000'000);
   CHECK(c.drive_node_id == 1);
   CHECK(c.sensor_node_id == 2);
@@ -22,7 +35,7 @@ TEST_CASE("defaults are valid and follow the rig facts") {
 
 TEST_CASE("invalid values are named with what is allowed") {
   auto expect = [](can::CanRigConfig c, const char* key) {
-    const std::string e = can::validate_can_rig_config(c);
+    const std::string e = problem_of(c);
     CAPTURE(e);
     CHECK(e.find(key) != std::string::npos);
     CHECK(e.find("allowed") != std::string::npos);
@@ -37,8 +50,8 @@ TEST_CASE("invalid values are named with what is allowed") {
   c.drive_heartbeat_consumer_timeout_ms = 40;  // below the master's 50 ms period
   expect(c, "drive_heartbeat_consumer_timeout_ms");
   c = {};
-  c.drive_mode = "torque";
-  expect(c, "can.drive_mode");
+  c.drive_mode = can::CanRigConfig::DriveMode::kCst;  // a torque mode with a velocity law
+  expect(c, "can.drive_mode = \"cst\"");
   c = {};
   c.steer_encoder_counts_per_rev = 0;
   expect(c, "steer_encoder_counts_per_rev");

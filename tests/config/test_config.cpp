@@ -14,7 +14,7 @@ using bikesim::config::testing::error_of;
 
 TEST_CASE("defaults: an empty file is the benchmark bicycle on the virtual rig at 5 m/s, 1 kHz") {
   const Config c = parse_config("", "empty.toml");
-  CHECK(c.rig_backend == "virtual");
+  CHECK(name_of(c.rig_backend) == "virtual");
   CHECK(c.run.speed_mps == 5.0);
   CHECK(c.loop.rate_hz == 1000.0);
   CHECK(c.simulator.dt_s == doctest::Approx(0.001));
@@ -73,7 +73,7 @@ TEST_CASE("virtual rig sections map onto the hal/sim config") {
       "[rig.virtual.speed_profile]\nkind = \"table\"\ntable_t_s = [0, 1]\ntable_v_mps = [3, 5]\n",
       "virtual.toml");
   CHECK(c.virtual_rig.seed == 7);
-  CHECK(c.virtual_rig.rider.kind == bikesim::sim::RiderConfig::Kind::kBalance);
+  CHECK(c.virtual_rig.rider.kind == bikesim::config::RiderConfig::Kind::kBalance);
   CHECK(c.virtual_rig.rider.balance_delay_s == 0.1);
   CHECK(c.virtual_rig.speed_profile.table_size == 2);
   CHECK(contains(

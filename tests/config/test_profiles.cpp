@@ -66,7 +66,7 @@ TEST_CASE("profile icsc2017: the March 2017 firmware (rig-facts.md), complete an
   CHECK(c.simulator.speed_quantum_mps == 0.1);
   CHECK(c.virtual_rig.rear_wheel.foaw_best_fit);
   CHECK(c.virtual_rig.rear_wheel.average_samples == 5);
-  CHECK(c.can_rig.speed_foaw_fit == "best");
+  CHECK(c.can_rig.speed_foaw_best_fit);
   CHECK(c.can_rig.speed_average_samples == 5);
   CHECK(c.run.initial_state_deg[0] == 22.72302);
 }

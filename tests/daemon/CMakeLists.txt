@@ -1,6 +1,6 @@
-bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp test_haptic_laws.cpp DEPS bikesim_loop_from_config bikesim_sim)
-bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp test_rt_schedule.cpp DEPS bikesim_loop_from_config bikesim_sim bikesim_allocation_counter)
-bikesim_add_test(test_daemon_rt_contract SOURCES test_rt_contract.cpp DEPS bikesim_loop_from_config bikesim_sim bikesim_allocation_counter)
+bikesim_add_test(test_daemon_controller SOURCES test_controller.cpp test_haptic_laws.cpp DEPS bikesim_loop_from_config bikesim_rig_factory)
+bikesim_add_test(test_daemon_rt_loop SOURCES test_rt_loop.cpp test_rt_schedule.cpp DEPS bikesim_loop_from_config bikesim_rig_factory bikesim_allocation_counter)
+bikesim_add_test(test_daemon_rt_contract SOURCES test_rt_contract.cpp DEPS bikesim_loop_from_config bikesim_rig_factory bikesim_allocation_counter)
 bikesim_add_test(test_daemon_process SOURCES test_daemon_process.cpp test_ring_truncation_process.cpp
                  test_ring_ownership_process.cpp test_command_outcomes_process.cpp test_trial_run_process.cpp
                  DEPS Threads::Threads bikesim_ipc)

@@ -10,9 +10,9 @@
 #include "bikesim/config/config.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
 using bikesim::core::kRadPerDeg;
@@ -29,10 +29,7 @@ struct Bench {
   std::uint64_t k = 0;
 
   explicit Bench(const std::string& toml) : cfg(config::parse_config(toml, "test.toml")) {
-    std::string error;
-    auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
-    REQUIRE(rider);
-    rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
+    rig = daemon::make_virtual_rig(cfg);
     REQUIRE(rig->start());
     controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);
     controller->begin();

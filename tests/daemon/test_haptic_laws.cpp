@@ -12,9 +12,9 @@
 #include "bikesim/core/haptic_law.hpp"
 #include "bikesim/core/state_space.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
 using namespace bikesim;
@@ -37,10 +37,7 @@ struct Run {
 
   explicit Run(const std::string& toml, double bars_rad = NAN)
       : cfg(config::parse_config(toml, "test.toml")) {
-    std::string error;
-    auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
-    REQUIRE(rider);
-    rig = std::make_unique<sim::VirtualRig>(cfg.virtual_rig, std::move(rider));
+    rig = daemon::make_virtual_rig(cfg);
     REQUIRE(rig->start());
     if (std::isfinite(bars_rad)) rig->set_steer_state(bars_rad, 0.0);
     controller = std::make_unique<loop::Controller>(loop::controller_config(cfg), *rig);

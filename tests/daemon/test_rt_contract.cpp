@@ -10,10 +10,10 @@
 
 #include "allocation_counter.hpp"
 #include "bikesim/config/config.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
 #include "bikesim/loop/rt_loop.hpp"
-#include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "contract_rig.hpp"
 
@@ -98,11 +98,8 @@ namespace {
 // The loop over the script above on the virtual rig configured by `toml`, on its own (RT) thread.
 void check_contract(const std::string& toml) {
   const config::Config cfg = config::parse_config(toml, "test.toml");
-  std::string error;
-  auto rider = sim::make_rider(cfg.virtual_rig.rider, error);
-  REQUIRE(rider);
-  sim::VirtualRig virtual_rig(cfg.virtual_rig, std::move(rider));
-  test::ContractRig rig(virtual_rig);
+  const auto virtual_rig = daemon::make_virtual_rig(cfg);
+  test::ContractRig rig(*virtual_rig);
   REQUIRE(rig.start());  // lifecycle, on this (the supervisor's) thread
   loop::Controller controller(loop::controller_config(cfg), rig);
   controller.begin();

@@ -1,12 +1,13 @@
 #pragma once
 // A Controller on the in-process virtual rig, started (its first cycles enable the drive), for RT loop tests.
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 
 namespace bikesim::test {
@@ -19,12 +20,13 @@ inline const config::Config& enable_rig(sim::VirtualRig& rig, const config::Conf
 
 struct VirtualLoopFixture {
   config::Config cfg;
-  std::string error;
-  sim::VirtualRig rig;
+  std::unique_ptr<sim::VirtualRig> rig_owner;
+  sim::VirtualRig& rig;
   loop::Controller controller;
   explicit VirtualLoopFixture(const std::string& toml = "")
       : cfg(config::parse_config(toml, "test.toml")),
-        rig(cfg.virtual_rig, sim::make_rider(cfg.virtual_rig.rider, error)),
+        rig_owner(daemon::make_virtual_rig(cfg)),
+        rig(*rig_owner),
         controller(loop::controller_config(enable_rig(rig, cfg)), rig) {
     controller.begin();
   }

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "bikesim/config/rig_checks.hpp"
 #include "bikesim/sim/config_names.hpp"
-#include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/drive_velocity_loop.hpp"
 #include "bikesim/sim/encoders.hpp"
 #include "bikesim/sim/gaussian_noise.hpp"
@@ -326,38 +326,49 @@ TEST_CASE("rollers + rear-wheel encoder in the rig: measured speed follows a ram
   CHECK(rig.truth().rear_wheel_angle_rad == doctest::Approx((2.0 * 0.5 + 3.5 * 1.0 + 5.0 * 1.5) / 0.3).epsilon(1e-9));
 }
 
-TEST_CASE("config validation names the field and the allowed range") {
+// The message of check_virtual_rig (a ConfigError), nothing when the config is valid.
+std::optional<std::string> problem_of(const VirtualRigConfig& cfg) {
+  namespace config = bikesim::config;
+  try {
+    config::check_virtual_rig(cfg);
+  } catch (const config::ConfigError& e) {
+    return std::string(e.what());
+  }
+  return std::nullopt;
+}
+
+TEST_CASE("the virtual rig's checks name the field and the allowed range") {
   VirtualRigConfig cfg;
-  CHECK_FALSE(validate(cfg).has_value());
+  CHECK_FALSE(problem_of(cfg).has_value());
   cfg.steering.upper_inertia_kgm2 = -1.0;
-  auto e = validate(cfg);
+  auto e = problem_of(cfg);
   REQUIRE(e.has_value());
   CHECK(e->find("steering.upper_inertia_kgm2") != std::string::npos);
-  CHECK(e->find("(0, 10]") != std::string::npos);
+  CHECK(e->find("[1e-06, 10]") != std::string::npos);  // the schema's range (kInertiaMinKgm2)
   cfg = VirtualRigConfig{};
   cfg.sub_step_rate_hz = 1000.0;
-  REQUIRE(validate(cfg).has_value());
-  CHECK(validate(cfg)->find("sub_step_rate_hz") != std::string::npos);
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("sub_step_rate_hz") != std::string::npos);
   cfg = VirtualRigConfig{};
   cfg.steering.sensor_stiffness_Nm_per_rad = 1e6;  // too stiff for 10 kHz: omega*h = 0.69
   cfg.sub_step_rate_hz = 10000.0;
-  REQUIRE(validate(cfg).has_value());
-  CHECK(validate(cfg)->find("too stiff") != std::string::npos);
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("too stiff") != std::string::npos);
   cfg = VirtualRigConfig{};
   cfg.drive.torque_limit_Nm = std::nan("");
-  REQUIRE(validate(cfg).has_value());
-  CHECK(validate(cfg)->find("drive.torque_limit_Nm") != std::string::npos);
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("drive.torque_limit_Nm") != std::string::npos);
   cfg = VirtualRigConfig{};
   cfg.speed_profile.kind = SpeedProfileConfig::Kind::kTable;
   cfg.speed_profile.table_size = 2;
   cfg.speed_profile.table[0] = {1.0, 1.0};
   cfg.speed_profile.table[1] = {1.0, 2.0};
-  REQUIRE(validate(cfg).has_value());
-  CHECK(validate(cfg)->find("speed_profile.table[1].t_s") != std::string::npos);
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("speed_profile.table[1].t_s") != std::string::npos);
   cfg = VirtualRigConfig{};
   cfg.rider.kind = RiderConfig::Kind::kTorqueScript;
-  REQUIRE(validate(cfg).has_value());
-  CHECK(validate(cfg)->find("rider.torque_script_path") != std::string::npos);
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("rider.torque_script_path") != std::string::npos);
 }
 
 TEST_CASE("config names: every enum spelling round-trips, unknown spellings are refused") {

@@ -16,7 +16,6 @@
 #include "bikesim/ipc/csv_record_writer.hpp"
 #include "bikesim/loop/controller.hpp"
 #include "bikesim/loop/from_config.hpp"
-#include "bikesim/sim/config_validation.hpp"
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "csv_pipeline.hpp"
@@ -53,7 +52,7 @@ config::Config base_config(const SimulateOptions& o) {
   if (const std::string why = config::check_initial_state_deg(x0, cfg.safety); !why.empty())
     throw std::invalid_argument(fmt::format("--x0-deg {},{},{},{}: {}", x0[0], x0[1], x0[2], x0[3], why));
   cfg.run.speed_mps = speed;
-  cfg.run.speed_source = "fixed";
+  cfg.run.speed_source = config::SpeedSource::kFixed;
   cfg.run.initial_state_deg = x0;
   cfg.run.autostart = true;
   return cfg;
@@ -116,7 +115,7 @@ std::unique_ptr<sim::VirtualRig> prepare_virtual_rig(config::Config& cfg, const 
   ro.torque_column = o.torque_column;
   ro.seed = o.seed;
   configure_virtual_rig(cfg, ro);
-  return make_virtual_rig(cfg);
+  return make_started_virtual_rig(cfg);
 }
 
 void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint64_t steps, CsvPipeline& csv,

@@ -12,6 +12,7 @@
 
 #include "bikesim/core/units.hpp"
 #include "bikesim/ipc/run_folder.hpp"
+#include "bikesim/sim/config_names.hpp"
 #include "trial_simulate.hpp"
 
 namespace bikesim::tools {
@@ -40,8 +41,9 @@ std::vector<Point> grid(const SweepOptions& o) {
     for (const auto& speed : axis(o.speeds_mps))
       for (const auto& seed : axis(o.seeds))
         for (const auto& rider : o.riders)
-          for (const auto& delay :
-               rider == "balance" ? axis(o.rider_delays_s) : axis(std::vector<double>{})) {
+          for (const auto& delay : sim::rider_from_name(rider) == sim::RiderConfig::Kind::kBalance
+                                       ? axis(o.rider_delays_s)
+                                       : axis(std::vector<double>{})) {
             Point p{{}, speed, config, seed, delay};
             TrialSimOptions& t = p.options;
             t.protocol_path = o.protocol_path;

@@ -28,8 +28,9 @@ void override_speed(core::TrialProtocol& p, double v) {
 
 nlohmann::json rider_json(const config::Config& cfg, const RiderOptions& o) {
   nlohmann::json j{{"model", o.rider}, {"rig_noise_seed", cfg.virtual_rig.seed}};
-  if (o.rider == "balance") j["delay_s"] = cfg.virtual_rig.rider.balance_delay_s;
-  if (o.rider == "torque-script") j["script"] = o.torque_script;
+  using K = sim::RiderConfig::Kind;
+  if (cfg.virtual_rig.rider.kind == K::kBalance) j["delay_s"] = cfg.virtual_rig.rider.balance_delay_s;
+  if (cfg.virtual_rig.rider.kind == K::kTorqueScript) j["script"] = o.torque_script;
   return j;
 }
 
@@ -59,7 +60,7 @@ TrialSimResult run_prepared_trial(const PreparedTrial& trial, const TrialSimOpti
   const config::Config& cfg = trial.cfg;
   const config::ProtocolFile& protocol = trial.protocol;
   const core::TrialSchedule& schedule = trial.schedule;
-  auto rig = make_virtual_rig(cfg);
+  auto rig = make_started_virtual_rig(cfg);
   auto folder = ipc::RunFolder::create(o.out_dir, o.force);
   if (!folder) {
     if (folder.error().code == ipc::ErrorCode::kExists ||

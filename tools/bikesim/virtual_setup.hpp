@@ -22,7 +22,8 @@ struct RiderOptions {
 // std::invalid_argument.
 void configure_virtual_rig(config::Config& cfg, const RiderOptions& o);
 
-// A started VirtualRig (the Controller enables its drive) for cfg.virtual_rig; throws std::invalid_argument / std::runtime_error.
-[[nodiscard]] std::unique_ptr<sim::VirtualRig> make_virtual_rig(const config::Config& cfg);
+// The VirtualRig of daemon::make_virtual_rig, started (the Controller enables its drive); throws
+// std::invalid_argument / std::runtime_error.
+[[nodiscard]] std::unique_ptr<sim::VirtualRig> make_started_virtual_rig(const config::Config& cfg);
 
 }  // namespace bikesim::tools

@@ -162,7 +162,7 @@ int run_torque_zero(CtlContext& ctx, const CalibrateOptions& opt, const config::
                     z.steer_range_rad / kDeg, opt.max_steer_motion_deg));
   std::printf("torque offset %.4f N m, spread (std) %.4f N m over %zu samples; the bars moved %.3f deg\n",
               z.mean_Nm, z.std_Nm, z.samples, z.steer_range_rad / kDeg);
-  if (cfg.rig_backend == "can") {
+  if (cfg.rig_backend == config::RigBackend::kCan) {
     const auto& c = cfg.can_rig;
     const long zero = c.steer_torque_zero_counts + std::lround(z.mean_Nm / c.steer_torque_Nm_per_count);
     return finish(opt, "torque-zero", fmt::format("[rig.can]\nsteer_torque_zero_counts = {}\n", zero));
@@ -196,7 +196,7 @@ int run_torque_sign(CtlContext& ctx, const CalibrateOptions& opt, const config::
       "expects a negative slope (minus the motor side's inertia): %s\n",
       e.slope_kgm2, e.correlation, e.samples,
       e.agrees_with_eq2() ? "the sign agrees" : "the sensor is INVERTED");
-  if (cfg.rig_backend == "can") {
+  if (cfg.rig_backend == config::RigBackend::kCan) {
     const double scale = cfg.can_rig.steer_torque_Nm_per_count * (e.agrees_with_eq2() ? 1.0 : -1.0);
     return finish(opt, "torque-sign", fmt::format("[rig.can]\nsteer_torque_Nm_per_count = {}\n", scale));
   }

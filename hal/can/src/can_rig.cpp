@@ -26,7 +26,7 @@ CanRig::CanRig(CanBus& bus, Clock& clock, const CanRigConfig& config)
       dtpdo2_(drive_tpdo2_mapping()),
       stpdo1_(sensor_tpdo1_mapping()),
       speed_(static_cast<int>(config.speed_window_cycles), config.speed_foaw_error_counts,
-             config.speed_foaw_fit == "best"),
+             config.speed_foaw_best_fit),
       speed_average_(static_cast<int>(config.speed_average_samples)),
       period_ns_(std::uint64_t{config.cycle_period_us} * 1000) {}
 

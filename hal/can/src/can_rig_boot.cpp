@@ -5,6 +5,7 @@
 
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/sdo_abort.hpp"
+#include "bikesim/config/rig_checks.hpp"
 
 namespace bikesim::can {
 namespace {
@@ -103,8 +104,9 @@ bool CanRig::choose_drive_mode() {
   const bool torque = cfg_.torque_mode;
   const Cia402Mode cyclic = torque ? Cia402Mode::kCyclicSyncTorque : Cia402Mode::kCyclicSyncVelocity;
   const Cia402Mode profile = torque ? Cia402Mode::kProfileTorque : Cia402Mode::kProfileVelocity;
-  if (cfg_.drive_mode != "auto") {
-    const bool want_cyclic = cfg_.drive_mode == "csv" || cfg_.drive_mode == "cst";
+  using M = CanRigConfig::DriveMode;
+  if (cfg_.drive_mode != M::kAuto) {
+    const bool want_cyclic = cfg_.drive_mode == M::kCsv || cfg_.drive_mode == M::kCst;
     mode_ = want_cyclic ? cyclic : profile;
     return true;
   }
@@ -129,8 +131,11 @@ bool CanRig::choose_drive_mode() {
 bool CanRig::start() {
   started_ = running_ = false;
   error_.clear();
-  const std::string problem = validate_can_rig_config(cfg_);
-  if (!problem.empty()) return fail("start: invalid configuration: %s", problem.c_str());
+  try {
+    config::check_can_rig(cfg_);
+  } catch (const config::ConfigError& e) {
+    return fail("start: invalid configuration: %s", e.what());
+  }
   reset_cycle_state();
   if (!reset_nodes() || !configure_drive() || !configure_sensor() || !start_nodes() || !wait_first_pdos()) {
     started_ = false;

@@ -1,59 +1,45 @@
 #include "bikesim/sim/config_names.hpp"
 
-namespace bikesim::sim {
+#include <cstddef>
 
-std::string_view name_of(SteeringAssemblyConfig::Coupling v) {
-  return v == SteeringAssemblyConfig::Coupling::kRigid ? "rigid" : "spring";
+#include "bikesim/config/choice_names.hpp"
+
+namespace bikesim::sim {
+namespace {
+
+template <typename E, std::size_t N>
+std::string_view name(E v, const std::array<std::string_view, N>& names) {
+  return names[static_cast<std::size_t>(v)];
 }
-std::string_view name_of(SteerEncoderConfig::Location v) {
-  return v == SteerEncoderConfig::Location::kUpperAssembly ? "upper_assembly" : "motor_side";
+template <typename E, std::size_t N>
+std::optional<E> from_name(std::string_view s, const std::array<std::string_view, N>& names) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (names[i] == s) return static_cast<E>(i);
+  return std::nullopt;
 }
-std::string_view name_of(RearWheelEncoderConfig::Estimator v) {
-  return v == RearWheelEncoderConfig::Estimator::kDifference ? "difference" : "foaw";
-}
-std::string_view name_of(SpeedProfileConfig::Kind v) {
-  switch (v) {
-    case SpeedProfileConfig::Kind::kRamp: return "ramp";
-    case SpeedProfileConfig::Kind::kTable: return "table";
-    case SpeedProfileConfig::Kind::kConstant: break;
-  }
-  return "constant";
-}
-std::string_view name_of(RiderConfig::Kind v) {
-  switch (v) {
-    case RiderConfig::Kind::kTorqueScript: return "torque-script";
-    case RiderConfig::Kind::kBalance: return "balance";
-    case RiderConfig::Kind::kHandsOff: break;
-  }
-  return "hands-off";
-}
+
+}  // namespace
+
+std::string_view name_of(SteeringAssemblyConfig::Coupling v) { return name(v, config::kCouplingNames); }
+std::string_view name_of(SteerEncoderConfig::Location v) { return name(v, config::kEncoderLocationNames); }
+std::string_view name_of(RearWheelEncoderConfig::Estimator v) { return name(v, config::kEstimatorNames); }
+std::string_view name_of(SpeedProfileConfig::Kind v) { return name(v, config::kSpeedProfileNames); }
+std::string_view name_of(RiderConfig::Kind v) { return name(v, config::kRiderNames); }
 
 std::optional<SteeringAssemblyConfig::Coupling> coupling_from_name(std::string_view s) {
-  if (s == "spring") return SteeringAssemblyConfig::Coupling::kSpring;
-  if (s == "rigid") return SteeringAssemblyConfig::Coupling::kRigid;
-  return std::nullopt;
+  return from_name<SteeringAssemblyConfig::Coupling>(s, config::kCouplingNames);
 }
 std::optional<SteerEncoderConfig::Location> encoder_location_from_name(std::string_view s) {
-  if (s == "motor_side") return SteerEncoderConfig::Location::kMotorSide;
-  if (s == "upper_assembly") return SteerEncoderConfig::Location::kUpperAssembly;
-  return std::nullopt;
+  return from_name<SteerEncoderConfig::Location>(s, config::kEncoderLocationNames);
 }
 std::optional<RearWheelEncoderConfig::Estimator> estimator_from_name(std::string_view s) {
-  if (s == "foaw") return RearWheelEncoderConfig::Estimator::kFoaw;
-  if (s == "difference") return RearWheelEncoderConfig::Estimator::kDifference;
-  return std::nullopt;
+  return from_name<RearWheelEncoderConfig::Estimator>(s, config::kEstimatorNames);
 }
 std::optional<SpeedProfileConfig::Kind> speed_profile_from_name(std::string_view s) {
-  if (s == "constant") return SpeedProfileConfig::Kind::kConstant;
-  if (s == "ramp") return SpeedProfileConfig::Kind::kRamp;
-  if (s == "table") return SpeedProfileConfig::Kind::kTable;
-  return std::nullopt;
+  return from_name<SpeedProfileConfig::Kind>(s, config::kSpeedProfileNames);
 }
 std::optional<RiderConfig::Kind> rider_from_name(std::string_view s) {
-  if (s == "hands-off") return RiderConfig::Kind::kHandsOff;
-  if (s == "torque-script") return RiderConfig::Kind::kTorqueScript;
-  if (s == "balance") return RiderConfig::Kind::kBalance;
-  return std::nullopt;
+  return from_name<RiderConfig::Kind>(s, config::kRiderNames);
 }
 
 }  // namespace bikesim::sim

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bikesim/config/choice_names.hpp"
 #include "bikesim/sim/rider.hpp"
 
 namespace bikesim::sim {
@@ -70,7 +71,9 @@ std::unique_ptr<Rider> make_rider(const RiderConfig& cfg, std::string& error) {
       return std::make_unique<TorqueScriptRider>(std::move(*loaded.script), cfg.torque_script_scale);
     }
   }
-  error = "rider.kind: unknown; allowed: hands-off, torque-script, balance";
+  error = "rider.kind: unknown; allowed: ";
+  for (const auto name : config::kRiderNames)
+    error += std::string(name) + (name == config::kRiderNames.back() ? "" : ", ");
   return nullptr;
 }
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <sstream>
 
-#include "bikesim/sim/input_file.hpp"
+#include "bikesim/platform/input_file.hpp"
 
 namespace bikesim::sim {
 namespace {
@@ -43,7 +43,7 @@ TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t c
 std::string quoted(std::string_view s) {
   std::string out;
   out.push_back('\'');
-  out.append(excerpt_for_message(s));
+  out.append(platform::excerpt_for_message(s));
   out.push_back('\'');
   return out;
 }
@@ -177,7 +177,7 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
 }
 
 TorqueScriptResult load_torque_script(const std::string& path, std::string_view column) {
-  InputFileResult file = read_input_file(path, kTorqueScriptMaxBytes, "torque script");
+  platform::InputFileResult file = platform::read_input_file(path, kTorqueScriptMaxBytes, "torque script");
   if (!file.text) {
     TorqueScriptResult r;
     r.error = std::move(file.error);

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bikesim/sim/config_validation.hpp"
+#include "bikesim/config/rig_checks.hpp"
 
 namespace bikesim::sim {
 
@@ -13,8 +13,10 @@ VirtualRig::VirtualRig(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider
 }
 
 bool VirtualRig::start() {
-  if (auto bad = validate(cfg_)) {
-    error_ = "virtual rig config: " + *bad;
+  try {
+    config::check_virtual_rig(cfg_);
+  } catch (const config::ConfigError& e) {
+    error_ = std::string("virtual rig config: ") + e.what();
     return false;
   }
   if (faults_.fail_start) {

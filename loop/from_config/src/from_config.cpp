@@ -7,7 +7,7 @@ ControllerConfig controller_config(const config::Config& cfg) {
   c.parameters = cfg.parameters;
   c.simulator = cfg.simulator;
   c.run.speed_mps = cfg.run.speed_mps;
-  c.run.speed_measured = cfg.run.speed_source == "measured";
+  c.run.speed_measured = cfg.run.speed_source == config::SpeedSource::kMeasured;
   c.run.initial_state_deg = cfg.run.initial_state_deg;
   c.run.autostart = cfg.run.autostart;
   c.run.start_from_measured_steer = cfg.run.start_from_measured_steer;

@@ -13,10 +13,12 @@
 
 #include "bikesim/can/clock.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
+#include "bikesim/config/choice_names.hpp"
+#include "bikesim/platform/input_file.hpp"
 #include "bikesim/platform/version.hpp"
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
-#include "bikesim/sim/input_file.hpp"
+#include "bikesim/sim/config_names.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -96,19 +98,19 @@ bool choose_rider(const Options& o, bikesim::sim::RiderConfig& rider) {
   using bikesim::sim::RiderConfig;
   const std::string kind = o.rider_args.empty() ? std::string("config") : o.rider_args[0];
   if (kind == "config") return true;
-  if (kind == "hands-off") {
-    rider.kind = RiderConfig::Kind::kHandsOff;
-  } else if (kind == "balance") {
-    // Over CAN the emulator does not see the virtual bicycle: the balance rider only damps the handlebar.
-    rider.kind = RiderConfig::Kind::kBalance;
-    log_line("note: rider 'balance' sees no virtual roll over CAN; it acts as handlebar damping only");
-  } else if (kind == "torque-script" && o.rider_args.size() == 2) {
-    rider.kind = RiderConfig::Kind::kTorqueScript;
-    rider.torque_script_path = o.rider_args[1];
-  } else {
-    std::fprintf(stderr, "bikesim-rig: --rider %s: allowed hands-off | balance | torque-script FILE\n", kind.c_str());
+  const auto parsed = bikesim::sim::rider_from_name(kind);
+  const bool script = parsed == RiderConfig::Kind::kTorqueScript;
+  if (!parsed || (script && o.rider_args.size() != 2)) {
+    const auto& names = bikesim::config::kRiderNames;
+    std::fprintf(stderr, "bikesim-rig: --rider %s: allowed %s | %s | %s FILE\n", kind.c_str(),
+                 names[0].data(), names[2].data(), names[1].data());
     return false;
   }
+  rider.kind = *parsed;
+  if (script) rider.torque_script_path = o.rider_args[1];
+  // Over CAN the emulator does not see the virtual bicycle: the balance rider only damps the handlebar.
+  if (rider.kind == RiderConfig::Kind::kBalance)
+    log_line("note: rider 'balance' sees no virtual roll over CAN; it acts as handlebar damping only");
   return true;
 }
 
@@ -118,8 +120,8 @@ std::optional<int> load_faults(const Options& o, std::vector<bikesim::rig::Fault
   using namespace bikesim;
   std::string err;
   if (!o.fault_script.empty()) {
-    const sim::InputFileResult file =
-        sim::read_input_file(o.fault_script, std::size_t{1} << 20, "fault script");
+    const platform::InputFileResult file =
+        platform::read_input_file(o.fault_script, std::size_t{1} << 20, "fault script");
     if (!file.text) {
       std::fprintf(stderr, "bikesim-rig: %s\n", file.error.c_str());
       return rig::kExitUsage;

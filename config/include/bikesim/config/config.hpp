@@ -1,19 +1,33 @@
 #pragma once
 // The daemon's typed configuration (TOML, toml++). Every key carries its unit in its name, has a default and an
 // allowed range; unknown keys are errors. Documented key by key in docs/configuration.md.
+#include <fmt/format.h>
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "bikesim/config/can_rig_config.hpp"
+#include "bikesim/config/choice_names.hpp"
 #include "bikesim/config/table_reader.hpp"
+#include "bikesim/config/virtual_rig_config.hpp"
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/simulator_step.hpp"
-#include "bikesim/can/can_rig_config.hpp"
-#include "bikesim/sim/virtual_rig_config.hpp"
 
 namespace bikesim::config {
+
+// The choice keys the daemon compares, as enums from load time on (spelled by choice_names.hpp).
+enum class SpeedSource : std::uint8_t { kFixed, kMeasured };  // run.speed_source
+enum class RigBackend : std::uint8_t { kVirtual, kCan };      // rig.backend
+
+[[nodiscard]] constexpr std::string_view name_of(SpeedSource v) {
+  return kSpeedSourceNames[static_cast<std::size_t>(v)];
+}
+[[nodiscard]] constexpr std::string_view name_of(RigBackend v) {
+  return kRigBackendNames[static_cast<std::size_t>(v)];
+}
 
 struct LoopConfig {
   double rate_hz = 1000.0;           // [100, 10000]; the paper's loop runs at 1 kHz
@@ -27,7 +41,8 @@ struct LoopConfig {
 
 struct RunConfig {
   double speed_mps = 5.0;                  // virtual forward speed at start [0, speed_max_mps]
-  std::string speed_source = "fixed";      // "fixed" (the paper's runs) or "measured" (rear-wheel encoder)
+  SpeedSource speed_source =
+      SpeedSource::kFixed;                    // fixed (the paper's runs) or measured (rear-wheel encoder)
   std::array<double, 4> initial_state_deg{};  // x0 = [phi, delta, phidot, deltadot] in deg and deg/s
   bool autostart = true;                   // READY -> RUNNING as soon as the rig is enabled
   bool start_from_measured_steer = false;  // the run starts with delta = the handlebars' angle, deltadot = 0 (firmware)
@@ -78,9 +93,9 @@ struct Config {
   IpcConfig ipc{};
   DdsConfig dds{};
   LogConfig log{};
-  std::string rig_backend = "virtual";     // "virtual" (hal/sim in-process) or "can" (SocketCAN + CiA 402)
-  sim::VirtualRigConfig virtual_rig{};     // [rig.virtual]; also the plant of the CAN rig emulator
-  can::CanRigConfig can_rig{};             // [rig.can]
+  RigBackend rig_backend = RigBackend::kVirtual;  // virtual (hal/sim in-process) or can (SocketCAN + CiA 402)
+  VirtualRigConfig virtual_rig{};                 // [rig.virtual]; also the plant of the CAN rig emulator
+  CanRigConfig can_rig{};                         // [rig.can]
   std::vector<std::string> effective;      // "key = value" lines, for --check-config
 };
 
@@ -106,7 +121,26 @@ inline constexpr std::size_t kConfigMaxBytes = std::size_t{1} << 20;
 inline constexpr double kInitialStateMaxDeg = 1000.0;
 [[nodiscard]] std::string check_initial_state_deg(const std::array<double, 4>& x0_deg, const SafetyConfig& safety);
 
+// The virtual rig's initial handlebar angle and rate follow delta0 and deltadot0 of run.initial_state_deg
+// (the paper's Fig. 3a starts the bars at delta0): the loader calls it, and every tool that changes the
+// initial state after loading.
+void follow_initial_state(Config& c);
+
 // Resolves `path` relative to the folder of the config file `source` (absolute paths pass through).
 [[nodiscard]] std::string resolve_relative(const std::string& source, const std::string& path);
 
 }  // namespace bikesim::config
+
+// Logs and messages print the choices by their config spelling.
+template <>
+struct fmt::formatter<bikesim::config::SpeedSource> : fmt::formatter<std::string_view> {
+  auto format(bikesim::config::SpeedSource v, fmt::format_context& ctx) const {
+    return fmt::formatter<std::string_view>::format(bikesim::config::name_of(v), ctx);
+  }
+};
+template <>
+struct fmt::formatter<bikesim::config::RigBackend> : fmt::formatter<std::string_view> {
+  auto format(bikesim::config::RigBackend v, fmt::format_context& ctx) const {
+    return fmt::formatter<std::string_view>::format(bikesim::config::name_of(v), ctx);
+  }
+};

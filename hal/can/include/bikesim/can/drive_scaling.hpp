@@ -6,9 +6,13 @@
 // in torque_actual_units_per_rated per rated torque (CiA 402: per mille). Pure arithmetic: RT-safe.
 #include <cstdint>
 
+namespace bikesim::config {
+struct CanRigConfig;
+}  // namespace bikesim::config
+
 namespace bikesim::can {
 
-struct CanRigConfig;
+using config::CanRigConfig;
 
 struct DriveScaling {
   double steer_encoder_counts_per_rev = 152000.0;  // > 0
@@ -17,7 +21,7 @@ struct DriveScaling {
   double torque_actual_units_per_rated = 1000.0;   // > 0
   std::int32_t steer_angle_zero_counts = 0;
 
-  // The scale factors of the [rig.can] section (validate_can_rig_config() checks them).
+  // The scale factors of the [rig.can] section (config::check_can_rig() checks them).
   static DriveScaling from(const CanRigConfig& c);
 
   // 0x60FF / 0x606C: rounded to the nearest unit, saturated to int32; a non-finite rate gives 0.

@@ -1,6 +1,7 @@
 #pragma once
-// The config-file spellings of the enums in virtual_rig_config.hpp (for the TOML loader and printers).
-// from_name() returns nothing for an unknown spelling; allowed_names() lists the accepted ones for error messages.
+// The config-file spellings of the enums in virtual_rig_config.hpp (the arrays of
+// bikesim/config/choice_names.hpp) for printers and command lines. from_name() returns nothing for an unknown
+// spelling.
 #include <optional>
 #include <string_view>
 

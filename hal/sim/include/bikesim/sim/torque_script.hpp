@@ -33,7 +33,8 @@ struct TorqueScriptResult {
 // columns about 70 MB; a script is normally seconds to minutes long).
 inline constexpr std::size_t kTorqueScriptMaxBytes = std::size_t{256} << 20;
 
-// Reads (a regular file only, without blocking, at most kTorqueScriptMaxBytes; see input_file.hpp) and parses a file.
+// Reads (a regular file only, without blocking, at most kTorqueScriptMaxBytes; see
+// bikesim/platform/input_file.hpp) and parses a file.
 [[nodiscard]] TorqueScriptResult load_torque_script(const std::string& path, std::string_view column = {});
 
 }  // namespace bikesim::sim

@@ -38,8 +38,8 @@ inline constexpr std::uint32_t kFaultCodeEndStop = 0xFF01;
 
 class VirtualRig final : public hal::Rig {
  public:
-  // `rider` null = hands off. The config is not validated here: call validate() (config_validation.hpp) first;
-  // start() refuses an invalid config.
+  // `rider` null = hands off. The config is not validated here: call config::check_virtual_rig()
+  // (bikesim/config/rig_checks.hpp) first; start() refuses an invalid config.
   explicit VirtualRig(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider = nullptr);
 
   // Validates the config and resets the simulation to its initial state (clock at start_time_ns, noise reseeded,

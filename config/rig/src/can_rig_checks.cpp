@@ -1,9 +1,10 @@
-#include "bikesim/can/can_rig_config.hpp"
-
 #include <cmath>
 #include <cstdio>
 
-namespace bikesim::can {
+#include "bikesim/config/choice_names.hpp"
+#include "bikesim/config/rig_checks.hpp"
+
+namespace bikesim::config {
 namespace {
 std::string range_error(const char* key, double value, const char* allowed) {
   char buf[256];
@@ -11,24 +12,30 @@ std::string range_error(const char* key, double value, const char* allowed) {
   return buf;
 }
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-}  // namespace
-
-std::string validate_can_rig_config(const CanRigConfig& c) {
+// The first problem as a message, "" when none (the message style of the checks below).
+std::string can_rig_problem(const CanRigConfig& c) {
   if (c.interface.empty() || c.interface.size() >= 16) {
     return "can.interface = \"" + c.interface + "\": allowed a SocketCAN interface name of 1..15 characters";
   }
-  if (!in(c.bitrate_bps, 10'000, 1'000'000)) return range_error("bitrate_bps", c.bitrate_bps, "10000..1000000");
-  if (!in(c.cycle_period_us, 100, 100'000)) return range_error("cycle_period_us", c.cycle_period_us, "100..100000");
+  if (!in(c.bitrate_bps, 10'000, 1'000'000))
+    return range_error("bitrate_bps", c.bitrate_bps, "10000..1000000");
+  if (!in(c.cycle_period_us, 100, 100'000))
+    return range_error("cycle_period_us", c.cycle_period_us, "100..100000");
   struct Node {
     const char* key;
     unsigned id;
-  } nodes[] = {{"master_node_id", c.master_node_id}, {"drive_node_id", c.drive_node_id}, {"sensor_node_id", c.sensor_node_id}};
+  } nodes[] = {{"master_node_id", c.master_node_id},
+               {"drive_node_id", c.drive_node_id},
+               {"sensor_node_id", c.sensor_node_id}};
   for (const auto& n : nodes) {
     if (!in(n.id, 1, 127)) return range_error(n.key, n.id, "1..127");
   }
-  if (c.master_node_id == c.drive_node_id || c.master_node_id == c.sensor_node_id || c.drive_node_id == c.sensor_node_id) {
-    return "can.master_node_id, can.drive_node_id, can.sensor_node_id: allowed three distinct node ids, got " +
-           std::to_string(c.master_node_id) + ", " + std::to_string(c.drive_node_id) + ", " + std::to_string(c.sensor_node_id);
+  if (c.master_node_id == c.drive_node_id || c.master_node_id == c.sensor_node_id ||
+      c.drive_node_id == c.sensor_node_id) {
+    return "can.master_node_id, can.drive_node_id, can.sensor_node_id: allowed three distinct node ids, "
+           "got " +
+           std::to_string(c.master_node_id) + ", " + std::to_string(c.drive_node_id) + ", " +
+           std::to_string(c.sensor_node_id);
   }
   struct Ms {
     const char* key;
@@ -60,17 +67,12 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
     return range_error("node_heartbeat_timeout_ms", c.node_heartbeat_timeout_ms,
                        "a value greater than can.node_heartbeat_period_ms");
   }
-  if (c.drive_mode != "auto" && c.drive_mode != "csv" && c.drive_mode != "pv" && c.drive_mode != "cst" &&
-      c.drive_mode != "tq") {
-    return "can.drive_mode = \"" + c.drive_mode + "\": allowed \"auto\", \"csv\", \"pv\", \"cst\", \"tq\"";
-  }
-  if (c.speed_foaw_fit != "end" && c.speed_foaw_fit != "best") {
-    return "can.speed_foaw_fit = \"" + c.speed_foaw_fit + "\": allowed \"end\", \"best\"";
-  }
-  const bool torque_drive_mode = c.drive_mode == "cst" || c.drive_mode == "tq";
-  const bool velocity_drive_mode = c.drive_mode == "csv" || c.drive_mode == "pv";
+  using M = CanRigConfig::DriveMode;
+  const bool torque_drive_mode = c.drive_mode == M::kCst || c.drive_mode == M::kTq;
+  const bool velocity_drive_mode = c.drive_mode == M::kCsv || c.drive_mode == M::kPv;
   if ((c.torque_mode && velocity_drive_mode) || (!c.torque_mode && torque_drive_mode)) {
-    return "can.drive_mode = \"" + c.drive_mode + "\": the haptic law (simulator.haptic_law) needs a " +
+    return "can.drive_mode = \"" + std::string(kDriveModeNames[static_cast<std::size_t>(c.drive_mode)]) +
+           "\": the haptic law (simulator.haptic_law) needs a " +
            (c.torque_mode ? "torque mode: allowed \"auto\", \"cst\", \"tq\""
                           : "velocity mode: allowed \"auto\", \"csv\", \"pv\"");
   }
@@ -94,4 +96,10 @@ std::string validate_can_rig_config(const CanRigConfig& c) {
   return {};
 }
 
-}  // namespace bikesim::can
+}  // namespace
+
+void check_can_rig(const CanRigConfig& c) {
+  if (std::string problem = can_rig_problem(c); !problem.empty()) throw ConfigError(problem);
+}
+
+}  // namespace bikesim::config

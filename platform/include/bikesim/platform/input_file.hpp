@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace bikesim::sim {
+namespace bikesim::platform {
 
 struct InputFileResult {
   std::optional<std::string> text;
@@ -22,4 +22,4 @@ struct InputFileResult {
 // the full size), control characters as \xNN, so a huge or binary value is never echoed whole.
 [[nodiscard]] std::string excerpt_for_message(std::string_view value, std::size_t max_chars = 80);
 
-}  // namespace bikesim::sim
+}  // namespace bikesim::platform

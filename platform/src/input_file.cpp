@@ -1,4 +1,4 @@
-#include "bikesim/sim/input_file.hpp"
+#include "bikesim/platform/input_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace bikesim::sim {
+namespace bikesim::platform {
 namespace {
 
 const char* kind_of(mode_t mode) {
@@ -101,4 +101,4 @@ std::string excerpt_for_message(std::string_view value, std::size_t max_chars) {
   return out;
 }
 
-}  // namespace bikesim::sim
+}  // namespace bikesim::platform
