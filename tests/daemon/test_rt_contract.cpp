@@ -111,7 +111,7 @@ void check_contract(const std::string& toml) {
   options.max_cycles = 6000;
   options.max_consecutive_overruns = 1'000'000;  // a loaded test machine must not add an overrun fault
   loop::RtLoop loop(controller, options, nullptr, &commands, &outcomes);
-  Script script{&virtual_rig, &commands};
+  Script script{virtual_rig.get(), &commands};
   loop.set_cycle_hook([](void* s, std::uint64_t k) { static_cast<Script*>(s)->at(k); }, &script);
 
   rig.arm(true);

@@ -13,7 +13,7 @@ add_executable(bikesimctl
   control_commands.cpp
   calibrate_command.cpp
   ${_bikesimctl_dds})
-target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config bikesim_trial CLI11::CLI11 fmt::fmt)
+target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config bikesim_hal bikesim_trial CLI11::CLI11 fmt::fmt)
 if(TARGET bikesim_dds)
   # The output of `pose` and `dds-status`, a library of its own so that tests/dds can run it in-process.
   add_library(bikesimctl_dds_output STATIC dds_output.cpp)
