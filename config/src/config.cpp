@@ -104,7 +104,11 @@ core::BicycleParameters read_bicycle_parameters(TableReader& table) {
                              f.unit));
     p.*(f.member) = table.number(f.name, 0.0, -1e6, 1e6);
   }
-  if (auto problem = p.validate()) table.fail("", "the parameter set", *problem);
+  try {
+    p.check();
+  } catch (const core::InvalidParameters& e) {
+    table.fail("", "the parameter set", e.what());
+  }
   return p;
 }
 

@@ -1,7 +1,10 @@
 #include "bikesim/core/bicycle_parameters.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
+
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::core {
 
@@ -47,33 +50,37 @@ std::optional<std::string> check_body(std::string_view body, double Ixx, double 
   return std::nullopt;
 }
 
-}  // namespace
-
-std::optional<std::string> BicycleParameters::validate() const {
-  for (const auto& f : fields()) {
-    const double value = this->*(f.member);
+// The message naming the first offending parameter of p, or nothing when all are valid.
+std::optional<std::string> first_problem(const BicycleParameters& p) {
+  for (const auto& f : BicycleParameters::fields()) {
+    const double value = p.*(f.member);
     if (!std::isfinite(value)) return describe(f.name, value, "must be a finite number");
   }
   struct Positive {
     std::string_view name;
     double value;
   };
-  for (const auto& [name, value] : {Positive{"w", w}, Positive{"g", g}, Positive{"rR", rR}, Positive{"rF", rF},
-                                     Positive{"mR", mR}, Positive{"mB", mB}, Positive{"mH", mH}, Positive{"mF", mF},
-                                     Positive{"IRxx", IRxx}, Positive{"IRyy", IRyy}, Positive{"IFxx", IFxx},
-                                     Positive{"IFyy", IFyy}, Positive{"IBxx", IBxx}, Positive{"IByy", IByy},
-                                     Positive{"IBzz", IBzz}, Positive{"IHxx", IHxx}, Positive{"IHyy", IHyy},
-                                     Positive{"IHzz", IHzz}}) {
+  for (const auto& [name, value] : {Positive{"w", p.w}, Positive{"g", p.g}, Positive{"rR", p.rR}, Positive{"rF", p.rF},
+                                     Positive{"mR", p.mR}, Positive{"mB", p.mB}, Positive{"mH", p.mH}, Positive{"mF", p.mF},
+                                     Positive{"IRxx", p.IRxx}, Positive{"IRyy", p.IRyy}, Positive{"IFxx", p.IFxx},
+                                     Positive{"IFyy", p.IFyy}, Positive{"IBxx", p.IBxx}, Positive{"IByy", p.IByy},
+                                     Positive{"IBzz", p.IBzz}, Positive{"IHxx", p.IHxx}, Positive{"IHyy", p.IHyy},
+                                     Positive{"IHzz", p.IHzz}}) {
     if (!(value > 0.0)) return describe(name, value, "must be > 0");
   }
-  constexpr double kHalfPi = 1.5707963267948966;
-  if (!(lambda > -kHalfPi && lambda < kHalfPi)) return describe("lambda", lambda, "must be in (-pi/2, pi/2) rad");
+  if (!(p.lambda > -kPi / 2.0 && p.lambda < kPi / 2.0)) return describe("lambda", p.lambda, "must be in (-pi/2, pi/2) rad");
   // Wheels are axisymmetric (IRzz = IRxx): the spin moment may not exceed twice the diametral one.
-  if (IRyy > 2.0 * IRxx * (1.0 + 1e-12)) return describe("IRyy", IRyy, "must be <= 2 IRxx (axisymmetric wheel)");
-  if (IFyy > 2.0 * IFxx * (1.0 + 1e-12)) return describe("IFyy", IFyy, "must be <= 2 IFxx (axisymmetric wheel)");
-  if (auto e = check_body("B", IBxx, IByy, IBzz, IBxz)) return e;
-  if (auto e = check_body("H", IHxx, IHyy, IHzz, IHxz)) return e;
+  if (p.IRyy > 2.0 * p.IRxx * (1.0 + 1e-12)) return describe("IRyy", p.IRyy, "must be <= 2 IRxx (axisymmetric wheel)");
+  if (p.IFyy > 2.0 * p.IFxx * (1.0 + 1e-12)) return describe("IFyy", p.IFyy, "must be <= 2 IFxx (axisymmetric wheel)");
+  if (auto e = check_body("B", p.IBxx, p.IByy, p.IBzz, p.IBxz)) return e;
+  if (auto e = check_body("H", p.IHxx, p.IHyy, p.IHzz, p.IHxz)) return e;
   return std::nullopt;
+}
+
+}  // namespace
+
+void BicycleParameters::check() const {
+  if (auto problem = first_problem(*this)) throw InvalidParameters(*problem);
 }
 
 }  // namespace bikesim::core

@@ -17,16 +17,20 @@ TEST_CASE("benchmark parameters equal Meijaard et al. (2007) Table 1 as transcri
     REQUIRE(values.contains(std::string(f.name)));
     CHECK(p.*(f.member) == values[std::string(f.name)].get<double>());
   }
-  CHECK_FALSE(p.validate().has_value());
+  CHECK_NOTHROW(p.check());
 }
 
-TEST_CASE("validate names the offending parameter") {
-  auto message_for = [](auto mutate) {
+TEST_CASE("check names the offending parameter") {
+  auto message_for = [](auto mutate) -> std::string {
     BicycleParameters p;
     mutate(p);
-    const auto e = p.validate();
-    REQUIRE(e.has_value());
-    return *e;
+    try {
+      p.check();
+    } catch (const bikesim::core::InvalidParameters& e) {
+      return e.what();
+    }
+    FAIL("check() accepted an invalid parameter set");
+    return {};
   };
   CHECK(message_for([](BicycleParameters& p) { p.mB = -1.0; }).find("'mB'") != std::string::npos);
   CHECK(message_for([](BicycleParameters& p) { p.w = 0.0; }).find("'w'") != std::string::npos);

@@ -90,7 +90,7 @@ std::optional<TorqueScriptResult> read_header(Header& h, std::string_view want, 
     if (!names.empty()) names.push_back(',');
     names.append(f);
   }
-  names = excerpt_for_message(names, 200);
+  names = platform::excerpt_for_message(names, 200);
   return fail(
       source, h.line, 0,
       "header has no torque column " + quoted(want) + " (header: " + names +

@@ -2,16 +2,24 @@
 // The 25 parameters of the Whipple benchmark bicycle plus gravity, named as in
 // Meijaard, Papadopoulos, Ruina, Schwab (2007), Proc. R. Soc. A 463:1955-1982, Table 1.
 #include <array>
-#include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "bikesim/core/units.hpp"
+
 namespace bikesim::core {
+
+// A parameter set that no rigid bicycle has; what() names the parameter, its value and what is allowed.
+class InvalidParameters : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
 
 struct BicycleParameters {
   double w = 1.02;                   // wheel base [m]
   double c = 0.08;                   // trail [m]
-  double lambda = 0.3141592653589793;  // steer axis tilt pi/10 [rad]
+  double lambda = kPi / 10.0;          // steer axis tilt pi/10 [rad]
   double g = 9.81;                   // gravity [N/kg]
   // rear wheel R
   double rR = 0.3, mR = 2.0, IRxx = 0.0603, IRyy = 0.12;
@@ -35,8 +43,8 @@ struct BicycleParameters {
 
   // Checks that every value is finite and physical (positive masses, wheel radii, wheel base,
   // principal-axis inertias positive and satisfying the triangle inequality, lambda in (-pi/2, pi/2)).
-  // Returns a message naming the first offending parameter, or nothing when all are valid.
-  [[nodiscard]] std::optional<std::string> validate() const;
+  // Throws InvalidParameters naming the first offending parameter (the set-up error style, docs/design.md §12).
+  void check() const;
 };
 
 }  // namespace bikesim::core
