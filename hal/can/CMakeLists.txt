@@ -10,7 +10,7 @@ set(BIKESIM_CAN_SOURCES
 list(APPEND BIKESIM_CAN_SOURCES
   src/canopen_names.cpp src/clock.cpp src/sdo_abort.cpp src/emcy.cpp src/nmt.cpp src/pdo.cpp
   src/sdo_client.cpp src/sdo_blocking.cpp src/cia402.cpp src/drive_scaling.cpp
-  src/can_rig.cpp src/can_rig_boot.cpp src/can_rig_describe.cpp)
+  src/can_rig.cpp src/can_rig_boot.cpp src/can_rig_describe.cpp src/socketcan_rig.cpp)
 bikesim_add_library(bikesim_can SOURCES ${BIKESIM_CAN_SOURCES} DEPS bikesim_hal bikesim_core bikesim_rig_config)
 
 

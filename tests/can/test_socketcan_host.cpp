@@ -6,9 +6,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <string>
+
 #include "bikesim/can/can_error_decoder.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
 #include "bikesim/can/socketcan_frame.hpp"
+#include "bikesim/can/socketcan_rig.hpp"
 #include "socketcan_setup_error.hpp"
 
 using namespace bikesim::can;
@@ -237,4 +240,23 @@ TEST_CASE("calls on a closed bus fail without touching the kernel") {
   CHECK(says(mask, "set_error_mask before a successful open"));
   const auto all = setup_error_of([&] { bus.accept_all_ids(); });
   CHECK(says(all, "accept_all_ids before a successful open"));
+}
+
+TEST_CASE("SocketCanRig: a bus that cannot open throws SocketCanRigError naming the step and the interface") {
+  CanRigConfig cfg;
+  cfg.interface = "bikesimnone0";
+  bool thrown = false;
+  try {
+    SocketCanRig rig(cfg);
+  } catch (const SocketCanRigError& e) {
+    thrown = true;
+    CHECK(e.step() == SocketCanRigError::Step::kOpen);
+    CHECK(std::string(e.what()).find("CAN interface 'bikesimnone0'") != std::string::npos);
+    // The bus's own error comes with it: the same kind that SocketCanBus::open throws on this kernel.
+    SocketCanBus bus;
+    const auto direct = setup_error_of([&] { bus.open("bikesimnone0"); });
+    REQUIRE(direct);
+    CHECK(e.error() == direct->error());
+  }
+  CHECK(thrown);
 }

@@ -17,7 +17,7 @@
 
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/clock.hpp"
-#include "bikesim/can/socketcan_bus.hpp"
+#include "bikesim/can/socketcan_rig.hpp"
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/core/units.hpp"
@@ -208,9 +208,9 @@ int main(int argc, char** argv) {
   if (!loaded) return rig::kExitBadConfig;
   can::CanRigConfig cfg = *loaded;
   cfg.interface = o.iface;
-  can::SocketCanBus bus;
+  std::optional<can::SocketCanRig> socket_rig;
   try {
-    bus.open(o.iface);
+    socket_rig.emplace(cfg);
   } catch (const can::SocketCanSetupError& e) {
     std::fprintf(stderr, "bikesim-can-master: %s\n", e.what());
     return 3;
@@ -221,16 +221,9 @@ int main(int argc, char** argv) {
   core::SimulatorConfig scfg;
   scfg.dt_s = cfg.cycle_period_us * 1e-6;
   std::optional<core::SimulatorStep> step = make_model(o, scfg);
-  can::MonotonicClock clock;
-  can::CanRig rig(bus, clock, cfg);
-  try {
-    bus.set_filters(rig.receive_ids());
-  } catch (const can::SocketCanSetupError& e) {
-    std::fprintf(stderr, "bikesim-can-master: %s\n", e.what());
-    return 3;
-  }
+  can::CanRig& rig = socket_rig->can_rig();
   if (const auto code = boot(rig, o, cfg)) return *code;
-  const RunResult r = run_loop(rig, clock, o, step, scfg.dt_s, std::uint64_t{cfg.cycle_period_us} * 1000);
+  const RunResult r = run_loop(rig, socket_rig->clock(), o, step, scfg.dt_s, std::uint64_t{cfg.cycle_period_us} * 1000);
   const bool faulted = r.fault_cycle >= 0;
   if (!faulted) rig.disable_blocking();
   print_end(rig, r.cycles);
