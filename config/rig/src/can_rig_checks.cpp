@@ -12,8 +12,10 @@ std::string range_error(const char* key, double value, const char* allowed) {
   return buf;
 }
 bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-// The first problem as a message, "" when none (the message style of the checks below).
-std::string can_rig_problem(const CanRigConfig& c) {
+// Each check below returns its first problem as a message, "" when none.
+
+// The bus: interface name, bitrate, cycle period, the three node ids.
+std::string bus_problem(const CanRigConfig& c) {
   if (c.interface.empty() || c.interface.size() >= 16) {
     return "can.interface = \"" + c.interface + "\": allowed a SocketCAN interface name of 1..15 characters";
   }
@@ -37,6 +39,11 @@ std::string can_rig_problem(const CanRigConfig& c) {
            std::to_string(c.master_node_id) + ", " + std::to_string(c.drive_node_id) + ", " +
            std::to_string(c.sensor_node_id);
   }
+  return {};
+}
+
+// The timeouts, heartbeats and cycle counts, and the heartbeat relations between them.
+std::string timing_problem(const CanRigConfig& c) {
   struct Ms {
     const char* key;
     double v, lo, hi;
@@ -67,6 +74,11 @@ std::string can_rig_problem(const CanRigConfig& c) {
     return range_error("node_heartbeat_timeout_ms", c.node_heartbeat_timeout_ms,
                        "a value greater than can.node_heartbeat_period_ms");
   }
+  return {};
+}
+
+// The drive mode against the haptic law, and the scale factors.
+std::string drive_problem(const CanRigConfig& c) {
   using M = CanRigConfig::DriveMode;
   const bool torque_drive_mode = c.drive_mode == M::kCst || c.drive_mode == M::kTq;
   const bool velocity_drive_mode = c.drive_mode == M::kCsv || c.drive_mode == M::kPv;
@@ -92,6 +104,13 @@ std::string can_rig_problem(const CanRigConfig& c) {
   }
   if (!std::isfinite(c.steer_torque_Nm_per_count) || c.steer_torque_Nm_per_count == 0.0) {
     return range_error("steer_torque_Nm_per_count", c.steer_torque_Nm_per_count, "a finite value != 0");
+  }
+  return {};
+}
+
+std::string can_rig_problem(const CanRigConfig& c) {
+  for (auto check : {bus_problem, timing_problem, drive_problem}) {
+    if (std::string problem = check(c); !problem.empty()) return problem;
   }
   return {};
 }
