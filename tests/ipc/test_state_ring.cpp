@@ -261,6 +261,12 @@ TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version
     CHECK_MESSAGE(r.error().message.find(text) != std::string::npos, r.error().message);
     CHECK(r.error().message.find(bad.path) != std::string::npos);  // names the file
   };
+  // The good file with one header word overwritten.
+  auto patched = [&](std::size_t offset, std::uint64_t value) {
+    std::string b = good;
+    put_word(b, offset, value);
+    return b;
+  };
 
   SUBCASE("missing") {
     auto r = StateRingReader::attach(bad);
@@ -272,24 +278,16 @@ TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version
   SUBCASE("shorter than the header") { expect(good.substr(0, 100), ErrorCode::kTooSmall, "smaller than"); }
   SUBCASE("truncated slots") { expect(good.substr(0, good.size() / 2), ErrorCode::kTooSmall, "truncated"); }
   SUBCASE("bad magic") {
-    std::string b = good;
-    put_word(b, 0, fourcc8("NOTARING"));
-    expect(b, ErrorCode::kBadMagic, "not a bikesim state ring");
+    expect(patched(0, fourcc8("NOTARING")), ErrorCode::kBadMagic, "not a bikesim state ring");
   }
   SUBCASE("magic not written yet") {
-    std::string b = good;
-    put_word(b, 0, 0);
-    expect(b, ErrorCode::kNotReady, "not initialized");
+    expect(patched(0, 0), ErrorCode::kNotReady, "not initialized");
   }
   SUBCASE("incompatible major version") {
-    std::string b = good;
-    put_word(b, offsetof(RingHeader, version_major), 2);
-    expect(b, ErrorCode::kIncompatibleVersion, "version 2.0");
+    expect(patched(offsetof(RingHeader, version_major), 2), ErrorCode::kIncompatibleVersion, "version 2.0");
   }
   SUBCASE("newer minor version is accepted") {
-    std::string b = good;
-    put_word(b, offsetof(RingHeader, version_minor), 7);
-    write_file(bad, b);
+    write_file(bad, patched(offsetof(RingHeader, version_minor), 7));
     RingReaderOptions o;
     o.max_heartbeat_age = 0ns;  // the copy's heartbeat is not renewed
     auto r = StateRingReader::attach(bad, o);
@@ -297,19 +295,13 @@ TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version
     CHECK(r->version_minor() == 7);
   }
   SUBCASE("slot count not a power of two") {
-    std::string b = good;
-    put_word(b, offsetof(RingHeader, slot_count), 48);
-    expect(b, ErrorCode::kBadLayout, "slot_count 48");
+    expect(patched(offsetof(RingHeader, slot_count), 48), ErrorCode::kBadLayout, "slot_count 48");
   }
   SUBCASE("slot count larger than the file") {
-    std::string b = good;
-    put_word(b, offsetof(RingHeader, slot_count), 128);
-    expect(b, ErrorCode::kTooSmall, "header declares");
+    expect(patched(offsetof(RingHeader, slot_count), 128), ErrorCode::kTooSmall, "header declares");
   }
   SUBCASE("schema mismatch") {
-    std::string b = good;
-    put_word(b, offsetof(RingHeader, schema_hash), kSchemaHash ^ 1);
-    expect(b, ErrorCode::kSchemaMismatch, "schema");
+    expect(patched(offsetof(RingHeader, schema_hash), kSchemaHash ^ 1), ErrorCode::kSchemaMismatch, "schema");
   }
 }
 
