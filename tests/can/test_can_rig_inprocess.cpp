@@ -20,7 +20,6 @@ using bikesim::core::kPi;
 
 using namespace bikesim;
 using namespace bikesim::can;
-using bikesim::test::SimClock;
 
 namespace {
 constexpr std::uint64_t kPeriod = 1'000'000;
@@ -33,11 +32,7 @@ struct Bench : test::InProcessRig {
   }
   // One loop cycle as the daemon runs it.
   hal::RigMeasurement cycle(double rate_radps) {
-    const hal::RigMeasurement m = rig->read();
-    rig->command(rate_radps);
-    rig->end_cycle(kPeriod);
-    clock.sleep_for_ns(kPeriod);
-    return m;
+    return run_cycle(kPeriod, [&] { rig->command(rate_radps); });
   }
   void boot_and_enable() {
     REQUIRE_MESSAGE(rig->start(), rig->error());
@@ -79,20 +74,31 @@ TEST_CASE("boot configures the drive by SDO, starts both nodes and enables throu
   CHECK(b.emu->sensor().nmt_state() == NmtState::kOperational);
   // What the master wrote into the drive's dictionary (docs/design.md §6).
   auto& od = b.emu->drive().od();
-  CHECK(od.get_u32(0x6060, 0) == 9);
-  CHECK(od.get_u32(0x1016, 1) == ((127u << 16) | 200u));
-  CHECK(od.get_u32(0x1017, 0) == 50);
-  CHECK(od.get_u32(0x1400, 1) == 0x201);
-  CHECK(od.get_u32(0x1400, 2) == 1);
-  CHECK(od.get_u32(0x1600, 0) == 2);
-  CHECK(od.get_u32(0x1600, 1) == 0x60400010);
-  CHECK(od.get_u32(0x1600, 2) == 0x60FF0020);
-  CHECK(od.get_u32(0x1800, 1) == 0x181);
-  CHECK(od.get_u32(0x1A00, 1) == 0x60410010);
-  CHECK(od.get_u32(0x1A00, 2) == 0x60640020);
-  CHECK(od.get_u32(0x1801, 1) == 0x281);
-  CHECK(od.get_u32(0x1A01, 1) == 0x606C0020);
-  CHECK(od.get_u32(0x1A01, 2) == 0x60770010);
+  struct Expected {
+    std::uint16_t index;
+    std::uint8_t sub;
+    std::uint32_t value;
+  };
+  const Expected written[] = {
+      {0x6060, 0, 9},
+      {0x1016, 1, ((127u << 16) | 200u)},
+      {0x1017, 0, 50},
+      {0x1400, 1, 0x201},
+      {0x1400, 2, 1},
+      {0x1600, 0, 2},
+      {0x1600, 1, 0x60400010},
+      {0x1600, 2, 0x60FF0020},
+      {0x1800, 1, 0x181},
+      {0x1A00, 1, 0x60410010},
+      {0x1A00, 2, 0x60640020},
+      {0x1801, 1, 0x281},
+      {0x1A01, 1, 0x606C0020},
+      {0x1A01, 2, 0x60770010},
+  };
+  for (const Expected& e : written) {
+    INFO("object 0x" << std::hex << e.index << " sub " << int(e.sub));
+    CHECK(od.get_u32(e.index, e.sub) == e.value);
+  }
   CHECK(b.emu->sensor().od().get_u32(0x1A00, 1) == 0x64010110);
   CHECK(b.emu->sensor().od().get_u32(0x1A00, 2) == 0x20100020);
   for (int k = 0; k < 100; ++k) {

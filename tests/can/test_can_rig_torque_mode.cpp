@@ -15,7 +15,6 @@
 
 using namespace bikesim;
 using namespace bikesim::can;
-using bikesim::test::SimClock;
 
 namespace {
 constexpr std::uint64_t kPeriod = 1'000'000;
@@ -29,11 +28,7 @@ struct TorqueBench : test::InProcessRig {
     power_on();
   }
   hal::RigMeasurement cycle(double torque_Nm) {
-    const hal::RigMeasurement m = rig->read();
-    rig->command_torque(torque_Nm);
-    rig->end_cycle(kPeriod);
-    clock.sleep_for_ns(kPeriod);
-    return m;
+    return run_cycle(kPeriod, [&] { rig->command_torque(torque_Nm); });
   }
 };
 }  // namespace
