@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/torque_script.hpp"
@@ -41,42 +42,33 @@ TEST_CASE("torque script: the fig3a log format, default column T_delta_Nm, or a 
 }
 
 TEST_CASE("torque script errors name file, line, column and what is allowed") {
-  std::string e = error_of("t_s,T_Nm\n0,1\n0.1,abc\n");
-  CHECK(contains(e, "script.csv:3:2:"));
-  CHECK(contains(e, "'abc' is not a number"));
-  CHECK(contains(e, "allowed: a finite decimal number"));
-
-  e = error_of("t_s,T_Nm\n0,1\n0.1,inf\n");
-  CHECK(contains(e, "script.csv:3:2:"));
-  CHECK(contains(e, "not finite"));
-  e = error_of("t_s,T_Nm\nnan,1\n");
-  CHECK(contains(e, "script.csv:2:1:"));
-
-  e = error_of("t_s,T_Nm\n0,1\n0.2,1\n0.2,3\n");
-  CHECK(contains(e, "script.csv:4:1:"));
-  CHECK(contains(e, "strictly increasing"));
-  e = error_of("t_s,T_Nm\n0,1\n-0.1,1\n");
-  CHECK(contains(e, "does not increase"));
-
-  e = error_of("t_s,T_Nm\n0,1,2\n");
-  CHECK(contains(e, "script.csv:2:"));
-  CHECK(contains(e, "3 fields"));
-  CHECK(contains(e, "has 2"));
-  e = error_of("t_s,T_Nm\n0\n");
-  CHECK(contains(e, "1 fields"));
-
-  e = error_of("time,T_Nm\n0,1\n");
-  CHECK(contains(e, "script.csv:1:"));
-  CHECK(contains(e, "'t_s'"));
-  e = error_of("t_s,T_Nm\n0,1\n", "T_delta_Nm");
-  CHECK(contains(e, "no torque column 'T_delta_Nm'"));
-  CHECK(contains(e, "header: t_s,T_Nm"));
-  e = error_of("t_s,T_Nm\n0,\n");
-  CHECK(contains(e, "script.csv:2:2:"));
-  e = error_of("");
-  CHECK(contains(e, "empty"));
-  e = error_of("t_s,T_Nm\n");
-  CHECK(contains(e, "no data rows"));
+  struct Case {
+    const char* name;
+    const char* text;
+    const char* column;  // "" = the default torque column
+    std::vector<std::string> expected;
+  };
+  const Case cases[] = {
+      {"not a number", "t_s,T_Nm\n0,1\n0.1,abc\n", "",
+       {"script.csv:3:2:", "'abc' is not a number", "allowed: a finite decimal number"}},
+      {"inf", "t_s,T_Nm\n0,1\n0.1,inf\n", "", {"script.csv:3:2:", "not finite"}},
+      {"nan time", "t_s,T_Nm\nnan,1\n", "", {"script.csv:2:1:"}},
+      {"repeated time", "t_s,T_Nm\n0,1\n0.2,1\n0.2,3\n", "", {"script.csv:4:1:", "strictly increasing"}},
+      {"decreasing time", "t_s,T_Nm\n0,1\n-0.1,1\n", "", {"does not increase"}},
+      {"too many fields", "t_s,T_Nm\n0,1,2\n", "", {"script.csv:2:", "3 fields", "has 2"}},
+      {"too few fields", "t_s,T_Nm\n0\n", "", {"1 fields"}},
+      {"no t_s column", "time,T_Nm\n0,1\n", "", {"script.csv:1:", "'t_s'"}},
+      {"no such torque column", "t_s,T_Nm\n0,1\n", "T_delta_Nm",
+       {"no torque column 'T_delta_Nm'", "header: t_s,T_Nm"}},
+      {"empty field", "t_s,T_Nm\n0,\n", "", {"script.csv:2:2:"}},
+      {"empty file", "", "", {"empty"}},
+      {"header only", "t_s,T_Nm\n", "", {"no data rows"}},
+  };
+  for (const Case& c : cases) {
+    INFO("case: " << c.name);
+    const std::string e = error_of(c.text, c.column);
+    for (const std::string& part : c.expected) CHECK_MESSAGE(contains(e, part), "expected '" << part << "' in: " << e);
+  }
 
   auto missing = load_torque_script("/nonexistent/dir/x.csv");
   CHECK_FALSE(missing.script.has_value());
