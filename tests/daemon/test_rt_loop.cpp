@@ -58,33 +58,32 @@ namespace {
 void slow_cycle(void* /*context*/, std::uint64_t cycle) {
   if (cycle == 10) std::this_thread::sleep_for(std::chrono::microseconds(3500));  // 3.5 periods late
 }
+// Runs the fixture's controller without ring or command queue for `max_cycles`, `hook` called every cycle.
+core::LoopCounters run_with_hook(VirtualLoopFixture& f, std::uint64_t max_cycles, int max_overruns,
+                                 void (*hook)(void*, std::uint64_t)) {
+  loop::LoopOptions loop_options;
+  loop_options.max_cycles = max_cycles;
+  loop_options.max_consecutive_overruns = max_overruns;
+  loop::RtLoop loop(f.controller, loop_options, nullptr, nullptr);
+  loop.set_cycle_hook(hook, nullptr);
+  loop.run();
+  return loop.counters();
+}
 }  // namespace
 
 TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the phase, and counts them") {
   VirtualLoopFixture f;
-  loop::Controller& controller = f.controller;
-  loop::LoopOptions loop_options;
-  loop_options.max_cycles = 100;
-  loop_options.max_consecutive_overruns = 1000000;
-  loop::RtLoop loop(controller, loop_options, nullptr, nullptr);
-  loop.set_cycle_hook(slow_cycle, nullptr);
-  loop.run();
-  CHECK(loop.counters().cycles == 100);
+  const core::LoopCounters counters = run_with_hook(f, 100, 1000000, slow_cycle);
+  CHECK(counters.cycles == 100);
   // At least the 3 whole periods of the stall are skipped (more only if this shared machine adds its own delays).
-  CHECK(loop.counters().overruns >= 3);
-  CHECK(loop.counters().overrun_events >= 1);
+  CHECK(counters.overruns >= 3);
+  CHECK(counters.overrun_events >= 1);
 }
 
 TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor stopped, drive disabled)") {
   VirtualLoopFixture f;
-  loop::Controller& controller = f.controller;
-  loop::LoopOptions loop_options;
-  loop_options.max_cycles = 10;
-  loop_options.max_consecutive_overruns = 3;
-  loop::RtLoop loop(controller, loop_options, nullptr, nullptr);
-  loop.set_cycle_hook([](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); },
-                      nullptr);
-  loop.run();
+  const loop::Controller& controller = f.controller;
+  run_with_hook(f, 10, 3, [](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); });
   CHECK(controller.state() == core::RunState::kFault);
   CHECK(controller.fault_code() == core::FaultCode::kOverruns);
   CHECK(f.rig.status() != hal::RigStatus::kEnabled);
