@@ -16,12 +16,6 @@ namespace bikesim::config {
 
 namespace {
 
-// A table whose keys the schema reads and checks on its own.
-void read_table(TableReader t, std::string_view path, Config& c) {
-  read_keys(t, keys_of(path), c);
-  t.finish();
-}
-
 void read_simulator(TableReader t, Config& c) {
   auto& s = c.simulator;
   s.dt_s = 1.0 / c.loop.rate_hz;

@@ -13,11 +13,6 @@ namespace bikesim::config {
 
 namespace {
 
-void read_table(TableReader t, std::string_view path, Config& c) {
-  read_keys(t, keys_of(path), c);
-  t.finish();
-}
-
 void read_torque_sensor(TableReader t, Config& c) {
   read_keys(t, keys_of("rig.virtual.torque_sensor"), c);
   if (c.virtual_rig.torque_sensor.sign == 0)

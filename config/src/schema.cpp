@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bikesim/config/table_reader.hpp"
 #include "schema_builders.hpp"
 #include "schema_tables.hpp"
 
@@ -55,6 +56,11 @@ std::span<const Key> keys_of(std::string_view path) {
 
 void read_keys(TableReader& table, std::span<const Key> keys, Config& c) {
   for (const Key& k : keys) k.read(table, k, c);
+}
+
+void read_table(TableReader table, std::string_view path, Config& c) {
+  read_keys(table, keys_of(path), c);
+  table.finish();
 }
 
 std::string allowed_text(const Key& k) {

@@ -60,6 +60,9 @@ struct Section {
 
 // Reads every key of `keys` from `table` into `c`, in order (each read records its effective value).
 void read_keys(TableReader& table, std::span<const Key> keys, Config& c);
+// A table whose keys the schema reads and checks on its own: the keys of `path` (keys_of), then no other key
+// (TableReader::finish).
+void read_table(TableReader table, std::string_view path, Config& c);
 
 // The "allowed" text of a key as the docs show it.
 [[nodiscard]] std::string allowed_text(const Key& k);
