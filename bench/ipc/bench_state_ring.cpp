@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,18 @@ core::CycleRecord sample(std::uint64_t k) {
 }
 
 std::string bench_path(const char* tag) { return "/dev/shm/bikesim-bench-" + std::string(tag) + "-" + std::to_string(getpid()); }
+
+// A ring writer at `path`; when it cannot be made, the benchmark is skipped with the error (and nothing returned).
+std::optional<StateRingWriter> bench_writer(benchmark::State& state, const std::string& path, std::size_t slot_count) {
+  RingWriterOptions opt;
+  opt.slot_count = slot_count;
+  auto w = StateRingWriter::create(path, opt);
+  if (!w) {
+    state.SkipWithError(w.error().message.c_str());
+    return std::nullopt;
+  }
+  return std::move(w.value());
+}
 
 // --- baseline: mutex-protected ring in shared memory
 struct MutexRing {
@@ -144,13 +157,8 @@ void BM_TimerOverhead(benchmark::State& state) {
 
 void BM_RingPublish(benchmark::State& state) {
   const std::string path = bench_path("ring");
-  RingWriterOptions opt;
-  opt.slot_count = kSlots;
-  auto w = StateRingWriter::create(path, opt);
-  if (!w) {
-    state.SkipWithError(w.error().message.c_str());
-    return;
-  }
+  auto w = bench_writer(state, path, kSlots);
+  if (!w) return;
   Readers readers;
   spawn_ring_readers(readers, static_cast<int>(state.range(0)), path);
   usleep(100'000);  // let the readers attach
@@ -177,11 +185,8 @@ void BM_MutexRingPublish(benchmark::State& state) {
 // Writer-side extras of the RT cycle: counters mirror and heartbeat.
 void BM_RingUpdateCountersAndHeartbeat(benchmark::State& state) {
   const std::string path = bench_path("counters");
-  auto w = StateRingWriter::create(path, RingWriterOptions{});
-  if (!w) {
-    state.SkipWithError(w.error().message.c_str());
-    return;
-  }
+  auto w = bench_writer(state, path, RingWriterOptions{}.slot_count);
+  if (!w) return;
   core::LoopCounters c;
   std::uint64_t now = 1;
   for (auto _ : state) {
@@ -195,13 +200,8 @@ void BM_RingUpdateCountersAndHeartbeat(benchmark::State& state) {
 
 void BM_RingDrain(benchmark::State& state) {
   const std::string path = bench_path("drain");
-  RingWriterOptions opt;
-  opt.slot_count = kSlots;
-  auto w = StateRingWriter::create(path, opt);
-  if (!w) {
-    state.SkipWithError(w.error().message.c_str());
-    return;
-  }
+  auto w = bench_writer(state, path, kSlots);
+  if (!w) return;
   for (std::uint64_t k = 0; k < kSlots; ++k) w->publish(sample(k));
   auto r = StateRingReader::attach(path);
   core::CycleRecord rec;
