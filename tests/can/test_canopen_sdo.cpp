@@ -113,39 +113,37 @@ TEST_CASE("segmented upload of a string and segmented download with alternating 
 TEST_CASE("server aborts carry the CiA 301 codes") {
   Fixture fx;
   std::uint8_t b[4] = {1, 0, 0, 0};
+  // The request just started ends in an abort with `code`.
+  auto aborted_with = [&](std::uint32_t code) {
+    CHECK(fx.run() == SdoStatus::kAborted);
+    CHECK(fx.client.abort_code() == code);
+  };
   SUBCASE("object does not exist") {
     REQUIRE(fx.client.start_upload(0x5555, 0, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortNoObject);
+    aborted_with(kSdoAbortNoObject);
   }
   SUBCASE("sub-index does not exist") {
     REQUIRE(fx.client.start_upload(0x1016, 7, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortNoSubIndex);
+    aborted_with(kSdoAbortNoSubIndex);
   }
   SUBCASE("write to a read-only object") {
     REQUIRE(fx.client.start_download(0x1000, 0, b, 4, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortReadOnly);
+    aborted_with(kSdoAbortReadOnly);
   }
   SUBCASE("read of a write-only object") {
     REQUIRE(fx.client.start_upload(0x2200, 0, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortWriteOnly);
+    aborted_with(kSdoAbortWriteOnly);
   }
   SUBCASE("length too high / too low") {
     REQUIRE(fx.client.start_download(0x6060, 0, b, 4, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortLengthTooHigh);
+    aborted_with(kSdoAbortLengthTooHigh);
     REQUIRE(fx.client.start_download(0x1016, 1, b, 2, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortLengthTooLow);
+    aborted_with(kSdoAbortLengthTooLow);
   }
   SUBCASE("an injected abort answers the next request on that index only") {
     fx.server.inject_abort(0x6060, kSdoAbortDeviceState);
     REQUIRE(fx.client.start_download(0x6060, 0, b, 1, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == 0x08000022u);
+    aborted_with(0x08000022u);
     CHECK(std::string(sdo_abort_name(fx.client.abort_code())).find("device state") != std::string::npos);
     REQUIRE(fx.client.start_download(0x6060, 0, b, 1, fx.now, kTimeout));
     CHECK(fx.run() == SdoStatus::kDone);
@@ -156,8 +154,7 @@ TEST_CASE("server aborts carry the CiA 301 codes") {
     };
     b[0] = 7;
     REQUIRE(fx.client.start_download(0x6060, 0, b, 1, fx.now, kTimeout));
-    CHECK(fx.run() == SdoStatus::kAborted);
-    CHECK(fx.client.abort_code() == kSdoAbortInvalidValue);
+    aborted_with(kSdoAbortInvalidValue);
     CHECK(fx.od.get_u32(0x6060, 0) == 0);
   }
 }
