@@ -193,16 +193,21 @@ bool SdoClient::on_frame(const CanFrame& f, std::uint64_t now_ns) {
   return true;
 }
 
-// Download segment confirmed (CiA 301 7.2.4.3.5): the next segment, or done.
-void SdoClient::on_download_segment_answer(std::uint8_t cs, const CanFrame& f) {
-  if (cs != sdo::kScsDownloadSegment) {
+bool SdoClient::segment_answer_ok(std::uint8_t cs, std::uint8_t expected_cs, const CanFrame& f) {
+  if (cs != expected_cs) {
     local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
-    return;
+    return false;
   }
   if (((f.data[0] >> 4) & 1u) != toggle_) {
     local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
-    return;
+    return false;
   }
+  return true;
+}
+
+// Download segment confirmed (CiA 301 7.2.4.3.5): the next segment, or done.
+void SdoClient::on_download_segment_answer(std::uint8_t cs, const CanFrame& f) {
+  if (!segment_answer_ok(cs, sdo::kScsDownloadSegment, f)) return;
   toggle_ ^= 1u;
   if (offset_ == size_) {
     finish(SdoStatus::kDone);
@@ -236,14 +241,7 @@ void SdoClient::on_initiate_upload_answer(std::uint8_t cs, const CanFrame& f) {
 
 // Upload segment received (7.2.4.3.8): bounded by kSdoMaxBytes and by the announced size.
 void SdoClient::on_upload_segment_answer(std::uint8_t cs, const CanFrame& f) {
-  if (cs != sdo::kScsUploadSegment) {
-    local_abort(kSdoAbortCommandSpecifier, SdoStatus::kLocalError);
-    return;
-  }
-  if (((f.data[0] >> 4) & 1u) != toggle_) {
-    local_abort(kSdoAbortToggleBit, SdoStatus::kLocalError);
-    return;
-  }
+  if (!segment_answer_ok(cs, sdo::kScsUploadSegment, f)) return;
   const std::size_t n = 7 - ((f.data[0] >> 1) & 0x07);
   const bool last = f.data[0] & 0x01;
   if (size_ + n > kSdoMaxBytes || (expected_ && size_ + n > expected_)) {

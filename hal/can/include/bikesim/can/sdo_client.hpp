@@ -62,6 +62,8 @@ class SdoClient {
   void on_download_segment_answer(std::uint8_t cs, const CanFrame& f);
   void on_initiate_upload_answer(std::uint8_t cs, const CanFrame& f);
   void on_upload_segment_answer(std::uint8_t cs, const CanFrame& f);
+  // False (and the transfer aborted) unless `cs` is `expected_cs` and the toggle bit is this segment's.
+  [[nodiscard]] bool segment_answer_ok(std::uint8_t cs, std::uint8_t expected_cs, const CanFrame& f);
   bool send(const CanFrame& f);
   void send_download_segment();
   void send_upload_segment_request();
