@@ -183,16 +183,21 @@ void SdoServer::on_initiate_download(const CanFrame& f, CanFrame& r) {
   reply(r);
 }
 
-// Download segment (7.2.4.3.5): toggle bit, bounded buffer, the write on the last segment.
-void SdoServer::on_download_segment(const CanFrame& f, CanFrame& r) {
-  if (phase_ != Phase::kDownload) {
+bool SdoServer::segment_request_ok(Phase phase, const CanFrame& f) {
+  if (phase_ != phase) {
     send_abort(index_, sub_, kSdoAbortCommandSpecifier);
-    return;
+    return false;
   }
   if (((f.data[0] >> 4) & 1u) != toggle_) {
     send_abort(index_, sub_, kSdoAbortToggleBit);
-    return;
+    return false;
   }
+  return true;
+}
+
+// Download segment (7.2.4.3.5): toggle bit, bounded buffer, the write on the last segment.
+void SdoServer::on_download_segment(const CanFrame& f, CanFrame& r) {
+  if (!segment_request_ok(Phase::kDownload, f)) return;
   const std::size_t n = 7 - ((f.data[0] >> 1) & 0x07);
   buf_.insert(buf_.end(), f.data.begin() + 1, f.data.begin() + 1 + static_cast<long>(n));
   if (buf_.size() > kSdoMaxBytes) {
@@ -239,14 +244,7 @@ void SdoServer::on_initiate_upload(CanFrame& r) {
 
 // Upload segment (7.2.4.3.8).
 void SdoServer::on_upload_segment(const CanFrame& f, CanFrame& r) {
-  if (phase_ != Phase::kUpload) {
-    send_abort(index_, sub_, kSdoAbortCommandSpecifier);
-    return;
-  }
-  if (((f.data[0] >> 4) & 1u) != toggle_) {
-    send_abort(index_, sub_, kSdoAbortToggleBit);
-    return;
-  }
+  if (!segment_request_ok(Phase::kUpload, f)) return;
   const std::size_t left = buf_.size() - offset_;
   const std::size_t n = left > 7 ? 7 : left;
   const bool last = offset_ + n == buf_.size();

@@ -74,6 +74,8 @@ class SdoServer {
   void on_initiate_upload(CanFrame& r);
   void on_upload_segment(const CanFrame& f, CanFrame& r);
   enum class Phase : std::uint8_t { kNone, kDownload, kUpload };
+  // False (and an abort sent) unless a transfer of `phase` is open and the toggle bit is this segment's.
+  [[nodiscard]] bool segment_request_ok(Phase phase, const CanFrame& f);
   CanBus& bus_;
   std::uint8_t node_;
   ObjectDictionary& od_;
