@@ -15,15 +15,21 @@ import bikesim
 from bikesim import ring as ring_module
 
 
-@pytest.fixture
-def daemon(bikesimd_bin, tmp_path):
-    name = f"bikesim-py-{uuid.uuid4().hex[:10]}"
-    ring_path = f"/dev/shm/{name}"
+def start_daemon(bikesimd_bin, tmp_path, duration_s):
+    """bikesimd on the virtual rig writing a fresh ring in /dev/shm: (ring path, process, its open log file)."""
+    ring_path = f"/dev/shm/bikesim-py-{uuid.uuid4().hex[:10]}"
     config = tmp_path / "daemon.toml"
     config.write_text(f'[loop]\nrequire_rt = false\n[ipc]\nring_path = "{ring_path}"\n'
                       f'control_socket = "{tmp_path}/control.sock"\n[dds]\nenabled = false\n')
     log = open(tmp_path / "daemon.log", "w")
-    p = subprocess.Popen([bikesimd_bin, "--config", str(config), "--duration", "30"], stdout=log, stderr=log)
+    p = subprocess.Popen([bikesimd_bin, "--config", str(config), "--duration", str(duration_s)], stdout=log,
+                         stderr=log)
+    return ring_path, p, log
+
+
+@pytest.fixture
+def daemon(bikesimd_bin, tmp_path):
+    ring_path, p, log = start_daemon(bikesimd_bin, tmp_path, 30)
     # Until the loop publishes (after the ring appears, the Kalman priming runs first; slow on a loaded machine).
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline:
@@ -141,12 +147,7 @@ def test_ring_refuses_a_file_of_another_user(daemon, tmp_path):
 
 
 def test_ring_says_not_running_right_after_kill_9(bikesimd_bin, tmp_path):
-    ring_path = f"/dev/shm/bikesim-py-{uuid.uuid4().hex[:10]}"
-    config = tmp_path / "daemon.toml"
-    config.write_text(f'[loop]\nrequire_rt = false\n[ipc]\nring_path = "{ring_path}"\n'
-                      f'control_socket = "{tmp_path}/control.sock"\n[dds]\nenabled = false\n')
-    log = open(tmp_path / "daemon.log", "w")
-    p = subprocess.Popen([bikesimd_bin, "--config", str(config), "--duration", "60"], stdout=log, stderr=log)
+    ring_path, p, log = start_daemon(bikesimd_bin, tmp_path, 60)
     try:
         deadline = time.monotonic() + 30
         ring = None
