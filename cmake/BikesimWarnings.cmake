@@ -37,9 +37,10 @@ function(bikesim_add_test name)
     BIKESIM_REFERENCE_DIR="${BIKESIM_REFERENCE_DIR}"
     BIKESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BIKESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # 77: every test case of the run called skip_test() (tests/support/skip.hpp), e.g. one that needs root.
   if(ARG_LABELS)
-    doctest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}")
+    doctest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" SKIP_RETURN_CODE 77)
   else()
-    doctest_discover_tests(${name})
+    doctest_discover_tests(${name} PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endfunction()

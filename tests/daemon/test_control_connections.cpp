@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "daemon_fixture.hpp"
+#include "skip.hpp"
 
 using namespace bikesim::test;
 using namespace std::chrono_literals;
@@ -195,10 +196,7 @@ TEST_CASE("idle connections are closed after the idle timeout, each told why") {
 }
 
 TEST_CASE("the per-user limit is per user: another uid gets its own 8 connections") {
-  if (::geteuid() != 0) {
-    MESSAGE("skipped: needs root to run a client as uid 65534");
-    return;
-  }
+  if (::geteuid() != 0) return bikesim::test::skip_test("needs root to run a client as uid 65534");
   DaemonFiles files("", kLongIdle);
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_running(files));

@@ -17,6 +17,7 @@
 #include "bikesim/ipc/ring_layout.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
 #include "daemon_fixture.hpp"
+#include "skip.hpp"
 
 using namespace bikesim;
 using namespace bikesim::test;
@@ -120,7 +121,10 @@ TEST_CASE(
   };
   for (const auto& c : cases) {
     CAPTURE(c.what);
-    if (c.owner != geteuid() && geteuid() != 0) continue;  // chown needs root
+    if (c.owner != geteuid() && geteuid() != 0) {
+      MESSAGE("not run: ", c.what, " (chown needs root)");
+      continue;
+    }
     DaemonFiles files;
     write_bytes(files.ring, c.bytes);
     REQUIRE(chown(files.ring.c_str(), c.owner, c.owner) == 0);
@@ -181,7 +185,7 @@ TEST_CASE("a configured group that does not exist is named in one warning, with 
 
 TEST_CASE(
     "a fake ring put at the path by another user: bikesimctl status refuses it, the daemon too (exit 78)") {
-  if (geteuid() != 0) return;  // chown needs root
+  if (geteuid() != 0) return bikesim::test::skip_test("chown to another user needs root");
   DaemonFiles files;
   const std::string fake = plausible_ring(1);  // pid 1 is alive; heartbeat fresh
   write_bytes(files.ring, fake);
