@@ -344,6 +344,30 @@ TEST_CASE("bikesimctl: NaN, infinite and huge numbers are refused with the range
   }
 }
 
+TEST_CASE("bikesim-rig and bikesim-can-master: NaN, infinite, huge and negative numbers are refused with the range") {
+  struct Case {
+    std::string tool, option;
+    bool negative_allowed;
+  };
+  const std::vector<Case> cases = {
+      {kRig, "--duration-s", false},           {kRig, "--speed-mps", true},
+      {kMaster, "--cycles", false},            {kMaster, "--rate-radps", true},
+      {kMaster, "--sine-amplitude-radps", false}, {kMaster, "--sine-hz", false},
+      {kMaster, "--speed-mps", false},         {kMaster, "--roll0-deg", true}};
+  for (const auto& c : cases) {
+    for (const std::string v : {"nan", "inf", "-inf", "1e308", "-1"}) {
+      if (v == "-1" && c.negative_allowed) continue;
+      CAPTURE(c.tool);
+      CAPTURE(c.option);
+      CAPTURE(v);
+      // Refused before any CAN interface is opened (none exists here).
+      const Run r = run({c.tool, "--can", "nosuchcan0", c.option, v});
+      CHECK(r.status == 2);
+      CHECK(has(r, c.option + ": " + v + " is not allowed; allowed: a finite number in "));
+    }
+  }
+}
+
 TEST_CASE("bikesimctl record --duration below one cycle is refused (exit 2) and writes no file") {
   DaemonFiles files;
   ChildProcess daemon({kBikesimd, "--config", files.config}, {}, files.log);

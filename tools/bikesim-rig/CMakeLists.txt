@@ -5,11 +5,12 @@ bikesim_add_library(bikesim_rig_emulator
   DEPS bikesim_can bikesim_can_drive bikesim_sim PRIVATE_DEPS bikesim_config)
 
 add_executable(bikesim-rig src/main.cpp)
-target_link_libraries(bikesim-rig PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can CLI11::CLI11)
+target_link_libraries(bikesim-rig PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can bikesim_tool_common CLI11::CLI11 fmt::fmt)
 bikesim_target_defaults(bikesim-rig)
 
 add_executable(bikesim-can-master src/master_main.cpp)
-target_link_libraries(bikesim-can-master PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can bikesim_core CLI11::CLI11)
+target_link_libraries(bikesim-can-master PRIVATE bikesim_platform bikesim_rig_emulator bikesim_can bikesim_core bikesim_tool_common
+                                                 CLI11::CLI11 fmt::fmt)
 bikesim_target_defaults(bikesim-can-master)
 
 add_executable(bikesim-can-decode src/decode_main.cpp)

@@ -19,6 +19,7 @@
 #include "bikesim/rig/can_config_file.hpp"
 #include "bikesim/rig/rig_emulator.hpp"
 #include "bikesim/sim/config_names.hpp"
+#include "bikesim/tools/finite_range.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -52,9 +53,12 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--fault-script", o.fault_script, "fault injection script (see fault_script.hpp)");
   app.add_option("--fault", o.faults, "one fault line \"AT_MS ACTION [ARGS]\" (repeatable)");
   app.add_flag("--pv-only", o.pv_only, "the drive supports profile velocity only (0x6502 without CSV)");
-  app.add_option("--duration-s", o.duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
+  // At most a year; the speed range is rig.virtual.speed_profile.constant_mps's (docs/configuration.md).
+  app.add_option("--duration-s", o.duration_s, "exit after this many seconds (0 = until SIGINT/SIGTERM)")
+      ->check(bikesim::tools::finite_in_range(0.0, true, 3.2e7));
   auto* speed_opt = app.add_option("--speed-mps", o.speed_mps,
-                                   "roller speed (constant; default: [rig.virtual] of --config, else 5)");
+                                   "roller speed (constant; default: [rig.virtual] of --config, else 5)")
+                        ->check(bikesim::tools::finite_in_range(-20.0, true, 20.0));
   app.set_version_flag("--version", bikesim::platform::version_text("bikesim-rig"));
   try {
     app.parse(argc, argv);
