@@ -271,6 +271,29 @@ TEST_CASE(
   CHECK_MESSAGE(stopped == 0, read_file(files.log));
 }
 
+TEST_CASE("a control command whose reply cannot be written exits with its outcome and says it on stderr") {
+  DaemonFiles files;
+  ChildProcess daemon({kBikesimd, "--config", files.config}, {}, files.log);
+  REQUIRE(wait_for_text(files.log, "ready: loop running", 30s));
+  const std::vector<std::string> pause = {kCtl, "--socket", files.socket, "pause"};
+  const Run applied = run_with_stdout(pause, "/dev/full");
+  CHECK_MESSAGE(applied.status == 0, applied.output);
+  CHECK(has(applied, "bikesimctl: could not write the reply to stdout (No space left on device); the command was "
+                     "applied (cycle "));
+  const Run again = run_with_stdout(pause, "/dev/full");  // already paused
+  CHECK_MESSAGE(again.status == 8, again.output);
+  CHECK(has(again, "could not write the reply to stdout (No space left on device); the command changed nothing"));
+  const Run json = run_with_stdout({kCtl, "--socket", files.socket, "--json", "resume"}, "/dev/full");
+  CHECK_MESSAGE(json.status == 0, json.output);
+  CHECK(has(json, "the command was applied (cycle "));
+  // Read-only: the output is the product, so a write error stays an error.
+  const Run status = run_with_stdout({kCtl, "--ring", files.ring, "status"}, "/dev/full");
+  CHECK(status.status == 1);
+  CHECK(has(status, "bikesimctl: cannot write the output to stdout: No space left on device"));
+  daemon.signal(SIGTERM);
+  CHECK_MESSAGE(daemon.wait_for(60s) == 0, read_file(files.log));
+}
+
 TEST_CASE("a protocol file that is a device, a FIFO, a directory, missing or too large: exit 2 at once, no output") {
   Scratch s;
   const std::string big = s.dir + "/big.toml";

@@ -33,11 +33,14 @@ constexpr std::chrono::milliseconds kReplyGrace{
     500};  // the loop's decision reaches us this long after a deadline
 
 // The reply is the loop's decision (docs/design.md §14); each outcome has its own wording and exit code.
-int report_outcome(const CtlContext& ctx, const std::string& cmd, const json& r) {
+int report_outcome(CtlContext& ctx, const std::string& cmd, const json& r) {
   if (ctx.json) std::printf("%s\n", r.dump().c_str());
   const std::string outcome = r.value("outcome", "");
   const auto cycle = static_cast<unsigned long long>(r.value("cycle", std::uint64_t{0}));
   const auto seq = static_cast<unsigned long long>(r.value("seq", std::uint64_t{0}));
+  const std::string said = outcome == "no change" ? "changed nothing (no change)" : "was " + outcome;
+  ctx.command_outcome = r.value("ok", false) ? fmt::format("the command {} (cycle {}, seq {})", said, cycle, seq)
+                                             : "the command was rejected (not applied)";
   if (!r.value("ok", false)) {
     if (!ctx.json)
       std::fprintf(stderr, "bikesimctl: %s rejected (not applied): %s\n", cmd.c_str(),
@@ -82,6 +85,7 @@ int send_command(CtlContext& ctx, json request, bool wait_for_outcome) {
       return kExitError;
     }
     if (!ctx.json) std::printf("%s: sent; its outcome was not awaited (--no-wait)\n", cmd.c_str());
+    ctx.command_outcome = "the command was sent; its outcome was not awaited (--no-wait)";
     return kExitOk;
   }
   auto response = client->request(request, timeout + kReplyGrace);
@@ -108,6 +112,7 @@ int send_command(CtlContext& ctx, json request, bool wait_for_outcome) {
         "bikesimctl: %s: outcome unknown: %s. The loop drops the command if it takes it after its "
         "deadline (%.1f s after sending), but it may have applied it before; check `bikesimctl status`\n",
         cmd.c_str(), response.error().message.c_str(), g_ack.ack_timeout_s);
+    ctx.command_outcome = "the command's outcome is unknown";
     return kExitUnknown;
   }
   return report_outcome(ctx, cmd, response.value());

@@ -18,4 +18,18 @@ namespace bikesim::tools {
   return exit_code == 0 ? 1 : exit_code;
 }
 
+// The end of a tool whose command changed state: its exit code is the command's outcome whatever stdout does,
+// and a failure to print the reply is said on stderr with that outcome (`outcome`, e.g. "the command was
+// applied (cycle 12, seq 3)"). An empty `outcome` (nothing was decided) is finish_stdout().
+[[nodiscard]] inline int finish_stdout_after_command(const char* tool, int exit_code, const char* outcome) {
+  if (outcome == nullptr || *outcome == '\0') return finish_stdout(tool, exit_code);
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (flushed && !std::ferror(stdout)) return exit_code;
+  const int e = errno;
+  std::fprintf(stderr, "%s: could not write the reply to stdout (%s); %s\n", tool,
+               e != 0 ? std::strerror(e) : "write error", outcome);
+  return exit_code;
+}
+
 }  // namespace bikesim::tools
