@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   if (context.shouldExit()) return result;
   const int skipped = bikesim::test::skipped_test_cases();
   // Only when nothing else ran: a skip never hides a failure, nor a test case that did run.
-  if (result == 0 && skipped > 0 && skipped == bikesim::test::g_cases_run) return bikesim::test::kSkipExitCode;
+  if (result == 0 && skipped > 0 && skipped == bikesim::test::g_cases_run)
+    return bikesim::test::kSkipExitCode;
   return result;
 }

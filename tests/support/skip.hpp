@@ -1,7 +1,8 @@
 #pragma once
-// A test case that cannot run here (e.g. needs root) calls skip_test() and returns: doctest has no skip decided
-// at run time, so the main (doctest_main.cpp) exits with kSkipExitCode when every test case it ran skipped, and
-// bikesim_add_test tells ctest that code means "skipped" (SKIP_RETURN_CODE) instead of a silent pass.
+// A test case that cannot run here (e.g. needs root) calls skip_test() and returns: doctest has no skip
+// decided at run time, so the main (doctest_main.cpp) exits with kSkipExitCode when every test case it ran
+// skipped, and bikesim_add_test tells ctest that code means "skipped" (SKIP_RETURN_CODE) instead of a silent
+// pass.
 #include <doctest/doctest.h>
 
 namespace bikesim::test {

@@ -278,11 +278,13 @@ TEST_CASE("a control command whose reply cannot be written exits with its outcom
   const std::vector<std::string> pause = {kCtl, "--socket", files.socket, "pause"};
   const Run applied = run_with_stdout(pause, "/dev/full");
   CHECK_MESSAGE(applied.status == 0, applied.output);
-  CHECK(has(applied, "bikesimctl: could not write the reply to stdout (No space left on device); the command was "
-                     "applied (cycle "));
+  CHECK(has(applied,
+            "bikesimctl: could not write the reply to stdout (No space left on device); the command was "
+            "applied (cycle "));
   const Run again = run_with_stdout(pause, "/dev/full");  // already paused
   CHECK_MESSAGE(again.status == 8, again.output);
-  CHECK(has(again, "could not write the reply to stdout (No space left on device); the command changed nothing"));
+  CHECK(has(again,
+            "could not write the reply to stdout (No space left on device); the command changed nothing"));
   const Run json = run_with_stdout({kCtl, "--socket", files.socket, "--json", "resume"}, "/dev/full");
   CHECK_MESSAGE(json.status == 0, json.output);
   CHECK(has(json, "the command was applied (cycle "));
@@ -367,16 +369,21 @@ TEST_CASE("bikesimctl: NaN, infinite and huge numbers are refused with the range
   }
 }
 
-TEST_CASE("bikesim-rig and bikesim-can-master: NaN, infinite, huge and negative numbers are refused with the range") {
+TEST_CASE(
+    "bikesim-rig and bikesim-can-master: NaN, infinite, huge and negative numbers are refused with the "
+    "range") {
   struct Case {
     std::string tool, option;
     bool negative_allowed;
   };
-  const std::vector<Case> cases = {
-      {kRig, "--duration-s", false},           {kRig, "--speed-mps", true},
-      {kMaster, "--cycles", false},            {kMaster, "--rate-radps", true},
-      {kMaster, "--sine-amplitude-radps", false}, {kMaster, "--sine-hz", false},
-      {kMaster, "--speed-mps", false},         {kMaster, "--roll0-deg", true}};
+  const std::vector<Case> cases = {{kRig, "--duration-s", false},
+                                   {kRig, "--speed-mps", true},
+                                   {kMaster, "--cycles", false},
+                                   {kMaster, "--rate-radps", true},
+                                   {kMaster, "--sine-amplitude-radps", false},
+                                   {kMaster, "--sine-hz", false},
+                                   {kMaster, "--speed-mps", false},
+                                   {kMaster, "--roll0-deg", true}};
   for (const auto& c : cases) {
     for (const std::string v : {"nan", "inf", "-inf", "1e308", "-1"}) {
       if (v == "-1" && c.negative_allowed) continue;

@@ -39,8 +39,9 @@ int report_outcome(CtlContext& ctx, const std::string& cmd, const json& r) {
   const auto cycle = static_cast<unsigned long long>(r.value("cycle", std::uint64_t{0}));
   const auto seq = static_cast<unsigned long long>(r.value("seq", std::uint64_t{0}));
   const std::string said = outcome == "no change" ? "changed nothing (no change)" : "was " + outcome;
-  ctx.command_outcome = r.value("ok", false) ? fmt::format("the command {} (cycle {}, seq {})", said, cycle, seq)
-                                             : "the command was rejected (not applied)";
+  ctx.command_outcome = r.value("ok", false)
+                            ? fmt::format("the command {} (cycle {}, seq {})", said, cycle, seq)
+                            : "the command was rejected (not applied)";
   if (!r.value("ok", false)) {
     if (!ctx.json)
       std::fprintf(stderr, "bikesimctl: %s rejected (not applied): %s\n", cmd.c_str(),

@@ -28,8 +28,8 @@ struct CtlContext {
   bool json = false;
   double max_heartbeat_age_s = 2.0;
   int exit_code = kExitOk;
-  // Set by a state-changing command once the daemon decided (or nothing more can be known): then the exit code
-  // is that outcome even when stdout cannot be written, and this says it on stderr (docs/codes.md).
+  // Set by a state-changing command once the daemon decided (or nothing more can be known): then the exit
+  // code is that outcome even when stdout cannot be written, and this says it on stderr (docs/codes.md).
   std::string command_outcome;
 
   // For tools/bikesimctl/dds_commands.cpp: `status --dds` sets status_dds; when dds_status is set, `status` calls it

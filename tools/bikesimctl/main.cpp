@@ -137,5 +137,6 @@ int bikesim::ctl::run(int argc, char** argv) {
     const int rc = app.exit(e);
     return bikesim::tools::finish_stdout("bikesimctl", rc == 0 ? 0 : kExitUsage);
   }
-  return bikesim::tools::finish_stdout_after_command("bikesimctl", ctx.exit_code, ctx.command_outcome.c_str());
+  return bikesim::tools::finish_stdout_after_command("bikesimctl", ctx.exit_code,
+                                                     ctx.command_outcome.c_str());
 }

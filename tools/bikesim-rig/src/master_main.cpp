@@ -52,16 +52,18 @@ std::optional<int> parse_options(int argc, char** argv, Options& o) {
   app.add_option("--config", o.config_path, "TOML file with a [rig.can] table");
   using bikesim::tools::finite_in_range;
   // The ranges of the config keys they stand for (docs/configuration.md): steer rates within
-  // rig.can.max_steer_rate_degps's 2000 deg/s (34.9 rad/s), run.speed_mps, safety.fall_roll_deg; cycles at most
-  // a day, the sine below the 500 Hz of a 1 kHz loop.
+  // rig.can.max_steer_rate_degps's 2000 deg/s (34.9 rad/s), run.speed_mps, safety.fall_roll_deg; cycles at
+  // most a day, the sine below the 500 Hz of a 1 kHz loop.
   app.add_option("--cycles", o.cycles, "cycles to run after enable (1 ms each)")
       ->check(finite_in_range(0.0, true, 86.4e6));
-  app.add_option("--rate-radps", o.rate, "constant steer-rate command")->check(finite_in_range(-35.0, true, 35.0));
+  app.add_option("--rate-radps", o.rate, "constant steer-rate command")
+      ->check(finite_in_range(-35.0, true, 35.0));
   app.add_option("--sine-amplitude-radps", o.sine_amp, "sine steer-rate command amplitude")
       ->check(finite_in_range(0.0, true, 35.0));
   app.add_option("--sine-hz", o.sine_hz, "sine frequency")->check(finite_in_range(0.0, true, 500.0));
   app.add_flag("--closed-loop", o.closed_loop, "run core::SimulatorStep (benchmark bicycle) in the loop");
-  app.add_option("--speed-mps", o.speed, "closed loop: fixed forward speed")->check(finite_in_range(0.0, true, 20.0));
+  app.add_option("--speed-mps", o.speed, "closed loop: fixed forward speed")
+      ->check(finite_in_range(0.0, true, 20.0));
   app.add_option("--roll0-deg", o.roll0_deg, "closed loop: initial roll angle")
       ->check(finite_in_range(-89.0, true, 89.0));
   app.add_option("--csv", o.csv_path,
