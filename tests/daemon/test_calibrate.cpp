@@ -33,6 +33,18 @@ Ctl calibrate(const DaemonFiles& files, const std::vector<std::string>& args) {
   return r;
 }
 
+// Starts bikesimd on `files`, runs `calibrate <method> --write`, and checks that it is refused (exit 4) with every
+// text of `expected` in its output, and that nothing was written.
+void check_refused(const DaemonFiles& files, const std::string& method, const std::vector<std::string>& expected) {
+  ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.dir + "/daemon.log");
+  REQUIRE(wait_for_path(files.socket, 60s));
+  const Ctl r = calibrate(files, {method, "--write"});
+  INFO(method, ": ", r.output);
+  CHECK(r.status == 4);
+  for (const std::string& text : expected) CHECK_MESSAGE(contains(r.output, text), "expected '", text, "'");
+  CHECK_FALSE(std::filesystem::exists(files.config + ".d"));
+}
+
 // The number after `label` in `text` (NaN when absent).
 double number_after(const std::string& text, const std::string& label) {
   const auto at = text.find(label);
@@ -79,23 +91,9 @@ TEST_CASE("calibrate torque-zero: the offset of a biased sensor, --write into a 
 TEST_CASE(
     "calibrate: refused while RUNNING, and torque-sign refused with the drive enabled; nothing written") {
   DaemonFiles running;  // autostart: RUNNING
-  ChildProcess d1({bikesimd_path(), "--config", running.config}, {}, running.dir + "/daemon.log");
-  REQUIRE(wait_for_path(running.socket, 60s));
-  const Ctl r1 = calibrate(running, {"torque-zero", "--write"});
-  INFO(r1.output);
-  CHECK(r1.status == 4);
-  CHECK(contains(r1.output, "RUNNING"));
-  CHECK(contains(r1.output, "nothing changed"));
-  CHECK_FALSE(std::filesystem::exists(running.config + ".d"));
-
+  check_refused(running, "torque-zero", {"RUNNING", "nothing changed"});
   DaemonFiles ready("[run]\nautostart = false\n");  // READY: the drive holds the bars
-  ChildProcess d2({bikesimd_path(), "--config", ready.config}, {}, ready.dir + "/daemon.log");
-  REQUIRE(wait_for_path(ready.socket, 60s));
-  const Ctl r2 = calibrate(ready, {"torque-sign", "--write"});
-  INFO(r2.output);
-  CHECK(r2.status == 4);
-  CHECK(contains(r2.output, "the drive is enabled"));
-  CHECK_FALSE(std::filesystem::exists(ready.config + ".d"));
+  check_refused(ready, "torque-sign", {"the drive is enabled"});
 }
 
 TEST_CASE(
