@@ -40,8 +40,10 @@ core::CycleRecord sample(std::uint64_t k) {
 
 std::string bench_path(const char* tag) { return "/dev/shm/bikesim-bench-" + std::string(tag) + "-" + std::to_string(getpid()); }
 
-// A ring writer at `path`; when it cannot be made, the benchmark is skipped with the error (and nothing returned).
-std::optional<StateRingWriter> bench_writer(benchmark::State& state, const std::string& path, std::size_t slot_count) {
+// A ring writer at `path`; when it cannot be made, the benchmark is skipped with the error (and nothing
+// returned).
+std::optional<StateRingWriter> bench_writer(benchmark::State& state, const std::string& path,
+                                            std::size_t slot_count) {
   RingWriterOptions opt;
   opt.slot_count = slot_count;
   auto w = StateRingWriter::create(path, opt);

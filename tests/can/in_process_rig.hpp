@@ -29,8 +29,8 @@ struct InProcessRig {
     clock.pump = [this](std::uint64_t t) { emu->poll(t); };
     rig = std::make_unique<can::CanRig>(medium.endpoint(0), clock, ecfg.can);
   }
-  // One loop cycle as the daemon runs it: read, `command` (the velocity or torque command of the test), end_cycle,
-  // then `period_ns` of virtual time (the emulator runs in it). Returns what read() gave.
+  // One loop cycle as the daemon runs it: read, `command` (the velocity or torque command of the test),
+  // end_cycle, then `period_ns` of virtual time (the emulator runs in it). Returns what read() gave.
   template <class Command>
   hal::RigMeasurement run_cycle(std::uint64_t period_ns, Command&& command) {
     const hal::RigMeasurement m = rig->read();

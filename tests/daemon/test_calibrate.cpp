@@ -33,9 +33,10 @@ Ctl calibrate(const DaemonFiles& files, const std::vector<std::string>& args) {
   return r;
 }
 
-// Starts bikesimd on `files`, runs `calibrate <method> --write`, and checks that it is refused (exit 4) with every
-// text of `expected` in its output, and that nothing was written.
-void check_refused(const DaemonFiles& files, const std::string& method, const std::vector<std::string>& expected) {
+// Starts bikesimd on `files`, runs `calibrate <method> --write`, and checks that it is refused (exit 4) with
+// every text of `expected` in its output, and that nothing was written.
+void check_refused(const DaemonFiles& files, const std::string& method,
+                   const std::vector<std::string>& expected) {
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.dir + "/daemon.log");
   REQUIRE(wait_for_path(files.socket, 60s));
   const Ctl r = calibrate(files, {method, "--write"});

@@ -83,7 +83,8 @@ TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the ph
 TEST_CASE("consecutive overruns beyond the configured limit end in FAULT (motor stopped, drive disabled)") {
   VirtualLoopFixture f;
   const loop::Controller& controller = f.controller;
-  run_with_hook(f, 10, 3, [](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); });
+  run_with_hook(f, 10, 3,
+                [](void*, std::uint64_t) { std::this_thread::sleep_for(std::chrono::microseconds(1500)); });
   CHECK(controller.state() == core::RunState::kFault);
   CHECK(controller.fault_code() == core::FaultCode::kOverruns);
   CHECK(f.rig.status() != hal::RigStatus::kEnabled);

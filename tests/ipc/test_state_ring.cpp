@@ -280,9 +280,7 @@ TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version
   SUBCASE("bad magic") {
     expect(patched(0, fourcc8("NOTARING")), ErrorCode::kBadMagic, "not a bikesim state ring");
   }
-  SUBCASE("magic not written yet") {
-    expect(patched(0, 0), ErrorCode::kNotReady, "not initialized");
-  }
+  SUBCASE("magic not written yet") { expect(patched(0, 0), ErrorCode::kNotReady, "not initialized"); }
   SUBCASE("incompatible major version") {
     expect(patched(offsetof(RingHeader, version_major), 2), ErrorCode::kIncompatibleVersion, "version 2.0");
   }

@@ -49,7 +49,9 @@ TEST_CASE("torque script errors name file, line, column and what is allowed") {
     std::vector<std::string> expected;
   };
   const Case cases[] = {
-      {"not a number", "t_s,T_Nm\n0,1\n0.1,abc\n", "",
+      {"not a number",
+       "t_s,T_Nm\n0,1\n0.1,abc\n",
+       "",
        {"script.csv:3:2:", "'abc' is not a number", "allowed: a finite decimal number"}},
       {"inf", "t_s,T_Nm\n0,1\n0.1,inf\n", "", {"script.csv:3:2:", "not finite"}},
       {"nan time", "t_s,T_Nm\nnan,1\n", "", {"script.csv:2:1:"}},
@@ -58,7 +60,9 @@ TEST_CASE("torque script errors name file, line, column and what is allowed") {
       {"too many fields", "t_s,T_Nm\n0,1,2\n", "", {"script.csv:2:", "3 fields", "has 2"}},
       {"too few fields", "t_s,T_Nm\n0\n", "", {"1 fields"}},
       {"no t_s column", "time,T_Nm\n0,1\n", "", {"script.csv:1:", "'t_s'"}},
-      {"no such torque column", "t_s,T_Nm\n0,1\n", "T_delta_Nm",
+      {"no such torque column",
+       "t_s,T_Nm\n0,1\n",
+       "T_delta_Nm",
        {"no torque column 'T_delta_Nm'", "header: t_s,T_Nm"}},
       {"empty field", "t_s,T_Nm\n0,\n", "", {"script.csv:2:2:"}},
       {"empty file", "", "", {"empty"}},
@@ -67,7 +71,8 @@ TEST_CASE("torque script errors name file, line, column and what is allowed") {
   for (const Case& c : cases) {
     INFO("case: " << c.name);
     const std::string e = error_of(c.text, c.column);
-    for (const std::string& part : c.expected) CHECK_MESSAGE(contains(e, part), "expected '" << part << "' in: " << e);
+    for (const std::string& part : c.expected)
+      CHECK_MESSAGE(contains(e, part), "expected '" << part << "' in: " << e);
   }
 
   auto missing = load_torque_script("/nonexistent/dir/x.csv");
