@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -192,8 +193,8 @@ TEST_CASE("bikesim simulate --rig none ends FALLEN when the roll reaches safety.
   const std::size_t last = t.rows.size() - 1;
   CHECK(t.at(last, "state") == 5.0);  // core::RunState::kFallen
   CHECK(t.at(last - 1, "state") == 3.0);
-  CHECK(std::abs(t.at(last, "phi_rad")) >= 30.0 * 3.14159265358979323846 / 180.0);
-  CHECK(std::abs(t.at(last - 1, "phi_rad")) < 30.0 * 3.14159265358979323846 / 180.0);
+  CHECK(std::abs(t.at(last, "phi_rad")) >= 30.0 * std::numbers::pi / 180.0);
+  CHECK(std::abs(t.at(last - 1, "phi_rad")) < 30.0 * std::numbers::pi / 180.0);
 }
 
 TEST_CASE("options of the virtual rig with --rig none are refused, not ignored") {

@@ -6,7 +6,7 @@
 
 namespace bikesim::can {
 namespace {
-constexpr double kTwoPi = 2.0 * core::kPi;
+using core::kTwoPi;
 constexpr std::uint64_t kMs = 1'000'000;
 }  // namespace
 

@@ -7,7 +7,7 @@
 
 namespace bikesim::can {
 namespace {
-constexpr double kTwoPi = 2.0 * core::kPi;
+using core::kTwoPi;
 }  // namespace
 
 DriveScaling DriveScaling::from(const CanRigConfig& c) {

@@ -3,9 +3,10 @@
 // no allocation, no branches beyond the switch.
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <optional>
 #include <string_view>
+
+#include "bikesim/core/units.hpp"
 
 namespace bikesim::core {
 
@@ -27,7 +28,7 @@ enum class PulseShape : std::uint8_t {
 // Factor of cycle i in [0, n) of an n-cycle pulse.
 [[nodiscard]] inline double pulse_factor(PulseShape s, std::uint64_t i, std::uint64_t n) {
   if (s == PulseShape::kHalfSine && n > 0) {
-    return std::sin(std::numbers::pi * (static_cast<double>(i) + 0.5) / static_cast<double>(n));
+    return std::sin(kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(n));
   }
   return 1.0;
 }
