@@ -204,9 +204,16 @@ std::string ControlServer::queue_command(const ControlRequest& request, int clie
   };
   if (now > command.deadline_ns) return server_rejects(RejectReason::kDeadlinePassed);
   const bool waits = from_loop_ != nullptr && command.kind != CommandKind::kShutdown;
-  if (waits && waiting_.size() >= kMaxWaitingReplies) return server_rejects(RejectReason::kTooManyWaiting);
+  // A pause or a shutdown is never turned away for what others left waiting (docs/design.md §14): the other
+  // commands may use neither the last kReservedQueueSlots of the loop's queue nor more than kMaxWaitingReplies
+  // waiting replies; a pause is bounded per connection instead (and connections are bounded per user).
+  const bool reserved = command.kind == CommandKind::kShutdown || command.kind == CommandKind::kPause;
+  if (waits && !reserved && waiting_.size() >= kMaxWaitingReplies) return server_rejects(RejectReason::kTooManyWaiting);
+  if (command.kind == CommandKind::kPause && waiting_pauses(client_fd) >= kMaxWaitingPausesPerConnection)
+    return server_rejects(RejectReason::kTooManyWaiting);
   command.seq = seq_.load(std::memory_order_relaxed) + 1;
-  if (!to_loop_.try_push(command)) {
+  const bool room = reserved || to_loop_.size() < kCommandQueueCapacity - kReservedQueueSlots;
+  if (!room || !to_loop_.try_push(command)) {
     return error_response("command queue is full (the loop is not taking commands); not applied, try again");
   }
   seq_.store(command.seq, std::memory_order_relaxed);
@@ -252,6 +259,12 @@ void ControlServer::answer_waiting_on_stop(const ReplySink& sink) {
 bool ControlServer::has_waiting(int client_fd) const {
   return std::any_of(waiting_.begin(), waiting_.end(),
                      [&](const WaitingReply& w) { return w.client_fd == client_fd; });
+}
+
+std::size_t ControlServer::waiting_pauses(int client_fd) const {
+  return static_cast<std::size_t>(std::count_if(waiting_.begin(), waiting_.end(), [&](const WaitingReply& w) {
+    return w.client_fd == client_fd && w.kind == CommandKind::kPause;
+  }));
 }
 
 void ControlServer::forget_client(int client_fd) {

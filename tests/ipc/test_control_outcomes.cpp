@@ -195,3 +195,80 @@ TEST_CASE("server: a client that leaves before its outcome does not disturb the 
   CHECK(reply.value()["id"] == "mine");
   CHECK(reply.value()["cycle"] == 2);
 }
+
+namespace {
+// The next reply on `client` within 5 s (fails the test when none comes).
+json next_reply(ControlClient& client) {
+  auto r = client.receive(5s);
+  REQUIRE(r.ok());
+  REQUIRE(r.value().has_value());
+  return *r.value();
+}
+const json kSetSpeed{{"cmd", "set_speed"}, {"speed_mps", 3.0}};
+}  // namespace
+
+TEST_CASE("server: a pause is never turned away for the commands others left waiting") {
+  LoopPlayingFixture f;
+  auto flood = ControlClient::connect(f.path);
+  REQUIRE(flood.ok());
+  auto operator_client = ControlClient::connect(f.path);
+  REQUIRE(operator_client.ok());
+
+  SUBCASE("the loop's queue: its last slots are kept for pause and shutdown") {
+    // The loop takes nothing: other commands fill the queue up to its reserved slots, and are then refused.
+    for (std::size_t i = 0; i < kCommandQueueCapacity; ++i) REQUIRE(flood->send_only(kSetSpeed).ok());
+    for (std::size_t i = 0; i < kReservedQueueSlots; ++i) {
+      const json refused = next_reply(*flood);
+      CHECK(refused["ok"] == false);
+      CHECK(contains(refused.dump(), "command queue is full"));
+    }
+    REQUIRE(operator_client->send_only(json{{"cmd", "pause"}}).ok());
+    ControlCommand c;
+    std::size_t taken = 0;
+    bool pause_queued = false;
+    for (int i = 0; i < 5000 && !pause_queued; ++i) {
+      if (!f.commands.try_pop(c)) {
+        std::this_thread::sleep_for(1ms);
+        continue;
+      }
+      ++taken;
+      pause_queued = c.kind == CommandKind::kPause;
+    }
+    CHECK(pause_queued);
+    CHECK(taken == kCommandQueueCapacity - kReservedQueueSlots + 1);
+  }
+
+  SUBCASE("the waiting replies: kMaxWaitingReplies scheduled commands of one client do not block a pause") {
+    std::thread loop([&] {  // schedules every command it takes: each stays waiting for its cycle
+      ControlCommand c;
+      for (std::size_t taken = 0; taken < kMaxWaitingReplies;) {
+        if (!f.commands.try_pop(c)) {
+          std::this_thread::sleep_for(100us);
+          continue;
+        }
+        ++taken;
+        while (!f.outcomes.try_push({c.seq, 0, OutcomeKind::kScheduled, RejectReason::kNone}))
+          std::this_thread::sleep_for(100us);
+      }
+    });
+    for (std::size_t i = 0; i < kMaxWaitingReplies; ++i) {
+      json scheduled = kSetSpeed;
+      scheduled["at_cycle"] = 1'000'000'000 + i;
+      REQUIRE(flood->send_only(scheduled).ok());
+      CHECK(next_reply(*flood)["outcome"] == "scheduled");
+    }
+    loop.join();
+    REQUIRE(flood->send_only(kSetSpeed).ok());
+    CHECK(next_reply(*flood)["reason_code"] == "too_many_waiting");
+    // The operator's pause is queued for the loop, not refused.
+    REQUIRE(operator_client->send_only(json{{"cmd", "pause"}}).ok());
+    CHECK(f.take().kind == CommandKind::kPause);
+  }
+
+  SUBCASE("a pause is bounded per connection instead") {
+    for (std::size_t i = 0; i < kMaxWaitingPausesPerConnection + 1; ++i)
+      REQUIRE(operator_client->send_only(json{{"cmd", "pause"}}).ok());
+    CHECK(next_reply(*operator_client)["reason_code"] == "too_many_waiting");
+    for (std::size_t i = 0; i < kMaxWaitingPausesPerConnection; ++i) CHECK(f.take().kind == CommandKind::kPause);
+  }
+}

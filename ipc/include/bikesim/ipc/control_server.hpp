@@ -40,8 +40,12 @@ struct ControlServerOptions {
   std::uint64_t default_deadline_ns = 2'000'000'000;
 };
 
-// Commands whose reply waits for the loop (the loop's queue plus its schedule).
+// Commands other than pause whose reply waits for the loop (the loop's queue plus its schedule).
 inline constexpr std::size_t kMaxWaitingReplies = kCommandQueueCapacity + kScheduleCapacity;
+// The last slots of the loop's command queue, kept for pause and shutdown.
+inline constexpr std::size_t kReservedQueueSlots = 8;
+// Pauses of one connection waiting for the loop's decision (they are outside kMaxWaitingReplies).
+inline constexpr std::size_t kMaxWaitingPausesPerConnection = 4;
 
 // The most recent peer (SO_PEERCRED), for logs and tests.
 struct PeerCredentials {
@@ -126,6 +130,7 @@ class ControlServer {
   std::string queue_command(const ControlRequest& request, int client_fd);
   void deliver_outcomes(const ReplySink& sink);
   void answer_waiting_on_stop(const ReplySink& sink);
+  [[nodiscard]] std::size_t waiting_pauses(int client_fd) const;
   void forget_client(int client_fd);
   [[nodiscard]] bool has_waiting(int client_fd) const;
 
