@@ -205,10 +205,12 @@ std::string ControlServer::queue_command(const ControlRequest& request, int clie
   if (now > command.deadline_ns) return server_rejects(RejectReason::kDeadlinePassed);
   const bool waits = from_loop_ != nullptr && command.kind != CommandKind::kShutdown;
   // A pause or a shutdown is never turned away for what others left waiting (docs/design.md §14): the other
-  // commands may use neither the last kReservedQueueSlots of the loop's queue nor more than kMaxWaitingReplies
-  // waiting replies; a pause is bounded per connection instead (and connections are bounded per user).
+  // commands may use neither the last kReservedQueueSlots of the loop's queue nor more than
+  // kMaxWaitingReplies waiting replies; a pause is bounded per connection instead (and connections are
+  // bounded per user).
   const bool reserved = command.kind == CommandKind::kShutdown || command.kind == CommandKind::kPause;
-  if (waits && !reserved && waiting_.size() >= kMaxWaitingReplies) return server_rejects(RejectReason::kTooManyWaiting);
+  if (waits && !reserved && waiting_.size() >= kMaxWaitingReplies)
+    return server_rejects(RejectReason::kTooManyWaiting);
   if (command.kind == CommandKind::kPause && waiting_pauses(client_fd) >= kMaxWaitingPausesPerConnection)
     return server_rejects(RejectReason::kTooManyWaiting);
   command.seq = seq_.load(std::memory_order_relaxed) + 1;

@@ -269,6 +269,7 @@ TEST_CASE("server: a pause is never turned away for the commands others left wai
     for (std::size_t i = 0; i < kMaxWaitingPausesPerConnection + 1; ++i)
       REQUIRE(operator_client->send_only(json{{"cmd", "pause"}}).ok());
     CHECK(next_reply(*operator_client)["reason_code"] == "too_many_waiting");
-    for (std::size_t i = 0; i < kMaxWaitingPausesPerConnection; ++i) CHECK(f.take().kind == CommandKind::kPause);
+    for (std::size_t i = 0; i < kMaxWaitingPausesPerConnection; ++i)
+      CHECK(f.take().kind == CommandKind::kPause);
   }
 }
