@@ -18,6 +18,15 @@ namespace bikesim::ipc {
 
 namespace {
 
+// At most `max_bytes` of `text` for a message, never cut inside a UTF-8 sequence (a reply must stay valid JSON
+// text, whatever bytes a client sent; found by fuzz_control_line).
+std::string_view excerpt(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a continuation byte
+  return text.substr(0, cut);
+}
+
 using nlohmann::json;
 
 Error invalid(std::string message) { return Error{ErrorCode::kInvalidArgument, std::move(message)}; }
@@ -59,7 +68,7 @@ Result<std::optional<std::uint64_t>> optional_count(const json& request, const c
   if (it == request.end()) return std::optional<std::uint64_t>{};
   if (!it->is_number_unsigned() || it->get<std::uint64_t>() < lo || it->get<std::uint64_t>() > hi) {
     return invalid(
-        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, it->dump().substr(0, 64), lo, hi));
+        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, excerpt(it->dump(), 64), lo, hi));
   }
   return std::optional<std::uint64_t>{it->get<std::uint64_t>()};
 }
@@ -105,7 +114,8 @@ Result<double> number_in(const json& request, std::string_view cmd, const char* 
 }  // namespace
 
 std::string error_response(std::string_view message) {
-  return json{{"ok", false}, {"error", std::string(message)}}.dump();
+  // Invalid UTF-8 in a message (bytes a client sent) becomes U+FFFD instead of throwing.
+  return json{{"ok", false}, {"error", std::string(message)}}.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 nlohmann::json outcome_response(CommandKind kind, const CommandOutcome& o, const nlohmann::json& id) {
@@ -253,7 +263,7 @@ Result<ControlRequest> parse_command(const json& request, const ControlLimits& l
   return invalid(
       fmt::format("unknown command \"{}\" (known: status, set_speed, reset, pause, resume, perturb, "
                   "clear_fault, shutdown, cancel)",
-                  cmd.substr(0, 64)));
+                  excerpt(cmd, 64)));
 }
 
 // The degrees of x0 that the parser turns back into exactly these radians, as a person writes them where that

@@ -355,3 +355,16 @@ TEST_CASE("server: a full queue is reported, not blocked on") {
   CHECK(contains(r, "queue is full"));
   CHECK(f.server.last_seq() == 0);
 }
+
+TEST_CASE("parse: an error quoting a long non-ASCII command is still valid JSON (fuzz_control_line finding)") {
+  // 40 two-byte characters: the 64-byte excerpt of the unknown command must not cut one in half.
+  std::string cmd = "c";
+  for (int i = 0; i < 40; ++i) cmd += "\xd9\x8b";
+  const auto r = parse_control_request(R"({"cmd":")" + cmd + R"("})", ControlLimits{});
+  REQUIRE_FALSE(r.ok());
+  const std::string reply = error_response(r.error().message);
+  REQUIRE(nlohmann::json::accept(reply));
+  const std::string said = nlohmann::json::parse(reply)["error"];
+  CHECK(said.find("unknown command \"c\xd9\x8b") != std::string::npos);
+  CHECK(said.find("\xef\xbf\xbd") == std::string::npos);  // no replacement character: nothing was cut in half
+}
