@@ -18,8 +18,8 @@ namespace bikesim::ipc {
 
 namespace {
 
-// At most `max_bytes` of `text` for a message, never cut inside a UTF-8 sequence (a reply must stay valid JSON
-// text, whatever bytes a client sent; found by fuzz_control_line).
+// At most `max_bytes` of `text` for a message, never cut inside a UTF-8 sequence (a reply must stay valid
+// JSON text, whatever bytes a client sent; found by fuzz_control_line).
 std::string_view excerpt(std::string_view text, std::size_t max_bytes) {
   if (text.size() <= max_bytes) return text;
   std::size_t cut = max_bytes;
@@ -115,7 +115,8 @@ Result<double> number_in(const json& request, std::string_view cmd, const char* 
 
 std::string error_response(std::string_view message) {
   // Invalid UTF-8 in a message (bytes a client sent) becomes U+FFFD instead of throwing.
-  return json{{"ok", false}, {"error", std::string(message)}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  return json{{"ok", false}, {"error", std::string(message)}}.dump(-1, ' ', false,
+                                                                   json::error_handler_t::replace);
 }
 
 nlohmann::json outcome_response(CommandKind kind, const CommandOutcome& o, const nlohmann::json& id) {

@@ -356,7 +356,8 @@ TEST_CASE("server: a full queue is reported, not blocked on") {
   CHECK(f.server.last_seq() == 0);
 }
 
-TEST_CASE("parse: an error quoting a long non-ASCII command is still valid JSON (fuzz_control_line finding)") {
+TEST_CASE(
+    "parse: an error quoting a long non-ASCII command is still valid JSON (fuzz_control_line finding)") {
   // 40 two-byte characters: the 64-byte excerpt of the unknown command must not cut one in half.
   std::string cmd = "c";
   for (int i = 0; i < 40; ++i) cmd += "\xd9\x8b";
