@@ -20,7 +20,7 @@ bikesim_add_library(bikesim_ipc
     src/shortest_double.cpp
     src/run_folder.cpp
   DEPS nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE_DEPS spdlog::spdlog fmt::fmt)
+  PRIVATE_DEPS spdlog::spdlog fmt::fmt bikesim_platform)
 if(TARGET bikesim_core)
   target_link_libraries(bikesim_ipc PUBLIC bikesim_core)
 else()

@@ -10,6 +10,7 @@
 #include "bikesim/core/rig_health_names.hpp"
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/platform/input_file.hpp"
 
 using bikesim::core::kRadPerDeg;
 using bikesim::core::kDegPerRad;
@@ -18,14 +19,6 @@ namespace bikesim::ipc {
 
 namespace {
 
-// At most `max_bytes` of `text` for a message, never cut inside a UTF-8 sequence (a reply must stay valid
-// JSON text, whatever bytes a client sent; found by fuzz_control_line).
-std::string_view excerpt(std::string_view text, std::size_t max_bytes) {
-  if (text.size() <= max_bytes) return text;
-  std::size_t cut = max_bytes;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a continuation byte
-  return text.substr(0, cut);
-}
 
 using nlohmann::json;
 
@@ -68,7 +61,7 @@ Result<std::optional<std::uint64_t>> optional_count(const json& request, const c
   if (it == request.end()) return std::optional<std::uint64_t>{};
   if (!it->is_number_unsigned() || it->get<std::uint64_t>() < lo || it->get<std::uint64_t>() > hi) {
     return invalid(
-        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, excerpt(it->dump(), 64), lo, hi));
+        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, platform::utf8_prefix(it->dump(), 64), lo, hi));
   }
   return std::optional<std::uint64_t>{it->get<std::uint64_t>()};
 }
@@ -264,7 +257,7 @@ Result<ControlRequest> parse_command(const json& request, const ControlLimits& l
   return invalid(
       fmt::format("unknown command \"{}\" (known: status, set_speed, reset, pause, resume, perturb, "
                   "clear_fault, shutdown, cancel)",
-                  excerpt(cmd, 64)));
+                  platform::utf8_prefix(cmd, 64)));
 }
 
 // The degrees of x0 that the parser turns back into exactly these radians, as a person writes them where that

@@ -84,11 +84,17 @@ InputFileResult read_input_file(const std::string& path, std::size_t max_bytes, 
   return r;
 }
 
+std::string_view utf8_prefix(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t cut = max_bytes;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a continuation byte
+  return text.substr(0, cut);
+}
+
 std::string excerpt_for_message(std::string_view value, std::size_t max_chars) {
   std::string out;
-  const std::size_t n = value.size() < max_chars ? value.size() : max_chars;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(value[i]);
+  for (const char ch : utf8_prefix(value, max_chars)) {
+    const auto c = static_cast<unsigned char>(ch);
     if (c < 0x20 || c == 0x7f) {
       char buf[8];
       (void)std::snprintf(buf, sizeof buf, "\\x%02x", c);  // 4 characters always fit

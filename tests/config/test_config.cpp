@@ -3,6 +3,7 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "bikesim/platform/input_file.hpp"
 #include "bikesim/config/rig_id.hpp"
 #include "config_test_support.hpp"
 
@@ -98,4 +99,15 @@ TEST_CASE("dds.rig_id: the host name by default; 1..64 printable ASCII bytes, el
   CHECK(contains(error_of("[dds]\nrig_id = \"rig\\u00e9\"\n"), "printable ASCII"));
   CHECK(contains(error_of("[dds]\nrig_id = \"a\\tb\"\n"), "printable ASCII"));
   CHECK(contains(error_of("[dds]\nrig_id = 7\n"), "must be a string"));
+}
+
+TEST_CASE("an error's excerpt of a long value never cuts a UTF-8 character in half") {
+  std::string value = "a";
+  for (int i = 0; i < 100; ++i) value += "\xc3\xa9";  // e-acute, two bytes: byte 80 is in the middle of one
+  const std::string excerpt = bikesim::platform::excerpt_for_message(value, 80);
+  CHECK(excerpt.rfind("a\xc3\xa9", 0) == 0);
+  CHECK(excerpt.find("... (201 bytes)") == 79);  // 79 whole bytes (a + 39 characters), then the size
+  CHECK(bikesim::platform::utf8_prefix(value, 80).size() == 79);
+  CHECK(bikesim::platform::utf8_prefix(value, 81).size() == 81);
+  CHECK(bikesim::platform::utf8_prefix("abc", 80) == "abc");
 }
