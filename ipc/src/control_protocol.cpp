@@ -19,7 +19,6 @@ namespace bikesim::ipc {
 
 namespace {
 
-
 using nlohmann::json;
 
 Error invalid(std::string message) { return Error{ErrorCode::kInvalidArgument, std::move(message)}; }
@@ -60,8 +59,8 @@ Result<std::optional<std::uint64_t>> optional_count(const json& request, const c
   const auto it = request.find(field);
   if (it == request.end()) return std::optional<std::uint64_t>{};
   if (!it->is_number_unsigned() || it->get<std::uint64_t>() < lo || it->get<std::uint64_t>() > hi) {
-    return invalid(
-        fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field, platform::utf8_prefix(it->dump(), 64), lo, hi));
+    return invalid(fmt::format("\"{}\" = {} must be an integer in [{}, {}]", field,
+                               platform::utf8_prefix(it->dump(), 64), lo, hi));
   }
   return std::optional<std::uint64_t>{it->get<std::uint64_t>()};
 }

@@ -3,8 +3,8 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
-#include "bikesim/platform/input_file.hpp"
 #include "bikesim/config/rig_id.hpp"
+#include "bikesim/platform/input_file.hpp"
 #include "config_test_support.hpp"
 
 using bikesim::config::Config;

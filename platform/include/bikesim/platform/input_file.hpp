@@ -18,8 +18,8 @@ struct InputFileResult {
 [[nodiscard]] InputFileResult read_input_file(const std::string& path, std::size_t max_bytes,
                                               std::string_view what);
 
-// The longest start of `text` of at most `max_bytes` bytes that does not end inside a UTF-8 sequence, so that a
-// shortened value stays valid text (and valid JSON) when `text` was.
+// The longest start of `text` of at most `max_bytes` bytes that does not end inside a UTF-8 sequence, so that
+// a shortened value stays valid text (and valid JSON) when `text` was.
 [[nodiscard]] std::string_view utf8_prefix(std::string_view text, std::size_t max_bytes);
 
 // A value from an input file as it may appear in an error message: at most `max_chars` bytes (then "..." and
