@@ -1,8 +1,8 @@
 // Per-cycle CAN frame count and bus load at 1 Mbit/s (computed, worst-case stuffing), and the CPU cost of one
 // master cycle (CanRig read + command + end_cycle) in-process.
-//   Baseline for the bus load: the same 5 cyclic frames with 8-byte PDOs (a drive's factory mapping often pads
-//   PDOs to 8 bytes) - what the 6-byte mappings of docs/design.md §6 save.
-//   Baseline for the cycle cost: the same frames in and out, decoded and encoded by hand - the floor.
+//   Baseline for the bus load: the same 5 cyclic frames with 8-byte PDOs (a drive's factory mapping often
+//   pads PDOs to 8 bytes) - what the 6-byte mappings of docs/design.md §6 save. Baseline for the cycle cost:
+//   the same frames in and out, decoded and encoded by hand - the floor.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -66,8 +66,9 @@ struct SimClock final : can::Clock {
   }
 };
 
-// One master cycle: the nodes' answers arrive, then read() + command() + end_cycle() (RPDO1 + SYNC + heartbeat).
-// The emulator only boots the rig; during the measurement the answers are injected (no emulator cost inside).
+// One master cycle: the nodes' answers arrive, then read() + command() + end_cycle() (RPDO1 + SYNC +
+// heartbeat). The emulator only boots the rig; during the measurement the answers are injected (no emulator
+// cost inside).
 void BM_MasterCycle_CanRig(benchmark::State& state) {
   can::LoopbackMedium m(2);
   SimClock clock;

@@ -1,13 +1,13 @@
-// SYNC -> TPDO round trip on a real (v)CAN interface against bikesim-rig, seen from user space: the time from just
-// before CanRig::end_cycle() sends RPDO1 + SYNC until an observer socket has received all three TPDOs answering it.
-// Baseline in the same run: the same observer receiving one frame sent by the master socket (kernel vcan delivery
-// between two sockets, no emulator in the path). Inside the QEMU guest (TCG) the figures are only indicative.
+// SYNC -> TPDO round trip on a real (v)CAN interface against bikesim-rig, seen from user space: the time from
+// just before CanRig::end_cycle() sends RPDO1 + SYNC until an observer socket has received all three TPDOs
+// answering it. Baseline in the same run: the same observer receiving one frame sent by the master socket
+// (kernel vcan delivery between two sockets, no emulator in the path). Inside the QEMU guest (TCG) the
+// figures are only indicative.
 //   bikesim-can-sync-roundtrip --can vcan0 [--config FILE] [--cycles N]
-#include <ctime>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -29,8 +29,8 @@ void print(const char* name, std::vector<double>& us, long lost) {
   }
   std::sort(us.begin(), us.end());
   auto q = [&](double p) { return us[static_cast<std::size_t>(p * static_cast<double>(us.size() - 1))]; };
-  std::printf("%-34s n=%zu p50=%.1f us p90=%.1f us p99=%.1f us max=%.1f us lost=%ld\n", name, us.size(), q(0.5),
-              q(0.9), q(0.99), us.back(), lost);
+  std::printf("%-34s n=%zu p50=%.1f us p90=%.1f us p99=%.1f us max=%.1f us lost=%ld\n", name, us.size(),
+              q(0.5), q(0.9), q(0.99), us.back(), lost);
 }
 // Opens the master's socket and the observer's (receiving only the TPDOs and the baseline id); false once it
 // has printed why not.
@@ -97,8 +97,10 @@ int main(int argc, char** argv) {
     while (got < 3 && (t1 = clock.now_ns()) - t0 < 5 * period) {
       if (observer.receive(f) && f.id != 0x7E0) ++got;
     }
-    if (got == 3) rt.push_back(double(t1 - t0) / 1e3);
-    else ++rt_lost;
+    if (got == 3)
+      rt.push_back(double(t1 - t0) / 1e3);
+    else
+      ++rt_lost;
   }
   rig.disable_blocking();
   for (long k = 0; k < cycles; ++k) {
@@ -114,8 +116,10 @@ int main(int argc, char** argv) {
     bool got = false;
     std::uint64_t t1 = t0;
     while (!got && (t1 = clock.now_ns()) - t0 < 5 * period) got = observer.receive(f) && f.id == 0x7E0;
-    if (got) base.push_back(double(t1 - t0) / 1e3);
-    else ++base_lost;
+    if (got)
+      base.push_back(double(t1 - t0) / 1e3);
+    else
+      ++base_lost;
   }
   std::printf("interface %s, period %u us\n", iface.c_str(), cfg.cycle_period_us);
   print("SYNC -> 3 TPDOs (via bikesim-rig)", rt, rt_lost);

@@ -1,5 +1,5 @@
-// Cost of the per-cycle math against the 1 ms budget of the loop: one Algorithm-1 step (fixed speed, and with a new
-// speed every cycle, i.e. a fresh ZOH discretization), the discretization alone, and one pitch solve.
+// Cost of the per-cycle math against the 1 ms budget of the loop: one Algorithm-1 step (fixed speed, and with
+// a new speed every cycle, i.e. a fresh ZOH discretization), the discretization alone, and one pitch solve.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -38,7 +38,8 @@ void BM_SimulatorStep_NewSpeedEveryCycle(benchmark::State& state) {
   double t = 0.0;
   for (auto _ : state) {
     t += 1e-3;
-    benchmark::DoNotOptimize(step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0 + 0.1 * std::sin(t), 0.0, 0.0}));
+    benchmark::DoNotOptimize(
+        step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0 + 0.1 * std::sin(t), 0.0, 0.0}));
   }
 }
 BENCHMARK(BM_SimulatorStep_NewSpeedEveryCycle);

@@ -13,8 +13,8 @@ struct WriteCost {
 };
 
 inline nlohmann::json report(const std::string& implementation, const std::string& transport, double seconds,
-                             const PoseStreamSummary& s, std::uint64_t written, std::uint64_t publisher_missed,
-                             const WriteCost& w) {
+                             const PoseStreamSummary& s, std::uint64_t written,
+                             std::uint64_t publisher_missed, const WriteCost& w) {
   return {{"type", "dds_bench"},
           {"implementation", implementation},
           {"transport", transport},

@@ -1,7 +1,8 @@
 // bikesim-dds-bench-fastdds: pose end-to-end latency, loss and publisher write() cost of the shipped stack:
-// bikesim-dds-testpub (the daemon's PosePublisher: 120 Hz, BEST_EFFORT, KEEP_LAST 1, sync) in a child process,
-// PoseSubscriber here, both with the given profile of config/dds-local.xml. Latency = receive - stamp_ns, where
-// the publisher stamps when it reads the (synthetic) sample, just before write(). Run via tests/support/netns-run.
+// bikesim-dds-testpub (the daemon's PosePublisher: 120 Hz, BEST_EFFORT, KEEP_LAST 1, sync) in a child
+// process, PoseSubscriber here, both with the given profile of config/dds-local.xml. Latency = receive -
+// stamp_ns, where the publisher stamps when it reads the (synthetic) sample, just before write(). Run via
+// tests/support/netns-run.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -29,7 +30,8 @@ int main(int argc, char** argv) {
   std::uint32_t domain = 130;
   std::string profile = "bikesim_local";
   app.add_option("--seconds", seconds, "measured duration [s]")->check(CLI::PositiveNumber);
-  app.add_option("--warmup-s", warmup_s, "discovery/warm-up time not measured [s]")->check(CLI::NonNegativeNumber);
+  app.add_option("--warmup-s", warmup_s, "discovery/warm-up time not measured [s]")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--profile", profile, "participant profile of config/dds-local.xml");
   CLI11_PARSE(app, argc, argv);
@@ -45,7 +47,8 @@ int main(int argc, char** argv) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  std::vector<std::string> args{BIKESIM_DDS_TESTPUB, "--domain", std::to_string(domain), "--profile", profile};
+  std::vector<std::string> args{BIKESIM_DDS_TESTPUB, "--domain", std::to_string(domain), "--profile",
+                                profile};
   std::vector<char*> argv_c;
   for (auto& a : args) argv_c.push_back(a.data());
   argv_c.push_back(nullptr);
@@ -102,7 +105,8 @@ int main(int argc, char** argv) {
       w = {pub_stats["write_us"]["p50"], pub_stats["write_us"]["p99"], pub_stats["write_us"]["max"]};
       written = pub_stats["poses_written"];
     }
-    std::cout << dds::bench::report("Fast DDS 2.9.1", profile == "bikesim_local_shm" ? "SHM" : "UDPv4 127.0.0.1", seconds,
+    std::cout << dds::bench::report("Fast DDS 2.9.1",
+                                    profile == "bikesim_local_shm" ? "SHM" : "UDPv4 127.0.0.1", seconds,
                                     stats.total(), written, missed, w)
                      .dump()
               << std::endl;

@@ -1,11 +1,10 @@
-// State ring vs. the baseline a user might otherwise pick: a ring of the same CycleRecord slots in shared memory
-// protected by one pthread_mutex_t (PTHREAD_PROCESS_SHARED). Same run, same machine, same payload.
+// State ring vs. the baseline a user might otherwise pick: a ring of the same CycleRecord slots in shared
+// memory protected by one pthread_mutex_t (PTHREAD_PROCESS_SHARED). Same run, same machine, same payload.
 //   publish/<readers>: per-publish cost (each publish timed with steady_clock; p50/p99/max as counters; the
-//                      timer's own cost is reported by BM_TimerOverhead) with 0 or 4 reader PROCESSES spinning
-//                      on the ring (readers copy at their cursor like `bikesimctl record`).
+//                      timer's own cost is reported by BM_TimerOverhead) with 0 or 4 reader PROCESSES
+//                      spinning on the ring (readers copy at their cursor like `bikesimctl record`).
 //   drain:             reader throughput: copying a full ring of 16384 samples out (no writer running).
 #include <benchmark/benchmark.h>
-
 #include <pthread.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -38,7 +37,9 @@ core::CycleRecord sample(std::uint64_t k) {
   return r;
 }
 
-std::string bench_path(const char* tag) { return "/dev/shm/bikesim-bench-" + std::string(tag) + "-" + std::to_string(getpid()); }
+std::string bench_path(const char* tag) {
+  return "/dev/shm/bikesim-bench-" + std::string(tag) + "-" + std::to_string(getpid());
+}
 
 // A ring writer at `path`; when it cannot be made, the benchmark is skipped with the error (and nothing
 // returned).
@@ -141,8 +142,8 @@ void timed_loop(benchmark::State& state, Op op) {
     op(k++);
     const auto t1 = std::chrono::steady_clock::now();
     if (ns.size() < ns.capacity()) {
-      ns.push_back(static_cast<std::uint32_t>(
-          std::min<std::int64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count(), UINT32_MAX)));
+      ns.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count(), UINT32_MAX)));
     }
   }
   if (ns.empty()) return;

@@ -54,7 +54,8 @@ void BM_PhysicalRig(benchmark::State& state) {
 }
 BENCHMARK(BM_PhysicalRig)->Arg(10000)->Arg(20000);
 
-// The rear-wheel speed estimator alone (32-sample FOAW at constant speed: the full O(N^2) window check every cycle).
+// The rear-wheel speed estimator alone (32-sample FOAW at constant speed: the full O(N^2) window check every
+// cycle).
 void BM_Foaw(benchmark::State& state) {
   core::FoawEstimator foaw(32, 3.0);
   double k = 0.0;

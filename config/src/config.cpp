@@ -30,7 +30,8 @@ void read_simulator(TableReader t, Config& c) {
 std::string check_initial_state_deg(const std::array<double, 4>& x0_deg, const SafetyConfig& safety) {
   for (double v : x0_deg) {
     if (!std::isfinite(v) || std::abs(v) > kInitialStateMaxDeg)
-      return fmt::format("each value must be a finite number in [-{0}, {0}] (deg, deg/s)", kInitialStateMaxDeg);
+      return fmt::format("each value must be a finite number in [-{0}, {0}] (deg, deg/s)",
+                         kInitialStateMaxDeg);
   }
   if (std::abs(x0_deg[0]) >= safety.fall_roll_deg)
     return fmt::format("the initial roll {} deg must be below safety.fall_roll_deg = {}", x0_deg[0],
@@ -52,7 +53,8 @@ void read_ipc(TableReader t, Config& c) {
   t.finish();
 }
 
-// `source` is the main file (relative paths resolve against its folder); `shown` names it and its drop-ins in errors.
+// `source` is the main file (relative paths resolve against its folder); `shown` names it and its drop-ins in
+// errors.
 Config build(const toml::table& root, const std::string& source, const std::string& shown) {
   Config c;
   c.source = source;
@@ -94,8 +96,8 @@ core::BicycleParameters read_bicycle_parameters(TableReader& table) {
   for (const auto& f : core::BicycleParameters::fields()) {
     if (!table.has(f.name))
       table.fail(f.name, "missing",
-                 fmt::format("all 26 parameters of Meijaard et al. (2007) Table 1 are required ({} in {})", f.name,
-                             f.unit));
+                 fmt::format("all 26 parameters of Meijaard et al. (2007) Table 1 are required ({} in {})",
+                             f.name, f.unit));
     p.*(f.member) = table.number(f.name, 0.0, -1e6, 1e6);
   }
   try {
@@ -119,7 +121,8 @@ toml::table parse_table(std::string_view toml_text, const std::string& source) {
     return toml::parse(toml_text, source);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw ConfigError(fmt::format("{}:{}:{}: not valid TOML: {}", source, where.line, where.column, e.description()));
+    throw ConfigError(
+        fmt::format("{}:{}:{}: not valid TOML: {}", source, where.line, where.column, e.description()));
   }
 }
 
@@ -172,7 +175,8 @@ Config load_config(const std::string& path) {
   const std::vector<std::string> drop_ins = drop_in_files(path);
   for (const auto& file : drop_ins) {
     merge_into(root, parse_table(read_file(file, "drop-in file"), file));
-    shown += (shown.size() == path.size() ? " + drop-ins " : ", ") + std::filesystem::path(file).filename().string();
+    shown += (shown.size() == path.size() ? " + drop-ins " : ", ") +
+             std::filesystem::path(file).filename().string();
   }
   Config c = build(root, path, shown);
   c.drop_ins = drop_ins;

@@ -147,7 +147,8 @@ ProtocolFile parse_protocol(std::string_view toml_text, const std::string& sourc
   }
 }
 
-// A regular file only, opened without blocking, at most kProtocolMaxBytes (sim/input_file.hpp), as the config.
+// A regular file only, opened without blocking, at most kProtocolMaxBytes (sim/input_file.hpp), as the
+// config.
 ProtocolFile load_protocol(const std::string& path) {
   platform::InputFileResult file = platform::read_input_file(path, kProtocolMaxBytes, "protocol file");
   if (!file.text) throw ProtocolFileError(file.error);

@@ -26,7 +26,8 @@ std::string describe(const toml::node& node) {
 
 }  // namespace
 
-TableReader::TableReader(const toml::table* table, std::string path, std::string source, EffectiveConfig* effective)
+TableReader::TableReader(const toml::table* table, std::string path, std::string source,
+                         EffectiveConfig* effective)
     : table_(table), path_(std::move(path)), source_(std::move(source)), effective_(effective) {}
 
 std::string TableReader::key_name(std::string_view key) const {
@@ -69,13 +70,15 @@ double TableReader::number(std::string_view key, double fallback, double min, do
   return value;
 }
 
-std::int64_t TableReader::integer(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
+std::int64_t TableReader::integer(std::string_view key, std::int64_t fallback, std::int64_t min,
+                                  std::int64_t max) {
   std::int64_t value = fallback;
   if (const auto* node = lookup(key)) {
     const auto* i = node->as_integer();
     if (!i) fail(key, describe(*node), fmt::format("must be an integer in [{}, {}]", min, max));
     value = i->get();
-    if (value < min || value > max) fail(key, describe(*node), fmt::format("must be an integer in [{}, {}]", min, max));
+    if (value < min || value > max)
+      fail(key, describe(*node), fmt::format("must be an integer in [{}, {}]", min, max));
   }
   record(key, fmt::format("{}", value));
   return value;
@@ -99,7 +102,8 @@ std::string TableReader::string(std::string_view key, std::string fallback) {
     if (!s) fail(key, describe(*node), "must be a string");
     value = s->get();
     // A NUL would silently cut a path at the C API; refuse it.
-    if (value.find('\0') != std::string::npos) fail(key, describe(*node), "must be a string without NUL characters");
+    if (value.find('\0') != std::string::npos)
+      fail(key, describe(*node), "must be a string without NUL characters");
   }
   record(key, fmt::format("\"{}\"", value));
   return value;
@@ -115,8 +119,8 @@ std::string TableReader::choice(std::string_view key, std::string fallback,
   fail(key, quoted(value), fmt::format("must be one of {}", fmt::join(allowed, ", ")));
 }
 
-std::vector<double> TableReader::numbers(std::string_view key, std::vector<double> fallback, std::size_t length,
-                                         double min, double max) {
+std::vector<double> TableReader::numbers(std::string_view key, std::vector<double> fallback,
+                                         std::size_t length, double min, double max) {
   if (!has(key)) {
     read_.emplace(key);
     record(key, fmt::format("[{}]", fmt::join(fallback, ", ")));
@@ -125,12 +129,13 @@ std::vector<double> TableReader::numbers(std::string_view key, std::vector<doubl
   return number_list(key, length, length, min, max);
 }
 
-std::vector<double> TableReader::number_list(std::string_view key, std::size_t min_length, std::size_t max_length,
-                                             double min, double max) {
+std::vector<double> TableReader::number_list(std::string_view key, std::size_t min_length,
+                                             std::size_t max_length, double min, double max) {
   const std::string allowed =
       min_length == max_length
           ? fmt::format("must be an array of {} numbers, each in [{}, {}]", min_length, min, max)
-          : fmt::format("must be an array of {}..{} numbers, each in [{}, {}]", min_length, max_length, min, max);
+          : fmt::format("must be an array of {}..{} numbers, each in [{}, {}]", min_length, max_length, min,
+                        max);
   const auto* node = lookup(key);
   if (!node) fail(key, "missing", allowed);
   const auto* array = node->as_array();

@@ -16,7 +16,8 @@ CanonicalMatrices canonical_matrices(const BicycleParameters& p) {
   const double ITxx = p.IRxx + p.IBxx + p.IHxx + p.IFxx + p.mR * p.rR * p.rR + p.mB * p.zB * p.zB +
                       p.mH * p.zH * p.zH + p.mF * p.rF * p.rF;
   const double ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * p.w * p.rF;
-  const double ITzz = IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB * p.xB + p.mH * p.xH * p.xH + p.mF * p.w * p.w;
+  const double ITzz =
+      IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB * p.xB + p.mH * p.xH * p.xH + p.mF * p.w * p.w;
 
   // Front assembly A = H + F (A7-A12).
   const double mA = p.mH + p.mF;
@@ -38,11 +39,11 @@ CanonicalMatrices canonical_matrices(const BicycleParameters& p) {
   const double SA = mA * uA + mu * mT * xT;
 
   CanonicalMatrices m;
-  m.M << ITxx, IAlx + mu * ITxz,                          // A22
+  m.M << ITxx, IAlx + mu * ITxz,  // A22
       IAlx + mu * ITxz, IAll + 2.0 * mu * IAlz + mu * mu * ITzz;
-  m.K0 << mT * zT, -SA,                                    // A23-A24
+  m.K0 << mT * zT, -SA,  // A23-A24
       -SA, -SA * sl;
-  m.K2 << 0.0, (ST - mT * zT) / p.w * cl,                  // A25-A26
+  m.K2 << 0.0, (ST - mT * zT) / p.w * cl,  // A25-A26
       0.0, (SA + SF * sl) / p.w * cl;
   m.C1 << 0.0, mu * ST + SF * cl + ITxz / p.w * cl - mu * mT * zT,  // A27-A29
       -(mu * ST + SF * cl), IAlz / p.w * cl + mu * (SA + ITzz / p.w * cl);

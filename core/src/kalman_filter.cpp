@@ -9,7 +9,8 @@
 namespace bikesim::core {
 
 Matrix5 process_noise(double q, double dt) {
-  // Q = q (0.1 deg)^2 Q0(dt): white-noise acceleration on roll and steer, white-noise rate on yaw (rig-facts.md).
+  // Q = q (0.1 deg)^2 Q0(dt): white-noise acceleration on roll and steer, white-noise rate on yaw
+  // (rig-facts.md).
   const double scale = q * (0.1 * kRadPerDeg) * (0.1 * kRadPerDeg);
   const double dt2 = dt * dt / 2.0, dt3 = dt * dt * dt / 3.0;
   Matrix5 Q0;

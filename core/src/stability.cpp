@@ -36,10 +36,10 @@ double bisect_sign_change(const StateSpace& ss, double lo, double hi, double tol
 
 }  // namespace
 
-std::optional<CriticalSpeeds> critical_speeds(const StateSpace& ss, double v_min, double v_max, double scan_step,
-                                              double tolerance) {
-  // Below the weave speed the weave mode is unstable, above the capsize speed the capsize mode is: the largest
-  // real part changes sign + -> - at v_w and - -> + at v_c (Meijaard et al. 2007, section 5, Fig. 3).
+std::optional<CriticalSpeeds> critical_speeds(const StateSpace& ss, double v_min, double v_max,
+                                              double scan_step, double tolerance) {
+  // Below the weave speed the weave mode is unstable, above the capsize speed the capsize mode is: the
+  // largest real part changes sign + -> - at v_w and - -> + at v_c (Meijaard et al. 2007, section 5, Fig. 3).
   std::optional<double> weave, capsize;
   double v_prev = v_min;
   double f_prev = max_real_eigenvalue(ss, v_prev);

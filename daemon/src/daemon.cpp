@@ -8,12 +8,12 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/ipc/ring_status.hpp"
 #include "bikesim/loop/from_config.hpp"
 #include "bikesim/loop/rt_setup.hpp"
 #include "bikesim/platform/log_setup.hpp"
 #include "bikesim/platform/version.hpp"
-#include "bikesim/daemon/rig_factory.hpp"
 #include "ring_setup.hpp"
 #include "setup_error.hpp"
 

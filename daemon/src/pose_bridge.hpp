@@ -1,5 +1,6 @@
 #pragma once
-// The DDS side of bikesimd: a PosePublisher thread fed from the daemon's own state ring (never from the RT thread).
+// The DDS side of bikesimd: a PosePublisher thread fed from the daemon's own state ring (never from the RT
+// thread).
 #include <memory>
 
 #include "bikesim/config/config.hpp"
@@ -8,8 +9,9 @@ namespace bikesim::daemon {
 
 class PoseBridge {
  public:
-  // Attaches a reader to the ring at cfg.ipc.ring_path and creates the DDS entities (throws std::runtime_error naming
-  // the profile file, the profile or the attach problem). Create it before the RT thread exists.
+  // Attaches a reader to the ring at cfg.ipc.ring_path and creates the DDS entities (throws
+  // std::runtime_error naming the profile file, the profile or the attach problem). Create it before the RT
+  // thread exists.
   explicit PoseBridge(const config::Config& cfg);
   ~PoseBridge();
   PoseBridge(const PoseBridge&) = delete;

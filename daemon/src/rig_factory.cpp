@@ -14,14 +14,16 @@ namespace {
 // The CAN backend, logging the bus load once the nodes have booted.
 class LoggedSocketCanRig final : public can::SocketCanRig {
  public:
-  LoggedSocketCanRig(const can::CanRigConfig& cfg, double period_s) : SocketCanRig(cfg), period_s_(period_s) {}
+  LoggedSocketCanRig(const can::CanRigConfig& cfg, double period_s)
+      : SocketCanRig(cfg), period_s_(period_s) {}
   bool start() override {
     if (!SocketCanRig::start()) return false;
     const auto load = can_rig().bus_load(period_s_);
-    spdlog::info("can: drive and sensor node booted on {}; per {:.1f} ms cycle {:.2f} frames, {:.1f} bits (worst-case "
-                 "stuffing) = {:.1f} % of {} bit/s",
-                 bus().interface_name(), period_s_ * 1e3, load.frames_per_cycle, load.bits_per_cycle,
-                 100.0 * load.load_fraction, can_rig().config().bitrate_bps);
+    spdlog::info(
+        "can: drive and sensor node booted on {}; per {:.1f} ms cycle {:.2f} frames, {:.1f} bits (worst-case "
+        "stuffing) = {:.1f} % of {} bit/s",
+        bus().interface_name(), period_s_ * 1e3, load.frames_per_cycle, load.bits_per_cycle,
+        100.0 * load.load_fraction, can_rig().config().bitrate_bps);
     return true;
   }
 

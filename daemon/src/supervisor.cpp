@@ -1,11 +1,11 @@
 #include "supervisor.hpp"
 
+#include <fmt/format.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <time.h>
 
 #include <chrono>
-#include <fmt/format.h>
 
 #include "bikesim/core/run_state.hpp"
 #include "ring_keeper.hpp"
@@ -18,8 +18,8 @@ sigset_t termination_set() {
   sigset_t set;
   sigemptyset(&set);
   // Every asynchronous signal whose default action ends the process goes through the clean stop.
-  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ,
-                  SIGIO, SIGPWR, SIGSTKFLT}) {
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU,
+                  SIGXFSZ, SIGIO, SIGPWR, SIGSTKFLT}) {
     sigaddset(&set, sig);
   }
   // SIGRTMIN is above the real-time signals glibc keeps for itself (thread cancellation, setxid).
@@ -32,8 +32,9 @@ void log_state(core::RunState state, core::FaultCode fault, const std::string& r
     spdlog::error("state {} ({}{}{}): motor stopped, drive disabled; `bikesimctl clear-fault` to recover",
                   core::to_string(state), core::to_string(fault), rig_fault.empty() ? "" : ": ", rig_fault);
   } else if (state == core::RunState::kFallen) {
-    spdlog::warn("state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
-                 "`bikesimctl reset` to restart");
+    spdlog::warn(
+        "state FALLEN: the virtual bicycle fell (|roll| beyond safety.fall_roll_deg); handlebars held; "
+        "`bikesimctl reset` to restart");
   } else {
     spdlog::info("state {}", core::to_string(state));
   }
@@ -42,8 +43,9 @@ void log_state(core::RunState state, core::FaultCode fault, const std::string& r
 std::string status_line(const LoopProgress& p) {
   const auto state = static_cast<core::RunState>(p.state.load(std::memory_order_relaxed));
   const auto fault = static_cast<core::FaultCode>(p.fault.load(std::memory_order_relaxed));
-  std::string line = fmt::format("{} cycles={} overruns={}", core::to_string(state),
-                                 p.cycles.load(std::memory_order_relaxed), p.overruns.load(std::memory_order_relaxed));
+  std::string line =
+      fmt::format("{} cycles={} overruns={}", core::to_string(state),
+                  p.cycles.load(std::memory_order_relaxed), p.overruns.load(std::memory_order_relaxed));
   if (fault != core::FaultCode::kNone) line += fmt::format(" fault=\"{}\"", core::to_string(fault));
   return line;
 }
@@ -78,8 +80,8 @@ SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier, const hal::R
   const sigset_t set = termination_set();
   const LoopProgress& progress = loop.progress();
   SupervisorResult result;
-  // Ping at half the watchdog period, but only when the loop advanced since the previous ping: a stuck RT loop
-  // stops the pings and systemd kills and restarts the service (WatchdogSec).
+  // Ping at half the watchdog period, but only when the loop advanced since the previous ping: a stuck RT
+  // loop stops the pings and systemd kills and restarts the service (WatchdogSec).
   const auto ping_every = std::chrono::microseconds(notifier.watchdog_usec() / 2);
   auto next_ping = Clock::now();
   auto next_status = Clock::now();
@@ -101,7 +103,8 @@ SupervisorResult supervise(RtLoop& loop, SystemdNotifier& notifier, const hal::R
     const auto fault = static_cast<core::FaultCode>(progress.fault.load(std::memory_order_relaxed));
     if (state != last_state || fault != last_fault) {
       const hal::RigFault rig_fault = progress.rig_fault();
-      log_state(state, fault, rig_fault.kind == hal::RigFaultKind::kNone ? std::string() : rig.describe(rig_fault));
+      log_state(state, fault,
+                rig_fault.kind == hal::RigFaultKind::kNone ? std::string() : rig.describe(rig_fault));
       last_state = state;
       last_fault = fault;
     }

@@ -16,17 +16,20 @@ Result<ControlClient> ControlClient::connect(const std::string& socket_path) {
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   if (socket_path.empty() || socket_path.size() >= sizeof(addr.sun_path)) {
-    return Error{ErrorCode::kInvalidArgument, "control socket path \"" + socket_path + "\" is too long or empty"};
+    return Error{ErrorCode::kInvalidArgument,
+                 "control socket path \"" + socket_path + "\" is too long or empty"};
   }
   std::memcpy(addr.sun_path, socket_path.c_str(), socket_path.size() + 1);
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return Error{ErrorCode::kIo, detail::errno_message("cannot create socket for", socket_path, errno)};
+  if (fd < 0)
+    return Error{ErrorCode::kIo, detail::errno_message("cannot create socket for", socket_path, errno)};
   if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
     const int err = errno;
     close(fd);
     switch (err) {
       case ENOENT:
-        return Error{ErrorCode::kMissing, "control socket " + socket_path + " does not exist: is bikesimd running?"};
+        return Error{ErrorCode::kMissing,
+                     "control socket " + socket_path + " does not exist: is bikesimd running?"};
       case ECONNREFUSED:
         return Error{ErrorCode::kConnectionRefused,
                      "control socket " + socket_path + " refused the connection: bikesimd is not running"};
@@ -34,7 +37,8 @@ Result<ControlClient> ControlClient::connect(const std::string& socket_path) {
       case EPERM:
         return Error{ErrorCode::kPermission, detail::errno_message("cannot connect to", socket_path, err) +
                                                  " (control needs membership in group bikesim)"};
-      default: return Error{ErrorCode::kIo, detail::errno_message("cannot connect to", socket_path, err)};
+      default:
+        return Error{ErrorCode::kIo, detail::errno_message("cannot connect to", socket_path, err)};
     }
   }
   ControlClient c;
@@ -95,11 +99,13 @@ Result<std::optional<std::string>> ControlClient::read_line(std::chrono::millise
       pending_.erase(0, nl + 1);
       return std::optional<std::string>(std::move(response));
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() < 0) return std::optional<std::string>{};
     pollfd p{fd_, POLLIN, 0};
     const int r = poll(&p, 1, static_cast<int>(left.count()));
-    if (r < 0 && errno != EINTR) return Error{ErrorCode::kIo, detail::errno_message("poll failed on", path_, errno)};
+    if (r < 0 && errno != EINTR)
+      return Error{ErrorCode::kIo, detail::errno_message("poll failed on", path_, errno)};
     if (r == 0 && left.count() == 0) return std::optional<std::string>{};
     if (r <= 0) continue;
     const ssize_t n = recv(fd_, buffer, sizeof(buffer), 0);
@@ -125,13 +131,14 @@ Result<std::optional<nlohmann::json>> ControlClient::receive(std::chrono::millis
   return std::optional<nlohmann::json>(std::move(j));
 }
 
-Result<nlohmann::json> ControlClient::request(const nlohmann::json& request, std::chrono::milliseconds timeout) {
+Result<nlohmann::json> ControlClient::request(const nlohmann::json& request,
+                                              std::chrono::milliseconds timeout) {
   auto line = request_line(request.dump(), timeout);
   if (!line) return line.error();
   auto j = nlohmann::json::parse(line.value(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
-    return Error{ErrorCode::kIo, "control socket " + path_ + " answered with something that is not a JSON object: " +
-                                     line.value()};
+    return Error{ErrorCode::kIo, "control socket " + path_ +
+                                     " answered with something that is not a JSON object: " + line.value()};
   }
   return j;
 }

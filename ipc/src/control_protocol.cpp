@@ -12,8 +12,8 @@
 #include "bikesim/core/units.hpp"
 #include "bikesim/platform/input_file.hpp"
 
-using bikesim::core::kRadPerDeg;
 using bikesim::core::kDegPerRad;
+using bikesim::core::kRadPerDeg;
 
 namespace bikesim::ipc {
 
@@ -35,7 +35,8 @@ bool is_common(std::string_view key, bool status) {
 }
 
 // Every key of `request` other than "cmd" and the common fields must be in `allowed`.
-Result<void> only_fields(const json& request, std::string_view cmd, std::initializer_list<std::string_view> allowed) {
+Result<void> only_fields(const json& request, std::string_view cmd,
+                         std::initializer_list<std::string_view> allowed) {
   const bool status = cmd == "status";
   for (const auto& [key, value] : request.items()) {
     if (key == "cmd" || is_common(key, status)) continue;
@@ -135,7 +136,8 @@ Result<ControlRequest> parse_command(const json& request, const ControlLimits& l
 Result<ControlRequest> parse_control_request(std::string_view line, const ControlLimits& limits) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   if (line.size() > kMaxControlLineBytes) {
-    return invalid(fmt::format("request line is {} bytes, the limit is {}", line.size(), kMaxControlLineBytes));
+    return invalid(
+        fmt::format("request line is {} bytes, the limit is {}", line.size(), kMaxControlLineBytes));
   }
   json request = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
   if (request.is_discarded()) {
@@ -144,8 +146,9 @@ Result<ControlRequest> parse_control_request(std::string_view line, const Contro
   if (!request.is_object()) return invalid("the request must be a JSON object, e.g. {\"cmd\":\"status\"}");
   const auto cmd_it = request.find("cmd");
   if (cmd_it == request.end() || !cmd_it->is_string()) {
-    return invalid("missing string field \"cmd\" (one of: status, set_speed, reset, pause, resume, perturb, "
-                   "clear_fault, shutdown)");
+    return invalid(
+        "missing string field \"cmd\" (one of: status, set_speed, reset, pause, resume, perturb, "
+        "clear_fault, shutdown)");
   }
   auto parsed = parse_command(request, limits);
   if (!parsed) return parsed.error();
@@ -272,7 +275,9 @@ double degrees_for_json(double rad) {
 nlohmann::json command_to_json(const ControlCommand& c) {
   json j{{"cmd", std::string(to_string(c.kind))}};
   switch (c.kind) {
-    case CommandKind::kSetSpeed: j["speed_mps"] = c.speed_mps; break;
+    case CommandKind::kSetSpeed:
+      j["speed_mps"] = c.speed_mps;
+      break;
     case CommandKind::kReset:
       if (c.has_x0) {
         j["x0_deg"] = {degrees_for_json(c.x0[0]), degrees_for_json(c.x0[1]), degrees_for_json(c.x0[2]),
@@ -288,7 +293,8 @@ nlohmann::json command_to_json(const ControlCommand& c) {
     case CommandKind::kCancel:
       j["seq"] = c.cancel_seq;
       break;
-    default: break;
+    default:
+      break;
   }
   if (c.has_at_cycle) j["at_cycle"] = c.at_cycle;
   if (c.deadline_ns != 0) j["deadline_ns"] = c.deadline_ns;
@@ -313,7 +319,8 @@ double latency_percentile_us(const core::LoopCounters& counters, double q) {
   return static_cast<double>(core::kLatencyHistogramBins);
 }
 
-nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters& counters, const StatusContext& ctx) {
+nlohmann::json status_json(const core::CycleRecord& r, const core::LoopCounters& counters,
+                           const StatusContext& ctx) {
   json j;
   const auto state = static_cast<core::RunState>(r.state);
   j["state"] = ctx.has_sample ? std::string(core::to_string(state)) : std::string("NO DATA");

@@ -96,20 +96,22 @@ Result<void> ControlServer::start() {
   const std::string& path = options_.socket_path;
   sockaddr_un addr{};
   if (!make_address(path, addr)) {
-    return Error{ErrorCode::kInvalidArgument,
-                 "control socket path \"" + path + "\" must be 1.." + std::to_string(sizeof(addr.sun_path) - 1) +
-                     " bytes"};
+    return Error{ErrorCode::kInvalidArgument, "control socket path \"" + path + "\" must be 1.." +
+                                                  std::to_string(sizeof(addr.sun_path) - 1) + " bytes"};
   }
   struct stat st {};
   if (lstat(path.c_str(), &st) == 0) {
     if (!S_ISSOCK(st.st_mode)) {
-      return Error{ErrorCode::kInvalidArgument, "control socket path " + path + " exists and is not a socket"};
+      return Error{ErrorCode::kInvalidArgument,
+                   "control socket path " + path + " exists and is not a socket"};
     }
     const int probe = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    const bool answered = probe >= 0 && ::connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
+    const bool answered =
+        probe >= 0 && ::connect(probe, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
     if (probe >= 0) close(probe);
     if (answered) {
-      return Error{ErrorCode::kInUse, "control socket " + path + " is served by another process (another bikesimd?)"};
+      return Error{ErrorCode::kInUse,
+                   "control socket " + path + " is served by another process (another bikesimd?)"};
     }
     spdlog::warn("control socket {}: removing the stale socket file", path);
     if (unlink(path.c_str()) != 0 && errno != ENOENT) {
@@ -117,21 +119,24 @@ Result<void> ControlServer::start() {
     }
   }
   const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-  if (fd < 0) return Error{ErrorCode::kIo, detail::errno_message("cannot create control socket", path, errno)};
+  if (fd < 0)
+    return Error{ErrorCode::kIo, detail::errno_message("cannot create control socket", path, errno)};
   auto fail = [&](const std::string& what) -> Error {
     const int err = errno;
     close(fd);
     return Error{err == EACCES || err == EPERM ? ErrorCode::kPermission : ErrorCode::kIo,
                  detail::errno_message(what, path, err)};
   };
-  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) return fail("cannot bind control socket");
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0)
+    return fail("cannot bind control socket");
   if (chmod(path.c_str(), options_.mode) != 0) {
     unlink(path.c_str());
     return fail("cannot chmod control socket");
   }
   if (const auto gid = detail::group_id(options_.group)) {
     if (chown(path.c_str(), static_cast<uid_t>(-1), *gid) != 0) {
-      spdlog::warn("control socket {}: cannot give it to group {}: {}", path, options_.group, std::strerror(errno));
+      spdlog::warn("control socket {}: cannot give it to group {}: {}", path, options_.group,
+                   std::strerror(errno));
     }
   }
   if (listen(fd, 16) != 0) {
@@ -165,11 +170,13 @@ void ControlServer::stop() {
   close(wake_fd_);
   listen_fd_ = wake_fd_ = -1;
   struct stat st {};
-  if (lstat(options_.socket_path.c_str(), &st) == 0 && st.st_ino == inode_) unlink(options_.socket_path.c_str());
+  if (lstat(options_.socket_path.c_str(), &st) == 0 && st.st_ino == inode_)
+    unlink(options_.socket_path.c_str());
 }
 
 std::string ControlServer::handle_line(std::string_view line, int client_fd) {
-  // Nothing may escape the server thread (std::terminate would take the daemon, and the motor, down uncleanly).
+  // Nothing may escape the server thread (std::terminate would take the daemon, and the motor, down
+  // uncleanly).
   try {
     return handle_line_unchecked(line, client_fd);
   } catch (const std::exception& e) {

@@ -10,8 +10,8 @@ namespace bikesim::ipc::detail {
 
 // "<what> PATH: strerror(errno)".
 [[nodiscard]] std::string errno_message(const std::string& what, const std::string& path, int err);
-// starttime (field 22 of /proc/<pid>/stat, clock ticks since boot); nullopt if the process does not exist or /proc is
-// not available.
+// starttime (field 22 of /proc/<pid>/stat, clock ticks since boot); nullopt if the process does not exist or
+// /proc is not available.
 [[nodiscard]] std::optional<std::uint64_t> process_start_ticks(pid_t pid);
 // True if a process with this pid exists (kill(pid, 0) succeeds or fails with EPERM), is not a zombie and,
 // when both are known, has the same start time (guards against pid reuse).

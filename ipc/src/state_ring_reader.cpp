@@ -19,22 +19,32 @@ namespace bikesim::ipc {
 
 std::string_view to_string(ReadStatus s) {
   switch (s) {
-    case ReadStatus::kOk: return "ok";
-    case ReadStatus::kEmpty: return "empty";
-    case ReadStatus::kLapped: return "lapped";
-    case ReadStatus::kTorn: return "torn";
+    case ReadStatus::kOk:
+      return "ok";
+    case ReadStatus::kEmpty:
+      return "empty";
+    case ReadStatus::kLapped:
+      return "lapped";
+    case ReadStatus::kTorn:
+      return "torn";
   }
   return "unknown";
 }
 
 std::string_view to_string(WriterLiveness s) {
   switch (s) {
-    case WriterLiveness::kAlive: return "alive";
-    case WriterLiveness::kClosed: return "closed";
-    case WriterLiveness::kStale: return "stale";
-    case WriterLiveness::kRemoved: return "removed";
-    case WriterLiveness::kRestarted: return "restarted";
-    case WriterLiveness::kTruncated: return "truncated";
+    case WriterLiveness::kAlive:
+      return "alive";
+    case WriterLiveness::kClosed:
+      return "closed";
+    case WriterLiveness::kStale:
+      return "stale";
+    case WriterLiveness::kRemoved:
+      return "removed";
+    case WriterLiveness::kRestarted:
+      return "restarted";
+    case WriterLiveness::kTruncated:
+      return "truncated";
     case WriterLiveness::kGone:
       return "writer process gone";
   }
@@ -210,7 +220,9 @@ const RingSlot& StateRingReader::slot(std::uint64_t index) const noexcept {
 std::uint64_t StateRingReader::head() const noexcept { return header_->head.load(kAcquire); }
 std::uint64_t StateRingReader::writer_pid() const noexcept { return header_->writer_pid.load(kRelaxed); }
 std::uint64_t StateRingReader::period_ns() const noexcept { return header_->period_ns.load(kRelaxed); }
-std::uint64_t StateRingReader::version_minor() const noexcept { return header_->version_minor.load(kRelaxed); }
+std::uint64_t StateRingReader::version_minor() const noexcept {
+  return header_->version_minor.load(kRelaxed);
+}
 
 std::uint64_t StateRingReader::heartbeat_age_ns() const noexcept {
   const std::uint64_t beat = header_->heartbeat_ns.load(kRelaxed);
@@ -222,7 +234,8 @@ void StateRingReader::seek_to_newest() noexcept { cursor_ = head(); }
 
 void StateRingReader::seek_to_oldest() noexcept {
   const std::uint64_t h = head();
-  // Sample h - N is the one the writer overwrites next: start one after it so the first read is not a sure loss.
+  // Sample h - N is the one the writer overwrites next: start one after it so the first read is not a sure
+  // loss.
   cursor_ = h >= slot_count_ ? h - slot_count_ + 1 : 0;
 }
 
@@ -246,8 +259,8 @@ ReadResult StateRingReader::read_next(core::CycleRecord& out) noexcept {
   const std::uint64_t s1 = s.seq.load(kAcquire);
   if (s1 != expected) {
     // s1 > expected: the slot already holds a newer sample (or is being rewritten with one): ours is gone.
-    // s1 < expected cannot happen for a published sample (head is stored after seq); treat it the same way so a
-    // corrupted slot can never stall the reader.
+    // s1 < expected cannot happen for a published sample (head is stored after seq); treat it the same way so
+    // a corrupted slot can never stall the reader.
     result.lost = 1;
     ++cursor_;
     ++lost_;
@@ -315,7 +328,8 @@ WriterLiveness StateRingReader::check() const {
     return WriterLiveness::kRestarted;
   if (header_->writer_closed.load(kAcquire) != 0) return WriterLiveness::kClosed;
   if (max_heartbeat_age_.count() > 0 && !writer_alive()) return WriterLiveness::kGone;
-  if (max_heartbeat_age_.count() > 0 && heartbeat_age_ns() > static_cast<std::uint64_t>(max_heartbeat_age_.count())) {
+  if (max_heartbeat_age_.count() > 0 &&
+      heartbeat_age_ns() > static_cast<std::uint64_t>(max_heartbeat_age_.count())) {
     return WriterLiveness::kStale;
   }
   return WriterLiveness::kAlive;

@@ -125,7 +125,8 @@ Existing inspect_existing(const std::string& path) {
   return classify_header(path, words);
 }
 
-// Creates the file at `path` (O_EXCL; a stale ring there is unlinked first), sized, moded and given to the group.
+// Creates the file at `path` (O_EXCL; a stale ring there is unlinked first), sized, moded and given to the
+// group.
 Result<int> create_ring_file(const std::string& path, const RingWriterOptions& options, std::size_t size,
                              std::uint64_t& previous_generation) {
   int fd = -1;
@@ -146,8 +147,8 @@ Result<int> create_ring_file(const std::string& path, const RingWriterOptions& o
         return e.error;
       case Existing::kStaleRing:
         previous_generation = std::max(previous_generation, e.generation);
-        spdlog::warn("state ring {}: replacing the file left by a writer that is no longer running (pid {})", path,
-                     e.pid);
+        spdlog::warn("state ring {}: replacing the file left by a writer that is no longer running (pid {})",
+                     path, e.pid);
         // Unlink, never truncate: readers that still map the old file keep valid (stale) memory.
         if (unlink(path.c_str()) != 0 && errno != ENOENT) {
           return Error{errno == EACCES || errno == EPERM ? ErrorCode::kPermission : ErrorCode::kIo,
@@ -167,7 +168,8 @@ Result<int> create_ring_file(const std::string& path, const RingWriterOptions& o
   if (fchmod(fd, options.mode) != 0) return fail(ErrorCode::kIo, "cannot chmod state ring");
   if (const auto gid = detail::group_id(options.group)) {
     if (fchown(fd, static_cast<uid_t>(-1), *gid) != 0) {
-      spdlog::warn("state ring {}: cannot give it to group {}: {}", path, options.group, std::strerror(errno));
+      spdlog::warn("state ring {}: cannot give it to group {}: {}", path, options.group,
+                   std::strerror(errno));
     }
   }
   if (ftruncate(fd, static_cast<off_t>(size)) != 0) return fail(ErrorCode::kIo, "cannot size state ring");
@@ -197,8 +199,9 @@ Result<void> StateRingWriter::map_new_file(const std::string& path, void* at,
   if (!fd) return fd.error();
   struct stat st {};
   const bool ok = fstat(fd.value(), &st) == 0;
-  void* map = ok ? mmap(at, size, PROT_READ | PROT_WRITE, MAP_SHARED | (at != nullptr ? MAP_FIXED : 0), fd.value(), 0)
-                 : MAP_FAILED;
+  void* map =
+      ok ? mmap(at, size, PROT_READ | PROT_WRITE, MAP_SHARED | (at != nullptr ? MAP_FIXED : 0), fd.value(), 0)
+         : MAP_FAILED;
   const int err = errno;
   close(fd.value());
   if (map == MAP_FAILED) {
@@ -229,9 +232,10 @@ void StateRingWriter::init_header(unsigned char* bytes, bool construct, std::uin
     slots_ = bytes + kRingHeaderSize;
     for (std::size_t i = 0; i < slot_count_; ++i) new (slots_ + i * kSlotSize) RingSlot;
   }
-  // On a remap (construct = false) the objects live on at the same address, now backed by the new file's zero pages
-  // (all-zero is a valid atomic value), and the RT loop keeps publishing meanwhile: it stores only head, the slots,
-  // the counters and the heartbeat (its next publish() sets head), and the identity fields below are only stored here.
+  // On a remap (construct = false) the objects live on at the same address, now backed by the new file's zero
+  // pages (all-zero is a valid atomic value), and the RT loop keeps publishing meanwhile: it stores only
+  // head, the slots, the counters and the heartbeat (its next publish() sets head), and the identity fields
+  // below are only stored here.
   RingHeader& h = *header_;
   const auto relaxed = std::memory_order_relaxed;
   const pid_t pid = getpid();
@@ -245,7 +249,8 @@ void StateRingWriter::init_header(unsigned char* bytes, bool construct, std::uin
   h.generation.store(generation_, relaxed);
   h.created_realtime_ns.store(realtime_ns(), relaxed);
   h.period_ns.store(options_.period_ns, relaxed);
-  // The head the private pages had: unless the RT loop's next publish() already set it (it owns head from then on).
+  // The head the private pages had: unless the RT loop's next publish() already set it (it owns head from
+  // then on).
   std::uint64_t unset = 0;
   h.head.compare_exchange_strong(unset, head, std::memory_order_release, relaxed);
   h.writer_closed.store(0, relaxed);
@@ -275,7 +280,8 @@ void StateRingWriter::publish(const core::CycleRecord& record) noexcept {
   s.seq.store(2 * k + 1, std::memory_order_relaxed);
   std::atomic_thread_fence(std::memory_order_release);
   const auto words = std::bit_cast<std::array<std::uint64_t, core::kCycleRecordWords>>(record);
-  for (std::size_t i = 0; i < core::kCycleRecordWords; ++i) s.words[i].store(words[i], std::memory_order_relaxed);
+  for (std::size_t i = 0; i < core::kCycleRecordWords; ++i)
+    s.words[i].store(words[i], std::memory_order_relaxed);
   s.seq.store(2 * k + 2, std::memory_order_release);
   header_->head.store(k + 1, std::memory_order_release);
   next_ = k + 1;
@@ -288,7 +294,8 @@ void StateRingWriter::update_counters(const core::LoopCounters& counters) noexce
   const std::size_t begin = histogram_cursor_;
   const std::size_t end = std::min(begin + kHistogramChunkBins, core::kLatencyHistogramBins);
   for (std::size_t b = begin; b < end; ++b) {
-    header_->counters[kCounterScalarWords + b].store(counters.latency_histogram_us[b], std::memory_order_relaxed);
+    header_->counters[kCounterScalarWords + b].store(counters.latency_histogram_us[b],
+                                                     std::memory_order_relaxed);
   }
   histogram_cursor_ = end == core::kLatencyHistogramBins ? 0 : end;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+
 #include "bikesim/core/units.hpp"
 
 using bikesim::core::kRadPerDeg;
@@ -11,7 +12,7 @@ using bikesim::core::kRadPerDeg;
 namespace bikesim::loop {
 
 namespace {
-constexpr double kHomingGain_per_s = 5.0;      // P gain of the move to x0 (rate = gain x error, clamped)
+constexpr double kHomingGain_per_s = 5.0;  // P gain of the move to x0 (rate = gain x error, clamped)
 constexpr double kHomingBandwidth_radps =
     2.0 * core::kPi * 5.0;                                 // torque mode: the homing velocity loop, 5 Hz
 constexpr double kHomingTolerance_rad = 0.5 * kRadPerDeg;  // arrived: |delta_meas - delta0| below this
@@ -46,9 +47,9 @@ void Controller::begin() {
   rig_.request_enable();
 }
 
-// reset / clear_fault: hold the state READY and move the handlebars to x0's steer angle at a bounded rate; the
-// model restarts exactly at x0 when they arrive (docs/design.md §15). The end-stop check pauses while they move
-// towards x0, a timeout counted in cycles bounds the move.
+// reset / clear_fault: hold the state READY and move the handlebars to x0's steer angle at a bounded rate;
+// the model restarts exactly at x0 when they arrive (docs/design.md §15). The end-stop check pauses while
+// they move towards x0, a timeout counted in cycles bounds the move.
 void Controller::start_homing(const core::Vector5& x0) {
   homing_ = true;
   homing_x0_ = x0;
@@ -108,8 +109,8 @@ void Controller::command_rig(double steer_rate_radps, double motor_torque_Nm) {
 }
 
 void Controller::reset_model(const core::Vector5& x0_requested) {
-  // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still), roll and
-  // roll rate from x0. (At start-up the virtual rig puts its bars at x0 instead.)
+  // The steer is physical: the virtual bicycle restarts with the handlebars where they are (held still), roll
+  // and roll rate from x0. (At start-up the virtual rig puts its bars at x0 instead.)
   core::Vector5 x0 = x0_requested;
   x0(core::kSteer) = last_measured_steer_rad_;
   x0(core::kSteerRate) = 0.0;
@@ -170,8 +171,8 @@ core::FaultCode Controller::check_faults(const hal::RigMeasurement& m) {
   if (rig_.status() == hal::RigStatus::kFault) return core::FaultCode::kRigFault;
   if (!std::isfinite(m.steer_angle_rad) || !std::isfinite(m.steer_torque_Nm) || !std::isfinite(m.speed_mps))
     return core::FaultCode::kNonFiniteState;
-  // While homing the bars move towards x0 (from beyond the limit, after an end-stop fault); the move's own timeout
-  // guards it.
+  // While homing the bars move towards x0 (from beyond the limit, after an end-stop fault); the move's own
+  // timeout guards it.
   if (!homing_ && std::abs(m.steer_angle_rad) > cfg_.limits.steer_angle_max_deg * kRadPerDeg) {
     return core::FaultCode::kSteerEndStop;
   }
@@ -184,8 +185,8 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
   last_measurement_ = m;
   if (std::isfinite(m.steer_angle_rad)) last_measured_steer_rad_ = m.steer_angle_rad;
   start_from_bars(m);
-  // Every state but RUNNING holds the handlebars still: velocity 0, or in torque mode the homing velocity loop to
-  // rate 0 (a zero torque would leave the bars swinging free, up to the end-stop).
+  // Every state but RUNNING holds the handlebars still: velocity 0, or in torque mode the homing velocity
+  // loop to rate 0 (a zero torque would leave the bars swinging free, up to the end-stop).
   double command = 0.0, motor_torque = 0.0;
 
   advance_enabling();
@@ -200,7 +201,8 @@ const core::CycleRecord& Controller::cycle(const CycleTiming& timing) {
     in.speed_mps = speed_measured_ ? m.speed_mps : speed_mps_;
     in.motor_torque_Nm = m.motor_torque_Nm;
     if (perturb_cycles_left_ > 0) {
-      const double f = core::pulse_factor(perturb_shape_, perturb_cycles_ - perturb_cycles_left_, perturb_cycles_);
+      const double f =
+          core::pulse_factor(perturb_shape_, perturb_cycles_ - perturb_cycles_left_, perturb_cycles_);
       in.roll_torque_Nm = roll_torque_Nm_ * f;
       in.steer_torque_offset_Nm = steer_torque_Nm_ * f;
       --perturb_cycles_left_;
@@ -282,8 +284,8 @@ ipc::CommandOutcome Controller::apply(const ipc::ControlCommand& c) {
 
 // The "apply" cells of the state table.
 ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOutcome o) {
-  using ipc::CommandKind;
   using core::RunState;
+  using ipc::CommandKind;
   switch (c.kind) {
     case CommandKind::kSetSpeed:
       if (!speed_measured_ && speed_mps_ == c.speed_mps) o.kind = ipc::OutcomeKind::kNoChange;
@@ -323,17 +325,21 @@ ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOu
       perturb_cycles_ = perturb_cycles_left_;
       perturb_shape_ = c.perturb_shape;
       break;
-    case CommandKind::kClearFault: return clear_fault(o);
-    case CommandKind::kShutdown: shutdown_ = true; break;
+    case CommandKind::kClearFault:
+      return clear_fault(o);
+    case CommandKind::kShutdown:
+      shutdown_ = true;
+      break;
     case CommandKind::kCancel:  // the loop's schedule handles it (RtLoop::cancel); the table never lets it
                                 // here
-    case CommandKind::kNone: break;
+    case CommandKind::kNone:
+      break;
   }
   return o;
 }
 
-// FAULT + clear_fault: the drive is asked to enable (CiA 402 fault reset first); the outcome is pending until the
-// rig reports enabled (applied) or a fault (rejected). A cause that still holds is rejected at once.
+// FAULT + clear_fault: the drive is asked to enable (CiA 402 fault reset first); the outcome is pending until
+// the rig reports enabled (applied) or a fault (rejected). A cause that still holds is rejected at once.
 ipc::CommandOutcome Controller::clear_fault(ipc::CommandOutcome o) {
   if (clear_seq_ != 0) {
     o.kind = ipc::OutcomeKind::kRejected;

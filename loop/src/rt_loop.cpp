@@ -135,7 +135,8 @@ void RtLoop::run() {
       counters_.overruns += missed;
       ++counters_.overrun_events;
       ++consecutive_overruns;
-      if (consecutive_overruns >= options_.max_consecutive_overruns) controller_.enter_fault(core::FaultCode::kOverruns);
+      if (consecutive_overruns >= options_.max_consecutive_overruns)
+        controller_.enter_fault(core::FaultCode::kOverruns);
     } else {
       consecutive_overruns = 0;
     }

@@ -39,8 +39,9 @@ bool kernel_is_preempt_rt() {
 
 RtSetupResult prepare_process_memory(const RtSetupConfig& loop) {
   RtSetupResult r;
-  // Keep freed memory in the process (no trim), and serve large blocks from the heap, not fresh mmaps, so that
-  // nothing the loop touches later page-faults (cactus-rt and the RT wiki's "HOWTO build a simple RT application").
+  // Keep freed memory in the process (no trim), and serve large blocks from the heap, not fresh mmaps, so
+  // that nothing the loop touches later page-faults (cactus-rt and the RT wiki's "HOWTO build a simple RT
+  // application").
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_MAX, 0);
 #if defined(__SANITIZE_ADDRESS__)
@@ -87,7 +88,8 @@ RtSetupResult prepare_rt_thread(const RtSetupConfig& loop) {
     if (const int e = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); e == 0) {
       r.affinity = true;
     } else {
-      append(r.problems, std::string("CPU affinity to ") + std::to_string(loop.cpu) + ": " + std::strerror(e));
+      append(r.problems,
+             std::string("CPU affinity to ") + std::to_string(loop.cpu) + ": " + std::strerror(e));
     }
   }
   return r;

@@ -18,7 +18,9 @@ class JournalPriorityFlag final : public spdlog::custom_flag_formatter {
     const char text[4] = {'<', static_cast<char>('0' + journal_priority(msg.level)), '>', '\0'};
     dest.append(text, text + 3);
   }
-  std::unique_ptr<custom_flag_formatter> clone() const override { return std::make_unique<JournalPriorityFlag>(); }
+  std::unique_ptr<custom_flag_formatter> clone() const override {
+    return std::make_unique<JournalPriorityFlag>();
+  }
 };
 
 }  // namespace

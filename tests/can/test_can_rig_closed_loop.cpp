@@ -1,7 +1,7 @@
-// The closed loop of Algorithm 1 (core::SimulatorStep) through CanRig + the emulator in-process, hands off at a fixed
-// 5 m/s, against the same loop through VirtualRig (the same hal/sim plant without CAN). The CAN path adds scaling to
-// integer drive units and 16-bit sensor counts but no delay (both read the values sampled after the previous
-// cycle's command), so the two runs must agree closely.
+// The closed loop of Algorithm 1 (core::SimulatorStep) through CanRig + the emulator in-process, hands off at
+// a fixed 5 m/s, against the same loop through VirtualRig (the same hal/sim plant without CAN). The CAN path
+// adds scaling to integer drive units and 16-bit sensor counts but no delay (both read the values sampled
+// after the previous cycle's command), so the two runs must agree closely.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -72,8 +72,8 @@ TEST_CASE("closed loop through CAN matches the closed loop through VirtualRig") 
     max_roll = std::max(max_roll, std::abs(roll_virtual[k]));
     max_diff = std::max(max_diff, std::abs(roll_virtual[k] - roll_can[k]));
   }
-  MESSAGE("max |roll| ", max_roll, " rad, max |roll_can - roll_virtual| ", max_diff, " rad, final roll virtual ",
-          roll_virtual.back(), " can ", roll_can.back());
+  MESSAGE("max |roll| ", max_roll, " rad, max |roll_can - roll_virtual| ", max_diff,
+          " rad, final roll virtual ", roll_virtual.back(), " can ", roll_can.back());
   CHECK(max_roll >= kRoll0);
   CHECK(max_diff < 0.005 * max_roll);  // measured: 4.4e-5 rad of 0.075 rad (0.06 %)
 }

@@ -1,5 +1,6 @@
-// CanRig (master) against the rig emulator (drive + sensor node + hal/sim plant) over an in-process bus, in virtual
-// time: boot, enable, commands, scaling, every fault injection, a dead master, and the RT path's allocation-freedom.
+// CanRig (master) against the rig emulator (drive + sensor node + hal/sim plant) over an in-process bus, in
+// virtual time: boot, enable, commands, scaling, every fault injection, a dead master, and the RT path's
+// allocation-freedom.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -46,9 +47,9 @@ struct Bench : test::InProcessRig {
     }
     return -1;
   }
-  // After a fault: cycles until the master commands disable voltage with zero target and the (emulated) drive's
-  // power stage is off. The master's own view of the statusword may be stale then (TPDOs dropped), so the truth is
-  // taken from the emulator.
+  // After a fault: cycles until the master commands disable voltage with zero target and the (emulated)
+  // drive's power stage is off. The master's own view of the statusword may be stale then (TPDOs dropped), so
+  // the truth is taken from the emulator.
   int cycles_to_disabled(int limit) {
     for (int k = 0; k < limit; ++k) {
       const Cia402State s = emu->drive_state();
@@ -149,7 +150,8 @@ TEST_CASE("velocity commands are scaled to counts/s and the measured motion come
   CHECK(m.rear_wheel_angle_rad > 0.0);
   // The backend clamps beyond max_steer_rate_radps.
   b.cycle(100.0);
-  CHECK(b.rig->target_velocity_units() == b.rig->velocity_units_from_radps(b.rig->config().max_steer_rate_radps));
+  CHECK(b.rig->target_velocity_units() ==
+        b.rig->velocity_units_from_radps(b.rig->config().max_steer_rate_radps));
   b.cycle(std::numeric_limits<double>::quiet_NaN());
   CHECK(b.rig->target_velocity_units() == 0);
 }
@@ -187,8 +189,12 @@ TEST_CASE("every injected fault ends in FAULT with zero command and the drive di
       {"drop-tpdo", {200, rig::FaultAction::kDropTpdo, 500, 0, 0}, "no fresh PDO"},
       {"wrong-dlc", {200, rig::FaultAction::kWrongDlc, 500, 0, 0}, "no fresh PDO"},
       {"stop-sensor", {200, rig::FaultAction::kStopSensor, 0, 0, 0}, "sensor TPDO1"},
-      {"emcy", {200, rig::FaultAction::kEmcy, 0, 0x2310, 0x03}, "EMCY from drive node 1: 0x2310 Continuous over-current"},
-      {"stall-heartbeat", {200, rig::FaultAction::kStallHeartbeat, 1000, 0, 0}, "heartbeat of drive node 1 lost"},
+      {"emcy",
+       {200, rig::FaultAction::kEmcy, 0, 0x2310, 0x03},
+       "EMCY from drive node 1: 0x2310 Continuous over-current"},
+      {"stall-heartbeat",
+       {200, rig::FaultAction::kStallHeartbeat, 1000, 0, 0},
+       "heartbeat of drive node 1 lost"},
       {"reboot", {200, rig::FaultAction::kReboot, 0, 0, 0}, "rebooted"},
   };
   for (const Case& c : cases) {
@@ -204,8 +210,8 @@ TEST_CASE("every injected fault ends in FAULT with zero command and the drive di
     // The command is zero from the fault on.
     b.rig->command(2.0);
     CHECK(b.rig->target_velocity_units() == 0);
-    // Bound: disable voltage at the latest disable_timeout_ms (200 ms) after the fault; the drive's own quick stop
-    // is faster. 1 cycle = 1 ms.
+    // Bound: disable voltage at the latest disable_timeout_ms (200 ms) after the fault; the drive's own quick
+    // stop is faster. 1 cycle = 1 ms.
     const int to_disabled = b.cycles_to_disabled(600);
     MESSAGE(std::string(c.name), ": drive disabled ", to_disabled, " cycles after the fault");
     CHECK(to_disabled >= 0);
@@ -246,7 +252,8 @@ TEST_CASE("the enable machine from a drive fault resets it first (0 -> 0x80 edge
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
 }
 
-TEST_CASE("a drive that never answers: the enable machine faults on the stale PDOs, within stale_cycles_to_fault") {
+TEST_CASE(
+    "a drive that never answers: the enable machine faults on the stale PDOs, within stale_cycles_to_fault") {
   Bench b;
   REQUIRE(b.rig->start());
   b.emu->drive().set_tpdo_dropped(true);
@@ -304,7 +311,8 @@ TEST_CASE("a dead master: the drive's heartbeat consumer stops the motor on its 
   REQUIRE(t_stopped > 0);
   const double ms = double(t_stopped - t_dead) / 1e6;
   MESSAGE("motor unpowered ", ms, " ms after the master's last frame (0x1016 timeout 200 ms)");
-  CHECK(ms > 200.0 - 50.0);  // the consumer waits for its timeout (our last heartbeat may be up to 50 ms older)
+  CHECK(ms >
+        200.0 - 50.0);  // the consumer waits for its timeout (our last heartbeat may be up to 50 ms older)
   CHECK(ms < 200.0 + 600.0);  // timeout + quick stop from 2 rad/s
   CHECK(b.logged("heartbeat of node 127 lost"));
   CHECK(b.logged("EMCY 0x8130"));
@@ -330,10 +338,11 @@ TEST_CASE("read, command and end_cycle do not allocate") {
   CHECK(allocations == 0);
 }
 
-// The cycle calls in every state: enabled, loop-declared fault, clear (the enable machine with its fault reset),
-// a drive fault (EMCY), disabling, and a drive that never answers while enabling. The emulator (which may allocate)
-// runs outside the counted scopes.
-TEST_CASE("no allocation in any state: fault, clear-fault, drive fault, disable, a drive that never answers") {
+// The cycle calls in every state: enabled, loop-declared fault, clear (the enable machine with its fault
+// reset), a drive fault (EMCY), disabling, and a drive that never answers while enabling. The emulator (which
+// may allocate) runs outside the counted scopes.
+TEST_CASE(
+    "no allocation in any state: fault, clear-fault, drive fault, disable, a drive that never answers") {
   Bench b({{400, rig::FaultAction::kEmcy, 0, 0x5000, 0x01}});
   b.boot_and_enable();
   std::uint64_t allocations = 0;

@@ -29,8 +29,9 @@ TEST_CASE("candump -L lines parse, including RTR and empty data") {
   const rig::CandumpParse rtr = rig::parse_candump_line("(1.5) can0 701#R");
   REQUIRE(rtr.ok());
   CHECK(rtr.value().frame.rtr);
-  for (const char* bad : {"", "181#00", "(x) vcan0 181#00", "(1.0) vcan0 1811#00", "(1.0) vcan0 181#0", "(1.0) vcan0 181#0G",
-                          "(1.0) vcan0 181#001122334455667788", "(1.0) vcan0 G81#00", "(1.0) vcan0"}) {
+  for (const char* bad :
+       {"", "181#00", "(x) vcan0 181#00", "(1.0) vcan0 1811#00", "(1.0) vcan0 181#0", "(1.0) vcan0 181#0G",
+        "(1.0) vcan0 181#001122334455667788", "(1.0) vcan0 G81#00", "(1.0) vcan0"}) {
     CAPTURE(std::string(bad));
     const rig::CandumpParse refused = rig::parse_candump_line(bad);
     CHECK_FALSE(refused.ok());
@@ -88,10 +89,10 @@ TEST_CASE("a recorded in-process run replays through the parser and the decoder"
   CHECK(syncs >= 100);
   CHECK(rpdo == syncs);  // RPDO1 then SYNC, every cycle
   CHECK(tpdo_enabled >= 100);
-  // Boot configuration, all expedited, request + answer each: drive 0x6502, 0x6060, 0x6061, 0x1017, 0x1016:01 and
-  // 7 writes per PDO (3 PDOs); sensor 0x1017 and 7 writes for its TPDO1: 34 transfers.
+  // Boot configuration, all expedited, request + answer each: drive 0x6502, 0x6060, 0x6061, 0x1017, 0x1016:01
+  // and 7 writes per PDO (3 PDOs); sensor 0x1017 and 7 writes for its TPDO1: 34 transfers.
   CHECK(sdo == 2 * 34);
-  CHECK(nmt == 4);       // reset communication + start, for both nodes
+  CHECK(nmt == 4);  // reset communication + start, for both nodes
   CHECK(unknown == 0);
   can::CanFrame abort_frame;
   abort_frame.id = 0x581;

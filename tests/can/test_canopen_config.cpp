@@ -1,4 +1,5 @@
-// The [rig.can] configuration: defaults from rig-facts.md, range checks naming the key, the tools' TOML reader.
+// The [rig.can] configuration: defaults from rig-facts.md, range checks naming the key, the tools' TOML
+// reader.
 #include <doctest/doctest.h>
 
 #include <string>
@@ -68,10 +69,11 @@ TEST_CASE("invalid values are named with what is allowed") {
 
 TEST_CASE("the tools read [rig.can] and [rig.virtual] through the project's loader") {
   std::string err;
-  auto c = rig::parse_rig_tool_config("[rig.can]\ninterface = \"vcan0\"\ndrive_node_id = 5\nstale_cycles_to_fault = 30\n"
-                                      "steer_torque_Nm_per_count = 0.5\nconfigure_sensor_pdo = false\n"
-                                      "[rig.virtual.speed_profile]\nconstant_mps = 3.5\n",
-                                      "t.toml", err);
+  auto c = rig::parse_rig_tool_config(
+      "[rig.can]\ninterface = \"vcan0\"\ndrive_node_id = 5\nstale_cycles_to_fault = 30\n"
+      "steer_torque_Nm_per_count = 0.5\nconfigure_sensor_pdo = false\n"
+      "[rig.virtual.speed_profile]\nconstant_mps = 3.5\n",
+      "t.toml", err);
   REQUIRE_MESSAGE(c, err);
   CHECK(c->can.interface == "vcan0");
   CHECK(c->can.drive_node_id == 5);

@@ -39,17 +39,18 @@ TEST_CASE("SDO abort codes are named as in CiA 301") {
   CHECK(std::string(sdo_abort_name(0x06020000)) == "Object does not exist in the object dictionary");
   CHECK(std::string(sdo_abort_name(0x06090011)) == "Sub-index does not exist");
   CHECK(std::string(sdo_abort_name(0x06010002)) == "Attempt to write a read only object");
-  CHECK(std::string(sdo_abort_name(0x06070010)).find("length of service parameter does not match") != std::string::npos);
+  CHECK(std::string(sdo_abort_name(0x06070010)).find("length of service parameter does not match") !=
+        std::string::npos);
   CHECK(std::string(sdo_abort_name(0x08000022)).find("present device state") != std::string::npos);
   CHECK(std::string(sdo_abort_name(0x05030000)) == "Toggle bit not alternated");
   CHECK(std::string(sdo_abort_name(0x12345678)) == "unknown SDO abort code");
   CHECK(sdo_abort_known(kSdoAbortNoData));
   CHECK_FALSE(sdo_abort_known(0));
   // Every enumerator of the table has a name of its own.
-  for (std::uint32_t c : {0x05030000u, 0x05040001u, 0x05040005u, 0x06010000u, 0x06010001u, 0x06040041u, 0x06040042u,
-                          0x06040043u, 0x06040047u, 0x06060000u, 0x06070012u, 0x06070013u, 0x06090030u, 0x06090031u,
-                          0x06090032u, 0x06090036u, 0x060A0023u, 0x08000000u, 0x08000020u, 0x08000021u, 0x08000023u,
-                          0x08000024u}) {
+  for (std::uint32_t c : {0x05030000u, 0x05040001u, 0x05040005u, 0x06010000u, 0x06010001u, 0x06040041u,
+                          0x06040042u, 0x06040043u, 0x06040047u, 0x06060000u, 0x06070012u, 0x06070013u,
+                          0x06090030u, 0x06090031u, 0x06090032u, 0x06090036u, 0x060A0023u, 0x08000000u,
+                          0x08000020u, 0x08000021u, 0x08000023u, 0x08000024u}) {
     CHECK(sdo_abort_known(c));
   }
 }
@@ -76,7 +77,8 @@ TEST_CASE("EMCY frames decode and their codes are named, most specific class fir
   CHECK(std::string(emcy_error_code_name(0x0000)) == "Error reset or no error");
   CHECK(std::string(emcy_error_code_name(0xA000)) == "unknown error code");
   char buf[128];
-  CHECK(std::string(emcy_error_register_names(0x11, buf, sizeof buf)) == "generic error, communication error");
+  CHECK(std::string(emcy_error_register_names(0x11, buf, sizeof buf)) ==
+        "generic error, communication error");
   CHECK(std::string(emcy_error_register_names(0, buf, sizeof buf)) == "no error");
   char tiny[8];
   CHECK(std::strlen(emcy_error_register_names(0xFF, tiny, sizeof tiny)) < sizeof tiny);
@@ -164,7 +166,8 @@ TEST_CASE("PDO mappings pack little-endian bit fields and reject wrong lengths")
   CHECK(f.dlc == 6);
   CHECK(f.data[0] == 0x0F);
   CHECK(f.data[1] == 0x00);
-  const auto raw = static_cast<std::uint32_t>(f.data[2] | (f.data[3] << 8) | (f.data[4] << 16) | (std::uint32_t(f.data[5]) << 24));
+  const auto raw = static_cast<std::uint32_t>(f.data[2] | (f.data[3] << 8) | (f.data[4] << 16) |
+                                              (std::uint32_t(f.data[5]) << 24));
   CHECK(static_cast<std::int32_t>(raw) == -152000);
   std::int64_t out[2] = {};
   REQUIRE(pdo_decode(m, f, out));

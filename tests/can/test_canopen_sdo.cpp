@@ -1,5 +1,5 @@
-// SDO client against the SDO server over an in-process bus: expedited and segmented transfers both ways, aborts by
-// name, toggle errors on both sides, timeouts, and the blocking helper.
+// SDO client against the SDO server over an in-process bus: expedited and segmented transfers both ways,
+// aborts by name, toggle errors on both sides, timeouts, and the blocking helper.
 #include <doctest/doctest.h>
 
 #include <cstring>

@@ -23,7 +23,8 @@ struct Emulator {
   pid_t pid = -1;
   Emulator() {
     const char* argv[] = {BIKESIM_RIG_EXE, "--can", "vcan0", nullptr};
-    if (posix_spawn(&pid, BIKESIM_RIG_EXE, nullptr, nullptr, const_cast<char**>(argv), environ) != 0) pid = -1;
+    if (posix_spawn(&pid, BIKESIM_RIG_EXE, nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
+      pid = -1;
     usleep(500'000);  // let it open its socket
   }
   ~Emulator() {
@@ -70,7 +71,8 @@ TEST_CASE("expedited and segmented downloads read back") {
   CHECK(sdo_write_blocking(l.sdo, l.bus, l.clock, 0x1017, 0, 0, 2, l.opt) == SdoStatus::kDone);
   std::uint8_t blob[40];
   for (int i = 0; i < 40; ++i) blob[i] = static_cast<std::uint8_t>(3 * i + 1);
-  REQUIRE(sdo_download_blocking(l.sdo, l.bus, l.clock, 0x2100, 0, blob, sizeof blob, l.opt) == SdoStatus::kDone);
+  REQUIRE(sdo_download_blocking(l.sdo, l.bus, l.clock, 0x2100, 0, blob, sizeof blob, l.opt) ==
+          SdoStatus::kDone);
   CHECK(l.sdo.segments() == 6);
   REQUIRE(sdo_upload_blocking(l.sdo, l.bus, l.clock, 0x2100, 0, l.opt) == SdoStatus::kDone);
   REQUIRE(l.sdo.size() == sizeof blob);

@@ -1,7 +1,7 @@
 #pragma once
-// In-process fixtures for the CANopen tests: a virtual clock whose sleep advances time and pumps whatever runs on
-// the other side of a LoopbackMedium (the emulator, an SDO server), so blocking boot code runs single-threaded and
-// deterministically.
+// In-process fixtures for the CANopen tests: a virtual clock whose sleep advances time and pumps whatever
+// runs on the other side of a LoopbackMedium (the emulator, an SDO server), so blocking boot code runs
+// single-threaded and deterministically.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -36,7 +36,9 @@ class SimClock final : public can::Clock {
 // Records every frame on the medium (a candump of the test).
 struct FrameTap {
   std::vector<can::CanFrame> frames;
-  static void on_frame(void* ctx, const can::CanFrame& f) { static_cast<FrameTap*>(ctx)->frames.push_back(f); }
+  static void on_frame(void* ctx, const can::CanFrame& f) {
+    static_cast<FrameTap*>(ctx)->frames.push_back(f);
+  }
   void attach(can::LoopbackMedium& m) { m.set_tap(&FrameTap::on_frame, this); }
 };
 

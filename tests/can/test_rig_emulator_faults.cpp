@@ -42,8 +42,9 @@ TEST_CASE("fault lines parse into events") {
 
 TEST_CASE("bad fault lines are refused with what is allowed") {
   std::string err;
-  for (const char* line : {"", "100", "x reboot", "-5 reboot", "10 explode", "10 drop-tpdo", "10 drop-tpdo -3",
-                           "10 reboot now", "10 emcy 0x10000", "10 emcy 0", "10 sdo-abort 0x6060", "10 emcy 0x1000 0x100"}) {
+  for (const char* line :
+       {"", "100", "x reboot", "-5 reboot", "10 explode", "10 drop-tpdo", "10 drop-tpdo -3", "10 reboot now",
+        "10 emcy 0x10000", "10 emcy 0", "10 sdo-abort 0x6060", "10 emcy 0x1000 0x100"}) {
     CAPTURE(std::string(line));
     CHECK_FALSE(parse_fault_line(line, err));
     CHECK(err.find("allowed") != std::string::npos);

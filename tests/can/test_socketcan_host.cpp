@@ -1,5 +1,6 @@
 // Host tests of the SocketCAN wrapper's pure parts (error-frame decoding, frame validation) and of open()'s
-// error text on a kernel that may lack PF_CAN. The real-socket tests run on vcan0 in the VM (test_socketcan_vcan).
+// error text on a kernel that may lack PF_CAN. The real-socket tests run on vcan0 in the VM
+// (test_socketcan_vcan).
 #include <doctest/doctest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -98,7 +99,8 @@ TEST_CASE("lost arbitration keeps the bit position") {
 
 TEST_CASE("protocol violations, bus errors and missing ACKs count as protocol violations") {
   const auto prot = decode_error_frame(
-      error_frame(CAN_ERR_PROT | CAN_ERR_BUSERROR, {{2, CAN_ERR_PROT_STUFF | CAN_ERR_PROT_TX}, {3, CAN_ERR_PROT_LOC_CRC_SEQ}}));
+      error_frame(CAN_ERR_PROT | CAN_ERR_BUSERROR,
+                  {{2, CAN_ERR_PROT_STUFF | CAN_ERR_PROT_TX}, {3, CAN_ERR_PROT_LOC_CRC_SEQ}}));
   REQUIRE(prot);
   CHECK(prot->protocol_violation);
   CHECK(prot->protocol_type == (CAN_ERR_PROT_STUFF | CAN_ERR_PROT_TX));
@@ -116,7 +118,8 @@ TEST_CASE("protocol violations, bus errors and missing ACKs count as protocol vi
 
 TEST_CASE("controller overflows count as rx overflow / tx queue full, error counters are read") {
   const auto info = decode_error_frame(
-      error_frame(CAN_ERR_CRTL | CAN_ERR_CNT, {{1, CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW}, {6, 130}, {7, 5}}));
+      error_frame(CAN_ERR_CRTL | CAN_ERR_CNT,
+                  {{1, CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW}, {6, 130}, {7, 5}}));
   REQUIRE(info);
   CHECK(info->has_error_counters);
   CHECK(info->tx_error_counter == 130);

@@ -1,6 +1,6 @@
-// SocketCanBus on a real kernel CAN stack: vcan0 in the QEMU guest (ctest vcan.test_socketcan_vcan, tests/vm/).
-// Frames on vcan are delivered in order through the kernel's receive path, so "nothing else arrived" is checked by
-// sending a marker frame last and seeing it first.
+// SocketCanBus on a real kernel CAN stack: vcan0 in the QEMU guest (ctest vcan.test_socketcan_vcan,
+// tests/vm/). Frames on vcan are delivered in order through the kernel's receive path, so "nothing else
+// arrived" is checked by sending a marker frame last and seeing it first.
 #include <doctest/doctest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -70,7 +70,8 @@ bool receive_within(SocketCanBus& bus, CanFrame& out, int timeout_ms) {
   }
 }
 
-// A plain raw socket to put frames on the bus that CanBus cannot express (error frames, raw DLC > 8, 29-bit ids).
+// A plain raw socket to put frames on the bus that CanBus cannot express (error frames, raw DLC > 8, 29-bit
+// ids).
 class RawPeer {
  public:
   explicit RawPeer(const char* interface) {
@@ -194,7 +195,8 @@ TEST_CASE("receive timestamps are kernel stamps on CLOCK_MONOTONIC, non-zero and
   REQUIRE_NOTHROW(rx.open(kInterface));
   constexpr int kFrames = 20;
   const std::uint64_t before = monotonic_ns();
-  for (int i = 0; i < kFrames; ++i) REQUIRE(tx.send(frame(0x100, 1, static_cast<std::uint8_t>(i))) == SendResult::kSent);
+  for (int i = 0; i < kFrames; ++i)
+    REQUIRE(tx.send(frame(0x100, 1, static_cast<std::uint8_t>(i))) == SendResult::kSent);
   std::uint64_t previous = 0;
   for (int i = 0; i < kFrames; ++i) {
     CanFrame got;
@@ -205,8 +207,8 @@ TEST_CASE("receive timestamps are kernel stamps on CLOCK_MONOTONIC, non-zero and
     previous = got.timestamp_ns;
   }
   const std::uint64_t after = monotonic_ns();
-  // Same clock domain as CLOCK_MONOTONIC: the stamps lie between the sends and the last read (1 ms slack for the
-  // realtime-to-monotonic conversion; this is a clock-domain check, not a latency assertion).
+  // Same clock domain as CLOCK_MONOTONIC: the stamps lie between the sends and the last read (1 ms slack for
+  // the realtime-to-monotonic conversion; this is a clock-domain check, not a latency assertion).
   constexpr std::uint64_t kSlack = 1'000'000;
   CHECK(previous + kSlack >= before);
   CHECK(previous <= after + kSlack);
@@ -307,8 +309,8 @@ TEST_CASE("frames the bus cannot carry are refused with kError") {
 
 TEST_CASE("a full transmit queue returns kQueueFull at once and is counted") {
   // vcan itself never refuses a frame (it loops it back synchronously), so give a second vcan a token-bucket
-  // qdisc of 200 bytes at 10 kbit/s: the queue then fills like a real controller's tx queue when the bus is busy,
-  // and the kernel refuses further frames with ENOBUFS.
+  // qdisc of 200 bytes at 10 kbit/s: the queue then fills like a real controller's tx queue when the bus is
+  // busy, and the kernel refuses further frames with ENOBUFS.
   REQUIRE(sh("ip link add dev vcanq0 type vcan && ip link set up vcanq0 && "
              "tc qdisc replace dev vcanq0 root tbf rate 10kbit burst 1000 limit 200") == 0);
   SocketCanBus tx;
@@ -318,9 +320,15 @@ TEST_CASE("a full transmit queue returns kQueueFull at once and is counted") {
   int full = 0;
   for (int i = 0; i < kAttempts; ++i) {
     switch (tx.send(frame(0x180, 8))) {
-      case SendResult::kSent: ++sent; break;
-      case SendResult::kQueueFull: ++full; break;
-      case SendResult::kError: FAIL("send failed with kError"); break;
+      case SendResult::kSent:
+        ++sent;
+        break;
+      case SendResult::kQueueFull:
+        ++full;
+        break;
+      case SendResult::kError:
+        FAIL("send failed with kError");
+        break;
     }
   }
   CHECK(full > 0);

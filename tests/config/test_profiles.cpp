@@ -7,8 +7,8 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
-#include "config_test_support.hpp"
 #include "bikesim/core/units.hpp"
+#include "config_test_support.hpp"
 
 using bikesim::config::Config;
 using bikesim::config::ConfigError;

@@ -34,8 +34,9 @@ TEST_CASE("check names the offending parameter") {
   };
   CHECK(message_for([](BicycleParameters& p) { p.mB = -1.0; }).find("'mB'") != std::string::npos);
   CHECK(message_for([](BicycleParameters& p) { p.w = 0.0; }).find("'w'") != std::string::npos);
-  CHECK(message_for([](BicycleParameters& p) { p.IHxz = std::numeric_limits<double>::quiet_NaN(); })
-            .find("'IHxz'") != std::string::npos);
+  CHECK(message_for([](BicycleParameters& p) {
+          p.IHxz = std::numeric_limits<double>::quiet_NaN();
+        }).find("'IHxz'") != std::string::npos);
   CHECK(message_for([](BicycleParameters& p) { p.lambda = 2.0; }).find("'lambda'") != std::string::npos);
   CHECK(message_for([](BicycleParameters& p) { p.IRyy = 1.0; }).find("'IRyy'") != std::string::npos);
   // An x-z inertia that is not positive definite.

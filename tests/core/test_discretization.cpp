@@ -15,7 +15,8 @@ using bikesim::test::relative_error;
 
 namespace {
 
-// Independent check: the Taylor series of exp, summed in long double on dynamic matrices until the terms vanish.
+// Independent check: the Taylor series of exp, summed in long double on dynamic matrices until the terms
+// vanish.
 Eigen::MatrixXd taylor_exponential(const Eigen::MatrixXd& X) {
   using MatrixXl = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   const MatrixXl Xl = X.cast<long double>();
@@ -59,7 +60,8 @@ TEST_CASE("ZOH agrees with an independent Taylor series at 1 ms and 5 ms for spe
   }
 }
 
-TEST_CASE("matrix_exponential with scaling and squaring: a rotation generator of norm 10 and exp(X) exp(-X) = I") {
+TEST_CASE(
+    "matrix_exponential with scaling and squaring: a rotation generator of norm 10 and exp(X) exp(-X) = I") {
   Matrix7 X = Matrix7::Zero();
   const double theta = 10.0;
   X(0, 1) = theta;

@@ -43,7 +43,9 @@ TEST_CASE("Q and R follow the firmware's formulas (rig-facts.md)") {
   CHECK(R(1, 1) == doctest::Approx(0.008 * deg).epsilon(1e-15));
 }
 
-TEST_CASE("3 s of priming at v = 5 m/s, dt = 1 ms, q = 10, r = 1 reaches the steady-state gain to 2e-9 (rig-facts.md)") {
+TEST_CASE(
+    "3 s of priming at v = 5 m/s, dt = 1 ms, q = 10, r = 1 reaches the steady-state gain to 2e-9 "
+    "(rig-facts.md)") {
   const StateSpace ss(BicycleParameters::benchmark());
   const double dt = 0.001;
   const DiscreteSystem d = discretize_zoh(ss.A(5.0), ss.B(), dt);
@@ -52,8 +54,9 @@ TEST_CASE("3 s of priming at v = 5 m/s, dt = 1 ms, q = 10, r = 1 reaches the ste
   KalmanFilter kf(Q, R);
   kf.prime_covariance(d.Ad, 3000);
   const Matrix5x2 K_ss = steady_state_gain(d.Ad, Q, R, 200000);
-  // rig-facts.md reports the primed gain within ~2e-9 (absolute) of the DARE gain; we measure 2.3e-9 here: the
-  // remaining convergence of the Riccati recursion after 3000 steps. A wrong Q, R or recursion is off by orders more.
+  // rig-facts.md reports the primed gain within ~2e-9 (absolute) of the DARE gain; we measure 2.3e-9 here:
+  // the remaining convergence of the Riccati recursion after 3000 steps. A wrong Q, R or recursion is off by
+  // orders more.
   CHECK((kf.gain() - K_ss).cwiseAbs().maxCoeff() < 3e-9);
   // P stays symmetric positive definite.
   CHECK((kf.P() - kf.P().transpose()).cwiseAbs().maxCoeff() < 1e-18);
@@ -61,7 +64,8 @@ TEST_CASE("3 s of priming at v = 5 m/s, dt = 1 ms, q = 10, r = 1 reaches the ste
 }
 
 TEST_CASE("the filter recovers the unmeasured roll from noisy steer measurements") {
-  // Truth: the Whipple model at 5 m/s from a tilted state; the filter starts at zero and sees only steer + noise.
+  // Truth: the Whipple model at 5 m/s from a tilted state; the filter starts at zero and sees only steer +
+  // noise.
   const StateSpace ss(BicycleParameters::benchmark());
   const double dt = 0.001;
   const DiscreteSystem d = discretize_zoh(ss.A(5.0), ss.B(), dt);

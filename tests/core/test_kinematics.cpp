@@ -3,16 +3,15 @@
 #include <cmath>
 
 #include "bikesim/core/kinematics.hpp"
-#include "reference_data.hpp"
 #include "bikesim/core/units.hpp"
+#include "reference_data.hpp"
 
 using bikesim::core::kPi;
 using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
 
-namespace {
-}
+namespace {}
 
 TEST_CASE("Moore geometry of the benchmark bicycle matches dtk benchmark_to_moore") {
   const auto& ref = bikesim::test::benchmark_json()["pitch"]["moore_geometry"];
@@ -26,7 +25,8 @@ TEST_CASE("pitch at the two published points (benchmark.json -> pitch)") {
   const auto& points = bikesim::test::benchmark_json()["pitch"]["points"];
   const PitchSolver solver(MooreGeometry::from_benchmark(BicycleParameters::benchmark()));
   // Upright: pitch = lambda = pi/10 (oliverlee/bicycle python/pitch_constraint.py).
-  const auto upright = solver.solve(points[0]["roll_rad"].get<double>(), points[0]["steer_rad"].get<double>(), 0.0);
+  const auto upright =
+      solver.solve(points[0]["roll_rad"].get<double>(), points[0]["steer_rad"].get<double>(), 0.0);
   CHECK(upright.converged);
   CHECK(std::abs(upright.pitch_rad - points[0]["pitch_rad"].get<double>()) < 1e-12);
   // roll = 10 deg, steer = -5 deg (dtk pitch_from_roll_and_steer doctest).
@@ -55,7 +55,9 @@ TEST_CASE("pitch symmetry, bounded iterations and convergence over |roll|, |stee
   CHECK(worst_iterations >= 2);  // the grid really exercises Newton's method
 }
 
-TEST_CASE("warm start: a pose-rate step from the previous pitch converges in at most 3 iterations (firmware bound)") {
+TEST_CASE(
+    "warm start: a pose-rate step from the previous pitch converges in at most 3 iterations (firmware "
+    "bound)") {
   const PitchSolver solver(MooreGeometry::from_benchmark(BicycleParameters::benchmark()), 3, 1e-12);
   double pitch = 0.3141592653589793;
   for (int k = 0; k < 120; ++k) {  // 1 s at 120 Hz of a 0.5 Hz weave with 20 deg roll and 10 deg steer

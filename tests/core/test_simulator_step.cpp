@@ -6,8 +6,8 @@
 
 #include "allocation_counter.hpp"
 #include "bikesim/core/simulator_step.hpp"
-#include "bikesim/core/whipple_integrator.hpp"
 #include "bikesim/core/units.hpp"
+#include "bikesim/core/whipple_integrator.hpp"
 
 using bikesim::core::kRadPerDeg;
 
@@ -22,8 +22,9 @@ Vector5 fig3_x0() {
   return x;
 }
 
-// An ideal rig: the handlebars follow the rate command exactly and the hands-off rider applies no torque, so the
-// torque sensor measures only the upper assembly's inertial torque, T_S = I_u delta'' (seed eq. 2 with T_delta = 0).
+// An ideal rig: the handlebars follow the rate command exactly and the hands-off rider applies no torque, so
+// the torque sensor measures only the upper assembly's inertial torque, T_S = I_u delta'' (seed eq. 2 with
+// T_delta = 0).
 struct IdealRig {
   double angle = 0.0, rate = 0.0, torque = 0.0;
   void apply(double command, double inertia, double dt) {
@@ -65,11 +66,12 @@ TEST_CASE("with an ideal rig and no rider the simulator reproduces the Whipple m
   const double rms_roll_deg = std::sqrt(sum_sq_roll / n) / kRadPerDeg;
   const double rms_steer_deg = std::sqrt(sum_sq_steer / n) / kRadPerDeg;
   MESSAGE("ideal rig vs Whipple: RMS roll ", rms_roll_deg, " deg, steer ", rms_steer_deg, " deg");
-  // The remaining difference is the one-cycle lag of eq. 3 (A(v^-) x^-) and the measurement update: well below
-  // the 1 deg resolution of the paper's Fig. 3.
+  // The remaining difference is the one-cycle lag of eq. 3 (A(v^-) x^-) and the measurement update: well
+  // below the 1 deg resolution of the paper's Fig. 3.
   CHECK(rms_roll_deg < 0.5);
   CHECK(rms_steer_deg < 0.5);
-  // Both decay (5 m/s is inside the self-stable range; the slow capsize mode dominates after the weave has died out).
+  // Both decay (5 m/s is inside the self-stable range; the slow capsize mode dominates after the weave has
+  // died out).
   CHECK(std::abs(whipple.x()(kRoll)) < 0.5 * fig3_x0()(kRoll));
   CHECK(std::abs(step.last().x(kRoll) - whipple.x()(kRoll)) < 1.0 * kRadPerDeg);
 }

@@ -18,20 +18,22 @@ TEST_CASE("weave and capsize speeds of the benchmark bicycle (Meijaard et al. 20
   CHECK(std::abs(speeds->capsize_mps - ref["v_c_capsize_speed_mps"].get<double>()) < 1e-9);
 }
 
-TEST_CASE("eigenvalues: unstable below the weave speed, stable in the self-stable range, unstable above capsize") {
+TEST_CASE(
+    "eigenvalues: unstable below the weave speed, stable in the self-stable range, unstable above capsize") {
   const StateSpace ss(BicycleParameters::benchmark());
   CHECK(max_real_eigenvalue(ss, 3.0) > 0.0);
   CHECK(max_real_eigenvalue(ss, 5.0) < 0.0);
   CHECK(max_real_eigenvalue(ss, 7.0) > 0.0);
-  // At 5 m/s the weave mode is an oscillatory pair (Meijaard 2007, Fig. 3): two complex-conjugate eigenvalues.
+  // At 5 m/s the weave mode is an oscillatory pair (Meijaard 2007, Fig. 3): two complex-conjugate
+  // eigenvalues.
   const auto ev = roll_steer_eigenvalues(ss, 5.0);
   int complex_count = 0;
   for (const auto& e : ev) complex_count += std::abs(e.imag()) > 1e-9 ? 1 : 0;
   CHECK(complex_count == 2);
   // Eigenvalues are those of A: det(A - lambda I) ~ 0 for each.
   for (const auto& e : ev) {
-    const Eigen::Matrix4cd shifted = ss.A_roll_steer(5.0).cast<std::complex<double>>() -
-                                     e * Eigen::Matrix4cd::Identity();
+    const Eigen::Matrix4cd shifted =
+        ss.A_roll_steer(5.0).cast<std::complex<double>>() - e * Eigen::Matrix4cd::Identity();
     CHECK(std::abs(shifted.determinant()) < 1e-8);
   }
 }

@@ -40,7 +40,9 @@ struct DaemonFiles {
 };
 
 inline std::string bikesimd_path() { return std::string(BIKESIM_BINARY_DIR) + "/daemon/bikesimd"; }
-inline std::string bikesimctl_path() { return std::string(BIKESIM_BINARY_DIR) + "/tools/bikesimctl/bikesimctl"; }
+inline std::string bikesimctl_path() {
+  return std::string(BIKESIM_BINARY_DIR) + "/tools/bikesimctl/bikesimctl";
+}
 
 inline bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -94,7 +96,8 @@ class NotifySocket {
     char buf[4096];
     while (std::chrono::steady_clock::now() < until) {
       const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
-      if (n > 0) out.push_back({std::chrono::steady_clock::now(), std::string(buf, static_cast<std::size_t>(n))});
+      if (n > 0)
+        out.push_back({std::chrono::steady_clock::now(), std::string(buf, static_cast<std::size_t>(n))});
     }
     return out;
   }

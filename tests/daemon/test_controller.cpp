@@ -1,5 +1,6 @@
-// The daemon's cycle (Controller) against the in-process VirtualRig: the paper's Fig. 3a check, the state machine
-// (FALLEN, FAULT, pause/resume, reset, clear_fault) and perturbations. Same code as bikesimd and `bikesim simulate`.
+// The daemon's cycle (Controller) against the in-process VirtualRig: the paper's Fig. 3a check, the state
+// machine (FALLEN, FAULT, pause/resume, reset, clear_fault) and perturbations. Same code as bikesimd and
+// `bikesim simulate`.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -71,7 +72,8 @@ const char* kFig3 =
     "[run]\nspeed_mps = 5.0\ninitial_state_deg = [22.72, 13.15, 29.94, 42.86]\n"
     "[simulator]\nkalman_q = 1.0\nkalman_r = 0.001\n";
 
-// Fig. 3a vs 3b: 3 s of the bench's run against the pure Whipple model from the configured x0 and speed, RMS [deg].
+// Fig. 3a vs 3b: 3 s of the bench's run against the pure Whipple model from the configured x0 and speed, RMS
+// [deg].
 struct RmsDeg {
   double phi, delta;
 };
@@ -88,7 +90,8 @@ RmsDeg rms_vs_whipple(Bench& b) {
     sum_phi += std::pow(r.phi_rad - whipple.x()(core::kRoll), 2);
     sum_delta += std::pow(r.delta_rad - whipple.x()(core::kSteer), 2);
   }
-  const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg, rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
+  const double rms_phi = std::sqrt(sum_phi / n) / kRadPerDeg,
+               rms_delta = std::sqrt(sum_delta / n) / kRadPerDeg;
   return {rms_phi, rms_delta};
 }
 
@@ -98,10 +101,11 @@ TEST_CASE("Fig. 3a vs 3b: hands-off at 5 m/s the virtual rig tracks the pure Whi
   Bench b(kFig3);
   const auto [rms_phi, rms_delta] = rms_vs_whipple(b);
   MESSAGE("virtual rig vs Whipple over 3 s: RMS phi ", rms_phi, " deg, delta ", rms_delta, " deg");
-  // Bound: 1.5 deg RMS on both, i.e. ~7 % of the initial roll of 22.7 deg. The ideal-rig test of core (perfect
-  // tracking, no sensor) already leaves 0.3 deg from the one-cycle lag of eq. 3-4; the rig adds the drive's velocity
-  // loop (~4 ms lag), the torque sensor's spring and noise, and encoder quantization. The paper's own Fig. 3a/3b
-  // comparison is visual ("similar damped oscillating behavior"); 1.5 deg is below the line width of its plots.
+  // Bound: 1.5 deg RMS on both, i.e. ~7 % of the initial roll of 22.7 deg. The ideal-rig test of core
+  // (perfect tracking, no sensor) already leaves 0.3 deg from the one-cycle lag of eq. 3-4; the rig adds the
+  // drive's velocity loop (~4 ms lag), the torque sensor's spring and noise, and encoder quantization. The
+  // paper's own Fig. 3a/3b comparison is visual ("similar damped oscillating behavior"); 1.5 deg is below the
+  // line width of its plots.
   CHECK(rms_phi < 1.5);
   CHECK(rms_delta < 1.5);
   CHECK(b.controller->state() == RunState::kRunning);
@@ -140,7 +144,8 @@ TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN,
   }
   CHECK(std::abs(b.controller->record().delta_meas_rad - held) < 0.2 * kRadPerDeg);
   CHECK(b.rig->status() == hal::RigStatus::kEnabled);
-  // resume is refused while FALLEN; reset moves the handlebars back to delta0 = 0 (READY), then RUNNING from x0.
+  // resume is refused while FALLEN; reset moves the handlebars back to delta0 = 0 (READY), then RUNNING from
+  // x0.
   CHECK(b.command(ipc::CommandKind::kResume, 1).reason == ipc::RejectReason::kFallen);
   const ipc::CommandOutcome reset = b.command(ipc::CommandKind::kReset, 2);
   CHECK(reset.kind == ipc::OutcomeKind::kApplied);
@@ -154,7 +159,9 @@ TEST_CASE("hands-off at 3 m/s (below the weave speed) the bicycle falls: FALLEN,
 }
 
 TEST_CASE("the balance rider keeps the bicycle upright at 3 m/s for 60 s") {
-  Bench b("[run]\nspeed_mps = 3.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n[rig.virtual.rider]\nkind = \"balance\"\n");
+  Bench b(
+      "[run]\nspeed_mps = 3.0\ninitial_state_deg = [3.0, 0.0, 0.0, 0.0]\n[rig.virtual.rider]\nkind = "
+      "\"balance\"\n");
   double max_roll = 0.0;
   for (int i = 0; i < 60000; ++i) max_roll = std::max(max_roll, std::abs(b.cycle().phi_rad));
   MESSAGE("balance rider: max |phi| ", max_roll / kRadPerDeg, " deg");
@@ -267,11 +274,14 @@ void recover(Bench& b, std::uint64_t seq, bool autostart) {
 }
 }  // namespace
 
-TEST_CASE("fault recovery: 3 m/s, a 10 N m 0.1 s roll pulse -> FAULT (end-stop); clear-fault, reset, resume -> RUNNING") {
+TEST_CASE(
+    "fault recovery: 3 m/s, a 10 N m 0.1 s roll pulse -> FAULT (end-stop); clear-fault, reset, resume -> "
+    "RUNNING") {
   for (bool autostart : {true, false}) {
     CAPTURE(autostart);
     Bench b(std::string("[run]\nspeed_mps = 5.0\nautostart = ") + (autostart ? "true" : "false") + "\n");
-    if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 1).kind == ipc::OutcomeKind::kRejected);  // starting
+    if (!autostart)
+      CHECK(b.command(ipc::CommandKind::kResume, 1).kind == ipc::OutcomeKind::kRejected);  // starting
     b.run(10);
     if (!autostart) CHECK(b.command(ipc::CommandKind::kResume, 2).kind == ipc::OutcomeKind::kApplied);
     ipc::ControlCommand speed;
@@ -309,7 +319,8 @@ TEST_CASE("fall recovery: FALLEN at 3 m/s; reset, resume -> RUNNING") {
 }
 
 TEST_CASE(
-    "fault recovery in torque mode (kinematic-torque): a steer pulse -> FAULT (end-stop); clear-fault homes the "
+    "fault recovery in torque mode (kinematic-torque): a steer pulse -> FAULT (end-stop); clear-fault homes "
+    "the "
     "bars with torque commands, reset, resume -> RUNNING") {
   for (bool autostart : {true, false}) {
     CAPTURE(autostart);

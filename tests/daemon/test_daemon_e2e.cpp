@@ -1,7 +1,7 @@
-// End to end with real processes: bikesimd on the virtual rig + `bikesimctl record` from the shared-memory ring +
-// control commands over the Unix socket (perturb; malformed lines answered with errors, connection kept).
+// End to end with real processes: bikesimd on the virtual rig + `bikesimctl record` from the shared-memory
+// ring + control commands over the Unix socket (perturb; malformed lines answered with errors, connection
+// kept).
 #include <doctest/doctest.h>
-
 #include <sys/socket.h>
 #include <sys/un.h>
 
@@ -49,11 +49,12 @@ TEST_CASE("bikesimd 10 s + bikesimctl record: 10 000 consecutive cycles, a pertu
   REQUIRE(wait_for_path(files.socket, 60s));
   const std::string csv = files.dir + "/record.csv";
   const std::string record_log = files.dir + "/record.log";
-  ChildProcess record({bikesimctl_path(), "--ring", files.ring, "record", csv, "--duration", "10"}, {}, record_log);
+  ChildProcess record({bikesimctl_path(), "--ring", files.ring, "record", csv, "--duration", "10"}, {},
+                      record_log);
   std::this_thread::sleep_for(2s);
   {
-    ChildProcess perturb({bikesimctl_path(), "--socket", files.socket, "--ring", files.ring, "perturb", "--roll",
-                          "--amplitude-nm", "20", "--duration-s", "0.1"});
+    ChildProcess perturb({bikesimctl_path(), "--socket", files.socket, "--ring", files.ring, "perturb",
+                          "--roll", "--amplitude-nm", "20", "--duration-s", "0.1"});
     CHECK(perturb.wait_for(30s).value_or(-1) == 0);
   }
   const auto record_status = record.wait_for(60s);
@@ -66,7 +67,8 @@ TEST_CASE("bikesimd 10 s + bikesimctl record: 10 000 consecutive cycles, a pertu
   CHECK(t.rows.size() <= 10001);
   const std::size_t cycle = t.column("cycle"), t_phi = t.column("T_phi_Nm");
   std::size_t gaps = 0, pushed = 0;
-  for (std::size_t i = 1; i < t.rows.size(); ++i) gaps += t.rows[i][cycle] != t.rows[i - 1][cycle] + 1 ? 1 : 0;
+  for (std::size_t i = 1; i < t.rows.size(); ++i)
+    gaps += t.rows[i][cycle] != t.rows[i - 1][cycle] + 1 ? 1 : 0;
   for (const auto& row : t.rows) pushed += row[t_phi] == 20.0 ? 1 : 0;
   CHECK(gaps == 0);
   CHECK(pushed == 100);  // 0.1 s at 1 kHz

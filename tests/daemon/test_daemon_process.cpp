@@ -1,5 +1,5 @@
-// bikesimd as a real process: exit codes, --check-config, SIGTERM, and the sd_notify protocol (READY, WATCHDOG; no
-// watchdog pings while the RT loop is stalled).
+// bikesimd as a real process: exit codes, --check-config, SIGTERM, and the sd_notify protocol (READY,
+// WATCHDOG; no watchdog pings while the RT loop is stalled).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -68,8 +68,8 @@ TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs, no WATCHDOG=1 
   SUBCASE("running loop pings") {
     ChildProcess d({bikesimd_path(), "--config", files.config, "--duration", "3"},
                    {"NOTIFY_SOCKET=" + sock, "WATCHDOG_USEC=200000"}, files.log);
-    // Keep draining the socket until the daemon exits: like systemd, or sd_notify blocks once the datagram queue
-    // (net.unix.max_dgram_qlen = 10) is full.
+    // Keep draining the socket until the daemon exits: like systemd, or sd_notify blocks once the datagram
+    // queue (net.unix.max_dgram_qlen = 10) is full.
     std::vector<NotifySocket::Message> messages;
     std::optional<int> status;
     for (int i = 0; i < 300 && !status; ++i) {
@@ -77,7 +77,8 @@ TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs, no WATCHDOG=1 
       status = d.wait_for(1ms);
     }
     const auto count = [&](const char* what) {
-      return std::count_if(messages.begin(), messages.end(), [&](const auto& m) { return contains(m.text, what); });
+      return std::count_if(messages.begin(), messages.end(),
+                           [&](const auto& m) { return contains(m.text, what); });
     };
     INFO("daemon log:\n", read_file(files.log));
     CHECK(count("READY=1") == 1);
@@ -87,7 +88,8 @@ TEST_CASE("sd_notify: READY=1 and WATCHDOG=1 while the loop runs, no WATCHDOG=1 
   }
   SUBCASE("stalled loop stops pinging (so systemd's WatchdogSec kills it)") {
     ChildProcess d({bikesimd_path(), "--config", files.config},
-                   {"NOTIFY_SOCKET=" + sock, "WATCHDOG_USEC=200000", "BIKESIM_TEST_STALL_AT_CYCLE=300"}, files.log);
+                   {"NOTIFY_SOCKET=" + sock, "WATCHDOG_USEC=200000", "BIKESIM_TEST_STALL_AT_CYCLE=300"},
+                   files.log);
     std::vector<NotifySocket::Message> messages;
     std::chrono::steady_clock::time_point ready_at{};
     for (int i = 0; i < 300 && ready_at == std::chrono::steady_clock::time_point{}; ++i) {
@@ -124,13 +126,14 @@ bool start_until_ready(ChildProcess& d, NotifySocket& notify) {
 }
 }  // namespace
 
-TEST_CASE("every terminating signal goes through the clean stop: exit 0, drive disabled, ring and socket removed") {
+TEST_CASE(
+    "every terminating signal goes through the clean stop: exit 0, drive disabled, ring and socket removed") {
   for (int sig : {SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM, SIGXCPU, SIGRTMIN + 3}) {
     CAPTURE(sig);
     DaemonFiles files;
     NotifySocket notify(files.dir + "/notify.sock");
-    ChildProcess d({bikesimd_path(), "--config", files.config}, {"NOTIFY_SOCKET=" + files.dir + "/notify.sock"},
-                   files.log);
+    ChildProcess d({bikesimd_path(), "--config", files.config},
+                   {"NOTIFY_SOCKET=" + files.dir + "/notify.sock"}, files.log);
     REQUIRE(start_until_ready(d, notify));
     d.signal(sig);
     const auto status = d.wait_for(10s);

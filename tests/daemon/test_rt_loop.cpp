@@ -1,5 +1,6 @@
-// The RT loop with the virtual rig and a real shared-memory ring: no allocation inside the loop, commands reach the
-// controller through the SPSC queue, and the overrun policy skips missed periods while keeping the phase.
+// The RT loop with the virtual rig and a real shared-memory ring: no allocation inside the loop, commands
+// reach the controller through the SPSC queue, and the overrun policy skips missed periods while keeping the
+// phase.
 #include <doctest/doctest.h>
 
 #include <stdexcept>
@@ -17,7 +18,8 @@ using namespace bikesim;
 
 using test::VirtualLoopFixture;
 
-TEST_CASE("2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
+TEST_CASE(
+    "2000 cycles of the RT loop (controller, virtual rig, ring publish, command queue) allocate nothing") {
   VirtualLoopFixture f("[run]\ninitial_state_deg = [5, 0, 0, 0]\n");
   loop::Controller& controller = f.controller;
   const std::string path = "/dev/shm/" + test::unique_name("bikesim-test-loop");
@@ -75,7 +77,8 @@ TEST_CASE("overrun policy: a 3.5 ms stall skips the missed periods, keeps the ph
   VirtualLoopFixture f;
   const core::LoopCounters counters = run_with_hook(f, 100, 1000000, slow_cycle);
   CHECK(counters.cycles == 100);
-  // At least the 3 whole periods of the stall are skipped (more only if this shared machine adds its own delays).
+  // At least the 3 whole periods of the stall are skipped (more only if this shared machine adds its own
+  // delays).
   CHECK(counters.overruns >= 3);
   CHECK(counters.overrun_events >= 1);
 }

@@ -1,6 +1,6 @@
 #pragma once
-// A synthetic 1 kHz "loop" for the DDS tests, the test publisher and the benchmark: the record of cycle k is a
-// pure function of k, so a subscriber can check every received pose against the source sample of its cycle.
+// A synthetic 1 kHz "loop" for the DDS tests, the test publisher and the benchmark: the record of cycle k is
+// a pure function of k, so a subscriber can check every received pose against the source sample of its cycle.
 #include <time.h>
 
 #include <cmath>

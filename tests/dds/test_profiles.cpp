@@ -1,14 +1,14 @@
-// The shipped XML profiles: the local one is confined to this host, the lab one parses (no participant is ever
-// created from it), bad files and names are reported by name.
+// The shipped XML profiles: the local one is confined to this host, the lab one parses (no participant is
+// ever created from it), bad files and names are reported by name.
 #include <doctest/doctest.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fstream>
 #include <string>
 
@@ -21,12 +21,13 @@ const std::string kLocal = std::string(BIKESIM_SOURCE_DIR) + "/config/dds-local.
 const std::string kLab = std::string(BIKESIM_SOURCE_DIR) + "/config/dds-lab.xml";
 }  // namespace
 
-TEST_CASE("bikesim_local: one UDPv4 transport white-listed to 127.0.0.1 - unicast discovery - intra-process off") {
+TEST_CASE(
+    "bikesim_local: one UDPv4 transport white-listed to 127.0.0.1 - unicast discovery - intra-process off") {
   const auto qos = bikesim::dds::load_participant_qos(kLocal, "bikesim_local");
   CHECK_FALSE(qos.transport().use_builtin_transports);
   REQUIRE(qos.transport().user_transports.size() == 1);
-  const auto* udp =
-      dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(qos.transport().user_transports[0].get());
+  const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+      qos.transport().user_transports[0].get());
   REQUIRE(udp != nullptr);
   REQUIRE(udp->interfaceWhiteList.size() == 1);
   CHECK(udp->interfaceWhiteList[0] == "127.0.0.1");
@@ -47,7 +48,8 @@ TEST_CASE("bikesim_local_shm: shared memory only") {
 }
 
 TEST_CASE("a participant created without naming a profile gets the confined default profile") {
-  (void)bikesim::dds::load_participant_qos(kLocal, "bikesim_local");  // loads the file (is_default_profile="true")
+  (void)bikesim::dds::load_participant_qos(kLocal,
+                                           "bikesim_local");  // loads the file (is_default_profile="true")
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   auto* p = factory->create_participant(101, fdds::PARTICIPANT_QOS_DEFAULT);
   REQUIRE(p != nullptr);
@@ -62,45 +64,49 @@ TEST_CASE("the lab profile parses - and the host-local check rejects it (it name
   const auto qos = bikesim::dds::load_participant_qos(kLab, "bikesim_lab");
   CHECK_FALSE(qos.transport().use_builtin_transports);
   REQUIRE(qos.transport().user_transports.size() == 1);
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(qos, "bikesim_lab"), doctest::Contains("192.168.50.10"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(qos, "bikesim_lab"),
+                       doctest::Contains("192.168.50.10"), std::runtime_error);
 }
 
 TEST_CASE("profiles that could leave the host are refused by name") {
   fdds::DomainParticipantQos builtin;  // Fast DDS defaults: built-in UDP on every interface + multicast
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(builtin, "x"), doctest::Contains("useBuiltinTransports"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(builtin, "x"),
+                       doctest::Contains("useBuiltinTransports"), std::runtime_error);
   auto qos = bikesim::dds::load_participant_qos(kLocal, "bikesim_local");
   auto two = qos;
-  two.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(two, "x"), doctest::Contains("exactly one"), std::runtime_error);
+  two.transport().user_transports.push_back(
+      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(two, "x"), doctest::Contains("exactly one"),
+                       std::runtime_error);
   auto multicast = qos;
   eprosima::fastrtps::rtps::Locator_t group;
   eprosima::fastrtps::rtps::IPLocator::setIPv4(group, 239, 255, 0, 1);
   multicast.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(group);
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(multicast, "x"), doctest::Contains("multicast"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(multicast, "x"), doctest::Contains("multicast"),
+                       std::runtime_error);
   auto peer = qos;
   eprosima::fastrtps::rtps::Locator_t remote;
   eprosima::fastrtps::rtps::IPLocator::setIPv4(remote, 10, 0, 0, 7);
   peer.wire_protocol().builtin.initialPeersList.push_back(remote);
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(peer, "x"), doctest::Contains("10.0.0.7"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(peer, "x"), doctest::Contains("10.0.0.7"),
+                       std::runtime_error);
 }
 
 TEST_CASE("bad profile inputs are reported with the file or profile name") {
   CHECK_THROWS_WITH_AS((void)bikesim::dds::load_participant_qos("/nonexistent/dds.xml", "bikesim_local"),
                        doctest::Contains("/nonexistent/dds.xml"), std::runtime_error);
-  CHECK_THROWS_WITH_AS((void)bikesim::dds::load_participant_qos(kLocal, "no_such_profile"), doctest::Contains("no_such_profile"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS((void)bikesim::dds::load_participant_qos(kLocal, "no_such_profile"),
+                       doctest::Contains("no_such_profile"), std::runtime_error);
   const std::string broken = std::string(BIKESIM_BINARY_DIR) + "/test_dds_profiles_broken.xml";
   std::ofstream(broken) << "<dds><profiles><participant profile_name=\"x\"><rtps>";
-  CHECK_THROWS_WITH_AS((void)bikesim::dds::load_participant_qos(broken, "x"), doctest::Contains("not a valid"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS((void)bikesim::dds::load_participant_qos(broken, "x"),
+                       doctest::Contains("not a valid"), std::runtime_error);
   std::remove(broken.c_str());
 }
 
 TEST_CASE("participant_profile_of: the default participant profile of each shipped file") {
   CHECK(bikesim::dds::participant_profile_of(kLocal) == "bikesim_local");
   CHECK(bikesim::dds::participant_profile_of(kLab) == "bikesim_lab");
-  CHECK_THROWS_WITH_AS((void)bikesim::dds::participant_profile_of("/nonexistent.xml"), doctest::Contains("/nonexistent.xml"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS((void)bikesim::dds::participant_profile_of("/nonexistent.xml"),
+                       doctest::Contains("/nonexistent.xml"), std::runtime_error);
 }

@@ -40,11 +40,12 @@ TEST_CASE("PosePublisher refuses a missing source and nonsense rates before crea
   CHECK_THROWS_AS(dds::PosePublisher(o, any_record), std::invalid_argument);
 }
 
-TEST_CASE("a sample whose cycle did not advance is not published again - no sample means nothing is written") {
+TEST_CASE(
+    "a sample whose cycle did not advance is not published again - no sample means nothing is written") {
   std::atomic<int> calls{0};
   auto stuck = [&](core::CycleRecord& r) {
     r = dds::testing::synthetic_record(42);  // the daemon stopped: the newest sample stays the same
-    return ++calls > 3;                       // and the first three ticks have no sample at all
+    return ++calls > 3;                      // and the first three ticks have no sample at all
   };
   dds::PosePublisher pub(options_for(121), stuck);
   pub.start();
@@ -61,10 +62,11 @@ TEST_CASE("a sample whose cycle did not advance is not published again - no samp
   const auto ticks = s.ticks;
   std::this_thread::sleep_for(50ms);
   CHECK(pub.stats().ticks == ticks);  // stopped means stopped
-  pub.stop();                          // idempotent
+  pub.stop();                         // idempotent
 }
 
-TEST_CASE("pitch: the sample's own pitch is sent unless it is missing (NaN) - then the callback computes it") {
+TEST_CASE(
+    "pitch: the sample's own pitch is sent unless it is missing (NaN) - then the callback computes it") {
   std::atomic<std::uint64_t> cycle{0};
   std::atomic<bool> with_pitch{true};
   auto source = [&](core::CycleRecord& r) {

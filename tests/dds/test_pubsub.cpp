@@ -1,5 +1,6 @@
-// Publisher and subscriber in two real processes (bikesim-dds-testpub = the daemon's PosePublisher on a synthetic
-// 1 kHz source), inside one network namespace with only lo. Each test case uses a domain id of its own.
+// Publisher and subscriber in two real processes (bikesim-dds-testpub = the daemon's PosePublisher on a
+// synthetic 1 kHz source), inside one network namespace with only lo. Each test case uses a domain id of its
+// own.
 #include <doctest/doctest.h>
 
 #include <atomic>
@@ -30,11 +31,13 @@ ChildProcess start_testpub(std::uint32_t domain, std::vector<std::string> extra 
   return ChildProcess(bikesim::test::PipeOutput{.with_stderr = false}, argv);  // stderr stays in the test log
 }
 
-// The next JSON line of `type` on the child's stdout (Fast DDS may log other lines there); null on timeout/EOF.
+// The next JSON line of `type` on the child's stdout (Fast DDS may log other lines there); null on
+// timeout/EOF.
 nlohmann::json read_json(ChildProcess& child, const std::string& type, std::chrono::seconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
-    const auto line = child.read_line(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
+    const auto line = child.read_line(
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()));
     if (line.empty()) break;
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_object() && j.value("type", "") == type) return j;
@@ -74,7 +77,8 @@ TEST_CASE("poses from another process: strictly increasing cycles - values of th
     const auto& p = got[i].pose;
     stats.observe(p, got[i].receive_realtime_ns);
     if (i > 0) REQUIRE(p.cycle() > got[i - 1].pose.cycle());
-    // The pose equals the source sample of its cycle (stamp_ns is the publisher's clock; pitch from the solver).
+    // The pose equals the source sample of its cycle (stamp_ns is the publisher's clock; pitch from the
+    // solver).
     const auto rec = dds::testing::synthetic_record(p.cycle());
     const auto expected = dds::pose_from_record(rec, p.pitch_rad());
     CHECK(p.x_m() == expected.x_m());
@@ -95,9 +99,10 @@ TEST_CASE("poses from another process: strictly increasing cycles - values of th
   const auto missed = js["missed_deadlines"].get<std::uint64_t>();
 
   // Rate over the run from the publisher's stamps (absolute 120 Hz deadlines). Never faster than 120 Hz
-  // (no catch-up bursts). The issue's 120 Hz +- 2 % and the loss bound are asserted when the publisher kept its
-  // schedule; a normal-priority thread on an overloaded machine can miss deadlines (it then skips them and says
-  // so in missed_deadlines), which is reported, not failed (no timing asserts on this noisy machine).
+  // (no catch-up bursts). The issue's 120 Hz +- 2 % and the loss bound are asserted when the publisher kept
+  // its schedule; a normal-priority thread on an overloaded machine can miss deadlines (it then skips them
+  // and says so in missed_deadlines), which is reported, not failed (no timing asserts on this noisy
+  // machine).
   const double span_s = static_cast<double>(got.back().pose.stamp_ns() - got.front().pose.stamp_ns()) / 1e9;
   const double rate_hz = (kSamples - 1) / span_s;
   const auto total = stats.total();
@@ -114,7 +119,8 @@ TEST_CASE("poses from another process: strictly increasing cycles - values of th
 }
 
 TEST_CASE("a late joiner gets the last Status at once (RELIABLE + TRANSIENT_LOCAL)") {
-  // Status every 20 s: the first is written at start, so what the late subscriber gets must be that stored one.
+  // Status every 20 s: the first is written at start, so what the late subscriber gets must be that stored
+  // one.
   auto pub = start_testpub(111, {"--status-hz", "0.05", "--fault-code", "7"});
   expect_ready(pub);
   std::this_thread::sleep_for(1s);
@@ -179,7 +185,8 @@ TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a s
   CHECK(err.str().empty());
 }
 
-TEST_CASE("bikesimctl pose logic: --summary prints one line per second - stale samples are counted - not live") {
+TEST_CASE(
+    "bikesimctl pose logic: --summary prints one line per second - stale samples are counted - not live") {
   auto pub = start_testpub(114, {"--stamp-offset-ms", "300"});
   expect_ready(pub);
   ctl::PoseCommandOptions options;

@@ -33,14 +33,14 @@ TEST_CASE("loss is estimated from cycle gaps of about 1000/120 cycles per pose")
   dds::PoseStreamStats stats;
   std::uint64_t t = 1'000 * kMs;
   CHECK(stats.observe(pose_at(100, t), t).lost_before == 0);
-  CHECK(stats.observe(pose_at(108, t), t).lost_before == 0);   // 8 cycles: next pose
-  CHECK(stats.observe(pose_at(117, t), t).lost_before == 0);   // 9 cycles: next pose
-  CHECK(stats.observe(pose_at(134, t), t).lost_before == 1);   // 17 cycles: one missing
-  CHECK(stats.observe(pose_at(184, t), t).lost_before == 5);   // 50 cycles = 6 steps
-  const auto o = stats.observe(pose_at(150, t), t);             // older than the previous one
+  CHECK(stats.observe(pose_at(108, t), t).lost_before == 0);  // 8 cycles: next pose
+  CHECK(stats.observe(pose_at(117, t), t).lost_before == 0);  // 9 cycles: next pose
+  CHECK(stats.observe(pose_at(134, t), t).lost_before == 1);  // 17 cycles: one missing
+  CHECK(stats.observe(pose_at(184, t), t).lost_before == 5);  // 50 cycles = 6 steps
+  const auto o = stats.observe(pose_at(150, t), t);           // older than the previous one
   CHECK(o.out_of_order);
   CHECK(o.lost_before == 0);
-  CHECK(stats.observe(pose_at(192, t), t).lost_before == 0);   // compared with 184, not 150
+  CHECK(stats.observe(pose_at(192, t), t).lost_before == 0);  // compared with 184, not 150
   const auto total = stats.total();
   CHECK(total.lost == 6);
   CHECK(total.out_of_order == 1);
@@ -50,7 +50,8 @@ TEST_CASE("loss is estimated from cycle gaps of about 1000/120 cycles per pose")
 TEST_CASE("a late publisher wake-up (one gap long and the next short) is not counted as loss") {
   dds::PoseStreamStats stats;
   const std::uint64_t t = 1'000 * kMs;
-  for (std::uint64_t cycle : {100, 113, 117, 125, 133, 142}) CHECK(stats.observe(pose_at(cycle, t), t).lost_before == 0);
+  for (std::uint64_t cycle : {100, 113, 117, 125, 133, 142})
+    CHECK(stats.observe(pose_at(cycle, t), t).lost_before == 0);
   CHECK(stats.observe(pose_at(167, t), t).lost_before == 2);  // 142 -> 167 = 3 steps
   CHECK(stats.total().lost == 2);
 }
@@ -58,7 +59,8 @@ TEST_CASE("a late publisher wake-up (one gap long and the next short) is not cou
 TEST_CASE("rate from receive times - windows restart - the total does not") {
   dds::PoseStreamStats stats;
   const std::uint64_t period = 1'000'000'000ULL / 120;
-  for (std::uint64_t k = 0; k < 121; ++k) stats.observe(pose_at(k * 1000 / 120, k * period), k * period + 20'000);
+  for (std::uint64_t k = 0; k < 121; ++k)
+    stats.observe(pose_at(k * 1000 / 120, k * period), k * period + 20'000);
   auto w = stats.take_window();
   CHECK(w.received == 121);
   CHECK(w.rate_hz == doctest::Approx(120.0).epsilon(1e-3));

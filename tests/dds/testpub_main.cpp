@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   options.participant.require_loopback_only = true;
 
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
@@ -57,13 +57,13 @@ int main(int argc, char** argv) {
   };
   auto fault_text = [](std::uint64_t code) { return "synthetic fault " + std::to_string(code); };
   try {
-    dds::PosePublisher publisher(options, latest, {}, dds::make_pitch_function(dds::testing::benchmark_pitch_solver()),
-                                 fault_text);
+    dds::PosePublisher publisher(
+        options, latest, {}, dds::make_pitch_function(dds::testing::benchmark_pitch_solver()), fault_text);
     publisher.start();
     std::cout << nlohmann::json{{"type", "ready"}, {"pid", getpid()}}.dump() << std::endl;
     const auto t0 = std::chrono::steady_clock::now();
-    while (!g_stop.load() &&
-           (seconds <= 0.0 || std::chrono::steady_clock::now() - t0 < std::chrono::duration<double>(seconds))) {
+    while (!g_stop.load() && (seconds <= 0.0 || std::chrono::steady_clock::now() - t0 <
+                                                    std::chrono::duration<double>(seconds))) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     publisher.stop();
@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
                                 {"no_sample_ticks", s.no_sample_ticks},
                                 {"repeated_sample_ticks", s.repeated_sample_ticks},
                                 {"missed_deadlines", s.missed_deadlines},
-                                {"write_us", {{"p50", s.write_p50_us}, {"p99", s.write_p99_us}, {"max", s.write_max_us}}}}
+                                {"write_us",
+                                 {{"p50", s.write_p50_us}, {"p99", s.write_p99_us}, {"max", s.write_max_us}}}}
                      .dump()
               << std::endl;
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
-// Fuzz target: the control protocol's line parser (ipc/src/control_protocol.cpp), what the daemon runs on every line
-// a client sends. Either a request comes out that is a known command (or status), or an error that is bounded and
-// can be sent back as JSON. Lines longer than the server's limit are cut to it, as the server does.
+// Fuzz target: the control protocol's line parser (ipc/src/control_protocol.cpp), what the daemon runs on
+// every line a client sends. Either a request comes out that is a known command (or status), or an error that
+// is bounded and can be sent back as JSON. Lines longer than the server's limit are cut to it, as the server
+// does.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -10,7 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view line(reinterpret_cast<const char*>(data), size);
-  if (line.size() > bikesim::ipc::kMaxControlLineBytes) line = line.substr(0, bikesim::ipc::kMaxControlLineBytes);
+  if (line.size() > bikesim::ipc::kMaxControlLineBytes)
+    line = line.substr(0, bikesim::ipc::kMaxControlLineBytes);
   const bikesim::ipc::ControlLimits limits;
   const auto r = bikesim::ipc::parse_control_request(line, limits);
   if (r) {

@@ -1,7 +1,7 @@
-// Fuzz target: a reader attaching to a state-ring file of arbitrary bytes (ipc/src/state_ring_reader.cpp), as any
-// tool does with whatever is at the ring path. The input becomes the file; attach either fails with a message, or
-// the reader's every call (read_next until empty, latest, counters, check, seeks) returns without a crash, a hang or
-// a read outside the mapping (ASan+UBSan in the fuzz build).
+// Fuzz target: a reader attaching to a state-ring file of arbitrary bytes (ipc/src/state_ring_reader.cpp), as
+// any tool does with whatever is at the ring path. The input becomes the file; attach either fails with a
+// message, or the reader's every call (read_next until empty, latest, counters, check, seeks) returns without
+// a crash, a hang or a read outside the mapping (ASan+UBSan in the fuzz build).
 #include <fcntl.h>
 #include <unistd.h>
 

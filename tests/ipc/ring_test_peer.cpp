@@ -1,14 +1,14 @@
-// ring_test_peer: the other process of the ipc tests (and a tiny stand-in writer for tool tests without bikesimd).
+// ring_test_peer: the other process of the ipc tests (and a tiny stand-in writer for tool tests without
+// bikesimd).
 //   read PATH [--from-oldest]            reader: checks every sample, prints "result accepted=.. lost=.. ..."
 //   write PATH RATE_HZ SECONDS [SLOTS]   writer of self-checking samples (RATE_HZ 0 = full speed)
 //   hold PATH                            creates a ring and keeps it alive until killed
 //   die PATH                             creates a ring and exits without cleaning up (a crashed daemon)
 //   fake-daemon RING SOCKET SECONDS      1 kHz loop + control server: applies commands, acks them in the ring
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <time.h>
 #include <unistd.h>
-
-#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdio>
@@ -78,11 +78,12 @@ int run_read(const std::string& path, bool from_oldest) {
       }
     }
   }
-  std::printf("result accepted=%llu lost=%llu torn=%llu bad=%llu misplaced=%llu start=%llu end=%llu laps=%llu\n",
-              static_cast<unsigned long long>(reader.accepted()), static_cast<unsigned long long>(reader.lost()),
-              static_cast<unsigned long long>(reader.torn()), static_cast<unsigned long long>(bad),
-              static_cast<unsigned long long>(misplaced), static_cast<unsigned long long>(start),
-              static_cast<unsigned long long>(reader.cursor()), static_cast<unsigned long long>(laps));
+  std::printf(
+      "result accepted=%llu lost=%llu torn=%llu bad=%llu misplaced=%llu start=%llu end=%llu laps=%llu\n",
+      static_cast<unsigned long long>(reader.accepted()), static_cast<unsigned long long>(reader.lost()),
+      static_cast<unsigned long long>(reader.torn()), static_cast<unsigned long long>(bad),
+      static_cast<unsigned long long>(misplaced), static_cast<unsigned long long>(start),
+      static_cast<unsigned long long>(reader.cursor()), static_cast<unsigned long long>(laps));
   std::fflush(stdout);
   return 0;
 }
@@ -163,7 +164,8 @@ int run_fake_daemon(const std::string& ring_path, const std::string& socket_path
   std::uint64_t deadline = now_ns(CLOCK_MONOTONIC) + period;
   const std::uint64_t cycles = static_cast<std::uint64_t>(seconds * 1000.0);
   for (std::uint64_t k = 0; k < cycles && !shutdown && !g_stop; ++k) {
-    timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull), static_cast<long>(deadline % 1'000'000'000ull)};
+    timespec ts{static_cast<time_t>(deadline / 1'000'000'000ull),
+                static_cast<long>(deadline % 1'000'000'000ull)};
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
     const std::uint64_t woke = now_ns(CLOCK_MONOTONIC);
     const std::uint64_t latency = woke > deadline ? woke - deadline : 0;
@@ -178,17 +180,26 @@ int run_fake_daemon(const std::string& ring_path, const std::string& socket_path
       }
       outcomes.try_push({c.seq, k, OutcomeKind::kApplied, RejectReason::kNone});
       switch (c.kind) {
-        case CommandKind::kSetSpeed: speed = c.speed_mps; break;
-        case CommandKind::kPause: state = core::RunState::kPaused; break;
-        case CommandKind::kResume: state = core::RunState::kRunning; break;
+        case CommandKind::kSetSpeed:
+          speed = c.speed_mps;
+          break;
+        case CommandKind::kPause:
+          state = core::RunState::kPaused;
+          break;
+        case CommandKind::kResume:
+          state = core::RunState::kRunning;
+          break;
         case CommandKind::kPerturb:
           if (c.perturb_axis == PerturbAxis::kRoll) {
             perturb_Nm = c.amplitude_Nm;
             perturb_left_s = c.duration_s;
           }
           break;
-        case CommandKind::kShutdown: shutdown = true; break;
-        default: break;
+        case CommandKind::kShutdown:
+          shutdown = true;
+          break;
+        default:
+          break;
       }
       ack = c.seq;
     }
@@ -224,7 +235,8 @@ int main(int argc, char** argv) {
   signal(SIGINT, on_signal);
   spdlog::set_level(spdlog::level::warn);
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "read" && argc >= 3) return run_read(argv[2], argc >= 4 && std::string(argv[3]) == "--from-oldest");
+  if (mode == "read" && argc >= 3)
+    return run_read(argv[2], argc >= 4 && std::string(argv[3]) == "--from-oldest");
   if (mode == "write" && argc >= 5) {
     return run_write(argv[2], std::atof(argv[3]), std::atof(argv[4]),
                      argc >= 6 ? static_cast<std::size_t>(std::atoll(argv[5])) : 16384);
@@ -232,8 +244,9 @@ int main(int argc, char** argv) {
   if (mode == "hold" && argc >= 3) return run_hold(argv[2], false);
   if (mode == "die" && argc >= 3) return run_hold(argv[2], true);
   if (mode == "fake-daemon" && argc >= 5) return run_fake_daemon(argv[2], argv[3], std::atof(argv[4]));
-  std::fprintf(stderr,
-               "usage: ring_test_peer read PATH [--from-oldest] | write PATH RATE_HZ SECONDS [SLOTS] | hold PATH | "
-               "die PATH | fake-daemon RING SOCKET SECONDS\n");
+  std::fprintf(
+      stderr,
+      "usage: ring_test_peer read PATH [--from-oldest] | write PATH RATE_HZ SECONDS [SLOTS] | hold PATH | "
+      "die PATH | fake-daemon RING SOCKET SECONDS\n");
   return 64;
 }

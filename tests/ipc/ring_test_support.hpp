@@ -66,7 +66,8 @@ inline std::string unique_shm_path(const std::string& tag) {
 
 inline std::string unique_socket_path(const std::string& tag) {
   static std::atomic<int> counter{0};
-  return "/tmp/bikesim-test-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".sock";
+  return "/tmp/bikesim-test-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++) +
+         ".sock";
 }
 
 // A child process with its stdout and stderr on a pipe (tests/support/child_process.hpp).

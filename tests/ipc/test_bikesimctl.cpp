@@ -1,14 +1,12 @@
-// bikesimctl against real processes: ring_test_peer's fake daemon (1 kHz ring writer + control server) stands in
-// for bikesimd (the daemon end-to-end tests live with the daemon).
+// bikesimctl against real processes: ring_test_peer's fake daemon (1 kHz ring writer + control server) stands
+// in for bikesimd (the daemon end-to-end tests live with the daemon).
 #include <doctest/doctest.h>
-
 #include <signal.h>
 #include <unistd.h>
 
 #include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "ring_test_support.hpp"
 
@@ -167,7 +165,8 @@ TEST_CASE("bikesimctl against a running (fake) daemon: status, stats, watch, rec
     const Run r = ctl(cat(d.paths(), {"watch", "--count", "3", "--rate-hz", "20"}));
     CHECK(r.code == 0);
     std::size_t screens = 0;
-    for (auto p = r.output.find("\x1b[H\x1b[2J"); p != std::string::npos; p = r.output.find("\x1b[H\x1b[2J", p + 1)) {
+    for (auto p = r.output.find("\x1b[H\x1b[2J"); p != std::string::npos;
+         p = r.output.find("\x1b[H\x1b[2J", p + 1)) {
       ++screens;
     }
     CHECK(screens == 3);
@@ -241,9 +240,10 @@ TEST_CASE("bikesimctl record: the daemon restarting under it stops the recording
   auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"record", csv_path})));
   REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output());  // attached
   std::this_thread::sleep_for(300ms);
-  // The recorder checks the writer every 100 ms; a restart it sees as one step (not first "writer gone") is one
-  // that happens while it is not looking. Stopping it makes that deterministic: on a loaded machine the new
-  // daemon's start took longer than 100 ms and the recorder rightly reported "the daemon stopped" instead.
+  // The recorder checks the writer every 100 ms; a restart it sees as one step (not first "writer gone") is
+  // one that happens while it is not looking. Stopping it makes that deterministic: on a loaded machine the
+  // new daemon's start took longer than 100 ms and the recorder rightly reported "the daemon stopped"
+  // instead.
   kill(rec->pid(), SIGSTOP);
   kill(d.child->pid(), SIGKILL);  // crash: ring file stays behind
   d.child->wait();
@@ -261,7 +261,8 @@ TEST_CASE("bikesimctl record: a daemon that dies ends the recording after draini
   FakeDaemon d;
   d.start();
   const std::string csv_path = test::unique_shm_path("died") + ".csv";
-  auto rec = test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"--max-heartbeat-age-s", "0.3", "record", csv_path})));
+  auto rec =
+      test::spawn(cat({BIKESIMCTL}, cat(d.paths(), {"--max-heartbeat-age-s", "0.3", "record", csv_path})));
   REQUIRE_MESSAGE(rec->wait_for_output("recording", 5s), rec->output());  // attached
   std::this_thread::sleep_for(300ms);
   kill(d.child->pid(), SIGKILL);

@@ -1,9 +1,9 @@
-// Control protocol and server: validation with named fields and ranges, errors keep the connection, commands reach
-// the SPSC queue with increasing seq numbers, overlong lines, several clients, SO_PEERCRED, stale socket files.
+// Control protocol and server: validation with named fields and ranges, errors keep the connection, commands
+// reach the SPSC queue with increasing seq numbers, overlong lines, several clients, SO_PEERCRED, stale
+// socket files.
 #include <doctest/doctest.h>
-
-#include <spdlog/spdlog.h>
 #include <grp.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/un.h>
@@ -11,10 +11,10 @@
 
 #include <cmath>
 
+#include "bikesim/core/units.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "ring_test_support.hpp"
-#include "bikesim/core/units.hpp"
 
 using bikesim::core::kPi;
 
@@ -45,8 +45,12 @@ struct ServerFixture {
   int shutdowns = 0;
   ControlServer server;
   ServerFixture()
-      : server(options_for(path), queue,
-               [] { return json{{"state", "RUNNING"}, {"speed_mps", 4.0}}; }, [this] { ++shutdowns; }) {
+      : server(
+            options_for(path), queue,
+            [] {
+              return json{{"state", "RUNNING"}, {"speed_mps", 4.0}};
+            },
+            [this] { ++shutdowns; }) {
     spdlog::set_level(spdlog::level::warn);
   }
   ~ServerFixture() {
@@ -92,8 +96,10 @@ TEST_CASE("parse: errors name the field and the allowed range") {
   CHECK(contains(error_of(R"({"speed_mps":3})"), "\"cmd\""));
   CHECK(contains(error_of(R"({"cmd":"fly"})"), "unknown command \"fly\""));
   CHECK(contains(error_of(R"({"cmd":"set_speed"})"), "needs \"speed_mps\""));
-  CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":"fast"})"), "\"speed_mps\" must be a number in [0, 10]"));
-  CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":11})"), "\"speed_mps\" = 11 is out of range [0, 10]"));
+  CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":"fast"})"),
+                 "\"speed_mps\" must be a number in [0, 10]"));
+  CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":11})"),
+                 "\"speed_mps\" = 11 is out of range [0, 10]"));
   CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":-1})"), "out of range [0, 10]"));
   CHECK(contains(error_of(R"({"cmd":"set_speed","speed_mps":4,"extra":1})"), "unknown field \"extra\""));
   CHECK(contains(error_of(R"({"cmd":"pause","now":true})"), "unknown field \"now\""));
@@ -105,7 +111,8 @@ TEST_CASE("parse: errors name the field and the allowed range") {
   CHECK(contains(error_of(R"({"cmd":"perturb","kind":"yaw","amplitude_Nm":1,"duration_s":1})"), "\"roll\""));
   CHECK(contains(error_of(R"({"cmd":"perturb","kind":"roll","amplitude_Nm":51,"duration_s":1})"),
                  "\"amplitude_Nm\" = 51 is out of range [-50, 50]"));
-  CHECK(contains(error_of(R"({"cmd":"perturb","kind":"steer","amplitude_Nm":11,"duration_s":1})"), "[-10, 10]"));
+  CHECK(contains(error_of(R"({"cmd":"perturb","kind":"steer","amplitude_Nm":11,"duration_s":1})"),
+                 "[-10, 10]"));
   CHECK(contains(error_of(R"({"cmd":"perturb","kind":"roll","amplitude_Nm":1,"duration_s":0})"), "> 0"));
   CHECK(contains(error_of(R"({"cmd":"perturb","kind":"roll","amplitude_Nm":1,"duration_s":3})"), "[0, 2]"));
   CHECK(contains(error_of(std::string(5000, ' ')), "limit is 4096"));
@@ -198,7 +205,8 @@ TEST_CASE("server: commands reach the queue with increasing seq, status is answe
   REQUIRE(a.ok());
   CHECK(a.value()["ok"] == true);
   CHECK(a.value()["seq"] == 1);
-  auto b = client->request(json{{"cmd", "perturb"}, {"kind", "roll"}, {"amplitude_Nm", 20}, {"duration_s", 0.1}});
+  auto b =
+      client->request(json{{"cmd", "perturb"}, {"kind", "roll"}, {"amplitude_Nm", 20}, {"duration_s", 0.1}});
   REQUIRE(b.ok());
   CHECK(b.value()["seq"] == 2);
   auto st = client->request(json{{"cmd", "status"}});
@@ -223,7 +231,9 @@ TEST_CASE("server: commands reach the queue with increasing seq, status is answe
   CHECK(f.server.last_seq() == 3);
 }
 
-TEST_CASE("server: malformed, unknown, out of range and overlong lines get errors and the connection stays usable") {
+TEST_CASE(
+    "server: malformed, unknown, out of range and overlong lines get errors and the connection stays "
+    "usable") {
   ServerFixture f;
   REQUIRE(f.server.start().ok());
   auto client = ControlClient::connect(f.path);
@@ -238,7 +248,8 @@ TEST_CASE("server: malformed, unknown, out of range and overlong lines get error
   expect_error("this is not json", "malformed JSON");
   expect_error(R"({"cmd":"launch"})", "unknown command");
   expect_error(R"({"cmd":"set_speed","speed_mps":99})", "out of range [0, 10]");
-  expect_error(std::string(10000, 'a'), "longer than 4096 bytes");  // one error, the rest of the line discarded
+  expect_error(std::string(10000, 'a'),
+               "longer than 4096 bytes");  // one error, the rest of the line discarded
   auto ok = client->request(json{{"cmd", "pause"}});
   REQUIRE(ok.ok());
   CHECK(ok.value()["ok"] == true);
@@ -261,7 +272,8 @@ TEST_CASE("server: two requests in one write, several clients at once") {
   auto r2 = c2->request(json{{"cmd", "clear_fault"}});
   REQUIRE(r2.ok());
   CHECK(r2.value()["ok"] == true);
-  auto r1b = c1->request_line(R"({"cmd":"status"})");  // the second answer of the first write is already waiting
+  auto r1b =
+      c1->request_line(R"({"cmd":"status"})");  // the second answer of the first write is already waiting
   REQUIRE(r1b.ok());
   CHECK(json::parse(r1b.value())["cmd"] == "resume");
   CHECK(f.server.last_seq() == 3);
@@ -304,7 +316,10 @@ TEST_CASE("server: socket mode 0660, stale socket removed, live socket and non-s
   CHECK(refused.error().code == ErrorCode::kInUse);
 
   const std::string plain = ipc::test::unique_socket_path("plain");
-  { std::FILE* file = std::fopen(plain.c_str(), "w"); std::fclose(file); }
+  {
+    std::FILE* file = std::fopen(plain.c_str(), "w");
+    std::fclose(file);
+  }
   ControlServer third(options_for(plain), other_queue, {}, {});
   auto not_socket = third.start();
   REQUIRE_FALSE(not_socket.ok());

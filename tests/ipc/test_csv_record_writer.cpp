@@ -1,4 +1,5 @@
-// CsvRecordWriter: header from the X-macro (docs/design.md §10 column order), full-precision rows, write errors.
+// CsvRecordWriter: header from the X-macro (docs/design.md §10 column order), full-precision rows, write
+// errors.
 #include <doctest/doctest.h>
 #include <unistd.h>
 
@@ -18,9 +19,11 @@ using namespace bikesim::ipc;
 
 TEST_CASE("CSV header starts with the docs/design.md §10 schema and lists every field") {
   const std::string h = CsvRecordWriter::header();
-  CHECK(h.rfind("t_s,cycle,v_mps,psi_rad,phi_rad,delta_rad,phidot_radps,deltadot_radps,x_m,y_m,pitch_rad,T_phi_Nm,"
-                "T_delta_Nm,T_sensor_Nm,delta_meas_rad,deltadot_cmd_radps,state,wake_latency_us,compute_us",
-                0) == 0);
+  CHECK(
+      h.rfind(
+          "t_s,cycle,v_mps,psi_rad,phi_rad,delta_rad,phidot_radps,deltadot_radps,x_m,y_m,pitch_rad,T_phi_Nm,"
+          "T_delta_Nm,T_sensor_Nm,delta_meas_rad,deltadot_cmd_radps,state,wake_latency_us,compute_us",
+          0) == 0);
   std::size_t commas = 0;
   for (char c : h) commas += c == ',';
   CHECK(commas + 1 == core::kCycleRecordWords);
@@ -131,11 +134,12 @@ TEST_CASE("CSV: t_s from the cycle is written as the exact decimal (shortest rou
 }
 
 TEST_CASE("CSV: the per-column cache writes the same bytes as format_row, row after row") {
-  // Values that repeat, change, and differ only in bits that compare equal (0.0 and -0.0) or never compare equal
-  // (NaN): each row must be exactly CsvRecordWriter::row() of its record.
+  // Values that repeat, change, and differ only in bits that compare equal (0.0 and -0.0) or never compare
+  // equal (NaN): each row must be exactly CsvRecordWriter::row() of its record.
   const std::string path = ipc::test::unique_shm_path("csv-cache") + ".csv";
-  const std::vector<double> values = {0.0, 0.0, -0.0, -0.0, 1.5, 1.5, std::nan(""), std::nan(""), 0.1 + 0.2,
-                                      -1.0 / 3.0, -1.0 / 3.0, 1e-300, HUGE_VAL, -HUGE_VAL, 123456789.125, 0.0};
+  const std::vector<double> values = {
+      0.0,       0.0,        -0.0,       -0.0,   1.5,      1.5,       std::nan(""),  std::nan(""),
+      0.1 + 0.2, -1.0 / 3.0, -1.0 / 3.0, 1e-300, HUGE_VAL, -HUGE_VAL, 123456789.125, 0.0};
   std::vector<std::string> expected;
   {
     CsvRecordWriter w;
@@ -145,7 +149,7 @@ TEST_CASE("CSV: the per-column cache writes the same bytes as format_row, row af
       r.t_s = static_cast<double>(i) * 0.001;
       r.cycle = i;
       r.phi_rad = values[i];
-      r.v_mps = 5.0;                             // constant: from the cache after row 0
+      r.v_mps = 5.0;                                 // constant: from the cache after row 0
       r.T_delta_Nm = values[values.size() - 1 - i];  // another column, another order
       r.pitch_rad = i % 3 == 0 ? 0.3 : -0.0;
       expected.push_back(CsvRecordWriter::row(r));

@@ -9,7 +9,8 @@ using namespace bikesim;
 using namespace bikesim::ipc;
 
 TEST_CASE("ring ABI v1: sizes and offsets") {
-  // The static_asserts in ring_layout.hpp already fail the build; these repeat the numbers a Python reader uses.
+  // The static_asserts in ring_layout.hpp already fail the build; these repeat the numbers a Python reader
+  // uses.
   CHECK(kRingHeaderSize == 12288);
   CHECK(kSlotSize == 256);
   CHECK(sizeof(RingSlot) == 256);
@@ -35,8 +36,8 @@ TEST_CASE("schema hash covers field types, names and columns") {
   std::uint64_t renamed = fnv1a64("bikesim.CycleRecord;");
   std::uint64_t original = renamed;
   bool first = true;
-#define HASH_FIELD(type, name, column)                                              \
-  original = fnv1a64(#type " " #name " " column ";", original);                     \
+#define HASH_FIELD(type, name, column)                                                        \
+  original = fnv1a64(#type " " #name " " column ";", original);                               \
   renamed = fnv1a64(first ? "double t_sec t_sec;" : #type " " #name " " column ";", renamed); \
   first = false;
   BIKESIM_CYCLE_RECORD_FIELDS(HASH_FIELD)

@@ -1,8 +1,8 @@
-// Stress (>= 10 s): one writer at full speed, 4 reader processes, plus a reader killed with SIGKILL mid-read and a
-// reader stopped with SIGSTOP for 2 s. Every accepted sample must pass its checksum and sit at its index; every reader
-// accounts for its whole range exactly (accepted + lost == samples from its start to the final head).
+// Stress (>= 10 s): one writer at full speed, 4 reader processes, plus a reader killed with SIGKILL mid-read
+// and a reader stopped with SIGSTOP for 2 s. Every accepted sample must pass its checksum and sit at its
+// index; every reader accounts for its whole range exactly (accepted + lost == samples from its start to the
+// final head).
 #include <doctest/doctest.h>
-
 #include <signal.h>
 
 #include <cstdio>
@@ -85,8 +85,8 @@ TEST_CASE("stress: full-speed writer, 4 reader processes, SIGSTOP and SIGKILL re
     REQUIRE(code == 0);
     auto m = parse_result(readers[i]->output());
     REQUIRE(m.count("accepted"));
-    MESSAGE("reader " << i << ": accepted " << m["accepted"] << ", lost " << m["lost"] << " (torn " << m["torn"]
-                      << "), range " << m["start"] << ".." << m["end"]);
+    MESSAGE("reader " << i << ": accepted " << m["accepted"] << ", lost " << m["lost"] << " (torn "
+                      << m["torn"] << "), range " << m["start"] << ".." << m["end"]);
     CHECK(m["bad"] == 0);        // every accepted sample passed its checksum
     CHECK(m["misplaced"] == 0);  // and carried the cycle number of its index
     CHECK(m["accepted"] > 0);

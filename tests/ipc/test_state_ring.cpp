@@ -1,7 +1,7 @@
-// State ring: writer/reader agreement, laps, torn reads, attach errors on corrupted files, ownership of the file
-// (live writer refuses a second one, a dead writer's file is replaced), restarts seen by readers. Real /dev/shm files.
+// State ring: writer/reader agreement, laps, torn reads, attach errors on corrupted files, ownership of the
+// file (live writer refuses a second one, a dead writer's file is replaced), restarts seen by readers. Real
+// /dev/shm files.
 #include <doctest/doctest.h>
-
 #include <grp.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -51,7 +51,9 @@ void write_file(const std::string& path, const std::string& bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-void put_word(std::string& bytes, std::size_t offset, std::uint64_t v) { std::memcpy(bytes.data() + offset, &v, 8); }
+void put_word(std::string& bytes, std::size_t offset, std::uint64_t v) {
+  std::memcpy(bytes.data() + offset, &v, 8);
+}
 
 bool same_words(const core::CycleRecord& a, const core::CycleRecord& b) {
   return std::memcmp(&a, &b, sizeof(a)) == 0;
@@ -98,7 +100,8 @@ TEST_CASE("file is created 0640, regular, sized for the declared slots") {
 }
 
 TEST_CASE("the file is given to the configured group when that group exists") {
-  // The machine may have no group bikesim; any existing group shows the mechanism (chown needs root or membership).
+  // The machine may have no group bikesim; any existing group shows the mechanism (chown needs root or
+  // membership).
   group* g = getgrnam("users");
   if (g == nullptr) return;
   ShmPath path("group");
@@ -114,7 +117,8 @@ TEST_CASE("the file is given to the configured group when that group exists") {
   CHECK(StateRingWriter::create(path2, o).ok());
 }
 
-TEST_CASE("a reader that starts late begins at the newest sample, from_oldest at the oldest still in the ring") {
+TEST_CASE(
+    "a reader that starts late begins at the newest sample, from_oldest at the oldest still in the ring") {
   ShmPath path("late");
   auto w = StateRingWriter::create(path, small(16));
   REQUIRE(w.ok());
@@ -238,13 +242,15 @@ TEST_CASE("loop counters are mirrored into the header") {
     w->update_counters(c);
   }
   const auto got = r->counters();
-  for (std::size_t b = 0; b < core::kLatencyHistogramBins; ++b) REQUIRE(got.latency_histogram_us[b] == b * 3 + 1);
+  for (std::size_t b = 0; b < core::kLatencyHistogramBins; ++b)
+    REQUIRE(got.latency_histogram_us[b] == b * 3 + 1);
   c.latency_histogram_us[1000] = 5;
   w->update_counters_full(c);
   CHECK(r->counters().latency_histogram_us[1000] == 5);
 }
 
-TEST_CASE("attach: missing file, empty file, truncated, bad magic, wrong version, bad layout, schema mismatch") {
+TEST_CASE(
+    "attach: missing file, empty file, truncated, bad magic, wrong version, bad layout, schema mismatch") {
   ShmPath path("corrupt-src");
   auto w = StateRingWriter::create(path, small(64));
   REQUIRE(w.ok());

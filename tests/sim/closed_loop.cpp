@@ -16,7 +16,8 @@ hal::Rig::VirtualView view_of(const core::Vector5& x, double speed_mps) {
   return v;
 }
 
-ClosedLoopResult run_closed_loop(VirtualRig& rig, core::SimulatorStep& step, const ClosedLoopOptions& options) {
+ClosedLoopResult run_closed_loop(VirtualRig& rig, core::SimulatorStep& step,
+                                 const ClosedLoopOptions& options) {
   ClosedLoopResult result;
   if (options.record) result.trace.reserve(options.cycles);
   for (std::size_t k = 0; k < options.cycles; ++k) {

@@ -1,15 +1,15 @@
-// The closed loop of Algorithm 1 (core::SimulatorStep) through the virtual rig, against the Whipple model alone
-// (core::WhippleIntegrator, the paper's Fig. 3b) and the real rig's log (Fig. 3a).
+// The closed loop of Algorithm 1 (core::SimulatorStep) through the virtual rig, against the Whipple model
+// alone (core::WhippleIntegrator, the paper's Fig. 3b) and the real rig's log (Fig. 3a).
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <memory>
 #include <string>
 
+#include "bikesim/core/units.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "closed_loop.hpp"
-#include "bikesim/core/units.hpp"
 
 using bikesim::core::kRadPerDeg;
 
@@ -31,8 +31,9 @@ struct Run {
   core::Vector5 x0;
 };
 
-Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::Vector5& x0, double v, double seconds,
-        double stop_roll_rad = 1e9, const core::SimulatorConfig& sc = {}, bool measured_speed = false) {
+Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::Vector5& x0, double v,
+        double seconds, double stop_roll_rad = 1e9, const core::SimulatorConfig& sc = {},
+        bool measured_speed = false) {
   VirtualRig rig(cfg, std::move(rider));
   REQUIRE(rig.start());
   rig.set_steer_state(x0[core::kSteer], x0[core::kSteerRate]);  // the handlebar starts where the model does
@@ -64,17 +65,20 @@ Rms rms_vs_whipple(const Run& r, double v) {
 }
 }  // namespace
 
-TEST_CASE("hands-off at 5 m/s from the paper's x0: the virtual-rig loop tracks the Whipple model (Fig. 3a vs 3b)") {
-  // Why the loop differs from the model at all: (1) hands off, the virtual torque T_delta = I_u delta''_model - T_S is
-  // I_u (delta''_model - delta''_handlebar) plus sensor noise and quantization: only the drive's tracking error and the
-  // ADC (RMS of T_delta checked below: < 0.05 N m); (2) the Kalman update pulls the model towards the encoder, and the
-  // handlebar lags the model by the drive's tracking delay (~2.6 ms: 100 Hz filter + velocity loop), i.e. by
-  // deltadot * 2.6 ms ~ 0.1 deg at the 0.75 rad/s of x0. Measured (default config): ~0.29 deg (phi), ~0.18 deg (delta).
-  // Stated bound: RMS over 3 s of the phi and delta differences below 0.5 deg. It is below both the real rig's own
-  // difference to the model (fig3a log, test below: ~1.1 deg phi, ~1.2 deg delta) and the difference of a loop with the
-  // wrong upper inertia (the March 2017 firmware's 0.1314 kg m^2, rig-facts.md: ~0.85 deg), so it accepts the modelled
-  // rig imperfections and rejects a wrong virtual-torque path (subcase).
-  for (auto coupling : {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
+TEST_CASE(
+    "hands-off at 5 m/s from the paper's x0: the virtual-rig loop tracks the Whipple model (Fig. 3a vs 3b)") {
+  // Why the loop differs from the model at all: (1) hands off, the virtual torque T_delta = I_u delta''_model
+  // - T_S is I_u (delta''_model - delta''_handlebar) plus sensor noise and quantization: only the drive's
+  // tracking error and the ADC (RMS of T_delta checked below: < 0.05 N m); (2) the Kalman update pulls the
+  // model towards the encoder, and the handlebar lags the model by the drive's tracking delay (~2.6 ms: 100
+  // Hz filter + velocity loop), i.e. by deltadot * 2.6 ms ~ 0.1 deg at the 0.75 rad/s of x0. Measured
+  // (default config): ~0.29 deg (phi), ~0.18 deg (delta). Stated bound: RMS over 3 s of the phi and delta
+  // differences below 0.5 deg. It is below both the real rig's own difference to the model (fig3a log, test
+  // below: ~1.1 deg phi, ~1.2 deg delta) and the difference of a loop with the wrong upper inertia (the March
+  // 2017 firmware's 0.1314 kg m^2, rig-facts.md: ~0.85 deg), so it accepts the modelled rig imperfections and
+  // rejects a wrong virtual-torque path (subcase).
+  for (auto coupling :
+       {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
     CAPTURE(static_cast<int>(coupling));
     VirtualRigConfig cfg;
     cfg.steering.coupling = coupling;
@@ -101,8 +105,8 @@ TEST_CASE("hands-off at 5 m/s from the paper's x0: the virtual-rig loop tracks t
 }
 
 TEST_CASE("hands-off at 5 m/s with the speed measured by the rear-wheel encoder (FOAW) instead of fixed") {
-  // The rollers run at 5 m/s; the FOAW estimate moves in steps of 0.053 m/s around it (test_components), and Ad, Bd
-  // are recomputed at every change. Same bound as with the fixed speed.
+  // The rollers run at 5 m/s; the FOAW estimate moves in steps of 0.053 m/s around it (test_components), and
+  // Ad, Bd are recomputed at every change. Same bound as with the fixed speed.
   VirtualRigConfig cfg;
   cfg.speed_profile.constant_mps = 5.0;
   const Run r = run(cfg, nullptr, paper_x0(), 5.0, 3.0, 1e9, {}, true);
@@ -140,7 +144,8 @@ TEST_CASE("balance rider at 3 m/s keeps the bicycle upright for 60 s (|phi| < 10
   CHECK(rider_max > 0.5);
 }
 
-TEST_CASE("Fig. 3a: compared with the real rig's log, replaying its T_delta as a torque script comes closer") {
+TEST_CASE(
+    "Fig. 3a: compared with the real rig's log, replaying its T_delta as a torque script comes closer") {
   const std::string log = std::string(BIKESIM_REFERENCE_DIR) + "/fig3a-rig-log.csv";
   auto phi = load_torque_script(log, "phi_deg");
   auto delta = load_torque_script(log, "delta_deg");
@@ -159,12 +164,16 @@ TEST_CASE("Fig. 3a: compared with the real rig's log, replaying its T_delta as a
   const Run hands_off = run(VirtualRigConfig{}, nullptr, paper_x0(), 5.0, 3.0);
   auto script = load_torque_script(log);  // T_delta_Nm
   REQUIRE(script.script.has_value());
-  // The log's T_delta at row k is the torque the firmware used in cycle k; the rider applies it during cycle k.
-  const Run replay = run(VirtualRigConfig{}, std::make_unique<TorqueScriptRider>(*script.script), paper_x0(), 5.0, 3.0);
+  // The log's T_delta at row k is the torque the firmware used in cycle k; the rider applies it during cycle
+  // k.
+  const Run replay =
+      run(VirtualRigConfig{}, std::make_unique<TorqueScriptRider>(*script.script), paper_x0(), 5.0, 3.0);
   const Rms a = rms_vs_log(hands_off);
   const Rms b = rms_vs_log(replay);
-  MESSAGE("RMS vs the real rig's log, hands-off: phi " << a.phi_deg << " deg, delta " << a.delta_deg << " deg");
-  MESSAGE("RMS vs the real rig's log, T_delta replayed: phi " << b.phi_deg << " deg, delta " << b.delta_deg << " deg");
+  MESSAGE("RMS vs the real rig's log, hands-off: phi " << a.phi_deg << " deg, delta " << a.delta_deg
+                                                       << " deg");
+  MESSAGE("RMS vs the real rig's log, T_delta replayed: phi " << b.phi_deg << " deg, delta " << b.delta_deg
+                                                              << " deg");
   CHECK(b.phi_deg < a.phi_deg);
   CHECK(b.delta_deg < a.delta_deg);
 }

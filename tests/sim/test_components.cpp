@@ -53,9 +53,10 @@ TEST_CASE("rear-wheel encoder: 1152 counts/rev quantization of the wheel angle")
 }
 
 namespace {
-// Rear-wheel encoder at constant speed v (optionally accelerating) sampled every 1 ms; returns the max |error| of the
-// estimate after the first `skip` samples.
-double max_speed_error(RearWheelEncoderConfig cfg, double v0, double accel, double phase_rad, int samples, int skip) {
+// Rear-wheel encoder at constant speed v (optionally accelerating) sampled every 1 ms; returns the max
+// |error| of the estimate after the first `skip` samples.
+double max_speed_error(RearWheelEncoderConfig cfg, double v0, double accel, double phase_rad, int samples,
+                       int skip) {
   RearWheelEncoder enc(cfg);
   const double T = 0.001;
   double max_err = 0.0;
@@ -72,10 +73,11 @@ double max_speed_error(RearWheelEncoderConfig cfg, double v0, double accel, doub
 
 TEST_CASE("FOAW on a constant-speed ramp: error below one count over the full window") {
   RearWheelEncoderConfig cfg;  // 1152 counts, rR = 0.3, window 32, 3 counts
-  // Bound (derivation in encoders.hpp): with floor quantization every sample lies within 1 count of the line through
-  // two quantized samples, so the full window (31 intervals) is kept and |slope error| < 1 count / (31 T).
+  // Bound (derivation in encoders.hpp): with floor quantization every sample lies within 1 count of the line
+  // through two quantized samples, so the full window (31 intervals) is kept and |slope error| < 1 count /
+  // (31 T).
   const double count_m = cfg.wheel_radius_m * 2.0 * kPi / 1152.0;  // 1.636 mm of tread per count
-  const double bound = count_m / (31.0 * 0.001);                    // 0.0528 m/s
+  const double bound = count_m / (31.0 * 0.001);                   // 0.0528 m/s
   for (double v : {0.7, 1.0, 3.0, 5.0, 7.3}) {
     for (double phase : {0.0, 0.3e-3, 2.9e-3}) {
       CAPTURE(v);
@@ -176,8 +178,8 @@ TEST_CASE("drive: step in the rate command is tracked within a few ms, small ove
     max_torque = std::max(max_torque, std::abs(rig.sensors().drive_torque_Nm));
   }
   MESSAGE("90% rise time " << t90 * 1e3 << " ms, overshoot " << overshoot / step * 100 << " %");
-  // Stated requirement: 90 % within 8 ms (time constants: command filter 1.6 ms, velocity loop 1.0 ms; the cascade of
-  // the two reaches 90 % at 5.1 ms, the integrator and the sensor spring add a little), overshoot
+  // Stated requirement: 90 % within 8 ms (time constants: command filter 1.6 ms, velocity loop 1.0 ms; the
+  // cascade of the two reaches 90 % at 5.1 ms, the integrator and the sensor spring add a little), overshoot
   // below 10 %, within 1 % after 100 ms (the PI's slow tail has the integral time 66.5 ms).
   CHECK(t90 > 0.0);
   CHECK(t90 < 0.008);
@@ -234,11 +236,13 @@ TEST_CASE("drive: quick stop brakes to zero with the torque limit and disables, 
   const double before = momentum();
   rig.advance(10'000'000, 0.5);
   CHECK(rig.sensors().drive_torque_Nm == 0.0);
-  CHECK(momentum() - before == doctest::Approx(0.5 * 0.010).epsilon(1e-9));  // the rider's impulse, nothing else
+  CHECK(momentum() - before ==
+        doctest::Approx(0.5 * 0.010).epsilon(1e-9));  // the rider's impulse, nothing else
 }
 
 TEST_CASE("steering assembly: sign convention I_u delta_u'' = T_rider + T_S, rigid and spring") {
-  for (auto coupling : {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
+  for (auto coupling :
+       {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
     SteeringAssemblyConfig cfg;
     cfg.coupling = coupling;
     SteeringAssembly s(cfg);
@@ -247,7 +251,8 @@ TEST_CASE("steering assembly: sign convention I_u delta_u'' = T_rider + T_S, rig
     const bool rigid = coupling == SteeringAssemblyConfig::Coupling::kRigid;
     for (int i = 0; i < 40000; ++i) {
       const double motor = -1.5 - 200.0 * s.state().motor_rate_radps - 2000.0 * s.state().motor_angle_rad;
-      // Spring: the step uses the transmitted torque of the state it starts from; rigid: the step's internal torque.
+      // Spring: the step uses the transmitted torque of the state it starts from; rigid: the step's internal
+      // torque.
       const double used_before = s.state().sensor_torque_Nm;
       s.step(1.5, motor, h);
       const auto& st = s.state();
@@ -257,7 +262,8 @@ TEST_CASE("steering assembly: sign convention I_u delta_u'' = T_rider + T_S, rig
     if (coupling == SteeringAssemblyConfig::Coupling::kSpring) {
       CHECK(s.state().sensor_torque_Nm == doctest::Approx(-1.5).epsilon(1e-3));
       // The twist of the sensor: 1.5 / 3000 rad.
-      CHECK(s.state().upper_angle_rad - s.state().motor_angle_rad == doctest::Approx(1.5 / 3000.0).epsilon(1e-3));
+      CHECK(s.state().upper_angle_rad - s.state().motor_angle_rad ==
+            doctest::Approx(1.5 / 3000.0).epsilon(1e-3));
     }
   }
 }
@@ -323,7 +329,8 @@ TEST_CASE("rollers + rear-wheel encoder in the rig: measured speed follows a ram
       CHECK(std::abs(rig.sensors().speed_mps - rig.truth().roller_speed_mps) < bound);
     }
   }
-  CHECK(rig.truth().rear_wheel_angle_rad == doctest::Approx((2.0 * 0.5 + 3.5 * 1.0 + 5.0 * 1.5) / 0.3).epsilon(1e-9));
+  CHECK(rig.truth().rear_wheel_angle_rad ==
+        doctest::Approx((2.0 * 0.5 + 3.5 * 1.0 + 5.0 * 1.5) / 0.3).epsilon(1e-9));
 }
 
 // The message of check_virtual_rig (a ConfigError), nothing when the config is valid.
@@ -381,10 +388,12 @@ TEST_CASE("config names: every enum spelling round-trips, unknown spellings are 
   for (auto v : {RearWheelEncoderConfig::Estimator::kFoaw, RearWheelEncoderConfig::Estimator::kDifference}) {
     CHECK(estimator_from_name(name_of(v)) == v);
   }
-  for (auto v : {SpeedProfileConfig::Kind::kConstant, SpeedProfileConfig::Kind::kRamp, SpeedProfileConfig::Kind::kTable}) {
+  for (auto v : {SpeedProfileConfig::Kind::kConstant, SpeedProfileConfig::Kind::kRamp,
+                 SpeedProfileConfig::Kind::kTable}) {
     CHECK(speed_profile_from_name(name_of(v)) == v);
   }
-  for (auto v : {RiderConfig::Kind::kHandsOff, RiderConfig::Kind::kTorqueScript, RiderConfig::Kind::kBalance}) {
+  for (auto v :
+       {RiderConfig::Kind::kHandsOff, RiderConfig::Kind::kTorqueScript, RiderConfig::Kind::kBalance}) {
     CHECK(rider_from_name(name_of(v)) == v);
   }
   CHECK(name_of(RiderConfig::Kind::kTorqueScript) == "torque-script");

@@ -88,9 +88,7 @@ TEST_CASE("make_rider: torque-script errors come back as messages, no exception"
   CHECK(make_rider(cfg, error) == nullptr);
   CHECK(contains(error, "torque_script_path"));
   const std::string path = std::string(BIKESIM_BINARY_DIR) + "/sim_bad_script.csv";
-  {
-    std::ofstream(path) << "t_s,T_Nm\n0,1\n0.1,x\n";
-  }
+  { std::ofstream(path) << "t_s,T_Nm\n0,1\n0.1,x\n"; }
   cfg.torque_script_path = path;
   error.clear();
   CHECK(make_rider(cfg, error) == nullptr);

@@ -35,7 +35,8 @@ std::vector<double> trace(std::uint64_t seed, int cycles) {
   std::vector<double> out;
   for (int k = 0; k < cycles; ++k) {
     const auto m = rig.read();
-    out.insert(out.end(), {m.steer_torque_Nm, m.steer_angle_rad, m.speed_mps, m.motor_torque_Nm, m.steer_rate_radps});
+    out.insert(out.end(),
+               {m.steer_torque_Nm, m.steer_angle_rad, m.speed_mps, m.motor_torque_Nm, m.steer_rate_radps});
     rig.command(0.5 * std::sin(0.01 * k));
     hal::Rig::VirtualView v;
     v.roll_rad = 0.1 * std::sin(0.003 * k);
@@ -103,7 +104,7 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
     m = rig.read();
     CHECK(std::abs(m.steer_rate_radps) < 0.02);
     CHECK(m.sample_time_ns == 250 * kMs);  // still measuring
-    rig.request_disable(false);  // safe in any state, keeps the fault
+    rig.request_disable(false);            // safe in any state, keeps the fault
     CHECK(rig.status() == hal::RigStatus::kFault);
     rig.request_enable();
     CHECK(rig.status() == hal::RigStatus::kEnabling);  // carried out at the next read()
@@ -203,11 +204,13 @@ TEST_CASE("torque sensor saturation sets kSensorOutOfRange") {
 }
 
 TEST_CASE("quasi-static: T_delta = I_u delta'' - T_S recovers the rider's torque (spring and rigid)") {
-  for (auto coupling : {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
+  for (auto coupling :
+       {SteeringAssemblyConfig::Coupling::kSpring, SteeringAssemblyConfig::Coupling::kRigid}) {
     CAPTURE(static_cast<int>(coupling));
     VirtualRigConfig cfg;  // with the default noise 0.02 N m per ADC sample
     cfg.steering.coupling = coupling;
-    VirtualRig rig(cfg, std::make_unique<FunctionRider>([](double t) { return 3.0 * std::sin(2.0 * kPi * 0.3 * t); }));
+    VirtualRig rig(
+        cfg, std::make_unique<FunctionRider>([](double t) { return 3.0 * std::sin(2.0 * kPi * 0.3 * t); }));
     REQUIRE(rig.start());
     REQUIRE(rig.enable_now());
     const double I_u = cfg.steering.upper_inertia_kgm2;
@@ -224,8 +227,9 @@ TEST_CASE("quasi-static: T_delta = I_u delta'' - T_S recovers the rider's torque
       rig.command(0.5 * std::sin(2.0 * kPi * 0.5 * k * 1e-3));  // the drive moves the handlebar slowly
       rig.end_cycle(kMs);
     }
-    // delta'' from the encoder by a central difference over +-20 ms (quantization 41 urad / (20 ms)^2 = 0.1 rad/s^2,
-    // i.e. 0.004 N m after I_u); the rider's torque applied during (k-1, k] is compared with the reading at k.
+    // delta'' from the encoder by a central difference over +-20 ms (quantization 41 urad / (20 ms)^2 = 0.1
+    // rad/s^2, i.e. 0.004 N m after I_u); the rider's torque applied during (k-1, k] is compared with the
+    // reading at k.
     const int w = 20;
     for (int k = 500; k + w < 4000; ++k) {
       const double accel = (angles[k + w] - 2.0 * angles[k] + angles[k - w]) / (w * w * 1e-6);
@@ -237,8 +241,8 @@ TEST_CASE("quasi-static: T_delta = I_u delta'' - T_S recovers the rider's torque
     }
     const double rms = std::sqrt(sum2 / n);
     MESSAGE("recovery error rms " << rms << " N m, max " << max_err << " N m");
-    // Bound: quantization LSB/sqrt(12) = 0.006, noise 0.02/sqrt(5) = 0.009, the rider's torque changes by at most
-    // 5.7 N m/s * 1 ms = 0.006 within a cycle: rms < 0.03, max < 0.08 (4 sigma).
+    // Bound: quantization LSB/sqrt(12) = 0.006, noise 0.02/sqrt(5) = 0.009, the rider's torque changes by at
+    // most 5.7 N m/s * 1 ms = 0.006 within a cycle: rms < 0.03, max < 0.08 (4 sigma).
     CHECK(rms < 0.03);
     CHECK(max_err < 0.08);
   }

@@ -8,7 +8,8 @@
 #if defined(__SANITIZE_ADDRESS__)
 #define BIKESIM_SANITIZED 1
 // Declared here: GCC ships no sanitizer/allocator_interface.h, but libasan exports the function.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
                                                          void (*free_hook)(const volatile void*));
 #endif
 

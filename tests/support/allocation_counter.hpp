@@ -1,7 +1,7 @@
 #pragma once
-// Counts heap allocations (operator new and malloc/calloc/realloc/aligned_alloc) made by the current thread while a
-// scope is armed. Link the `bikesim_allocation_counter` library into a test to use it. In sanitizer builds malloc
-// is counted through the sanitizer's allocation hooks, elsewhere by interposing glibc's malloc.
+// Counts heap allocations (operator new and malloc/calloc/realloc/aligned_alloc) made by the current thread
+// while a scope is armed. Link the `bikesim_allocation_counter` library into a test to use it. In sanitizer
+// builds malloc is counted through the sanitizer's allocation hooks, elsewhere by interposing glibc's malloc.
 #include <cstdint>
 
 namespace bikesim::test {
@@ -19,7 +19,8 @@ class AllocationCounter {
   std::uint64_t start_;
 };
 
-// True when the malloc family is counted too (not only operator new): always, by interposition or sanitizer hooks.
+// True when the malloc family is counted too (not only operator new): always, by interposition or sanitizer
+// hooks.
 bool counts_malloc();
 
 }  // namespace bikesim::test

@@ -32,8 +32,8 @@ struct PipeOutput {
 // signals, waits with a timeout. The destructor kills (SIGKILL) and reaps a child still running.
 class ChildProcess {
  public:
-  // `env` entries "KEY=VALUE" are added to (and override) the current environment. stdout/stderr go to `log_path`
-  // when given.
+  // `env` entries "KEY=VALUE" are added to (and override) the current environment. stdout/stderr go to
+  // `log_path` when given.
   ChildProcess(const std::vector<std::string>& argv, const std::vector<std::string>& env = {},
                const std::string& log_path = "") {
     posix_spawn_file_actions_t actions;

@@ -18,7 +18,9 @@ struct CsvTable {
       if (header[i] == name) return i;
     throw std::runtime_error("no column " + name);
   }
-  [[nodiscard]] double at(std::size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+  [[nodiscard]] double at(std::size_t row, const std::string& name) const {
+    return rows.at(row).at(column(name));
+  }
 };
 
 inline CsvTable read_csv(const std::string& path) {

@@ -1,5 +1,6 @@
 #pragma once
-// Loads tests/reference/benchmark.json (published values; sources in each entry and in tests/reference/README.md).
+// Loads tests/reference/benchmark.json (published values; sources in each entry and in
+// tests/reference/README.md).
 #include <Eigen/Core>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -21,9 +22,11 @@ inline const nlohmann::json& benchmark_json() {
 template <int R, int C>
 Eigen::Matrix<double, R, C> json_matrix(const nlohmann::json& rows) {
   Eigen::Matrix<double, R, C> m;
-  if (rows.size() != static_cast<std::size_t>(R)) throw std::runtime_error("reference matrix has wrong row count");
+  if (rows.size() != static_cast<std::size_t>(R))
+    throw std::runtime_error("reference matrix has wrong row count");
   for (int i = 0; i < R; ++i)
-    for (int k = 0; k < C; ++k) m(i, k) = rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(k)).get<double>();
+    for (int k = 0; k < C; ++k)
+      m(i, k) = rows.at(static_cast<std::size_t>(i)).at(static_cast<std::size_t>(k)).get<double>();
   return m;
 }
 

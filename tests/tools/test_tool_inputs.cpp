@@ -297,7 +297,9 @@ TEST_CASE("a control command whose reply cannot be written exits with its outcom
   CHECK_MESSAGE(daemon.wait_for(60s) == 0, read_file(files.log));
 }
 
-TEST_CASE("a protocol file that is a device, a FIFO, a directory, missing or too large: exit 2 at once, no output") {
+TEST_CASE(
+    "a protocol file that is a device, a FIFO, a directory, missing or too large: exit 2 at once, no "
+    "output") {
   Scratch s;
   const std::string big = s.dir + "/big.toml";
   { std::ofstream(big) << "# nothing\n"; }

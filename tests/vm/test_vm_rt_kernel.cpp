@@ -1,5 +1,5 @@
-// Runs in the PREEMPT_RT guest (ctest vcan.test_vm_rt_kernel, --rt): the daemon's real-time start-up works there.
-// No timing is asserted (the guest is emulated, without KVM).
+// Runs in the PREEMPT_RT guest (ctest vcan.test_vm_rt_kernel, --rt): the daemon's real-time start-up works
+// there. No timing is asserted (the guest is emulated, without KVM).
 #include <doctest/doctest.h>
 #include <sched.h>
 #include <sys/mman.h>

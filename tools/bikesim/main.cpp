@@ -1,5 +1,5 @@
-// bikesim: the offline tool. `model` prints the Whipple model of a parameter set; `simulate` runs it (alone or
-// against the virtual rig with the daemon's own loop code) and writes a recording CSV.
+// bikesim: the offline tool. `model` prints the Whipple model of a parameter set; `simulate` runs it (alone
+// or against the virtual rig with the daemon's own loop code) and writes a recording CSV.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <optional>
@@ -35,13 +35,14 @@ struct SimulateCli {
 // bikesim simulate --protocol: the virtual rig only; speeds come from the protocol.
 int run_protocol(const bikesim::tools::SimulateOptions& sim, const std::vector<std::string>& rider,
                  const std::string& protocol_path, const std::string& subject,
-                 std::optional<std::uint64_t> protocol_seed, std::optional<unsigned long long> seed, bool rig_given,
-                 bool speed_or_dt_given) {
+                 std::optional<std::uint64_t> protocol_seed, std::optional<unsigned long long> seed,
+                 bool rig_given, bool speed_or_dt_given) {
   if (rig_given && sim.rig != "virtual")
     throw std::invalid_argument("--protocol runs on the virtual rig: --rig must be virtual (or left out)");
   if (speed_or_dt_given)
-    throw std::invalid_argument("--protocol: the protocol sets the speeds and the loop period comes from --config; "
-                                "--speed and --dt are not allowed with it");
+    throw std::invalid_argument(
+        "--protocol: the protocol sets the speeds and the loop period comes from --config; "
+        "--speed and --dt are not allowed with it");
   bikesim::tools::TrialSimOptions t;
   t.protocol_path = protocol_path;
   t.config_path = sim.config_path;
@@ -60,8 +61,10 @@ int run_protocol(const bikesim::tools::SimulateOptions& sim, const std::vector<s
 }
 
 CLI::App* add_model_command(CLI::App& app, bikesim::tools::ModelOptions& model) {
-  auto* model_cmd = app.add_subcommand("model", "print M, C1, K0, K2, the eigenvalues per speed, v_weave and v_capsize");
-  model_cmd->add_option("--config", model.config_path, "TOML file with a [model.parameters] table (default: benchmark)");
+  auto* model_cmd =
+      app.add_subcommand("model", "print M, C1, K0, K2, the eigenvalues per speed, v_weave and v_capsize");
+  model_cmd->add_option("--config", model.config_path,
+                        "TOML file with a [model.parameters] table (default: benchmark)");
   model_cmd->add_option("--speeds", model.speeds, "speed range A:B:STEP in m/s")->capture_default_str();
   model_cmd->add_flag("--json", model.json, "machine-readable output");
   return model_cmd;
@@ -105,23 +108,28 @@ void add_simulate_command(CLI::App& app, SimulateCli& c) {
 }
 
 CLI::App* add_sweep_command(CLI::App& app, bikesim::tools::SweepOptions& sweep) {
-  auto* sweep_cmd = app.add_subcommand(
-      "sweep",
-      "run a trial protocol over a grid (speeds x parameter files x seeds x riders) on all cores: one run folder per "
-      "point in DIR and DIR/summary.csv.\n"
-      "Example: bikesim sweep --protocol config/protocols/roll-perturbation-3-speeds.toml --speeds 3,4,5 --seeds 1,2 "
-      "--riders balance --out sweep1");
+  auto* sweep_cmd =
+      app.add_subcommand("sweep",
+                         "run a trial protocol over a grid (speeds x parameter files x seeds x riders) on "
+                         "all cores: one run folder per "
+                         "point in DIR and DIR/summary.csv.\n"
+                         "Example: bikesim sweep --protocol config/protocols/roll-perturbation-3-speeds.toml "
+                         "--speeds 3,4,5 --seeds 1,2 "
+                         "--riders balance --out sweep1");
   sweep_cmd->add_option("--protocol", sweep.protocol_path, "trial protocol (docs/protocols.md)")->required();
-  sweep_cmd->add_option("--out", sweep.out_dir, "output folder (refused if it exists, unless --force)")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "output folder (refused if it exists, unless --force)")
+      ->required();
   sweep_cmd->add_option("--speeds", sweep.speeds_mps, "speeds in m/s; each replaces every phase's speed")
       ->delimiter(',');
-  sweep_cmd->add_option("--configs", sweep.config_paths, "configuration / parameter files ([model.parameters])")
+  sweep_cmd
+      ->add_option("--configs", sweep.config_paths, "configuration / parameter files ([model.parameters])")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
   sweep_cmd->add_option("--seeds", sweep.seeds, "seeds: the protocol's random pulses and the rig's noise")
       ->delimiter(',');
   sweep_cmd->add_option("--riders", sweep.riders, "rider models: hands-off, balance")->delimiter(',');
-  sweep_cmd->add_option("--rider-delays-s", sweep.rider_delays_s, "balance rider delays in s")->delimiter(',');
+  sweep_cmd->add_option("--rider-delays-s", sweep.rider_delays_s, "balance rider delays in s")
+      ->delimiter(',');
   sweep_cmd->add_option("--jobs", sweep.jobs, "parallel runs (default: every core)");
   sweep_cmd->add_flag("--force", sweep.force, "replace an existing output folder");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "no progress lines on stderr");

@@ -16,9 +16,9 @@ SpeedRange parse_speed_range(const std::string& text) {
   const std::string expected = "expected A:B:STEP with 0 <= A <= B <= 100 and STEP > 0, e.g. 0:10:0.5";
   SpeedRange r{};
   char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &r.start, &r.stop, &r.step, &tail) != 3 || !std::isfinite(r.start) ||
-      !std::isfinite(r.stop) || !std::isfinite(r.step) || r.start < 0.0 || r.stop < r.start || r.stop > 100.0 ||
-      !(r.step > 0.0) || (r.stop - r.start) / r.step > 100000.0) {
+  if (std::sscanf(text.c_str(), "%lf:%lf:%lf%c", &r.start, &r.stop, &r.step, &tail) != 3 ||
+      !std::isfinite(r.start) || !std::isfinite(r.stop) || !std::isfinite(r.step) || r.start < 0.0 ||
+      r.stop < r.start || r.stop > 100.0 || !(r.step > 0.0) || (r.stop - r.start) / r.step > 100000.0) {
     throw std::invalid_argument(fmt::format("--speeds '{}': {}", text, expected));
   }
   return r;
@@ -42,14 +42,17 @@ int run_model(const ModelOptions& options) {
 
   nlohmann::json out;
   out["g"] = p.g;
-  out["matrices"] = {{"M", matrix_json(m.M)}, {"C1", matrix_json(m.C1)}, {"K0", matrix_json(m.K0)},
+  out["matrices"] = {{"M", matrix_json(m.M)},
+                     {"C1", matrix_json(m.C1)},
+                     {"K0", matrix_json(m.K0)},
                      {"K2", matrix_json(m.K2)}};
   out["speeds"] = nlohmann::json::array();
   const int n = static_cast<int>(std::floor((range.stop - range.start) / range.step + 1e-9));
   for (int i = 0; i <= n; ++i) {
     const double v = range.start + i * range.step;
     nlohmann::json ev = nlohmann::json::array();
-    for (const auto& e : core::roll_steer_eigenvalues(ss, v)) ev.push_back({{"re", e.real()}, {"im", e.imag()}});
+    for (const auto& e : core::roll_steer_eigenvalues(ss, v))
+      ev.push_back({{"re", e.real()}, {"im", e.imag()}});
     out["speeds"].push_back({{"v", v}, {"eigenvalues", ev}});
   }
   out["weave_speed_mps"] = critical ? nlohmann::json(critical->weave_mps) : nlohmann::json(nullptr);
@@ -61,10 +64,10 @@ int run_model(const ModelOptions& options) {
   }
   std::cout << fmt::format("Whipple bicycle (Meijaard et al. 2007), g = {} N/kg\n", p.g);
   std::cout << "M q'' + v C1 q' + (g K0 + v^2 K2) q = [T_phi, T_delta], q = [phi, delta]\n";
-  for (const auto& [name, mat] : {std::pair{"M ", m.M}, std::pair{"C1", m.C1}, std::pair{"K0", m.K0},
-                                  std::pair{"K2", m.K2}}) {
-    std::cout << fmt::format("  {} = [[{:18.14f}, {:18.14f}],\n        [{:18.14f}, {:18.14f}]]\n", name, mat(0, 0),
-                             mat(0, 1), mat(1, 0), mat(1, 1));
+  for (const auto& [name, mat] :
+       {std::pair{"M ", m.M}, std::pair{"C1", m.C1}, std::pair{"K0", m.K0}, std::pair{"K2", m.K2}}) {
+    std::cout << fmt::format("  {} = [[{:18.14f}, {:18.14f}],\n        [{:18.14f}, {:18.14f}]]\n", name,
+                             mat(0, 0), mat(0, 1), mat(1, 0), mat(1, 1));
   }
   std::cout << "\n  v [m/s]   eigenvalues of the roll/steer system [1/s]\n";
   for (const auto& s : out["speeds"]) {

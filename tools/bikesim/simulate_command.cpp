@@ -32,11 +32,12 @@ constexpr double kMaxDuration_s = 86400.0;
 }  // namespace
 
 config::Config base_config(const SimulateOptions& o) {
-  config::Config cfg = o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
+  config::Config cfg =
+      o.config_path.empty() ? config::parse_config("", "<defaults>") : config::load_config(o.config_path);
   const double speed = o.speed_mps.value_or(cfg.run.speed_mps);
   if (!std::isfinite(speed) || speed < 0.0 || speed > cfg.safety.speed_max_mps)
-    throw std::invalid_argument(
-        fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)", speed, cfg.safety.speed_max_mps));
+    throw std::invalid_argument(fmt::format("--speed {}: must be in [0, {}] m/s (safety.speed_max_mps)",
+                                            speed, cfg.safety.speed_max_mps));
   const std::array<double, 4> x0 = o.x0_deg.value_or(cfg.run.initial_state_deg);
   if (o.dt_s) {
     if (!std::isfinite(*o.dt_s) || *o.dt_s < 1e-5 || *o.dt_s > 0.1)
@@ -81,7 +82,8 @@ core::CycleRecord whipple_record(const core::WhippleIntegrator& w, std::uint64_t
 }
 
 // --rig none: x_{k+1} = Ad x_k with zero input (Fig. 3b), until |phi| reaches safety.fall_roll_deg (FALLEN).
-void simulate_whipple(const config::Config& cfg, std::uint64_t steps, CsvPipeline& csv, std::string& final_state) {
+void simulate_whipple(const config::Config& cfg, std::uint64_t steps, CsvPipeline& csv,
+                      std::string& final_state) {
   const double dt = cfg.simulator.dt_s;
   core::Vector5 x0;
   x0 << 0.0, cfg.run.initial_state_deg[0] * kRadPerDeg, cfg.run.initial_state_deg[1] * kRadPerDeg,
@@ -95,7 +97,8 @@ void simulate_whipple(const config::Config& cfg, std::uint64_t steps, CsvPipelin
     const auto p = pitch_solver.solve(whipple.x()(core::kRoll), whipple.x()(core::kSteer), pitch);
     if (p.converged) pitch = p.pitch_rad;
     core::CycleRecord r = whipple_record(whipple, k, dt, pitch);
-    // As the loop does (safety.fall_roll_deg): beyond it the linearized model means nothing, so the run ends FALLEN.
+    // As the loop does (safety.fall_roll_deg): beyond it the linearized model means nothing, so the run ends
+    // FALLEN.
     const bool fallen = !(std::abs(r.phi_rad) < fall_roll_rad);
     if (fallen) r.state = static_cast<std::uint64_t>(core::RunState::kFallen);
     if (!csv.write(r)) break;
@@ -107,7 +110,8 @@ void simulate_whipple(const config::Config& cfg, std::uint64_t steps, CsvPipelin
 }
 
 // --rig virtual: the daemon's Controller against the VirtualRig, one cycle per dt of virtual time.
-// The rig (and its rider, torque script included) is built before the output is opened: a bad --rider leaves no file.
+// The rig (and its rider, torque script included) is built before the output is opened: a bad --rider leaves
+// no file.
 std::unique_ptr<sim::VirtualRig> prepare_virtual_rig(config::Config& cfg, const SimulateOptions& o) {
   RiderOptions ro;
   ro.rider = o.rider;
@@ -124,7 +128,8 @@ void simulate_virtual(const config::Config& cfg, sim::VirtualRig& rig, std::uint
   controller.begin();  // the virtual drive enables at the first cycle's read()
   // Row 0 is the initial state, as in --rig none; then one row per cycle.
   core::CycleRecord first = controller.record();
-  first.state = static_cast<std::uint64_t>(cfg.run.autostart ? core::RunState::kRunning : core::RunState::kReady);
+  first.state =
+      static_cast<std::uint64_t>(cfg.run.autostart ? core::RunState::kRunning : core::RunState::kReady);
   const core::Vector5& x0 = controller.initial_state();
   first.phi_rad = x0(core::kRoll);
   first.delta_rad = x0(core::kSteer);
@@ -152,9 +157,10 @@ std::array<double, 4> parse_x0_deg(const std::string& text) {
   char tail = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf%c", &x[0], &x[1], &x[2], &x[3], &tail) != 4 ||
       !std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) || !std::isfinite(x[3])) {
-    throw std::invalid_argument(fmt::format(
-        "--x0-deg '{}': expected four numbers PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s, e.g. 22.72,13.15,29.94,42.86",
-        text));
+    throw std::invalid_argument(
+        fmt::format("--x0-deg '{}': expected four numbers PHI,DELTA,PHIDOT,DELTADOT in deg and deg/s, e.g. "
+                    "22.72,13.15,29.94,42.86",
+                    text));
   }
   return x;
 }
@@ -162,12 +168,14 @@ std::array<double, 4> parse_x0_deg(const std::string& text) {
 int run_simulate(const SimulateOptions& o) {
   if (o.rig != "none" && o.rig != "virtual")
     throw std::invalid_argument(fmt::format("--rig '{}': must be none or virtual", o.rig));
-  if (o.out_path.empty() && !o.no_csv) throw std::invalid_argument("--out FILE.csv is required (or --no-csv)");
+  if (o.out_path.empty() && !o.no_csv)
+    throw std::invalid_argument("--out FILE.csv is required (or --no-csv)");
   if (!o.out_path.empty() && o.no_csv) throw std::invalid_argument("--no-csv and --out exclude each other");
   if (o.rig == "none" && !o.virtual_only_given.empty())
-    throw std::invalid_argument(fmt::format("{}: only with --rig virtual (--rig none runs the Whipple model alone, "
-                                            "without a rig or a rider)",
-                                            o.virtual_only_given.front()));
+    throw std::invalid_argument(
+        fmt::format("{}: only with --rig virtual (--rig none runs the Whipple model alone, "
+                    "without a rig or a rider)",
+                    o.virtual_only_given.front()));
   config::Config cfg = base_config(o);
   const auto steps = static_cast<std::uint64_t>(std::llround(o.duration_s / cfg.simulator.dt_s));
 
@@ -177,7 +185,8 @@ int run_simulate(const SimulateOptions& o) {
   if (o.no_csv) {
     csv.open_discard();
   } else if (auto opened = csv.open(o.out_path, ipc::CsvOpenOptions{o.force}); !opened) {
-    if (opened.error().code == ipc::ErrorCode::kExists) throw std::invalid_argument("--out " + opened.error().message);
+    if (opened.error().code == ipc::ErrorCode::kExists)
+      throw std::invalid_argument("--out " + opened.error().message);
     throw std::runtime_error(opened.error().message);
   }
   const auto started = std::chrono::steady_clock::now();

@@ -45,7 +45,8 @@ void configure_virtual_rig(config::Config& cfg, const RiderOptions& o) {
 
 std::unique_ptr<sim::VirtualRig> make_started_virtual_rig(const config::Config& cfg) {
   auto rig = daemon::make_virtual_rig(cfg);
-  // Started only: the drive enables through the cycle calls (the Controller's request_enable at its first cycle).
+  // Started only: the drive enables through the cycle calls (the Controller's request_enable at its first
+  // cycle).
   if (!rig->start()) throw std::runtime_error("virtual rig: " + rig->error());
   return rig;
 }

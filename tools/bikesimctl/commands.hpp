@@ -1,7 +1,6 @@
 #pragma once
 // Registration of bikesimctl's subcommand groups (one file each) and helpers they share.
 #include <CLI/CLI.hpp>
-
 #include <atomic>
 #include <optional>
 #include <string>
@@ -11,10 +10,10 @@
 
 namespace bikesim::ctl {
 
-void add_status_commands(CLI::App& app, CtlContext& ctx);   // status, watch, stats
-void add_record_command(CLI::App& app, CtlContext& ctx);    // record
-void add_trial_command(CLI::App& app, CtlContext& ctx);     // trial run
-void add_control_commands(CLI::App& app, CtlContext& ctx);  // set-speed, reset, pause, resume, perturb, ...
+void add_status_commands(CLI::App& app, CtlContext& ctx);     // status, watch, stats
+void add_record_command(CLI::App& app, CtlContext& ctx);      // record
+void add_trial_command(CLI::App& app, CtlContext& ctx);       // trial run
+void add_control_commands(CLI::App& app, CtlContext& ctx);    // set-speed, reset, pause, resume, perturb, ...
 void add_calibrate_commands(CLI::App& app, CtlContext& ctx);  // calibrate torque-zero, calibrate torque-sign
 
 // Attaches to the ring; on failure prints a message for a human (to stderr) and sets ctx.exit_code.

@@ -140,13 +140,15 @@ void add_control_commands(CLI::App& app, CtlContext& ctx) {
   auto* set_speed = app.add_subcommand("set-speed", "Set the virtual bicycle's forward speed");
   set_speed->add_option("speed_mps", speed_mps, "Speed [m/s] (range from the daemon's config)")->required();
   add_wait_options(set_speed);
-  set_speed->callback(
-      [&ctx] { ctx.exit_code = send_command(ctx, json{{"cmd", "set_speed"}, {"speed_mps", speed_mps}}, true); });
+  set_speed->callback([&ctx] {
+    ctx.exit_code = send_command(ctx, json{{"cmd", "set_speed"}, {"speed_mps", speed_mps}}, true);
+  });
 
   static std::vector<double> x0_deg;
   auto* reset = app.add_subcommand("reset", "Reset the virtual bicycle (upright, or to --x0-deg)");
-  reset->add_option("--x0-deg", x0_deg,
-                    "Initial state phi,delta [deg],phidot,deltadot [deg/s], e.g. 22.72,13.15,29.94,42.86")
+  reset
+      ->add_option("--x0-deg", x0_deg,
+                   "Initial state phi,delta [deg],phidot,deltadot [deg/s], e.g. 22.72,13.15,29.94,42.86")
       ->delimiter(',')
       ->expected(4);
   add_wait_options(reset);

@@ -32,8 +32,8 @@ struct CtlContext {
   // code is that outcome even when stdout cannot be written, and this says it on stderr (docs/codes.md).
   std::string command_outcome;
 
-  // For tools/bikesimctl/dds_commands.cpp: `status --dds` sets status_dds; when dds_status is set, `status` calls it
-  // after printing the ring status and uses its result as exit code if that is non-zero.
+  // For tools/bikesimctl/dds_commands.cpp: `status --dds` sets status_dds; when dds_status is set, `status`
+  // calls it after printing the ring status and uses its result as exit code if that is non-zero.
   bool status_dds = false;
   std::function<int(const CtlContext&)> dds_status;
 };

@@ -35,17 +35,20 @@ ipc::RingReaderOptions default_reader_options(const CtlContext& ctx) {
   return o;
 }
 
-std::optional<ipc::StateRingReader> attach_or_explain(CtlContext& ctx, const ipc::RingReaderOptions& options) {
+std::optional<ipc::StateRingReader> attach_or_explain(CtlContext& ctx,
+                                                      const ipc::RingReaderOptions& options) {
   auto r = ipc::StateRingReader::attach(ctx.ring_path, options);
   if (r.ok()) return std::move(r.value());
   const auto code = r.error().code;
-  const bool not_running = code == ipc::ErrorCode::kMissing || code == ipc::ErrorCode::kStale ||
-                           code == ipc::ErrorCode::kNotReady;
+  const bool not_running =
+      code == ipc::ErrorCode::kMissing || code == ipc::ErrorCode::kStale || code == ipc::ErrorCode::kNotReady;
   std::fprintf(stderr, "bikesimctl: %s%s\n", not_running ? "bikesimd is not running: " : "",
                r.error().message.c_str());
   if (code == ipc::ErrorCode::kMissing) {
-    std::fprintf(stderr, "  (looked for the state ring at %s; use --ring PATH, BIKESIM_RING or --config FILE to change)\n",
-                 ctx.ring_path.c_str());
+    std::fprintf(
+        stderr,
+        "  (looked for the state ring at %s; use --ring PATH, BIKESIM_RING or --config FILE to change)\n",
+        ctx.ring_path.c_str());
   }
   ctx.exit_code = not_running ? kExitNotRunning : kExitError;
   return std::nullopt;
@@ -53,7 +56,8 @@ std::optional<ipc::StateRingReader> attach_or_explain(CtlContext& ctx, const ipc
 
 namespace {
 
-// --ring/--socket (or their environment variables) win; else --config FILE's [ipc]; else the daemon's defaults.
+// --ring/--socket (or their environment variables) win; else --config FILE's [ipc]; else the daemon's
+// defaults.
 void resolve_daemon_paths(CtlContext& ctx, const CLI::Option& ring, const CLI::Option& socket) {
   const config::DaemonPaths found = config::daemon_paths(ctx.config_path);
   if (ring.count() == 0) ctx.ring_path = found.ring_path;
@@ -105,14 +109,16 @@ int bikesim::ctl::run(int argc, char** argv) {
       "bikesimctl"};
   app.require_subcommand(1);
   const config::DaemonPaths defaults = config::daemon_paths("");
-  auto* ring = app.add_option("--ring", ctx.ring_path, "State ring file of the daemon [default: from --config, else " +
-                                                           defaults.ring_path + "]")
+  auto* ring = app.add_option("--ring", ctx.ring_path,
+                              "State ring file of the daemon [default: from --config, else " +
+                                  defaults.ring_path + "]")
                    ->envname("BIKESIM_RING");
   auto* socket = app.add_option("--socket", ctx.socket_path,
                                 "Control socket of the daemon [default: from --config, else " +
                                     defaults.control_socket + "]")
                      ->envname("BIKESIM_SOCKET");
-  app.add_option("--config", ctx.config_path, "The daemon's configuration file: take the ring and socket from [ipc]")
+  app.add_option("--config", ctx.config_path,
+                 "The daemon's configuration file: take the ring and socket from [ipc]")
       ->envname("BIKESIM_CONFIG");
   app.parse_complete_callback([&ctx, ring, socket] { resolve_daemon_paths(ctx, *ring, *socket); });
   app.add_flag("--json", ctx.json, "Print machine-readable JSON instead of text");

@@ -91,8 +91,10 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
   // An existing recording is refused before anything else happens (and never touched).
   struct stat st {};
   if (!opt.force && opt.file != "-" && ::stat(opt.file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
-    std::fprintf(stderr, "bikesimctl record: %s exists; recordings are never overwritten (use --force to replace it)\n",
-                 opt.file.c_str());
+    std::fprintf(
+        stderr,
+        "bikesimctl record: %s exists; recordings are never overwritten (use --force to replace it)\n",
+        opt.file.c_str());
     return kExitUsage;
   }
   auto reader = attach_or_explain(ctx, ro);
@@ -135,10 +137,11 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
     return kExitError;
   }
   if (reader->lost() > 0) {
-    std::fprintf(stderr,
-                 "bikesimctl record: %llu samples were overwritten before they could be written (the recording "
-                 "has gaps): write to a faster disk or /dev/shm\n",
-                 static_cast<unsigned long long>(reader->lost()));
+    std::fprintf(
+        stderr,
+        "bikesimctl record: %llu samples were overwritten before they could be written (the recording "
+        "has gaps): write to a faster disk or /dev/shm\n",
+        static_cast<unsigned long long>(reader->lost()));
     return kExitSamplesLost;
   }
   return end.exit_code;
@@ -148,9 +151,10 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
 
 void add_record_command(CLI::App& app, CtlContext& ctx) {
   static RecordOptions opt;
-  auto* rec = app.add_subcommand("record",
-                                 "Write every 1 kHz cycle to a CSV file (header row, SI units); prints how many "
-                                 "samples were written and lost, exits 5 if any were lost");
+  auto* rec =
+      app.add_subcommand("record",
+                         "Write every 1 kHz cycle to a CSV file (header row, SI units); prints how many "
+                         "samples were written and lost, exits 5 if any were lost");
   rec->add_option("file", opt.file, "Output CSV file ('-' for stdout)")->required();
   rec->add_option("--duration", opt.duration_s,
                   "Record this many seconds of cycles (default: until Ctrl-C or the "
@@ -158,7 +162,8 @@ void add_record_command(CLI::App& app, CtlContext& ctx) {
       ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
   rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
       ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
-  rec->add_flag("--force", opt.force, "Replace FILE if it exists (without it an existing file is never touched)");
+  rec->add_flag("--force", opt.force,
+                "Replace FILE if it exists (without it an existing file is never touched)");
   rec->add_flag("--from-oldest", opt.from_oldest,
                 "Start with the oldest cycle still in the ring (up to ~16 s back) instead of the next one");
   rec->callback([&ctx] { ctx.exit_code = run_record(ctx, opt); });

@@ -25,8 +25,8 @@ std::string fault_text(const json& s) {
   if (fault == 0 && health == 0) return "none";
   // The names of docs/codes.md (the same as in run.json, events.csv and dds-status).
   return fmt::format("{} (fault_code {}), rig health {} (0x{:x})",
-                     core::to_string(static_cast<core::FaultCode>(fault)), fault, core::rig_health_names(health),
-                     health);
+                     core::to_string(static_cast<core::FaultCode>(fault)), fault,
+                     core::rig_health_names(health), health);
 }
 
 std::string format_uptime(double s) {
@@ -49,21 +49,24 @@ std::string status_text(const json& s) {
   out += fmt::format("torque       T_delta {:+7.3f} Nm   sensor {:+7.3f} Nm\n", s["T_delta_Nm"].get<double>(),
                      s["T_sensor_Nm"].get<double>());
   out += fmt::format("fault        {}\n", fault_text(s));
-  out += fmt::format("cycle        {}   (t = {:.3f} s)\n", s["cycle"].get<std::uint64_t>(), s["t_s"].get<double>());
+  out += fmt::format("cycle        {}   (t = {:.3f} s)\n", s["cycle"].get<std::uint64_t>(),
+                     s["t_s"].get<double>());
   out += fmt::format("loop         {} cycles, {} overruns ({} events), max compute {:.1f} us\n",
                      loop["cycles"].get<std::uint64_t>(), loop["overruns"].get<std::uint64_t>(),
                      loop["overrun_events"].get<std::uint64_t>(), loop["max_compute_us"].get<double>());
   out += fmt::format("wake-up      p50 {:.0f} us   p99 {:.0f} us   max {:.1f} us\n", lat["p50"].get<double>(),
                      lat["p99"].get<double>(), lat["max"].get<double>());
   out += fmt::format("uptime       {}\n", format_uptime(loop["uptime_s"].get<double>()));
-  out += fmt::format("daemon       pid {}, generation {}, heartbeat {:.1f} ms ago\n",
-                     s["ring"]["writer_pid"].get<std::uint64_t>(), s["ring"]["generation"].get<std::uint64_t>(),
-                     s["ring"]["heartbeat_age_ms"].get<double>());
+  out +=
+      fmt::format("daemon       pid {}, generation {}, heartbeat {:.1f} ms ago\n",
+                  s["ring"]["writer_pid"].get<std::uint64_t>(), s["ring"]["generation"].get<std::uint64_t>(),
+                  s["ring"]["heartbeat_age_ms"].get<double>());
   return out;
 }
 
 int run_status(CtlContext& ctx) {
-  // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic only.
+  // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic
+  // only.
   if (ctx.status_dds && ctx.dds_status) return ctx.dds_status(ctx);
   auto reader = attach_or_explain(ctx, default_reader_options(ctx));
   if (!reader) return ctx.exit_code;
@@ -111,7 +114,8 @@ int run_stats(CtlContext& ctx, bool all_bins) {
   if (ctx.json) {
     json bins = json::array();
     for (std::size_t b = 0; b < core::kLatencyHistogramBins; ++b) {
-      if (c.latency_histogram_us[b] != 0 || all_bins) bins.push_back({{"lo_us", b}, {"count", c.latency_histogram_us[b]}});
+      if (c.latency_histogram_us[b] != 0 || all_bins)
+        bins.push_back({{"lo_us", b}, {"count", c.latency_histogram_us[b]}});
     }
     const json j{{"cycles", c.cycles},
                  {"overruns", c.overruns},
@@ -145,7 +149,8 @@ int run_stats(CtlContext& ctx, bool all_bins) {
     if (n == 0 && !all_bins) continue;
     const int bar = static_cast<int>(40.0 * static_cast<double>(n) / static_cast<double>(peak));
     std::printf("%4zu..%-4zu %12llu %7.3f%%  %s\n", b, b + 1, static_cast<unsigned long long>(n),
-                100.0 * static_cast<double>(n) / static_cast<double>(total), std::string(static_cast<std::size_t>(bar), '#').c_str());
+                100.0 * static_cast<double>(n) / static_cast<double>(total),
+                std::string(static_cast<std::size_t>(bar), '#').c_str());
   }
   return kExitOk;
 }
@@ -163,7 +168,8 @@ void add_status_commands(CLI::App& app, CtlContext& ctx) {
   watch->add_option("--rate-hz", rate_hz, "Refresh rate")
       ->capture_default_str()
       ->check(tools::finite_in_range(0.1, true, 100.0));
-  watch->add_option("--count", count, "Stop after this many refreshes (0: until Ctrl-C)")->capture_default_str();
+  watch->add_option("--count", count, "Stop after this many refreshes (0: until Ctrl-C)")
+      ->capture_default_str();
   watch->callback([&ctx] { ctx.exit_code = run_watch(ctx, rate_hz, count); });
 
   auto* stats = app.add_subcommand("stats", "Wake-up latency histogram of the 1 kHz loop");

@@ -6,10 +6,14 @@ namespace bikesim::can {
 
 const char* to_string(BusState state) {
   switch (state) {
-    case BusState::kErrorActive: return "error active";
-    case BusState::kErrorWarning: return "error warning";
-    case BusState::kErrorPassive: return "error passive";
-    case BusState::kBusOff: return "bus-off";
+    case BusState::kErrorActive:
+      return "error active";
+    case BusState::kErrorWarning:
+      return "error warning";
+    case BusState::kErrorPassive:
+      return "error passive";
+    case BusState::kBusOff:
+      return "bus-off";
   }
   return "unknown";
 }
@@ -99,15 +103,19 @@ std::string describe_error_frame(const ErrorFrameInfo& info) {
     static constexpr struct {
       std::uint8_t bit;
       const char* name;
-    } kTypes[] = {{CAN_ERR_PROT_BIT, "bit"},         {CAN_ERR_PROT_FORM, "form"},
-                  {CAN_ERR_PROT_STUFF, "stuff"},     {CAN_ERR_PROT_BIT0, "dominant bit"},
-                  {CAN_ERR_PROT_BIT1, "recessive bit"}, {CAN_ERR_PROT_OVERLOAD, "overload"},
-                  {CAN_ERR_PROT_ACTIVE, "active error"}, {CAN_ERR_PROT_TX, "on transmission"}};
+    } kTypes[] = {{CAN_ERR_PROT_BIT, "bit"},
+                  {CAN_ERR_PROT_FORM, "form"},
+                  {CAN_ERR_PROT_STUFF, "stuff"},
+                  {CAN_ERR_PROT_BIT0, "dominant bit"},
+                  {CAN_ERR_PROT_BIT1, "recessive bit"},
+                  {CAN_ERR_PROT_OVERLOAD, "overload"},
+                  {CAN_ERR_PROT_ACTIVE, "active error"},
+                  {CAN_ERR_PROT_TX, "on transmission"}};
     std::string prot = "protocol violation:";
     for (const auto& t : kTypes)
       if ((info.protocol_type & t.bit) != 0) prot += std::string(" ") + t.name;
     if (info.protocol_type == 0) prot += " unspecified";
-    prot += " (location 0x" ;
+    prot += " (location 0x";
     static constexpr char kHex[] = "0123456789abcdef";
     prot += kHex[info.protocol_location >> 4];
     prot += kHex[info.protocol_location & 0xF];

@@ -63,8 +63,8 @@ PdoMapping CanRig::sensor_tpdo1_mapping() const {
 
 std::array<std::uint32_t, CanRig::kReceiveIdCount> CanRig::receive_ids() const {
   const std::uint8_t d = cfg_.drive_node_id, s = cfg_.sensor_node_id;
-  return {sdo_tx_cob(d), sdo_tx_cob(s), heartbeat_cob(d), heartbeat_cob(s), emcy_cob(d), emcy_cob(s),
-          tpdo_cob(1, d), tpdo_cob(2, d), tpdo_cob(1, s)};
+  return {sdo_tx_cob(d), sdo_tx_cob(s),  heartbeat_cob(d), heartbeat_cob(s), emcy_cob(d),
+          emcy_cob(s),   tpdo_cob(1, d), tpdo_cob(2, d),   tpdo_cob(1, s)};
 }
 
 // --- conversions (DriveScaling and SteerTorqueScaling, shared with the emulator) ---
@@ -159,7 +159,8 @@ void CanRig::request_disable(bool fault) {
 // state_transition_timeout_ms, counted in cycles of the loop's period.
 void CanRig::step_enable() {
   const Cia402State st = drive_state();
-  // Only a statusword answered to the last SYNC confirms the enable: a stale one (the drive fell silent) never does.
+  // Only a statusword answered to the last SYNC confirms the enable: a stale one (the drive fell silent)
+  // never does.
   if (fresh_d1_ && st == Cia402State::kOperationEnabled && controlword_ == cw::kEnableOperation) {
     status_ = hal::RigStatus::kEnabled;
     return;
@@ -180,8 +181,8 @@ void CanRig::step_enable() {
   controlword_ = next;
 }
 
-// Quick stop brakes the motor actively; once the drive has left the powered states (or disable_timeout_ms is up),
-// disable voltage removes power (docs/design.md §5).
+// Quick stop brakes the motor actively; once the drive has left the powered states (or disable_timeout_ms is
+// up), disable voltage removes power (docs/design.md §5).
 void CanRig::step_disable() {
   const Cia402State st = drive_state();
   const bool in_time = disable_cycles_ < cycles_for_ms(cfg_.disable_timeout_ms);
@@ -208,7 +209,8 @@ void CanRig::on_heartbeat(HeartbeatConsumer& hb) {
     latch_fault({hal::RigFaultKind::kNodeRebooted, hb.node_id()});
   } else if (running_ && hb.state() != NmtState::kOperational) {
     pending_health_ |= hal::kNodeLost;
-    latch_fault({hal::RigFaultKind::kNodeLeftOperational, hb.node_id(), static_cast<std::uint32_t>(hb.state())});
+    latch_fault(
+        {hal::RigFaultKind::kNodeLeftOperational, hb.node_id(), static_cast<std::uint32_t>(hb.state())});
   }
 }
 

@@ -1,5 +1,6 @@
 // CanRig's lifecycle calls (supervisor thread; they block up to the configured timeouts): boot (NMT, SDO
-// configuration, first PDOs), and the blocking drivers of the per-cycle enable/disable machine for tools and exit paths.
+// configuration, first PDOs), and the blocking drivers of the per-cycle enable/disable machine for tools and
+// exit paths.
 #include <cstdarg>
 #include <cstdio>
 
@@ -30,7 +31,8 @@ bool CanRig::run_cycle_blocking() {
   return true;
 }
 
-bool CanRig::sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size) {
+bool CanRig::sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                       std::size_t size) {
   SdoBlockingOptions opt;
   opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
   opt.other = this;
@@ -46,7 +48,8 @@ bool CanRig::sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std:
               sdo_status_name(st));
 }
 
-bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, bool& missing) {
+bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t& value,
+                      bool& missing) {
   SdoBlockingOptions opt;
   opt.timeout_ns = std::uint64_t{cfg_.sdo_timeout_ms} * kMs;
   opt.other = this;
@@ -56,21 +59,23 @@ bool CanRig::sdo_read(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::
     value = c.value_u32();
     return true;
   }
-  if (st == SdoStatus::kAborted && (c.abort_code() == kSdoAbortNoObject || c.abort_code() == kSdoAbortNoSubIndex)) {
+  if (st == SdoStatus::kAborted &&
+      (c.abort_code() == kSdoAbortNoObject || c.abort_code() == kSdoAbortNoSubIndex)) {
     missing = true;
     return false;  // no error: both callers (0x6502, 0x6061) have a fallback for an object the drive lacks
   }
   const char* who = c.node_id() == cfg_.drive_node_id ? "drive" : "sensor";
   if (st == SdoStatus::kAborted || st == SdoStatus::kTimedOut) {
     return fail("start: SDO read 0x%04X:%02X from %s node %u %s: 0x%08X %s", index, sub, who, c.node_id(),
-                st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(), sdo_abort_name(c.abort_code()));
+                st == SdoStatus::kAborted ? "aborted" : "timed out", c.abort_code(),
+                sdo_abort_name(c.abort_code()));
   }
   return fail("start: SDO read 0x%04X:%02X from %s node %u failed: %s", index, sub, who, c.node_id(),
               sdo_status_name(st));
 }
 
-// CiA 301 7.4.8: disable the PDO (COB-ID bit 31), set the transmission type, clear the mapping count, write the
-// entries, set the count, enable the PDO.
+// CiA 301 7.4.8: disable the PDO (COB-ID bit 31), set the transmission type, clear the mapping count, write
+// the entries, set the count, enable the PDO.
 bool CanRig::configure_pdo(SdoClient& c, bool tpdo, int number, std::uint8_t node, const PdoMapping& m) {
   const auto comm = static_cast<std::uint16_t>((tpdo ? 0x1800 : 0x1400) + number - 1);
   const auto map = static_cast<std::uint16_t>((tpdo ? 0x1A00 : 0x1600) + number - 1);
@@ -99,8 +104,8 @@ bool CanRig::wait_boot_up(std::uint8_t node, std::uint64_t deadline_ns) {
 }
 
 bool CanRig::choose_drive_mode() {
-  // The haptic law fixes the family: velocity (CSV 9, PV 3) or torque (CST 10, profile torque 4). "auto" prefers the
-  // cyclic synchronous mode when 0x6502 lists it or is absent (the 0x6060 write then tells).
+  // The haptic law fixes the family: velocity (CSV 9, PV 3) or torque (CST 10, profile torque 4). "auto"
+  // prefers the cyclic synchronous mode when 0x6502 lists it or is absent (the 0x6060 write then tells).
   const bool torque = cfg_.torque_mode;
   const Cia402Mode cyclic = torque ? Cia402Mode::kCyclicSyncTorque : Cia402Mode::kCyclicSyncVelocity;
   const Cia402Mode profile = torque ? Cia402Mode::kProfileTorque : Cia402Mode::kProfileVelocity;
@@ -173,7 +178,8 @@ bool CanRig::reset_nodes() {
   sensor_hb_ = HeartbeatConsumer(cfg_.sensor_node_id, std::uint64_t{cfg_.node_heartbeat_timeout_ms} * kMs);
   for (std::uint8_t node : {cfg_.drive_node_id, cfg_.sensor_node_id}) {
     if (bus_.send(make_nmt_frame(NmtCommand::kResetCommunication, node)) != SendResult::kSent) {
-      return fail("start: could not send NMT reset communication to node %u (tx queue full or bus error)", node);
+      return fail("start: could not send NMT reset communication to node %u (tx queue full or bus error)",
+                  node);
     }
   }
   hb_producer_.poll(clock_.now_ns(), bus_);
@@ -190,15 +196,17 @@ bool CanRig::configure_drive() {
   bool missing = false;
   if (sdo_read(drive_sdo_, od402::kModesOfOperationDisplay, 0, display, missing)) {
     if (static_cast<std::int8_t>(display & 0xFF) != static_cast<std::int8_t>(mode_)) {
-      return fail("start: drive node %u shows mode %d in 0x6061 after 0x6060 = %d was written", cfg_.drive_node_id,
-                  static_cast<std::int8_t>(display & 0xFF), static_cast<int>(mode_));
+      return fail("start: drive node %u shows mode %d in 0x6061 after 0x6060 = %d was written",
+                  cfg_.drive_node_id, static_cast<std::int8_t>(display & 0xFF), static_cast<int>(mode_));
     }
   } else if (!missing) {
     return false;
   }
   if (!sdo_write(drive_sdo_, 0x1017, 0, cfg_.node_heartbeat_period_ms, 2)) return false;
-  if (!sdo_write(drive_sdo_, 0x1016, 1,
-                 (std::uint32_t{cfg_.master_node_id} << 16) | (cfg_.drive_heartbeat_consumer_timeout_ms & 0xFFFF), 4)) {
+  if (!sdo_write(
+          drive_sdo_, 0x1016, 1,
+          (std::uint32_t{cfg_.master_node_id} << 16) | (cfg_.drive_heartbeat_consumer_timeout_ms & 0xFFFF),
+          4)) {
     return false;
   }
   return configure_pdo(drive_sdo_, false, 1, cfg_.drive_node_id, rpdo1_) &&

@@ -71,8 +71,13 @@ const char* exact(std::uint16_t code) {
   return nullptr;
 }
 
-constexpr const char* kRegisterBits[8] = {"generic error", "current", "voltage", "temperature",
-                                          "communication error", "device profile specific", "reserved",
+constexpr const char* kRegisterBits[8] = {"generic error",
+                                          "current",
+                                          "voltage",
+                                          "temperature",
+                                          "communication error",
+                                          "device profile specific",
+                                          "reserved",
                                           "manufacturer specific"};
 }  // namespace
 

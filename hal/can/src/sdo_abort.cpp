@@ -36,7 +36,8 @@ constexpr AbortName kAbortNames[] = {
     {0x08000000, "General error"},
     {0x08000020, "Data cannot be transferred or stored to the application"},
     {0x08000021, "Data cannot be transferred or stored to the application because of local control"},
-    {0x08000022, "Data cannot be transferred or stored to the application because of the present device state"},
+    {0x08000022,
+     "Data cannot be transferred or stored to the application because of the present device state"},
     {0x08000023, "Object dictionary dynamic generation fails or no object dictionary is present"},
     {0x08000024, "No data available"},
 };

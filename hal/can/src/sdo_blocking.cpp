@@ -15,24 +15,26 @@ SdoStatus run(SdoClient& client, CanBus& bus, Clock& clock, const SdoBlockingOpt
 }
 }  // namespace
 
-SdoStatus sdo_download_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                                const std::uint8_t* data, std::size_t size, const SdoBlockingOptions& opt) {
+SdoStatus sdo_download_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                                std::uint8_t sub, const std::uint8_t* data, std::size_t size,
+                                const SdoBlockingOptions& opt) {
   if (!client.start_download(index, sub, data, size, clock.now_ns(), opt.timeout_ns, opt.force_segmented)) {
     return client.busy() ? SdoStatus::kBusy : client.status();
   }
   return run(client, bus, clock, opt);
 }
 
-SdoStatus sdo_upload_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                              const SdoBlockingOptions& opt) {
+SdoStatus sdo_upload_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                              std::uint8_t sub, const SdoBlockingOptions& opt) {
   if (!client.start_upload(index, sub, clock.now_ns(), opt.timeout_ns)) {
     return client.busy() ? SdoStatus::kBusy : client.status();
   }
   return run(client, bus, clock, opt);
 }
 
-SdoStatus sdo_write_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                             std::uint32_t value, std::size_t size, const SdoBlockingOptions& opt) {
+SdoStatus sdo_write_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                             std::uint8_t sub, std::uint32_t value, std::size_t size,
+                             const SdoBlockingOptions& opt) {
   std::uint8_t b[4];
   for (int i = 0; i < 4; ++i) b[i] = static_cast<std::uint8_t>(value >> (8 * i));
   return sdo_download_blocking(client, bus, clock, index, sub, b, size > 4 ? 4 : size, opt);

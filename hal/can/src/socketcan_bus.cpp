@@ -39,10 +39,10 @@ std::uint64_t realtime_now_ns() {
 SocketCanBus::~SocketCanBus() { close(); }
 
 // SO_TIMESTAMPNS stamps are CLOCK_REALTIME; the project's times are CLOCK_MONOTONIC (CanFrame::timestamp_ns).
-// The offset between the clocks is measured with a monotonic-realtime-monotonic sandwich (the tightest of 8, so a
-// preemption between the reads does not enter it) and kept, so that stamps stay in order; it is re-measured every
-// kClockOffsetRefreshFrames frames and when a stamp converts to the future or to more than a second ago (the
-// realtime clock may have been stepped; re-measuring changes nothing otherwise).
+// The offset between the clocks is measured with a monotonic-realtime-monotonic sandwich (the tightest of 8,
+// so a preemption between the reads does not enter it) and kept, so that stamps stay in order; it is
+// re-measured every kClockOffsetRefreshFrames frames and when a stamp converts to the future or to more than
+// a second ago (the realtime clock may have been stepped; re-measuring changes nothing otherwise).
 void SocketCanBus::measure_clock_offset() {
   std::uint64_t best_window = ~0ull;
   for (int i = 0; i < 8; ++i) {
@@ -223,7 +223,8 @@ bool SocketCanBus::receive(CanFrame& out) noexcept {
   for (int attempt = 0; attempt < kMaxFramesPerReceive; ++attempt) {
     can_frame raw{};
     iovec iov{&raw, sizeof raw};
-    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))> control{};
+    alignas(cmsghdr) std::array<char, CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))>
+        control{};
     msghdr msg{};
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
@@ -272,8 +273,12 @@ bool SocketCanBus::receive(CanFrame& out) noexcept {
           last_error_frame_ = *info;
         }
         break;
-      case RxFrameKind::kInvalidDlc: ++stats_.rx_invalid_dlc; break;
-      case RxFrameKind::kExtendedId: ++stats_.rx_extended_id; break;
+      case RxFrameKind::kInvalidDlc:
+        ++stats_.rx_invalid_dlc;
+        break;
+      case RxFrameKind::kExtendedId:
+        ++stats_.rx_extended_id;
+        break;
     }
   }
   return false;

@@ -8,7 +8,8 @@ constexpr std::uint8_t kMaxDlc = CAN_MAX_DLEN;          // 8
 }  // namespace
 
 std::uint8_t wire_dlc(const struct can_frame& frame) {
-  if (frame.len == kMaxDlc && frame.len8_dlc > kMaxDlc && frame.len8_dlc <= CAN_MAX_RAW_DLC) return frame.len8_dlc;
+  if (frame.len == kMaxDlc && frame.len8_dlc > kMaxDlc && frame.len8_dlc <= CAN_MAX_RAW_DLC)
+    return frame.len8_dlc;
   return frame.len;
 }
 

@@ -28,7 +28,9 @@ void RearWheelEncoder::reset() {
 }
 
 void RearWheelEncoder::sample(double wheel_angle_rad, double period_s) {
-  counts_ = std::isfinite(wheel_angle_rad) ? static_cast<std::int64_t>(std::floor(wheel_angle_rad / resolution_rad_)) : counts_;
+  counts_ = std::isfinite(wheel_angle_rad)
+                ? static_cast<std::int64_t>(std::floor(wheel_angle_rad / resolution_rad_))
+                : counts_;
   double counts_per_s = 0.0;
   if (cfg_.estimator == RearWheelEncoderConfig::Estimator::kFoaw) {
     counts_per_s = foaw_.update(static_cast<double>(counts_), period_s);

@@ -80,7 +80,7 @@ double GaussianNoise::standard_normal() {
     const std::uint64_t bits = next();
     const auto layer = static_cast<int>(bits & (kLayers - 1));  // the low 7 bits; the uniform uses the top 53
     const double u = 2.0 * unit_interval(bits) - 1.0;           // [-1, 1)
-    if (std::abs(u) < z.ratio[layer]) return u * z.x[layer];  // inside the rectangle under the curve
+    if (std::abs(u) < z.ratio[layer]) return u * z.x[layer];    // inside the rectangle under the curve
     if (layer == 0) return tail(u < 0.0);
     // The wedge between the rectangle and the curve: accept under f.
     const double x = u * z.x[layer];

@@ -48,7 +48,8 @@ void PhysicalRig::advance(std::uint64_t period_ns, double rider_torque_Nm) {
   if (period_ns == 0) return;
   if (!std::isfinite(rider_torque_Nm)) rider_torque_Nm = 0.0;
   const double period_s = static_cast<double>(period_ns) * 1e-9;
-  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(period_s * cfg_.sub_step_rate_hz - 1e-9)));
+  const auto n =
+      static_cast<std::uint64_t>(std::max(1.0, std::ceil(period_s * cfg_.sub_step_rate_hz - 1e-9)));
   const double h = period_s / static_cast<double>(n);
   const double half_h_per_radius = 0.5 * h / cfg_.rear_wheel.wheel_radius_m;
   double t = elapsed_s();
@@ -82,8 +83,9 @@ void PhysicalRig::sample_encoders(double period_s, bool sample_wheel) {
   sample_.steer_torque_Nm = torque_sensor_.reading_Nm();
   sample_.torque_adc_counts = torque_sensor_.last_counts();
   sample_.torque_saturated = torque_sensor_.saturated();
-  const double steer = cfg_.steer_encoder.location == SteerEncoderConfig::Location::kMotorSide ? s.motor_angle_rad
-                                                                                                : s.upper_angle_rad;
+  const double steer = cfg_.steer_encoder.location == SteerEncoderConfig::Location::kMotorSide
+                           ? s.motor_angle_rad
+                           : s.upper_angle_rad;
   sample_.steer_counts = steer_encoder_.counts(steer);
   sample_.steer_angle_rad = steer_encoder_.angle_rad(sample_.steer_counts);
   sample_.drive_rate_radps = s.motor_rate_radps;

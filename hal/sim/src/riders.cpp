@@ -6,7 +6,8 @@
 
 namespace bikesim::sim {
 
-TorqueScriptRider::TorqueScriptRider(TorqueScript script, double scale) : script_(std::move(script)), scale_(scale) {}
+TorqueScriptRider::TorqueScriptRider(TorqueScript script, double scale)
+    : script_(std::move(script)), scale_(scale) {}
 
 double TorqueScriptRider::torque(double t_s, const RiderView& /*view*/) {
   const auto& t = script_.t_s;
@@ -46,7 +47,8 @@ double BalanceRider::torque(double t_s, const RiderView& view) {
     roll = seen->roll_rad;
     roll_rate = seen->roll_rate_radps;
   }
-  const double T = cfg_.balance_roll_gain_Nm_per_rad * roll + cfg_.balance_roll_rate_gain_Nm_per_radps * roll_rate -
+  const double T = cfg_.balance_roll_gain_Nm_per_rad * roll +
+                   cfg_.balance_roll_rate_gain_Nm_per_radps * roll_rate -
                    cfg_.balance_steer_rate_damping_Nm_per_radps * view.handlebar_rate_radps;
   if (!std::isfinite(T)) return 0.0;
   return std::clamp(T, -cfg_.balance_torque_limit_Nm, cfg_.balance_torque_limit_Nm);

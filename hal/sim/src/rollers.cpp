@@ -10,7 +10,8 @@ double Rollers::speed_mps(double t_s) const {
       return cfg_.constant_mps;
     case SpeedProfileConfig::Kind::kRamp: {
       if (t_s <= cfg_.ramp_start_s) return cfg_.ramp_v0_mps;
-      if (cfg_.ramp_duration_s <= 0.0 || t_s >= cfg_.ramp_start_s + cfg_.ramp_duration_s) return cfg_.ramp_v1_mps;
+      if (cfg_.ramp_duration_s <= 0.0 || t_s >= cfg_.ramp_start_s + cfg_.ramp_duration_s)
+        return cfg_.ramp_v1_mps;
       const double f = (t_s - cfg_.ramp_start_s) / cfg_.ramp_duration_s;
       return cfg_.ramp_v0_mps + f * (cfg_.ramp_v1_mps - cfg_.ramp_v0_mps);
     }

@@ -19,6 +19,8 @@ void SteeringAssembly::reset(double angle_rad, double rate_radps) {
   s_.upper_rate_radps = s_.motor_rate_radps = rate_radps;
 }
 
-bool SteeringAssembly::beyond_end_stop() const { return std::abs(s_.motor_angle_rad) > cfg_.end_stop_angle_rad; }
+bool SteeringAssembly::beyond_end_stop() const {
+  return std::abs(s_.motor_angle_rad) > cfg_.end_stop_angle_rad;
+}
 
 }  // namespace bikesim::sim

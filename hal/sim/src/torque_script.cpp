@@ -21,14 +21,16 @@ std::vector<std::string_view> split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    out.push_back(
+        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
   return out;
 }
 
-TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t column, const std::string& what) {
+TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t column,
+                        const std::string& what) {
   TorqueScriptResult r;
   std::ostringstream os;
   os << source << ':' << line;
@@ -38,8 +40,8 @@ TorqueScriptResult fail(std::string_view source, std::size_t line, std::size_t c
   return r;
 }
 
-// Built with append: GCC 12 at -O3 reports a false -Wrestrict on `"'" + std::string(s) + "'"` (GCC bug 105651).
-// Shortened (excerpt_for_message): a huge field is never echoed whole.
+// Built with append: GCC 12 at -O3 reports a false -Wrestrict on `"'" + std::string(s) + "'"` (GCC bug
+// 105651). Shortened (excerpt_for_message): a huge field is never echoed whole.
 std::string quoted(std::string_view s) {
   std::string out;
   out.push_back('\'');
@@ -140,7 +142,8 @@ std::optional<TorqueScriptResult> read_row(const Header& h, const std::vector<st
 
 }  // namespace
 
-TorqueScriptResult parse_torque_script(std::string_view text, std::string_view source, std::string_view column) {
+TorqueScriptResult parse_torque_script(std::string_view text, std::string_view source,
+                                       std::string_view column) {
   Header header;
   TorqueScript script;
   script.source = std::string(source);
@@ -150,7 +153,8 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
   if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
-    const std::string_view raw = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+    const std::string_view raw =
+        text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
     pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
     ++line_no;
     const std::string_view line = trim(raw);
@@ -170,7 +174,8 @@ TorqueScriptResult parse_torque_script(std::string_view text, std::string_view s
   }
   if (header.names.empty())
     return fail(source, line_no, 0, "empty file; allowed: a header row 't_s,<torque column>' then data rows");
-  if (script.t_s.empty()) return fail(source, line_no, 0, "no data rows after the header; allowed: at least one row");
+  if (script.t_s.empty())
+    return fail(source, line_no, 0, "no data rows after the header; allowed: at least one row");
   TorqueScriptResult r;
   r.script = std::move(script);
   return r;

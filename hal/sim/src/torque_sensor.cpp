@@ -26,9 +26,11 @@ void TorqueSensor::reset(std::uint64_t seed) {
 }
 
 void TorqueSensor::sample(double true_torque_Nm) {
-  const double measured = cfg_.sign * true_torque_Nm + cfg_.torque_offset_Nm + noise_.sample(cfg_.torque_noise_std_Nm);
+  const double measured =
+      cfg_.sign * true_torque_Nm + cfg_.torque_offset_Nm + noise_.sample(cfg_.torque_noise_std_Nm);
   double counts_real = std::nearbyint(measured * counts_per_Nm_) + cfg_.adc_zero_counts;
-  if (!std::isfinite(counts_real)) counts_real = measured > 0.0 ? max_counts_ : 0.0;  // NaN maps to the low rail
+  if (!std::isfinite(counts_real))
+    counts_real = measured > 0.0 ? max_counts_ : 0.0;  // NaN maps to the low rail
   const int counts = static_cast<int>(std::clamp(counts_real, 0.0, static_cast<double>(max_counts_)));
   const bool rail = counts == 0 || counts == max_counts_;
   const auto n = static_cast<std::size_t>(cfg_.average_samples);

@@ -43,15 +43,19 @@ void VirtualRig::stop() {
 
 std::string VirtualRig::describe(const hal::RigFault& f) const {
   switch (f.kind) {
-    case hal::RigFaultKind::kNone: return "virtual rig: fault declared by the loop";
-    case hal::RigFaultKind::kNotStarted: return "virtual rig: enable requested before start()";
+    case hal::RigFaultKind::kNone:
+      return "virtual rig: fault declared by the loop";
+    case hal::RigFaultKind::kNotStarted:
+      return "virtual rig: enable requested before start()";
     case hal::RigFaultKind::kInjectedDriveFault: {
       char code[16];
       (void)std::snprintf(code, sizeof code, "0x%04X", f.a);  // at most 10 characters: always fits
       return std::string("virtual rig: the drive reports a fault (injected, code ") + code + ")";
     }
-    case hal::RigFaultKind::kInjectedEnableFailure: return "virtual rig: enable failed (injected)";
-    default: return "virtual rig: fault kind " + std::to_string(static_cast<int>(f.kind));
+    case hal::RigFaultKind::kInjectedEnableFailure:
+      return "virtual rig: enable failed (injected)";
+    default:
+      return "virtual rig: fault kind " + std::to_string(static_cast<int>(f.kind));
   }
 }
 
@@ -126,7 +130,8 @@ hal::RigMeasurement VirtualRig::read() {
   if (faults_.drive_fault) health |= hal::kDriveFault;
   if (!physics_.drive().enabled()) health |= hal::kDriveNotEnabled;
   m.health = health;
-  m.fault_code = faults_.drive_fault ? faults_.drive_fault_code : (beyond_end_stop() ? kFaultCodeEndStop : 0U);
+  m.fault_code =
+      faults_.drive_fault ? faults_.drive_fault_code : (beyond_end_stop() ? kFaultCodeEndStop : 0U);
   last_ = m;
   return m;
 }
@@ -159,6 +164,8 @@ void VirtualRig::present(const VirtualView& view) { view_ = view; }
 
 void VirtualRig::inject(const FaultInjection& faults) { faults_ = faults; }
 
-void VirtualRig::set_steer_state(double angle_rad, double rate_radps) { physics_.set_steer_state(angle_rad, rate_radps); }
+void VirtualRig::set_steer_state(double angle_rad, double rate_radps) {
+  physics_.set_steer_state(angle_rad, rate_radps);
+}
 
 }  // namespace bikesim::sim

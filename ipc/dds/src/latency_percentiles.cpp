@@ -10,7 +10,8 @@ double histogram_percentile_us(const core::LoopCounters& counters, double q) {
   std::uint64_t total = 0;
   for (auto n : counters.latency_histogram_us) total += n;
   if (total == 0) return std::numeric_limits<double>::quiet_NaN();
-  const auto rank = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total))));
+  const auto rank =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(total))));
   std::uint64_t seen = 0;
   for (std::size_t bin = 0; bin < core::kLatencyHistogramBins; ++bin) {
     seen += counters.latency_histogram_us[bin];

@@ -37,8 +37,9 @@ void ensure_loopback_only() {
   if (names.empty()) return;
   std::string joined;
   for (const auto& n : names) joined += (joined.empty() ? "" : ", ") + n;
-  throw std::runtime_error("refusing to create a DDS participant: non-loopback network interface(s) visible (" +
-                           joined + "); run inside tests/support/netns-run (a network namespace with only lo)");
+  throw std::runtime_error(
+      "refusing to create a DDS participant: non-loopback network interface(s) visible (" + joined +
+      "); run inside tests/support/netns-run (a network namespace with only lo)");
 }
 
 bool loopback_guard_requested_by_environment() {

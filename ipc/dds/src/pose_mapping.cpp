@@ -22,14 +22,15 @@ Pose pose_from_record(const core::CycleRecord& r, double pitch_rad) {
   return p;
 }
 
-Status status_from(const core::CycleRecord* record, const core::LoopCounters* counters, const std::string& fault_text,
-                   std::uint64_t now_realtime_ns) {
+Status status_from(const core::CycleRecord* record, const core::LoopCounters* counters,
+                   const std::string& fault_text, std::uint64_t now_realtime_ns) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Status s;
   s.stamp_ns(now_realtime_ns);
-  const auto state = record != nullptr && record->state <= static_cast<std::uint64_t>(core::RunState::kStopped)
-                         ? static_cast<core::RunState>(record->state)
-                         : core::RunState::kInit;
+  const auto state =
+      record != nullptr && record->state <= static_cast<std::uint64_t>(core::RunState::kStopped)
+          ? static_cast<core::RunState>(record->state)
+          : core::RunState::kInit;
   s.state(static_cast<std::uint8_t>(state));
   s.state_name(std::string(core::to_string(state)));
   s.fault_code(record != nullptr ? record->fault_code : 0);

@@ -6,7 +6,8 @@
 namespace bikesim::dds {
 
 PoseStreamStats::PoseStreamStats(PoseStreamOptions options) : options_(options) {
-  if (!(options_.loop_rate_hz > 0.0) || !(options_.pose_rate_hz > 0.0) || options_.pose_rate_hz > options_.loop_rate_hz) {
+  if (!(options_.loop_rate_hz > 0.0) || !(options_.pose_rate_hz > 0.0) ||
+      options_.pose_rate_hz > options_.loop_rate_hz) {
     throw std::invalid_argument("PoseStreamStats: need 0 < pose_rate_hz <= loop_rate_hz");
   }
 }
@@ -24,12 +25,13 @@ PoseObservation PoseStreamStats::observe(const Pose& pose, std::uint64_t receive
     // One pose every loop/pose cycles (8.33 at 1 kHz / 120 Hz). Counted cumulatively from the first sample so
     // the publisher's wake-up jitter (it wakes late, never early: one gap longer, the next shorter) is not
     // taken for loss: expected = floor(cycle span / step + 0.15) + 1 (0.15 step absorbs the 1-cycle
-    // quantization); missing = expected - samples received in order. An estimate: a late first sample can hide
-    // one loss.
+    // quantization); missing = expected - samples received in order. An estimate: a late first sample can
+    // hide one loss.
     ++in_order_;
     const double step = options_.loop_rate_hz / options_.pose_rate_hz;
-    const auto expected =
-        static_cast<std::int64_t>(std::floor(static_cast<double>(pose.cycle() - first_cycle_) / step + 0.15)) + 1;
+    const auto expected = static_cast<std::int64_t>(
+                              std::floor(static_cast<double>(pose.cycle() - first_cycle_) / step + 0.15)) +
+                          1;
     const auto missing = expected - static_cast<std::int64_t>(in_order_);
     if (missing > lost_accounted_) {
       o.lost_before = static_cast<std::uint64_t>(missing - lost_accounted_);
@@ -63,7 +65,8 @@ PoseStreamSummary PoseStreamStats::Accumulator::summary() const {
   s.lost = lost;
   s.out_of_order = out_of_order;
   if (received > 1 && last_receive_ns > first_receive_ns) {
-    s.rate_hz = static_cast<double>(received - 1) / (static_cast<double>(last_receive_ns - first_receive_ns) / 1e9);
+    s.rate_hz =
+        static_cast<double>(received - 1) / (static_cast<double>(last_receive_ns - first_receive_ns) / 1e9);
   }
   s.loss_ratio = received + lost > 0 ? static_cast<double>(lost) / static_cast<double>(received + lost) : 0.0;
   auto copy = latency_us;

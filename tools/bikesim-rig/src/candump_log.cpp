@@ -30,7 +30,8 @@ CandumpParse parse_candump_line(std::string_view line) {
         std::string("candump line \"") + std::string(line) + "\": " + what +
         "; allowed: \"(SECONDS.MICROS) IFACE ID#HEXDATA\" with a 3-digit id and 0..8 data bytes, or ID#R");
   };
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' '))
+    line.remove_suffix(1);
   if (line.size() < 2 || line[0] != '(') return bad("no timestamp");
   const std::size_t close = line.find(')');
   if (close == std::string_view::npos) return bad("unterminated timestamp");
@@ -59,7 +60,8 @@ CandumpParse parse_candump_line(std::string_view line) {
   std::string_view data = frame.substr(4);
   if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
     f.rtr = true;
-    if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') f.dlc = static_cast<std::uint8_t>(data[1] - '0');
+    if (data.size() == 2 && data[1] >= '0' && data[1] <= '8')
+      f.dlc = static_cast<std::uint8_t>(data[1] - '0');
     return CandumpEntry{f, std::move(interface)};
   }
   if (data.size() % 2 != 0) return bad("odd number of hex digits in the data");
@@ -75,14 +77,16 @@ CandumpParse parse_candump_line(std::string_view line) {
 
 std::string format_candump_line(const CanFrame& f, std::string_view interface) {
   char buf[96];
-  int n = std::snprintf(buf, sizeof buf, "(%llu.%06llu) %.*s %03X#", static_cast<unsigned long long>(f.timestamp_ns / 1'000'000'000ull),
+  int n = std::snprintf(buf, sizeof buf, "(%llu.%06llu) %.*s %03X#",
+                        static_cast<unsigned long long>(f.timestamp_ns / 1'000'000'000ull),
                         static_cast<unsigned long long>((f.timestamp_ns / 1000) % 1'000'000ull),
                         static_cast<int>(interface.size()), interface.data(), f.id);
   if (f.rtr) {
     std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), "R");
     return buf;
   }
-  for (int i = 0; i < f.dlc && i < 8; ++i) n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), "%02X", f.data[i]);
+  for (int i = 0; i < f.dlc && i < 8; ++i)
+    n += std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n), "%02X", f.data[i]);
   return buf;
 }
 
@@ -98,7 +102,8 @@ std::string describe_canopen_frame(const CanFrame& f, const CanRigConfig& cfg) {
   NmtCommand cmd{};
   std::uint8_t node = 0;
   NmtState st{};
-  if (decode_nmt(f, cmd, node)) return std::string("NMT ") + nmt_command_name(cmd) + " -> " + (node ? who(node) : "all");
+  if (decode_nmt(f, cmd, node))
+    return std::string("NMT ") + nmt_command_name(cmd) + " -> " + (node ? who(node) : "all");
   if (f.id == kCobSync) return f.dlc <= 1 ? "SYNC" : "SYNC with unexpected length " + std::to_string(f.dlc);
   if (decode_heartbeat(f, node, st)) return "heartbeat " + who(node) + " " + nmt_state_name(st);
   EmcyMessage m;
@@ -115,22 +120,28 @@ std::string describe_canopen_frame(const CanFrame& f, const CanRigConfig& cfg) {
     map.add(b);
     if (!pdo_decode(map, f, v)) return std::string(name) + " with wrong length " + std::to_string(f.dlc);
     if (hex_first) {
-      std::snprintf(buf, sizeof buf, "%s %s=0x%04llX %s=%lld", name, na, static_cast<unsigned long long>(v[0]), nb,
-                    static_cast<long long>(v[1]));
+      std::snprintf(buf, sizeof buf, "%s %s=0x%04llX %s=%lld", name, na,
+                    static_cast<unsigned long long>(v[0]), nb, static_cast<long long>(v[1]));
     } else {
       std::snprintf(buf, sizeof buf, "%s %s=%lld %s=%lld", name, na, static_cast<long long>(v[0]), nb,
                     static_cast<long long>(v[1]));
     }
     return buf;
   };
-  if (f.id == rpdo_cob(1, d)) return pdo("RPDO1 drive", {0x6040, 0, 16, false}, {0x60FF, 0, 32, true}, "controlword", "target_velocity", true);
+  if (f.id == rpdo_cob(1, d))
+    return pdo("RPDO1 drive", {0x6040, 0, 16, false}, {0x60FF, 0, 32, true}, "controlword", "target_velocity",
+               true);
   if (f.id == tpdo_cob(1, d)) {
-    std::string r = pdo("TPDO1 drive", {0x6041, 0, 16, false}, {0x6064, 0, 32, true}, "statusword", "position", true);
-    if (f.dlc == 6) r += std::string(" (") + cia402_state_name(decode_statusword(static_cast<std::uint16_t>(v[0]))) + ")";
+    std::string r =
+        pdo("TPDO1 drive", {0x6041, 0, 16, false}, {0x6064, 0, 32, true}, "statusword", "position", true);
+    if (f.dlc == 6)
+      r += std::string(" (") + cia402_state_name(decode_statusword(static_cast<std::uint16_t>(v[0]))) + ")";
     return r;
   }
-  if (f.id == tpdo_cob(2, d)) return pdo("TPDO2 drive", {0x606C, 0, 32, true}, {0x6077, 0, 16, true}, "velocity", "torque");
-  if (f.id == tpdo_cob(1, s)) return pdo("TPDO1 sensor", {0, 0, 16, true}, {0, 0, 32, true}, "steer_torque_counts", "wheel_counts");
+  if (f.id == tpdo_cob(2, d))
+    return pdo("TPDO2 drive", {0x606C, 0, 32, true}, {0x6077, 0, 16, true}, "velocity", "torque");
+  if (f.id == tpdo_cob(1, s))
+    return pdo("TPDO1 sensor", {0, 0, 16, true}, {0, 0, 32, true}, "steer_torque_counts", "wheel_counts");
   const bool to_server = f.id > kCobSdoRxBase && f.id <= kCobSdoRxBase + kMaxNodeId;
   const bool to_client = f.id > kCobSdoTxBase && f.id <= kCobSdoTxBase + kMaxNodeId;
   if ((to_server || to_client) && f.dlc == 8) {
@@ -141,8 +152,8 @@ std::string describe_canopen_frame(const CanFrame& f, const CanRigConfig& cfg) {
       std::snprintf(buf, sizeof buf, "SDO %s abort 0x%04X:%02X 0x%08X %s", dir.c_str(), sdo::frame_index(f),
                     sdo::frame_sub(f), sdo::frame_u32(f), sdo_abort_name(sdo::frame_u32(f)));
     } else {
-      std::snprintf(buf, sizeof buf, "SDO %s cs=%u 0x%04X:%02X data=0x%08X", dir.c_str(), cs, sdo::frame_index(f),
-                    sdo::frame_sub(f), sdo::frame_u32(f));
+      std::snprintf(buf, sizeof buf, "SDO %s cs=%u 0x%04X:%02X data=0x%08X", dir.c_str(), cs,
+                    sdo::frame_index(f), sdo::frame_sub(f), sdo::frame_u32(f));
     }
     return buf;
   }

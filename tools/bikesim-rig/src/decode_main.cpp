@@ -1,5 +1,6 @@
-// bikesim-can-decode: decodes a `candump -L` log of this project's bus (one line per frame, or --summary counts).
-// Exit status 0 when every line parsed, 1 when a line was malformed (named on stderr), 2 on bad arguments.
+// bikesim-can-decode: decodes a `candump -L` log of this project's bus (one line per frame, or --summary
+// counts). Exit status 0 when every line parsed, 1 when a line was malformed (named on stderr), 2 on bad
+// arguments.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <fstream>
@@ -22,7 +23,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
+    return app.exit(e) == 0 ? 0
+                            : rig::kExitUsage;  // CLI11's own codes (106 for a missing option) are not ours
   }
   const auto loaded = rig::can_rig_config_for_tool(config_path, "bikesim-can-decode");
   if (!loaded) return rig::kExitBadConfig;

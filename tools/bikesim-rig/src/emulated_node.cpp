@@ -10,7 +10,11 @@ namespace bikesim::rig {
 using namespace bikesim::can;
 
 EmulatedNode::EmulatedNode(CanBus& bus, std::uint8_t node_id, std::string name, LogSink log)
-    : bus_(bus), id_(node_id), name_(std::move(name)), log_(std::move(log)), sdo_(bus, node_id, od_),
+    : bus_(bus),
+      id_(node_id),
+      name_(std::move(name)),
+      log_(std::move(log)),
+      sdo_(bus, node_id, od_),
       hb_(node_id, 0) {
   add_communication_objects();
 }
@@ -54,7 +58,8 @@ void EmulatedNode::add_communication_objects() {
           const PdoEntry e = pdo_entry_from_mapping_value(value);
           if (value == 0) return 0;
           OdEntry* target = od_.find(e.index, e.sub);
-          if (!target || e.bits == 0 || e.bits > 32 || e.bits != target->value.size() * 8) return kSdoAbortNotMappable;
+          if (!target || e.bits == 0 || e.bits > 32 || e.bits != target->value.size() * 8)
+            return kSdoAbortNotMappable;
           return 0;
         };
       }
@@ -87,7 +92,8 @@ void EmulatedNode::reset_communication(std::uint64_t now_ns) {
     od_.set_u32(static_cast<std::uint16_t>(0x1800 + n), 1, 0x80000000u | tpdo_cob(n + 1, id_));
     od_.set_u32(static_cast<std::uint16_t>(0x1400 + n), 2, 255);
     od_.set_u32(static_cast<std::uint16_t>(0x1800 + n), 2, 255);
-    for (std::uint16_t map : {static_cast<std::uint16_t>(0x1600 + n), static_cast<std::uint16_t>(0x1A00 + n)}) {
+    for (std::uint16_t map :
+         {static_cast<std::uint16_t>(0x1600 + n), static_cast<std::uint16_t>(0x1A00 + n)}) {
       for (std::uint8_t s = 0; s <= 8; ++s) od_.set_u32(map, s, 0);
     }
     rpdo_pending_[n] = false;
@@ -113,11 +119,21 @@ bool EmulatedNode::on_frame(const CanFrame& f, std::uint64_t now_ns) {
   if (decode_nmt(f, cmd, target)) {
     if (target != 0 && target != id_) return true;
     switch (cmd) {
-      case NmtCommand::kStart: set_nmt(NmtState::kOperational, now_ns); break;
-      case NmtCommand::kStop: set_nmt(NmtState::kStopped, now_ns); break;
-      case NmtCommand::kEnterPreOperational: set_nmt(NmtState::kPreOperational, now_ns); break;
-      case NmtCommand::kResetNode: power_on(now_ns); break;
-      case NmtCommand::kResetCommunication: reset_communication(now_ns); break;
+      case NmtCommand::kStart:
+        set_nmt(NmtState::kOperational, now_ns);
+        break;
+      case NmtCommand::kStop:
+        set_nmt(NmtState::kStopped, now_ns);
+        break;
+      case NmtCommand::kEnterPreOperational:
+        set_nmt(NmtState::kPreOperational, now_ns);
+        break;
+      case NmtCommand::kResetNode:
+        power_on(now_ns);
+        break;
+      case NmtCommand::kResetCommunication:
+        reset_communication(now_ns);
+        break;
     }
     return true;
   }
@@ -132,7 +148,8 @@ bool EmulatedNode::on_frame(const CanFrame& f, std::uint64_t now_ns) {
   NmtState st{};
   if (consumer && decode_heartbeat(f, node, st) && node == ((consumer >> 16) & 0x7F)) {
     consumer_last_ns_ = now_ns;
-    if (!consumer_armed_) log("heartbeat consumer armed by the first heartbeat of node " + std::to_string(node));
+    if (!consumer_armed_)
+      log("heartbeat consumer armed by the first heartbeat of node " + std::to_string(node));
     consumer_armed_ = true;
     return true;
   }
@@ -158,7 +175,8 @@ bool EmulatedNode::on_frame(const CanFrame& f, std::uint64_t now_ns) {
 bool EmulatedNode::mapping_from_od(std::uint16_t map_index, PdoMapping& m) {
   m = PdoMapping{};
   const std::uint32_t count = od_.get_u32(map_index, 0);
-  for (std::uint8_t s = 1; s <= count && s <= 8; ++s) m.add(pdo_entry_from_mapping_value(od_.get_u32(map_index, s)));
+  for (std::uint8_t s = 1; s <= count && s <= 8; ++s)
+    m.add(pdo_entry_from_mapping_value(od_.get_u32(map_index, s)));
   return m.valid();
 }
 
@@ -176,7 +194,8 @@ void EmulatedNode::apply_rpdo(int n, const CanFrame& f) {
   for (std::uint8_t i = 0; i < m.count; ++i) {
     OdEntry* e = od_.find(m.entries[i].index, m.entries[i].sub);
     if (!e) continue;
-    for (std::size_t b = 0; b < e->value.size(); ++b) e->value[b] = static_cast<std::uint8_t>(values[i] >> (8 * b));
+    for (std::size_t b = 0; b < e->value.size(); ++b)
+      e->value[b] = static_cast<std::uint8_t>(values[i] >> (8 * b));
   }
 }
 

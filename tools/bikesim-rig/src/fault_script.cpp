@@ -27,13 +27,20 @@ bool to_number(const std::string& s, double& out) {
 
 const char* fault_action_name(FaultAction a) {
   switch (a) {
-    case FaultAction::kDropTpdo: return "drop-tpdo";
-    case FaultAction::kWrongDlc: return "wrong-dlc";
-    case FaultAction::kStopSensor: return "stop-sensor";
-    case FaultAction::kEmcy: return "emcy";
-    case FaultAction::kSdoAbort: return "sdo-abort";
-    case FaultAction::kStallHeartbeat: return "stall-heartbeat";
-    case FaultAction::kReboot: return "reboot";
+    case FaultAction::kDropTpdo:
+      return "drop-tpdo";
+    case FaultAction::kWrongDlc:
+      return "wrong-dlc";
+    case FaultAction::kStopSensor:
+      return "stop-sensor";
+    case FaultAction::kEmcy:
+      return "emcy";
+    case FaultAction::kSdoAbort:
+      return "sdo-abort";
+    case FaultAction::kStallHeartbeat:
+      return "stall-heartbeat";
+    case FaultAction::kReboot:
+      return "reboot";
   }
   return "?";
 }
@@ -54,8 +61,9 @@ std::optional<FaultEvent> parse_fault_line(std::string_view line, std::string& e
   double v = 0, v2 = 0;
   if (a == "drop-tpdo" || a == "wrong-dlc" || a == "stall-heartbeat") {
     if (!need(3) || !to_number(w[2], v) || v <= 0) return bad(a + " needs one duration in ms > 0");
-    e.action = a == "drop-tpdo" ? FaultAction::kDropTpdo
-               : a == "wrong-dlc" ? FaultAction::kWrongDlc : FaultAction::kStallHeartbeat;
+    e.action = a == "drop-tpdo"   ? FaultAction::kDropTpdo
+               : a == "wrong-dlc" ? FaultAction::kWrongDlc
+                                  : FaultAction::kStallHeartbeat;
     e.duration_ms = v;
   } else if (a == "stop-sensor" || a == "reboot") {
     if (!need(2)) return bad(a + " takes no arguments");
@@ -72,7 +80,8 @@ std::optional<FaultEvent> parse_fault_line(std::string_view line, std::string& e
       e.arg = static_cast<std::uint32_t>(v2);
     }
   } else if (a == "sdo-abort") {
-    if (!need(4) || !to_number(w[2], v) || v < 0 || v > 0xFFFF || !to_number(w[3], v2) || v2 < 1 || v2 > 0xFFFFFFFF) {
+    if (!need(4) || !to_number(w[2], v) || v < 0 || v > 0xFFFF || !to_number(w[3], v2) || v2 < 1 ||
+        v2 > 0xFFFFFFFF) {
       return bad("sdo-abort needs INDEX 0x0000..0xFFFF and CODE 0x00000001..0xFFFFFFFF");
     }
     e.action = FaultAction::kSdoAbort;

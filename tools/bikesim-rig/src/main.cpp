@@ -1,5 +1,6 @@
-// bikesim-rig: the CAN rig emulator. Emulates the CiA 402 drive node and the sensor node of docs/design.md §6 on a
-// SocketCAN interface, with the physical rig of hal/sim behind them, until SIGINT/SIGTERM (or --duration-s).
+// bikesim-rig: the CAN rig emulator. Emulates the CiA 402 drive node and the sensor node of docs/design.md §6
+// on a SocketCAN interface, with the physical rig of hal/sim behind them, until SIGINT/SIGTERM (or
+// --duration-s).
 //   bikesim-rig --can vcan0 [--config FILE] [--rider hands-off|balance|torque-script FILE]
 //               [--fault-script FILE] [--fault "AT_MS ACTION ARGS"]... [--pv-only] [--duration-s S]
 #include <poll.h>

@@ -1,11 +1,11 @@
-// bikesim-can-master: a small CANopen master for tests and benchmarks: CanRig in a plain 1 kHz loop (no daemon).
-// Boots and enables the drive, then per cycle read() -> command -> end_cycle(), with a constant/sine command or
-// the core's SimulatorStep in the loop (--closed-loop). Prints key=value lines that tests check:
+// bikesim-can-master: a small CANopen master for tests and benchmarks: CanRig in a plain 1 kHz loop (no
+// daemon). Boots and enables the drive, then per cycle read() -> command -> end_cycle(), with a constant/sine
+// command or the core's SimulatorStep in the loop (--closed-loop). Prints key=value lines that tests check:
 //   START ok | START failed error=...      ENABLE ok | ENABLE failed error=...
-//   FAULT cycle=K error=...                DISABLED cycle=J statusword=0x.... state=... controlword=0x.... target=N
-//   END status=... cycles=... ...
-// Exit status: 0 when the run matched the expectation (--expect-fault / --expect-start-failure, else no fault),
-// 1 otherwise, 2 bad arguments/config, 3 the interface could not be opened.
+//   FAULT cycle=K error=...                DISABLED cycle=J statusword=0x.... state=... controlword=0x....
+//   target=N END status=... cycles=... ...
+// Exit status: 0 when the run matched the expectation (--expect-fault / --expect-start-failure, else no
+// fault), 1 otherwise, 2 bad arguments/config, 3 the interface could not be opened.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
@@ -173,8 +173,8 @@ RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const 
       fault_ns = clock.now_ns();
       std::printf("FAULT cycle=%ld health=0x%X error=%s\n", k, m.health, rig.describe(rig.fault()).c_str());
     }
-    // Disabled as far as the master commands it: zero target and disable voltage. (The drive's own view arrives
-    // with its TPDOs, which some faults suppress; tests take that from the emulator's log.)
+    // Disabled as far as the master commands it: zero target and disable voltage. (The drive's own view
+    // arrives with its TPDOs, which some faults suppress; tests take that from the emulator's log.)
     if (r.fault_cycle >= 0 && r.disabled_cycle < 0 && rig.controlword() == can::cw::kDisableVoltage &&
         rig.target_velocity_units() == 0) {
       r.disabled_cycle = k;
@@ -185,10 +185,12 @@ RunResult run_loop(bikesim::can::CanRig& rig, bikesim::can::Clock& clock, const 
           rig.target_velocity_units(), rig.statusword(), can::cia402_state_name(rig.drive_state()),
           can::cia402_powered(rig.drive_state()) ? " (not confirmed by the drive yet)" : "");
     }
-    // Normally stop after --cycles; with --expect-fault keep going (up to 2000 more cycles) until the fault came.
+    // Normally stop after --cycles; with --expect-fault keep going (up to 2000 more cycles) until the fault
+    // came.
     if (k >= o.cycles && !o.expect_fault && (r.fault_cycle < 0 || r.disabled_cycle >= 0)) break;
     if (k >= o.cycles && o.expect_fault && r.fault_cycle >= 0 && r.disabled_cycle >= 0) break;
-    // With --expect-fault, stop 50 cycles after the disable (the drive keeps receiving SYNCs while it brakes).
+    // With --expect-fault, stop 50 cycles after the disable (the drive keeps receiving SYNCs while it
+    // brakes).
     if (o.expect_fault && r.disabled_cycle >= 0 && k >= r.disabled_cycle + 50) break;
   }
   return r;
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
   std::optional<core::SimulatorStep> step = make_model(o, scfg);
   can::CanRig& rig = socket_rig->can_rig();
   if (const auto code = boot(rig, o, cfg)) return *code;
-  const RunResult r = run_loop(rig, socket_rig->clock(), o, step, scfg.dt_s, std::uint64_t{cfg.cycle_period_us} * 1000);
+  const RunResult r =
+      run_loop(rig, socket_rig->clock(), o, step, scfg.dt_s, std::uint64_t{cfg.cycle_period_us} * 1000);
   const bool faulted = r.fault_cycle >= 0;
   if (!faulted) rig.disable_blocking();
   print_end(rig, r.cycles);

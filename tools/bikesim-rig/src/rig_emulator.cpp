@@ -20,7 +20,8 @@ DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
   ObjectDictionary& o = od();
   o.add_u16(od402::kControlword, 0, OdAccess::kRw, 0);
   o.add_u16(od402::kStatusword, 0, OdAccess::kRo, 0);
-  o.add_u16(od402::kQuickStopOptionCode, 0, OdAccess::kRw, 2);  // slow down on quick-stop ramp, then switch on disabled
+  o.add_u16(od402::kQuickStopOptionCode, 0, OdAccess::kRw,
+            2);  // slow down on quick-stop ramp, then switch on disabled
   o.add_u8(od402::kModesOfOperation, 0, OdAccess::kRw, 0);
   o.add_u8(od402::kModesOfOperationDisplay, 0, OdAccess::kRo, 0);
   o.add_u32(od402::kPositionActual, 0, OdAccess::kRo, 0);
@@ -32,7 +33,8 @@ DriveNode::DriveNode(CanBus& bus, RigEmulator& rig, LogSink log)
   o.add_u32(od402::kSupportedDriveModes, 0, OdAccess::kConst,
             (c.supports_csv ? kSupportsCsv : 0u) | (c.supports_pv ? kSupportsPv : 0u) |
                 (c.supports_cst ? kSupportsCst : 0u) | (c.supports_tq ? kSupportsTq : 0u));
-  o.find(od402::kModesOfOperation, 0)->on_write = [this](const std::vector<std::uint8_t>& v) -> std::uint32_t {
+  o.find(od402::kModesOfOperation, 0)->on_write =
+      [this](const std::vector<std::uint8_t>& v) -> std::uint32_t {
     const auto mode = static_cast<std::int8_t>(v[0]);
     const RigEmulatorConfig& cfg = rig_.config();
     const bool ok = (mode == 9 && cfg.supports_csv) || (mode == 3 && cfg.supports_pv) ||
@@ -79,7 +81,8 @@ double DriveNode::target_torque_Nm() const {
 void DriveNode::apply_power() {
   auto& drive = rig_.plant().drive();
   if (device_.state() != logged_state_) {
-    log(std::string("CiA 402 ") + cia402_state_name(logged_state_) + " -> " + cia402_state_name(device_.state()));
+    log(std::string("CiA 402 ") + cia402_state_name(logged_state_) + " -> " +
+        cia402_state_name(device_.state()));
     logged_state_ = device_.state();
   }
   if (device_.operation_enabled()) {
@@ -113,7 +116,8 @@ void DriveNode::inject_fault(std::uint16_t emcy_code, std::uint8_t error_registe
 }
 
 void DriveNode::on_heartbeat_lost(std::uint8_t /*producer*/, std::uint64_t now_ns) {
-  // CiA 301 0x8130 life guard / heartbeat error; the drive's communication-error reaction is a fault (quick stop).
+  // CiA 301 0x8130 life guard / heartbeat error; the drive's communication-error reaction is a fault (quick
+  // stop).
   inject_fault(0x8130, 0x11, now_ns);
 }
 
@@ -147,11 +151,13 @@ void SensorNode::before_tpdos(std::uint64_t /*now_ns*/) {
   // the master converts back (SteerTorqueScaling).
   od().set_u32(c.sensor_torque_index, c.sensor_torque_sub,
                static_cast<std::uint32_t>(torque_scaling_.counts_from_Nm(s.steer_torque_Nm)));
-  od().set_u32(c.sensor_wheel_count_index, c.sensor_wheel_count_sub, static_cast<std::uint32_t>(s.rear_wheel_counts));
+  od().set_u32(c.sensor_wheel_count_index, c.sensor_wheel_count_sub,
+               static_cast<std::uint32_t>(s.rear_wheel_counts));
 }
 
 // ---------------- rig ----------------
-RigEmulator::RigEmulator(CanBus& bus, const RigEmulatorConfig& cfg, std::unique_ptr<sim::Rider> rider, LogSink log)
+RigEmulator::RigEmulator(CanBus& bus, const RigEmulatorConfig& cfg, std::unique_ptr<sim::Rider> rider,
+                         LogSink log)
     : bus_(bus),
       cfg_(cfg),
       log_(log),
@@ -175,7 +181,9 @@ void RigEmulator::add_faults(const std::vector<FaultEvent>& events) {
   for (const auto& e : events) faults_.push_back({e, false, false});
 }
 
-double RigEmulator::emulated_ms() const { return static_cast<double>(syncs_) * cfg_.can.cycle_period_us / 1000.0; }
+double RigEmulator::emulated_ms() const {
+  return static_cast<double>(syncs_) * cfg_.can.cycle_period_us / 1000.0;
+}
 
 void RigEmulator::step_plant(std::uint64_t period_ns, std::uint64_t now_ns) {
   sim::RiderView view;
@@ -252,18 +260,31 @@ void RigEmulator::poll(std::uint64_t now_ns) {
 
 void RigEmulator::start_fault(const FaultEvent& e, std::uint64_t now_ns) {
   char buf[200];
-  std::snprintf(buf, sizeof buf, "fault injection at %.1f ms: %s", emulated_ms(), fault_action_name(e.action));
+  std::snprintf(buf, sizeof buf, "fault injection at %.1f ms: %s", emulated_ms(),
+                fault_action_name(e.action));
   log(buf);
   switch (e.action) {
-    case FaultAction::kDropTpdo: drive_.set_tpdo_dropped(true); break;
-    case FaultAction::kWrongDlc: drive_.set_tpdo_wrong_dlc(true); break;
-    case FaultAction::kStopSensor: sensor_.set_silent(true); break;
+    case FaultAction::kDropTpdo:
+      drive_.set_tpdo_dropped(true);
+      break;
+    case FaultAction::kWrongDlc:
+      drive_.set_tpdo_wrong_dlc(true);
+      break;
+    case FaultAction::kStopSensor:
+      sensor_.set_silent(true);
+      break;
     case FaultAction::kEmcy:
       drive_.inject_fault(static_cast<std::uint16_t>(e.code), static_cast<std::uint8_t>(e.arg), now_ns);
       break;
-    case FaultAction::kSdoAbort: drive_.sdo().inject_abort(static_cast<std::uint16_t>(e.arg), e.code); break;
-    case FaultAction::kStallHeartbeat: drive_.set_heartbeat_stalled(true); break;
-    case FaultAction::kReboot: drive_.power_on(now_ns); break;
+    case FaultAction::kSdoAbort:
+      drive_.sdo().inject_abort(static_cast<std::uint16_t>(e.arg), e.code);
+      break;
+    case FaultAction::kStallHeartbeat:
+      drive_.set_heartbeat_stalled(true);
+      break;
+    case FaultAction::kReboot:
+      drive_.power_on(now_ns);
+      break;
   }
 }
 

@@ -25,7 +25,8 @@ struct ProtocolFile {
 
 inline constexpr std::size_t kProtocolMaxBytes = std::size_t{1} << 20;
 
-// Reads (a regular file only, without blocking, at most kProtocolMaxBytes) and type-checks a protocol file (unknown keys, wrong types, missing keys).
+// Reads (a regular file only, without blocking, at most kProtocolMaxBytes) and type-checks a protocol file
+// (unknown keys, wrong types, missing keys).
 [[nodiscard]] ProtocolFile load_protocol(const std::string& path);
 // Same from a text (tests); `source` names it in errors.
 [[nodiscard]] ProtocolFile parse_protocol(std::string_view toml_text, const std::string& source);

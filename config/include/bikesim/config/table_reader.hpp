@@ -1,6 +1,7 @@
 #pragma once
-// Typed, validated access to one TOML table: every read names a key, a default and an allowed range; every key
-// that was not read is an error at finish() (so typos never pass silently). Also records the effective values so
+// Typed, validated access to one TOML table: every read names a key, a default and an allowed range; every
+// key that was not read is an error at finish() (so typos never pass silently). Also records the effective
+// values so
 // `--check-config` can print them.
 #include <toml++/toml.h>
 
@@ -20,7 +21,8 @@ class EffectiveConfig;
 
 class TableReader {
  public:
-  // `table` may be null (section absent: every key takes its default). `path` is the dotted name, e.g. "loop".
+  // `table` may be null (section absent: every key takes its default). `path` is the dotted name, e.g.
+  // "loop".
   TableReader(const toml::table* table, std::string path, std::string source, EffectiveConfig* effective);
 
   double number(std::string_view key, double fallback, double min, double max);
@@ -34,11 +36,11 @@ class TableReader {
                   std::span<const std::string_view>(allowed.begin(), allowed.size()));
   }
   // An array of numbers of fixed length, each within [min, max].
-  std::vector<double> numbers(std::string_view key, std::vector<double> fallback, std::size_t length, double min,
-                              double max);
+  std::vector<double> numbers(std::string_view key, std::vector<double> fallback, std::size_t length,
+                              double min, double max);
   // A required array of numbers with min_length..max_length elements, each within [min, max].
-  std::vector<double> number_list(std::string_view key, std::size_t min_length, std::size_t max_length, double min,
-                                  double max);
+  std::vector<double> number_list(std::string_view key, std::size_t min_length, std::size_t max_length,
+                                  double min, double max);
   // A nested table; the caller reads it with its own TableReader (and must call finish() on it).
   TableReader sub(std::string_view key);
   // A raw array (e.g. an array of tables, [[phase]]), or null when absent; the caller checks its elements.
@@ -69,7 +71,9 @@ class TableReader {
 // The effective configuration as "key = value" lines in read order (printed by --check-config).
 class EffectiveConfig {
  public:
-  void add(std::string key, std::string value) { lines_.push_back(std::move(key) + " = " + std::move(value)); }
+  void add(std::string key, std::string value) {
+    lines_.push_back(std::move(key) + " = " + std::move(value));
+  }
   [[nodiscard]] const std::vector<std::string>& lines() const { return lines_; }
 
  private:

@@ -17,10 +17,10 @@ class InvalidParameters : public std::invalid_argument {
 };
 
 struct BicycleParameters {
-  double w = 1.02;                   // wheel base [m]
-  double c = 0.08;                   // trail [m]
-  double lambda = kPi / 10.0;          // steer axis tilt pi/10 [rad]
-  double g = 9.81;                   // gravity [N/kg]
+  double w = 1.02;             // wheel base [m]
+  double c = 0.08;             // trail [m]
+  double lambda = kPi / 10.0;  // steer axis tilt pi/10 [rad]
+  double g = 9.81;             // gravity [N/kg]
   // rear wheel R
   double rR = 0.3, mR = 2.0, IRxx = 0.0603, IRyy = 0.12;
   // rear body and frame assembly B
@@ -43,7 +43,8 @@ struct BicycleParameters {
 
   // Checks that every value is finite and physical (positive masses, wheel radii, wheel base,
   // principal-axis inertias positive and satisfying the triangle inequality, lambda in (-pi/2, pi/2)).
-  // Throws InvalidParameters naming the first offending parameter (the set-up error style, docs/design.md §12).
+  // Throws InvalidParameters naming the first offending parameter (the set-up error style, docs/design.md
+  // §12).
   void check() const;
 };
 

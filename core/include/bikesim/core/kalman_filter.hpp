@@ -12,8 +12,8 @@ namespace bikesim::core {
 // Noise settings of the original firmware (reference/rig-facts.md, oliverlee/phobos):
 // Q = q (0.1 deg)^2 Q0(dt), R = r diag(0.1, 0.008) pi/180 (not squared).
 struct KalmanNoise {
-  double q = 1.0;      // process-noise scale (1 in the paper-era log, 10 in Sep 2017)
-  double r = 1.0e-3;   // measurement-noise scale (1/1000 in the paper-era log, 1 in Sep 2017)
+  double q = 1.0;     // process-noise scale (1 in the paper-era log, 10 in Sep 2017)
+  double r = 1.0e-3;  // measurement-noise scale (1/1000 in the paper-era log, 1 in Sep 2017)
 };
 
 [[nodiscard]] Matrix5 process_noise(double q, double dt);
@@ -26,7 +26,8 @@ class KalmanFilter {
 
   // x^{+|-} = Ad x + Bd u; P = Ad P Ad' + Q.
   void predict(const Matrix5& Ad, const Matrix5x2& Bd, const Vector2& u);
-  // x^+ = x^{+|-} + K (z - C x^{+|-}); K = P C' (C P C' + R)^-1; P = (I - K C) P (I - K C)' + K R K' (Joseph form).
+  // x^+ = x^{+|-} + K (z - C x^{+|-}); K = P C' (C P C' + R)^-1; P = (I - K C) P (I - K C)' + K R K' (Joseph
+  // form).
   void update(const Vector2& z);
   // Runs the covariance recursion alone `steps` times (the firmware "primes" the filter for 3 s).
   void prime_covariance(const Matrix5& Ad, int steps);

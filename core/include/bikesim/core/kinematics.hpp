@@ -23,8 +23,8 @@ struct MooreGeometry {
 };
 
 // Pitch convention of benchmark.json -> pitch (Moore 2012 / oliverlee/bicycle): body-fixed z-x-y rotation
-// [0, roll, pitch]; at roll = steer = 0 the pitch equals lambda. f(pitch; roll, steer) is the vertical component
-// of the vector from the rear to the front contact point.
+// [0, roll, pitch]; at roll = steer = 0 the pitch equals lambda. f(pitch; roll, steer) is the vertical
+// component of the vector from the rear to the front contact point.
 class PitchSolver {
  public:
   explicit PitchSolver(const MooreGeometry& g, int max_iterations = 8, double tolerance = 1e-13);

@@ -19,39 +19,40 @@
 namespace bikesim::core {
 
 struct SimulatorConfig {
-  double dt_s = 0.001;                         // loop period, 1 kHz (seed section 3)
+  double dt_s = 0.001;                          // loop period, 1 kHz (seed section 3)
   double upper_assembly_inertia_kgm2 = 0.0413;  // physical upper assembly (rig-facts.md)
   KalmanNoise noise{};
   // Ad, Bd are recomputed when |v - v_discretized| > this (0: at every change).
   double speed_epsilon_mps = 0.0;
-  // The model's speed v^+ follows the input speed only in steps: it is replaced when the input differs from it by at
-  // least this much, and then A(v), Ad, Bd are recomputed (0: every change). The firmware used 0.1 m/s (rig-facts.md).
+  // The model's speed v^+ follows the input speed only in steps: it is replaced when the input differs from
+  // it by at least this much, and then A(v), Ad, Bd are recomputed (0: every change). The firmware used 0.1
+  // m/s (rig-facts.md).
   double speed_quantum_mps = 0.0;
-  HapticLaw haptic_law = HapticLaw::kEq3;       // haptic_law.hpp; fixed for the object's life
-  double full_assembly_inertia_kgm2 = 0.0828;   // torque-ratio: the full steering assembly (rig-facts.md)
-  double max_motor_torque_Nm = 10.78;           // kinematic-torque: clamp of the motor command (motor full scale)
+  HapticLaw haptic_law = HapticLaw::kEq3;      // haptic_law.hpp; fixed for the object's life
+  double full_assembly_inertia_kgm2 = 0.0828;  // torque-ratio: the full steering assembly (rig-facts.md)
+  double max_motor_torque_Nm = 10.78;  // kinematic-torque: clamp of the motor command (motor full scale)
   double max_steer_rate_radps = 300.0 * kRadPerDeg;  // firmware clamp (rig-facts.md)
-  double max_steer_accel_radps2 = 2000.0;      // limit of the command's change per cycle
-  int prime_steps = 3000;                      // covariance priming at reset, 3 s at 1 kHz (rig-facts.md)
+  double max_steer_accel_radps2 = 2000.0;            // limit of the command's change per cycle
+  int prime_steps = 3000;  // covariance priming at reset, 3 s at 1 kHz (rig-facts.md)
 };
 
 struct StepInput {
-  double sensor_torque_Nm = 0.0;   // T_S,pi
-  double steer_angle_rad = 0.0;    // delta_pi
-  double speed_mps = 0.0;          // v^+ to use this cycle (v_pi, or a fixed speed)
-  double roll_torque_Nm = 0.0;     // T_phi (perturbation; 0 in the paper)
+  double sensor_torque_Nm = 0.0;        // T_S,pi
+  double steer_angle_rad = 0.0;         // delta_pi
+  double speed_mps = 0.0;               // v^+ to use this cycle (v_pi, or a fixed speed)
+  double roll_torque_Nm = 0.0;          // T_phi (perturbation; 0 in the paper)
   double steer_torque_offset_Nm = 0.0;  // added to T_delta (steer-torque perturbation)
-  double motor_torque_Nm = 0.0;    // the drive's torque actual (torque-ratio law)
+  double motor_torque_Nm = 0.0;         // the drive's torque actual (torque-ratio law)
 };
 
 struct StepOutput {
-  Vector5 x;                       // x^+
-  Vector2 u;                       // [T_phi, T_delta] used
-  double speed_mps;                // v^+
+  Vector5 x;                        // x^+
+  Vector2 u;                        // [T_phi, T_delta] used
+  double speed_mps;                 // v^+
   double steer_rate_command_radps;  // clamped delta'^+
-  bool command_limited;            // the clamp was active
-  double motor_torque_command_Nm;  // kinematic-torque: the motor's torque command (clamped); else 0
-  RearContact rear_contact;        // x_p, y_p
+  bool command_limited;             // the clamp was active
+  double motor_torque_command_Nm;   // kinematic-torque: the motor's torque command (clamped); else 0
+  RearContact rear_contact;         // x_p, y_p
 };
 
 class SimulatorStep {
@@ -86,7 +87,7 @@ class SimulatorStep {
   DiscreteSystem disc_{};
   double v_discretized_ = -1.0;
   bool discretized_ = false;
-  Matrix5 A_prev_;  // A(v^-)
+  Matrix5 A_prev_;                                              // A(v^-)
   double v_A_prev_ = std::numeric_limits<double>::quiet_NaN();  // the v of A_prev_
   StepOutput out_{};
 };

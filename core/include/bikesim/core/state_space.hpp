@@ -1,6 +1,7 @@
 #pragma once
 // Eq. 1 of the seed: x' = A(v) x + B u with x = [psi, phi, delta, phidot, deltadot], u = [T_phi, T_delta].
-// Rows 2-5 from the canonical matrices; the yaw row psi' = (v delta + c delta') cos(lambda) / w (docs/design.md §3).
+// Rows 2-5 from the canonical matrices; the yaw row psi' = (v delta + c delta') cos(lambda) / w
+// (docs/design.md §3).
 #include "bikesim/core/bicycle_parameters.hpp"
 #include "bikesim/core/canonical_matrices.hpp"
 #include "bikesim/core/types.hpp"

@@ -1,6 +1,6 @@
 #pragma once
-// The one definition of pi in bikesim, and the degree conversions derived from it. Inside bikesim everything is SI and
-// radians (docs/design.md §3); degrees appear only at the edges, where a name says `_deg`.
+// The one definition of pi in bikesim, and the degree conversions derived from it. Inside bikesim everything
+// is SI and radians (docs/design.md §3); degrees appear only at the edges, where a name says `_deg`.
 #include <numbers>
 
 namespace bikesim::core {

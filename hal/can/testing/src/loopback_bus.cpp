@@ -2,7 +2,8 @@
 
 namespace bikesim::can {
 
-LoopbackMedium::LoopbackMedium(std::size_t endpoints) : n_(endpoints > kMaxEndpoints ? kMaxEndpoints : endpoints) {
+LoopbackMedium::LoopbackMedium(std::size_t endpoints)
+    : n_(endpoints > kMaxEndpoints ? kMaxEndpoints : endpoints) {
   for (auto& e : eps_) e.medium_ = this;
 }
 

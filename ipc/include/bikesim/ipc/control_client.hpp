@@ -1,5 +1,6 @@
 #pragma once
-// Client side of the control socket (bikesimctl, tests): connect, send one request line, read one response line.
+// Client side of the control socket (bikesimctl, tests): connect, send one request line, read one response
+// line.
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>

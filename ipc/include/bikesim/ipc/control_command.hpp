@@ -1,6 +1,6 @@
 #pragma once
-// A validated control command as the RT loop receives it (fixed size, no strings, no allocation), and the queue that
-// carries it from the control-socket thread to the loop (docs/design.md §8).
+// A validated control command as the RT loop receives it (fixed size, no strings, no allocation), and the
+// queue that carries it from the control-socket thread to the loop (docs/design.md §8).
 #include <cstdint>
 #include <string_view>
 
@@ -27,8 +27,8 @@ enum class PerturbAxis : std::uint32_t {
 };
 
 struct ControlCommand {
-  std::uint64_t seq = 0;  // assigned by the server, strictly increasing from 1; the loop echoes the highest applied
-                          // seq in CycleRecord::command_ack
+  std::uint64_t seq = 0;  // assigned by the server, strictly increasing from 1; the loop echoes the highest
+                          // applied seq in CycleRecord::command_ack
   CommandKind kind = CommandKind::kNone;
   PerturbAxis perturb_axis = PerturbAxis::kRoll;
   core::PulseShape perturb_shape = core::PulseShape::kRectangular;
@@ -53,14 +53,22 @@ using CommandQueue = SpscQueue<ControlCommand, kCommandQueueCapacity>;
 
 [[nodiscard]] constexpr std::string_view to_string(CommandKind k) {
   switch (k) {
-    case CommandKind::kNone: return "none";
-    case CommandKind::kSetSpeed: return "set_speed";
-    case CommandKind::kReset: return "reset";
-    case CommandKind::kPause: return "pause";
-    case CommandKind::kResume: return "resume";
-    case CommandKind::kPerturb: return "perturb";
-    case CommandKind::kClearFault: return "clear_fault";
-    case CommandKind::kShutdown: return "shutdown";
+    case CommandKind::kNone:
+      return "none";
+    case CommandKind::kSetSpeed:
+      return "set_speed";
+    case CommandKind::kReset:
+      return "reset";
+    case CommandKind::kPause:
+      return "pause";
+    case CommandKind::kResume:
+      return "resume";
+    case CommandKind::kPerturb:
+      return "perturb";
+    case CommandKind::kClearFault:
+      return "clear_fault";
+    case CommandKind::kShutdown:
+      return "shutdown";
     case CommandKind::kCancel:
       return "cancel";
   }

@@ -30,11 +30,11 @@ namespace bikesim::ipc {
 struct ControlLimits {
   double min_speed_mps = 0.0;
   double max_speed_mps = 10.0;
-  double max_roll_perturbation_Nm = 50.0;   // |amplitude_Nm| of a roll-torque pulse
-  double max_steer_perturbation_Nm = 10.0;  // |amplitude_Nm| of a steer-torque pulse
-  double max_perturbation_duration_s = 2.0; // duration_s in (0, max]
-  double max_reset_angle_deg = 45.0;        // |phi|, |delta| of x0_deg
-  double max_reset_rate_degps = 180.0;      // |phidot|, |deltadot| of x0_deg
+  double max_roll_perturbation_Nm = 50.0;    // |amplitude_Nm| of a roll-torque pulse
+  double max_steer_perturbation_Nm = 10.0;   // |amplitude_Nm| of a steer-torque pulse
+  double max_perturbation_duration_s = 2.0;  // duration_s in (0, max]
+  double max_reset_angle_deg = 45.0;         // |phi|, |delta| of x0_deg
+  double max_reset_rate_degps = 180.0;       // |phidot|, |deltadot| of x0_deg
 };
 
 inline constexpr std::size_t kMaxControlLineBytes = 4096;
@@ -46,7 +46,8 @@ struct ControlRequest {
 };
 
 // Parses and validates one line (without its '\n'). Errors are ready to send as {"ok":false,"error":message}.
-[[nodiscard]] Result<ControlRequest> parse_control_request(std::string_view line, const ControlLimits& limits);
+[[nodiscard]] Result<ControlRequest> parse_control_request(std::string_view line,
+                                                           const ControlLimits& limits);
 
 // The request line for a command (what bikesimctl sends); x0 is converted back to degrees.
 [[nodiscard]] nlohmann::json command_to_json(const ControlCommand& command);
@@ -62,22 +63,22 @@ struct ControlRequest {
 
 // What a status answer needs besides the newest sample and the counters.
 struct StatusContext {
-  bool has_sample = false;              // false: the loop has not published anything yet
+  bool has_sample = false;  // false: the loop has not published anything yet
   std::uint64_t generation = 0;
   std::uint64_t writer_pid = 0;
   std::uint64_t heartbeat_age_ns = 0;
   std::uint64_t period_ns = 0;
-  std::uint64_t now_realtime_ns = 0;    // for uptime = now - counters.start_realtime_ns
-  std::uint64_t published = 0;          // ring head
+  std::uint64_t now_realtime_ns = 0;  // for uptime = now - counters.start_realtime_ns
+  std::uint64_t published = 0;        // ring head
 };
 
-// Wake-up latency percentile [us] from the 1-us histogram: the upper edge of the bin where the cumulative count
-// reaches q * total (q in [0, 1]); 0 if the histogram is empty.
+// Wake-up latency percentile [us] from the 1-us histogram: the upper edge of the bin where the cumulative
+// count reaches q * total (q in [0, 1]); 0 if the histogram is empty.
 [[nodiscard]] double latency_percentile_us(const core::LoopCounters& counters, double q);
 [[nodiscard]] std::uint64_t latency_sample_count(const core::LoopCounters& counters);
 
-// The status object (without "ok"): state, speed, roll/steer [deg], fault, loop statistics, uptime. Used by the
-// socket's `status` answer and by `bikesimctl status --json`.
+// The status object (without "ok"): state, speed, roll/steer [deg], fault, loop statistics, uptime. Used by
+// the socket's `status` answer and by `bikesimctl status --json`.
 [[nodiscard]] nlohmann::json status_json(const core::CycleRecord& latest, const core::LoopCounters& counters,
                                          const StatusContext& context);
 

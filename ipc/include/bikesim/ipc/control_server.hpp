@@ -85,8 +85,8 @@ class ControlServer {
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
 
-  // Binds the socket (removing a stale socket file; refusing if another server answers on it or the path is not a
-  // socket), sets its mode/group and starts the thread.
+  // Binds the socket (removing a stale socket file; refusing if another server answers on it or the path is
+  // not a socket), sets its mode/group and starts the thread.
   [[nodiscard]] Result<void> start();
   // Stops the thread, closes every client, removes the socket file. Idempotent. Call it after the loop has
   // ended: the commands still waiting for an outcome are then answered "rejected: stopping" (they can no

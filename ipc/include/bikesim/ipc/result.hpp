@@ -1,6 +1,6 @@
 #pragma once
-// A value or an error with a human-readable message (C++20 has no std::expected). Used by the non-RT parts of ipc:
-// attaching, creating, opening. Nothing here is used on the RT path.
+// A value or an error with a human-readable message (C++20 has no std::expected). Used by the non-RT parts of
+// ipc: attaching, creating, opening. Nothing here is used on the RT path.
 #include <string>
 #include <utility>
 #include <variant>
@@ -33,8 +33,8 @@ struct Error {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}            // NOLINT(google-explicit-constructor)
-  Result(Error error) : v_(std::move(error)) {}        // NOLINT(google-explicit-constructor)
+  Result(T value) : v_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
+  Result(Error error) : v_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
   [[nodiscard]] bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
   T& value() & { return std::get<0>(v_); }

@@ -1,18 +1,22 @@
 #pragma once
-// State ring ABI v1 (docs/design.md §7): the byte layout of the shared-memory file, shared by the writer (bikesimd's RT
-// loop) and every reader (bikesimctl, the DDS publisher, Python via numpy.memmap). Little-endian, every field one
-// 8-byte word accessed as std::atomic<uint64_t> (lock-free, so a PROT_READ mapping can be read with plain loads).
+// State ring ABI v1 (docs/design.md §7): the byte layout of the shared-memory file, shared by the writer
+// (bikesimd's RT loop) and every reader (bikesimctl, the DDS publisher, Python via numpy.memmap).
+// Little-endian, every field one 8-byte word accessed as std::atomic<uint64_t> (lock-free, so a PROT_READ
+// mapping can be read with plain loads).
 //
-//   offset 0            RingHeader (identity, head, heartbeat, loop counters), padded to kRingHeaderSize (a page multiple)
-//   offset header_size  slot_count slots of slot_size bytes: [seq, payload word 0 .. payload_words-1, unused...]
+//   offset 0            RingHeader (identity, head, heartbeat, loop counters), padded to kRingHeaderSize (a
+//   page multiple) offset header_size  slot_count slots of slot_size bytes: [seq, payload word 0 ..
+//   payload_words-1, unused...]
 //
-// Sample k (k = 0, 1, ...) lives in slot k % slot_count. Writer: seq = 2k+1, release fence, payload words (relaxed),
-// seq = 2k+2 (release), head = k+1 (release). Reader: head (acquire); seq s1 == 2k+2; copy; acquire fence; seq s2 == s1.
-// Anchors: Linux seqcount latch; Boehm, "Can seqlocks get along with programming language memory models?" (MSPC 2012);
-// Aeron/Agrona broadcast buffer (per-reader cursor, lapping detected by the reader).
+// Sample k (k = 0, 1, ...) lives in slot k % slot_count. Writer: seq = 2k+1, release fence, payload words
+// (relaxed), seq = 2k+2 (release), head = k+1 (release). Reader: head (acquire); seq s1 == 2k+2; copy;
+// acquire fence; seq s2 == s1. Anchors: Linux seqcount latch; Boehm, "Can seqlocks get along with programming
+// language memory models?" (MSPC 2012); Aeron/Agrona broadcast buffer (per-reader cursor, lapping detected by
+// the reader).
 //
-// Compatibility: a reader accepts the same major version and any minor version; the schema hash (of the CycleRecord
-// field list) must match exactly. Minor versions may only use reserved words / append after the counters.
+// Compatibility: a reader accepts the same major version and any minor version; the schema hash (of the
+// CycleRecord field list) must match exactly. Minor versions may only use reserved words / append after the
+// counters.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -25,7 +29,8 @@ namespace bikesim::ipc {
 
 [[nodiscard]] constexpr std::uint64_t fourcc8(std::string_view s) {
   std::uint64_t v = 0;
-  for (std::size_t i = 0; i < 8 && i < s.size(); ++i) v |= std::uint64_t(static_cast<unsigned char>(s[i])) << (8 * i);
+  for (std::size_t i = 0; i < 8 && i < s.size(); ++i)
+    v |= std::uint64_t(static_cast<unsigned char>(s[i])) << (8 * i);
   return v;
 }
 
@@ -48,8 +53,7 @@ inline constexpr std::size_t kLoopCounterWords = sizeof(core::LoopCounters) / si
 
 [[nodiscard]] constexpr std::uint64_t cycle_record_schema_hash() {
   std::uint64_t h = fnv1a64("bikesim.CycleRecord;");
-#define BIKESIM_HASH_FIELD(type, name, column) \
-  h = fnv1a64(#type " " #name " " column ";", h);
+#define BIKESIM_HASH_FIELD(type, name, column) h = fnv1a64(#type " " #name " " column ";", h);
   BIKESIM_CYCLE_RECORD_FIELDS(BIKESIM_HASH_FIELD)
 #undef BIKESIM_HASH_FIELD
   return h;
@@ -59,27 +63,29 @@ inline constexpr std::uint64_t kSchemaHash = cycle_record_schema_hash();
 
 // NOLINTNEXTLINE(clang-analyzer-optin.performance.Padding): the cache-line padding is the layout (version 1)
 struct RingHeader {
-  // Identity: written once at creation; version then magic are written LAST (release), readers check magic first.
-  std::atomic<std::uint64_t> magic;               // kRingMagic
-  std::atomic<std::uint64_t> version_major;       // kRingVersionMajor
-  std::atomic<std::uint64_t> version_minor;       // kRingVersionMinor
-  std::atomic<std::uint64_t> header_size;         // bytes before slot 0, multiple of kRingPageSize
-  std::atomic<std::uint64_t> slot_size;           // bytes per slot (kSlotSize in v1)
-  std::atomic<std::uint64_t> slot_count;          // power of two
-  std::atomic<std::uint64_t> payload_words;       // kCycleRecordWords
-  std::atomic<std::uint64_t> schema_hash;         // kSchemaHash
-  std::atomic<std::uint64_t> writer_pid;          // the daemon's pid
-  std::atomic<std::uint64_t> writer_start_ticks;  // /proc/<pid>/stat starttime (guards against pid reuse), 0 unknown
-  std::atomic<std::uint64_t> generation;          // strictly increasing across daemon starts on the same path
-  std::atomic<std::uint64_t> created_realtime_ns; // CLOCK_REALTIME at creation
-  std::atomic<std::uint64_t> period_ns;           // loop period (1 000 000 at 1 kHz), 0 unknown
+  // Identity: written once at creation; version then magic are written LAST (release), readers check magic
+  // first.
+  std::atomic<std::uint64_t> magic;          // kRingMagic
+  std::atomic<std::uint64_t> version_major;  // kRingVersionMajor
+  std::atomic<std::uint64_t> version_minor;  // kRingVersionMinor
+  std::atomic<std::uint64_t> header_size;    // bytes before slot 0, multiple of kRingPageSize
+  std::atomic<std::uint64_t> slot_size;      // bytes per slot (kSlotSize in v1)
+  std::atomic<std::uint64_t> slot_count;     // power of two
+  std::atomic<std::uint64_t> payload_words;  // kCycleRecordWords
+  std::atomic<std::uint64_t> schema_hash;    // kSchemaHash
+  std::atomic<std::uint64_t> writer_pid;     // the daemon's pid
+  std::atomic<std::uint64_t>
+      writer_start_ticks;                 // /proc/<pid>/stat starttime (guards against pid reuse), 0 unknown
+  std::atomic<std::uint64_t> generation;  // strictly increasing across daemon starts on the same path
+  std::atomic<std::uint64_t> created_realtime_ns;  // CLOCK_REALTIME at creation
+  std::atomic<std::uint64_t> period_ns;            // loop period (1 000 000 at 1 kHz), 0 unknown
   std::atomic<std::uint64_t> reserved_identity[3];
   // Published-sample count: readers poll it, so it has a cache line of its own.
   alignas(64) std::atomic<std::uint64_t> head;
   // Liveness and loop counters, updated every cycle with relaxed stores.
-  alignas(64) std::atomic<std::uint64_t> heartbeat_ns;           // CLOCK_MONOTONIC of the last heartbeat()
-  std::atomic<std::uint64_t> heartbeat_realtime_ns;              // CLOCK_REALTIME of the same
-  std::atomic<std::uint64_t> writer_closed;                      // 1 once the writer closed cleanly
+  alignas(64) std::atomic<std::uint64_t> heartbeat_ns;  // CLOCK_MONOTONIC of the last heartbeat()
+  std::atomic<std::uint64_t> heartbeat_realtime_ns;     // CLOCK_REALTIME of the same
+  std::atomic<std::uint64_t> writer_closed;             // 1 once the writer closed cleanly
   std::atomic<std::uint64_t> reserved_live[5];
   alignas(64) std::atomic<std::uint64_t> counters[kLoopCounterWords];  // core::LoopCounters, word for word
 };
@@ -97,7 +103,8 @@ struct alignas(64) RingSlot {
 }
 
 // --- ABI checks: any change here is a major version bump.
-static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "ring words must be lock-free (PROT_READ readers)");
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free,
+              "ring words must be lock-free (PROT_READ readers)");
 static_assert(sizeof(std::atomic<std::uint64_t>) == 8 && alignof(std::atomic<std::uint64_t>) == 8);
 static_assert(sizeof(RingSlot) == kSlotSize);
 static_assert(core::kCycleRecordWords <= kSlotPayloadCapacityWords, "CycleRecord outgrew the slot");

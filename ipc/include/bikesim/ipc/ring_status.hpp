@@ -1,6 +1,6 @@
 #pragma once
-// status_json() filled from a state ring reader (newest sample + header counters): the `status` answer of both the
-// daemon's control socket (reading its own ring) and bikesimctl.
+// status_json() filled from a state ring reader (newest sample + header counters): the `status` answer of
+// both the daemon's control socket (reading its own ring) and bikesimctl.
 #include <nlohmann/json.hpp>
 
 #include "bikesim/ipc/control_protocol.hpp"

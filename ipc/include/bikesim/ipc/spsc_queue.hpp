@@ -1,8 +1,9 @@
 #pragma once
-// Bounded single-producer single-consumer queue (Lamport, with cached indices as in Rigtorp's SPSCQueue / folly
-// ProducerConsumerQueue). Wait-free: each operation is a bounded number of loads and stores; no allocation after
-// construction (storage is inline), no locks, no syscalls. Exactly one producer thread and one consumer thread.
-// Used to pass control commands from the socket thread to the RT loop (docs/design.md §8).
+// Bounded single-producer single-consumer queue (Lamport, with cached indices as in Rigtorp's SPSCQueue /
+// folly ProducerConsumerQueue). Wait-free: each operation is a bounded number of loads and stores; no
+// allocation after construction (storage is inline), no locks, no syscalls. Exactly one producer thread and
+// one consumer thread. Used to pass control commands from the socket thread to the RT loop (docs/design.md
+// §8).
 #include <array>
 #include <atomic>
 #include <bit>

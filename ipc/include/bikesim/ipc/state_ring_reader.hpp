@@ -1,6 +1,7 @@
 #pragma once
-// A read-only reader of the state ring (O_RDONLY, PROT_READ): it can neither slow down nor corrupt the writer.
-// Each reader has its own cursor; samples overwritten before they were read are counted exactly as lost.
+// A read-only reader of the state ring (O_RDONLY, PROT_READ): it can neither slow down nor corrupt the
+// writer. Each reader has its own cursor; samples overwritten before they were read are counted exactly as
+// lost.
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -21,7 +22,8 @@ struct RingReaderOptions {
   std::chrono::nanoseconds max_heartbeat_age = std::chrono::seconds(2);
   // attach() keeps retrying kMissing / kNotReady for this long (a daemon that is just starting).
   std::chrono::milliseconds wait_for_writer = std::chrono::milliseconds(0);
-  // Where the cursor starts: the next sample to be published (default) or the oldest sample still in the ring.
+  // Where the cursor starts: the next sample to be published (default) or the oldest sample still in the
+  // ring.
   bool from_oldest = false;
 };
 
@@ -58,7 +60,8 @@ class StateRingReader {
 
   // Refuses (kUntrustedOwner) a file whose owner is not the daemon's user (ring_owner.hpp), before reading
   // it.
-  [[nodiscard]] static Result<StateRingReader> attach(const std::string& path, const RingReaderOptions& options = {});
+  [[nodiscard]] static Result<StateRingReader> attach(const std::string& path,
+                                                      const RingReaderOptions& options = {});
 
   StateRingReader(StateRingReader&& other) noexcept = default;
   StateRingReader& operator=(StateRingReader&& other) noexcept = default;
@@ -68,7 +71,8 @@ class StateRingReader {
 
   // The next sample after the cursor; never blocks, never writes to the ring.
   ReadResult read_next(core::CycleRecord& out) noexcept;
-  // The newest published sample (does not move the cursor). False if nothing was published yet (or torn 8 times).
+  // The newest published sample (does not move the cursor). False if nothing was published yet (or torn 8
+  // times).
   bool latest(core::CycleRecord& out) const noexcept;
   // Loop counters mirrored in the header (scalars current, histogram refreshed every few cycles).
   [[nodiscard]] core::LoopCounters counters() const noexcept;
@@ -78,12 +82,13 @@ class StateRingReader {
   [[nodiscard]] std::uint64_t heartbeat_age_ns() const noexcept;
   // The header's writer pid exists, is not a zombie and has the recorded start time (reads /proc: not RT).
   [[nodiscard]] bool writer_alive() const;
-  // True once the file was truncated under the mapping: the access that hit the missing pages raised SIGBUS and the
-  // process-wide guard (mapping_guard.hpp) mapped zero pages over it instead of letting the process die.
+  // True once the file was truncated under the mapping: the access that hit the missing pages raised SIGBUS
+  // and the process-wide guard (mapping_guard.hpp) mapped zero pages over it instead of letting the process
+  // die.
   [[nodiscard]] bool truncated() const noexcept;
 
-  void seek_to_newest() noexcept;   // cursor = head (skip everything published so far, not counted as lost)
-  void seek_to_oldest() noexcept;   // cursor = oldest sample still in the ring
+  void seek_to_newest() noexcept;  // cursor = head (skip everything published so far, not counted as lost)
+  void seek_to_oldest() noexcept;  // cursor = oldest sample still in the ring
 
   [[nodiscard]] std::uint64_t cursor() const noexcept { return cursor_; }
   [[nodiscard]] std::uint64_t head() const noexcept;

@@ -1,6 +1,7 @@
 #pragma once
-// The single writer of the state ring (docs/design.md §7): the daemon's RT loop. create() is not RT (file system,
-// mmap); publish(), update_counters() and heartbeat() are wait-free, allocation-free, syscall-free and noexcept.
+// The single writer of the state ring (docs/design.md §7): the daemon's RT loop. create() is not RT (file
+// system, mmap); publish(), update_counters() and heartbeat() are wait-free, allocation-free, syscall-free
+// and noexcept.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -14,11 +15,11 @@
 namespace bikesim::ipc {
 
 struct RingWriterOptions {
-  std::size_t slot_count = 16384;            // power of two, >= 2 (16384 slots = 16.4 s at 1 kHz)
-  std::uint64_t period_ns = 1'000'000;       // the loop period, recorded in the header (record --duration uses it)
-  std::string group = "bikesim";             // chown to this group when it exists (empty: leave the group alone)
+  std::size_t slot_count = 16384;       // power of two, >= 2 (16384 slots = 16.4 s at 1 kHz)
+  std::uint64_t period_ns = 1'000'000;  // the loop period, recorded in the header (record --duration uses it)
+  std::string group = "bikesim";        // chown to this group when it exists (empty: leave the group alone)
   unsigned mode = 0640;
-  bool unlink_on_close = true;               // remove the file when the writer is destroyed (daemon exit)
+  bool unlink_on_close = true;  // remove the file when the writer is destroyed (daemon exit)
 };
 
 class StateRingWriter {
@@ -31,7 +32,8 @@ class StateRingWriter {
   // another uid -> kUntrustedOwner; an empty, short, zeroed or foreign file -> kBadMagic; another ABI ->
   // kIncompatibleVersion. Generation = max(previous generation + 1, CLOCK_REALTIME ns), so it also changes
   // across reboots.
-  [[nodiscard]] static Result<StateRingWriter> create(const std::string& path, const RingWriterOptions& options = {});
+  [[nodiscard]] static Result<StateRingWriter> create(const std::string& path,
+                                                      const RingWriterOptions& options = {});
 
   StateRingWriter(StateRingWriter&& other) noexcept = default;
   StateRingWriter& operator=(StateRingWriter&& other) noexcept = default;
@@ -42,8 +44,8 @@ class StateRingWriter {
   // RT: publishes one sample (seqlock slot write, then head = k+1). Wait-free.
   void publish(const core::CycleRecord& record) noexcept;
   // RT: mirrors the loop counters into the header. Scalars every call; the latency histogram in chunks of
-  // kHistogramChunkBins bins per call (the whole histogram is refreshed every 1024/128 = 8 calls), so the cost is
-  // bounded to ~140 relaxed stores. Use update_counters_full() outside the RT path (e.g. at exit).
+  // kHistogramChunkBins bins per call (the whole histogram is refreshed every 1024/128 = 8 calls), so the
+  // cost is bounded to ~140 relaxed stores. Use update_counters_full() outside the RT path (e.g. at exit).
   void update_counters(const core::LoopCounters& counters) noexcept;
   void update_counters_full(const core::LoopCounters& counters) noexcept;
   // RT: liveness; pass CLOCK_MONOTONIC and CLOCK_REALTIME now (the loop already has them).
@@ -51,13 +53,14 @@ class StateRingWriter {
   // Convenience (two clock_gettime calls, vDSO, no syscall on x86-64).
   void heartbeat_now() noexcept;
 
-  // True once someone truncated the file under the mapping (any process with write access, root included): the
-  // access that hit the missing pages raised SIGBUS, and the process-wide guard (mapping_guard.hpp) mapped private
-  // zero pages over the ring instead of letting the process die. publish() keeps working into them. RT-safe.
+  // True once someone truncated the file under the mapping (any process with write access, root included):
+  // the access that hit the missing pages raised SIGBUS, and the process-wide guard (mapping_guard.hpp)
+  // mapped private zero pages over the ring instead of letting the process die. publish() keeps working into
+  // them. RT-safe.
   [[nodiscard]] bool lost() const noexcept;
-  // Not RT: after lost(), creates a new ring file at the path (a new generation; the truncated file is removed if it
-  // is still ours) and maps it over the same address range, so the RT loop goes on publishing without noticing.
-  // Readers see the new generation and reattach. A no-op when nothing was lost.
+  // Not RT: after lost(), creates a new ring file at the path (a new generation; the truncated file is
+  // removed if it is still ours) and maps it over the same address range, so the RT loop goes on publishing
+  // without noticing. Readers see the new generation and reattach. A no-op when nothing was lost.
   [[nodiscard]] Result<void> recover();
 
   [[nodiscard]] std::uint64_t published() const noexcept { return next_; }

@@ -1,10 +1,10 @@
 #pragma once
-// One 1 kHz cycle of bikesimd, without the clock: Algorithm 1 (core::SimulatorStep) against a hal::Rig, the state
-// machine and safety checks of docs/design.md §5, perturbations, and the sample of the cycle (core::CycleRecord).
-// The same code runs in the daemon (RtLoop, real time) and in `bikesim simulate --rig virtual` (virtual time).
-// RT-safe: no allocation, no locks, no logging, no exceptions after construction; it makes only the rig's cycle calls
-// (request_enable/request_disable, never a blocking enable). Commands follow the state table (ipc/command_table.hpp,
-// docs/design.md §15); each gets an ipc::CommandOutcome.
+// One 1 kHz cycle of bikesimd, without the clock: Algorithm 1 (core::SimulatorStep) against a hal::Rig, the
+// state machine and safety checks of docs/design.md §5, perturbations, and the sample of the cycle
+// (core::CycleRecord). The same code runs in the daemon (RtLoop, real time) and in `bikesim simulate --rig
+// virtual` (virtual time). RT-safe: no allocation, no locks, no logging, no exceptions after construction; it
+// makes only the rig's cycle calls (request_enable/request_disable, never a blocking enable). Commands follow
+// the state table (ipc/command_table.hpp, docs/design.md §15); each gets an ipc::CommandOutcome.
 #include <cstdint>
 
 #include "bikesim/core/cycle_record.hpp"
@@ -29,14 +29,15 @@ class Controller {
  public:
   Controller(const ControllerConfig& cfg, hal::Rig& rig);
 
-  // The rig is started (lifecycle, done by the caller): requests the drive's enable. The state stays CONFIGURING
-  // until the rig reports enabled (then RUNNING if run.autostart, else READY) or a fault (FAULT, enable failed).
+  // The rig is started (lifecycle, done by the caller): requests the drive's enable. The state stays
+  // CONFIGURING until the rig reports enabled (then RUNNING if run.autostart, else READY) or a fault (FAULT,
+  // enable failed).
   void begin();
   // One cycle: read the rig, step the model (when RUNNING), command, advance the rig, fill the record.
   const core::CycleRecord& cycle(const CycleTiming& timing);
-  // Acts on one command from the control socket (between cycles) as the state table says. The outcome is final
-  // (applied / rejected / no change), except for clear_fault in FAULT: kPending, and its final outcome comes from
-  // take_resolved() in the cycle the drive has enabled or failed to.
+  // Acts on one command from the control socket (between cycles) as the state table says. The outcome is
+  // final (applied / rejected / no change), except for clear_fault in FAULT: kPending, and its final outcome
+  // comes from take_resolved() in the cycle the drive has enabled or failed to.
   ipc::CommandOutcome apply(const ipc::ControlCommand& command);
   // The final outcome of a pending command, once (false when there is none).
   bool take_resolved(ipc::CommandOutcome& outcome);
@@ -90,8 +91,9 @@ class Controller {
   std::uint64_t command_ack_ = 0;
   std::uint64_t next_cycle_ = 0;  // the cycle a command applied now takes effect in
   hal::RigMeasurement last_measurement_{};
-  std::uint64_t clear_seq_ = 0;   // a clear_fault waiting for the drive to enable (0: none)
-  // After reset / clear_fault: the handlebars move to homing_x0_'s steer (READY), then the model restarts there.
+  std::uint64_t clear_seq_ = 0;  // a clear_fault waiting for the drive to enable (0: none)
+  // After reset / clear_fault: the handlebars move to homing_x0_'s steer (READY), then the model restarts
+  // there.
   bool homing_ = false;
   core::Vector5 homing_x0_;
   std::uint64_t homing_cycles_left_ = 0;

@@ -1,17 +1,18 @@
 #pragma once
-// The 1 kHz real-time loop (docs/design.md §4): absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep TIMER_ABSTIME),
-// overrun policy "skip missed periods, keep phase, count them" (as cyclictest and ros2_control), per-cycle timing
-// (wake-up latency, compute time, histogram), the sample of each cycle into the state ring, and the control commands
-// drained from the SPSC queue. It talks to other threads only through atomics, the ring and the queue.
+// The 1 kHz real-time loop (docs/design.md §4): absolute deadlines on CLOCK_MONOTONIC (clock_nanosleep
+// TIMER_ABSTIME), overrun policy "skip missed periods, keep phase, count them" (as cyclictest and
+// ros2_control), per-cycle timing (wake-up latency, compute time, histogram), the sample of each cycle into
+// the state ring, and the control commands drained from the SPSC queue. It talks to other threads only
+// through atomics, the ring and the queue.
 #include <atomic>
 #include <cstdint>
 
 #include "bikesim/core/loop_counters.hpp"
-#include "bikesim/loop/command_schedule.hpp"
-#include "bikesim/loop/controller.hpp"
 #include "bikesim/ipc/command_outcome.hpp"
 #include "bikesim/ipc/control_command.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
+#include "bikesim/loop/command_schedule.hpp"
+#include "bikesim/loop/controller.hpp"
 
 namespace bikesim::loop {
 
@@ -24,7 +25,8 @@ struct LoopProgress {
   // The rig's latched fault (hal::RigFault), for the supervisor to describe off the RT thread.
   std::atomic<std::uint8_t> rig_fault_kind{0};
   std::atomic<std::uint32_t> rig_fault_a{0}, rig_fault_b{0}, rig_fault_c{0};
-  std::atomic<std::uint64_t> outcomes_dropped{0};  // the outcome queue was full (the control thread fell behind)
+  std::atomic<std::uint64_t> outcomes_dropped{
+      0};  // the outcome queue was full (the control thread fell behind)
   std::atomic<bool> finished{false};
 
   [[nodiscard]] hal::RigFault rig_fault() const {
@@ -46,8 +48,8 @@ class RtLoop {
   // / no change; pending ones when they resolve; scheduled ones at their cycle) is pushed to `outcomes`. A
   // command past its deadline_ns is rejected, never applied; one with at_cycle is applied before that cycle's
   // sample.
-  RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring, ipc::CommandQueue* commands,
-         ipc::OutcomeQueue* outcomes = nullptr);
+  RtLoop(Controller& controller, const LoopOptions& options, ipc::StateRingWriter* ring,
+         ipc::CommandQueue* commands, ipc::OutcomeQueue* outcomes = nullptr);
 
   // Runs on the calling thread until stop(), a shutdown command or max_cycles. RT-safe after entry.
   void run();
@@ -58,7 +60,8 @@ class RtLoop {
   [[nodiscard]] ipc::StateRingWriter* ring() const { return ring_; }
   // Valid after run() returned (or from the loop thread).
   [[nodiscard]] const core::LoopCounters& counters() const { return counters_; }
-  // Test hook: called on the loop thread after each cycle's compute (e.g. to stall the loop). Not for production.
+  // Test hook: called on the loop thread after each cycle's compute (e.g. to stall the loop). Not for
+  // production.
   void set_cycle_hook(void (*hook)(void*, std::uint64_t), void* context) {
     hook_ = hook;
     hook_context_ = context;

@@ -1,12 +1,12 @@
 #pragma once
-// Process and thread set-up for the RT loop (docs/design.md §4): memory locked and pre-faulted, SCHED_FIFO with the
-// configured priority and CPU affinity. Not RT itself: runs once before the loop.
+// Process and thread set-up for the RT loop (docs/design.md §4): memory locked and pre-faulted, SCHED_FIFO
+// with the configured priority and CPU affinity. Not RT itself: runs once before the loop.
 #include <string>
-
 
 namespace bikesim::loop {
 
-// The RT thread's set-up (bikesimd's [loop] section; loop::rt_setup_config() in bikesim/loop/from_config.hpp).
+// The RT thread's set-up (bikesimd's [loop] section; loop::rt_setup_config() in
+// bikesim/loop/from_config.hpp).
 struct RtSetupConfig {
   int priority = 0;            // SCHED_FIFO priority [1, 99]
   int cpu = -1;                // CPU to pin the RT thread to; -1 = no affinity
@@ -15,10 +15,10 @@ struct RtSetupConfig {
 };
 
 struct RtSetupResult {
-  bool memory_locked = false;  // mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
+  bool memory_locked = false;        // mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
   bool realtime_scheduling = false;  // SCHED_FIFO applied to the calling thread
-  bool affinity = false;       // pinned to loop.cpu (or no pinning asked)
-  std::string problems;        // what failed and why ("" when everything worked)
+  bool affinity = false;             // pinned to loop.cpu (or no pinning asked)
+  std::string problems;              // what failed and why ("" when everything worked)
   [[nodiscard]] bool complete() const { return memory_locked && realtime_scheduling && affinity; }
 };
 

@@ -8,7 +8,8 @@
 namespace bikesim::platform {
 
 // True when stderr is the journal: JOURNAL_STREAM ("DEVICE:INODE", systemd.exec(5)) names the file stderr is.
-// Checking the device and inode, not only the variable, keeps a terminal of a child started from a service plain.
+// Checking the device and inode, not only the variable, keeps a terminal of a child started from a service
+// plain.
 bool stderr_is_journal();
 
 // sd-daemon priority of a log level: critical 2, error 3, warning 4, info 6, debug and trace 7.

@@ -1,6 +1,7 @@
 #pragma once
 // Worst-case bit count of classic CAN frames with 11-bit ids, including worst-case bit stuffing:
-//   bits(n) = 47 + 8n + floor((34 + 8n - 1) / 4)      (n data bytes; Davis, Burns, Bril, Lukkien, RTS 2007, eq. 1;
+//   bits(n) = 47 + 8n + floor((34 + 8n - 1) / 4)      (n data bytes; Davis, Burns, Bril, Lukkien, RTS 2007,
+//   eq. 1;
 // the 47 fixed bits include SOF..EOF and the 3-bit intermission; 34 + 8n bits are exposed to stuffing).
 #include <cstdint>
 
@@ -11,9 +12,9 @@ constexpr unsigned can_frame_bits_worst_case(unsigned data_bytes) {
 }
 
 struct BusLoad {
-  double frames_per_cycle = 0.0;   // includes the heartbeats' share per cycle
-  double bits_per_cycle = 0.0;     // worst case with stuffing
-  double load_fraction = 0.0;      // bits_per_cycle / (bitrate * period)
+  double frames_per_cycle = 0.0;  // includes the heartbeats' share per cycle
+  double bits_per_cycle = 0.0;    // worst case with stuffing
+  double load_fraction = 0.0;     // bits_per_cycle / (bitrate * period)
 };
 
 // Accumulates the frames of one cycle; `share` < 1 for frames sent less often than every cycle.

@@ -17,9 +17,10 @@ struct BusErrorCounters {
   std::uint64_t lost_arbitration = 0;
   std::uint64_t controller_restarted = 0;
   std::uint64_t protocol_violations = 0;
-  std::uint64_t tx_queue_full = 0;   // sends refused because the tx queue was full (never waited on)
-  std::uint64_t rx_overflow = 0;     // frames dropped by the kernel socket buffer (SO_RXQ_OVFL) or the controller
-  std::uint64_t error_frames = 0;    // every error frame seen
+  std::uint64_t tx_queue_full = 0;  // sends refused because the tx queue was full (never waited on)
+  std::uint64_t rx_overflow =
+      0;  // frames dropped by the kernel socket buffer (SO_RXQ_OVFL) or the controller
+  std::uint64_t error_frames = 0;  // every error frame seen
 };
 
 class CanBus {

@@ -6,11 +6,12 @@
 namespace bikesim::can {
 
 struct CanFrame {
-  std::uint32_t id = 0;          // 11-bit identifier (COB-ID)
-  std::uint8_t dlc = 0;          // 0..8
-  bool rtr = false;              // remote transmission request
+  std::uint32_t id = 0;  // 11-bit identifier (COB-ID)
+  std::uint8_t dlc = 0;  // 0..8
+  bool rtr = false;      // remote transmission request
   std::array<std::uint8_t, 8> data{};
-  std::uint64_t timestamp_ns = 0;  // receive time (kernel/hardware stamp where available, else CLOCK_MONOTONIC at read)
+  std::uint64_t timestamp_ns =
+      0;  // receive time (kernel/hardware stamp where available, else CLOCK_MONOTONIC at read)
 };
 
 }  // namespace bikesim::can

@@ -2,9 +2,10 @@
 // CanRig: the Rig backend on CAN (docs/design.md §6). The daemon is NMT master, SYNC producer and heartbeat
 // producer; the drive (CiA 402) and the sensor node answer each SYNC with their TPDOs.
 // Cycle k: read() drains the frames answered to SYNC k-1 and steps the CiA 402 enable/disable machine (one
-// controlword per cycle, timeouts counted in cycles of the loop's period); command() scales the rate; end_cycle()
-// sends RPDO1 (controlword, target velocity) then SYNC (+ the heartbeat when due). The cycle calls never allocate,
-// block, throw or format text; a fault latches as a hal::RigFault and describe() makes its text off the RT thread.
+// controlword per cycle, timeouts counted in cycles of the loop's period); command() scales the rate;
+// end_cycle() sends RPDO1 (controlword, target velocity) then SYNC (+ the heartbeat when due). The cycle
+// calls never allocate, block, throw or format text; a fault latches as a hal::RigFault and describe() makes
+// its text off the RT thread.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -30,13 +31,13 @@ namespace bikesim::can {
 struct CanRigCounters {
   std::uint64_t cycles = 0;
   std::uint64_t frames_received = 0;
-  std::uint64_t unexpected_frames = 0;   // ids not in use
-  std::uint64_t bad_dlc_frames = 0;      // known id, wrong length or RTR: counted, never used
+  std::uint64_t unexpected_frames = 0;  // ids not in use
+  std::uint64_t bad_dlc_frames = 0;     // known id, wrong length or RTR: counted, never used
   std::uint64_t drive_tpdo1 = 0, drive_tpdo2 = 0, sensor_tpdo1 = 0;
-  std::uint64_t stale_cycles = 0;        // cycles with at least one value missing
+  std::uint64_t stale_cycles = 0;  // cycles with at least one value missing
   std::uint64_t emcy_received = 0;
   std::uint64_t tx_failures = 0;
-  std::uint64_t boot_ups_seen = 0;       // boot-up messages while running (a node rebooted)
+  std::uint64_t boot_ups_seen = 0;  // boot-up messages while running (a node rebooted)
 };
 
 class CanRig final : public hal::Rig, private FrameListener {
@@ -61,20 +62,20 @@ class CanRig final : public hal::Rig, private FrameListener {
   [[nodiscard]] hal::RigStatus status() const override { return status_; }
   [[nodiscard]] hal::RigFault fault() const override { return fault_; }
 
-  // Lifecycle, for tools and tests that run no loop: request_enable(), then cycles of cycle_period_us (sleeping on
-  // the clock) until the machine reports enabled (true) or a fault (false, error() = its text).
+  // Lifecycle, for tools and tests that run no loop: request_enable(), then cycles of cycle_period_us
+  // (sleeping on the clock) until the machine reports enabled (true) or a fault (false, error() = its text).
   bool enable_blocking();
-  // Lifecycle: request_disable(false) if not yet disabling, then cycles (RPDO + SYNC) until the drive reports a
-  // disabled state or 2 x disable_timeout_ms pass; for exit paths that will not call end_cycle() again. NMT stays
-  // operational. False (error() set) when the drive did not confirm.
+  // Lifecycle: request_disable(false) if not yet disabling, then cycles (RPDO + SYNC) until the drive reports
+  // a disabled state or 2 x disable_timeout_ms pass; for exit paths that will not call end_cycle() again. NMT
+  // stays operational. False (error() set) when the drive did not confirm.
   bool disable_blocking();
 
   // Worst-case bus load of one cycle of the frames in use (RPDO1, SYNC, 3 TPDOs, heartbeats' share) at the
   // configured bitrate and `period_s`.
   [[nodiscard]] BusLoad bus_load(double period_s = 0.001) const;
 
-  // The 9 COB-IDs the rig receives (SDO answers, heartbeats, EMCY of both nodes; the three TPDOs): for the kernel
-  // receive filters of SocketCanBus::set_filters().
+  // The 9 COB-IDs the rig receives (SDO answers, heartbeats, EMCY of both nodes; the three TPDOs): for the
+  // kernel receive filters of SocketCanBus::set_filters().
   static constexpr std::size_t kReceiveIdCount = 9;
   [[nodiscard]] std::array<std::uint32_t, kReceiveIdCount> receive_ids() const;
 
@@ -108,13 +109,14 @@ class CanRig final : public hal::Rig, private FrameListener {
   void on_emcy(const CanFrame& f);
   void drain(std::uint64_t now_ns);
   void latch_fault(const hal::RigFault& fault);  // RT-safe: the first fault wins, then stop and disable
-  void check_cycle(std::uint64_t now_ns, std::uint32_t& health);  // heartbeats, bus errors, stale PDOs, statusword
+  void check_cycle(std::uint64_t now_ns,
+                   std::uint32_t& health);  // heartbeats, bus errors, stale PDOs, statusword
   void step_enable();
   void step_disable();
   [[nodiscard]] std::uint32_t cycles_for_ms(std::uint32_t ms) const;
   hal::RigMeasurement measurement(std::uint64_t now_ns, std::uint32_t health);
   void send_cycle_frames(std::uint64_t now_ns);
-  bool run_cycle_blocking();           // one boot-time cycle: send RPDO + SYNC, sleep one period, drain
+  bool run_cycle_blocking();  // one boot-time cycle: send RPDO + SYNC, sleep one period, drain
   bool fail(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
   bool sdo_write(SdoClient& c, std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::size_t size);
   // False with `missing` set (and no error) when the object does not exist; false with error_ set on other
@@ -150,15 +152,15 @@ class CanRig final : public hal::Rig, private FrameListener {
 
   hal::RigStatus status_ = hal::RigStatus::kDisabled;
   hal::RigFault fault_{};
-  std::string error_;  // lifecycle only (start, enable_blocking, disable_blocking)
+  std::string error_;        // lifecycle only (start, enable_blocking, disable_blocking)
   std::uint64_t period_ns_;  // the loop's period (end_cycle), cycle_period_us until the first end_cycle
   Cia402State enable_last_state_ = Cia402State::kNotReadyToSwitchOn;
   std::uint32_t enable_step_cycles_ = 0;  // cycles in the current CiA 402 state while enabling
   std::uint32_t disable_cycles_ = 0;      // cycles since the quick stop began
   Cia402Mode mode_ = Cia402Mode::kCyclicSyncVelocity;
-  bool started_ = false;      // start() succeeded: NMT operational, cyclic frames allowed
-  bool running_ = false;      // cyclic fault monitoring active (after start)
-  bool disabling_ = false;    // quick stop then disable voltage in progress
+  bool started_ = false;    // start() succeeded: NMT operational, cyclic frames allowed
+  bool running_ = false;    // cyclic fault monitoring active (after start)
+  bool disabling_ = false;  // quick stop then disable voltage in progress
 
   std::uint16_t statusword_ = 0;
   std::uint16_t controlword_ = cw::kDisableVoltage;

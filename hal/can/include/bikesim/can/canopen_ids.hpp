@@ -6,12 +6,12 @@ namespace bikesim::can {
 
 inline constexpr std::uint32_t kCobNmt = 0x000;
 inline constexpr std::uint32_t kCobSync = 0x080;
-inline constexpr std::uint32_t kCobEmcyBase = 0x080;      // + node id (1..127)
+inline constexpr std::uint32_t kCobEmcyBase = 0x080;                            // + node id (1..127)
 inline constexpr std::uint32_t kCobTpdoBase[4] = {0x180, 0x280, 0x380, 0x480};  // + node id
 inline constexpr std::uint32_t kCobRpdoBase[4] = {0x200, 0x300, 0x400, 0x500};  // + node id
-inline constexpr std::uint32_t kCobSdoTxBase = 0x580;     // server -> client, + node id
-inline constexpr std::uint32_t kCobSdoRxBase = 0x600;     // client -> server, + node id
-inline constexpr std::uint32_t kCobHeartbeatBase = 0x700; // + node id
+inline constexpr std::uint32_t kCobSdoTxBase = 0x580;                           // server -> client, + node id
+inline constexpr std::uint32_t kCobSdoRxBase = 0x600;                           // client -> server, + node id
+inline constexpr std::uint32_t kCobHeartbeatBase = 0x700;                       // + node id
 
 inline constexpr std::uint8_t kMinNodeId = 1;
 inline constexpr std::uint8_t kMaxNodeId = 127;
@@ -19,8 +19,12 @@ inline constexpr std::uint8_t kMaxNodeId = 127;
 constexpr bool valid_node_id(unsigned id) { return id >= kMinNodeId && id <= kMaxNodeId; }
 constexpr std::uint32_t emcy_cob(std::uint8_t node) { return kCobEmcyBase + node; }
 // pdo_number 1..4
-constexpr std::uint32_t tpdo_cob(int pdo_number, std::uint8_t node) { return kCobTpdoBase[pdo_number - 1] + node; }
-constexpr std::uint32_t rpdo_cob(int pdo_number, std::uint8_t node) { return kCobRpdoBase[pdo_number - 1] + node; }
+constexpr std::uint32_t tpdo_cob(int pdo_number, std::uint8_t node) {
+  return kCobTpdoBase[pdo_number - 1] + node;
+}
+constexpr std::uint32_t rpdo_cob(int pdo_number, std::uint8_t node) {
+  return kCobRpdoBase[pdo_number - 1] + node;
+}
 constexpr std::uint32_t sdo_tx_cob(std::uint8_t node) { return kCobSdoTxBase + node; }
 constexpr std::uint32_t sdo_rx_cob(std::uint8_t node) { return kCobSdoRxBase + node; }
 constexpr std::uint32_t heartbeat_cob(std::uint8_t node) { return kCobHeartbeatBase + node; }

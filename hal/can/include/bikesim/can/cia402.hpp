@@ -48,7 +48,8 @@ enum class Cia402State : std::uint8_t {
 
 Cia402State decode_statusword(std::uint16_t sw);
 const char* cia402_state_name(Cia402State s);
-// The power stage is on (the motor can produce torque): operation enabled, quick stop active, fault reaction active.
+// The power stage is on (the motor can produce torque): operation enabled, quick stop active, fault reaction
+// active.
 constexpr bool cia402_powered(Cia402State s) {
   return s == Cia402State::kOperationEnabled || s == Cia402State::kQuickStopActive ||
          s == Cia402State::kFaultReactionActive;

@@ -1,6 +1,6 @@
 #pragma once
-// Time source for the CANopen layer: the RT path only reads it; the blocking boot helpers also sleep through it.
-// Tests substitute a clock whose sleep advances virtual time and runs an in-process emulator.
+// Time source for the CANopen layer: the RT path only reads it; the blocking boot helpers also sleep through
+// it. Tests substitute a clock whose sleep advances virtual time and runs an in-process emulator.
 #include <cstdint>
 
 namespace bikesim::can {

@@ -19,7 +19,8 @@ bool decode_nmt(const CanFrame& f, NmtCommand& cmd, std::uint8_t& node_id);
 // Sends our own heartbeat every `period_ns` (0 = disabled).
 class HeartbeatProducer {
  public:
-  HeartbeatProducer(std::uint8_t node_id, std::uint64_t period_ns) : node_id_(node_id), period_ns_(period_ns) {}
+  HeartbeatProducer(std::uint8_t node_id, std::uint64_t period_ns)
+      : node_id_(node_id), period_ns_(period_ns) {}
   void set_state(NmtState s) { state_ = s; }
   void set_period_ns(std::uint64_t p) { period_ns_ = p; }
   // Sends when due; returns the send result (kSent also when nothing was due).
@@ -42,7 +43,8 @@ class HeartbeatProducer {
 class HeartbeatConsumer {
  public:
   HeartbeatConsumer() = default;
-  HeartbeatConsumer(std::uint8_t node_id, std::uint64_t timeout_ns) : node_id_(node_id), timeout_ns_(timeout_ns) {}
+  HeartbeatConsumer(std::uint8_t node_id, std::uint64_t timeout_ns)
+      : node_id_(node_id), timeout_ns_(timeout_ns) {}
   void configure(std::uint8_t node_id, std::uint64_t timeout_ns) {
     node_id_ = node_id;
     timeout_ns_ = timeout_ns;
@@ -52,7 +54,10 @@ class HeartbeatConsumer {
     lost_ = false;
     last_ns_ = now_ns;
   }
-  void disarm() { armed_ = false; lost_ = false; }
+  void disarm() {
+    armed_ = false;
+    lost_ = false;
+  }
   // True if `f` is this node's heartbeat (consumed).
   bool on_frame(const CanFrame& f, std::uint64_t now_ns);
   // Latches `lost` when armed and the gap exceeds the timeout. Returns lost().

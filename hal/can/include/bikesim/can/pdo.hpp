@@ -11,8 +11,8 @@ namespace bikesim::can {
 struct PdoEntry {
   std::uint16_t index = 0;
   std::uint8_t sub = 0;
-  std::uint8_t bits = 0;      // 1..32
-  bool is_signed = false;     // sign-extend on decode
+  std::uint8_t bits = 0;   // 1..32
+  bool is_signed = false;  // sign-extend on decode
   // The value written into the mapping object 0x16xx/0x1Axx: index << 16 | sub << 8 | bits.
   [[nodiscard]] constexpr std::uint32_t mapping_value() const {
     return (std::uint32_t{index} << 16) | (std::uint32_t{sub} << 8) | bits;
@@ -31,7 +31,8 @@ struct PdoMapping {
 
 PdoEntry pdo_entry_from_mapping_value(std::uint32_t v, bool is_signed = false);
 
-// Packs values[0..count) (truncated to each entry's width) into frame.data; sets dlc. False if the mapping is invalid.
+// Packs values[0..count) (truncated to each entry's width) into frame.data; sets dlc. False if the mapping is
+// invalid.
 bool pdo_encode(const PdoMapping& m, const std::int64_t* values, CanFrame& frame);
 // Unpacks; false (nothing written) unless frame.dlc equals the mapping's dlc and the frame is not RTR.
 bool pdo_decode(const PdoMapping& m, const CanFrame& frame, std::int64_t* values);

@@ -19,7 +19,9 @@ inline constexpr std::uint8_t kScsDownloadSegment = 1;
 inline constexpr std::uint8_t kScsInitiateUpload = 2;
 inline constexpr std::uint8_t kScsInitiateDownload = 3;
 
-constexpr std::uint8_t command_specifier(const CanFrame& f) { return static_cast<std::uint8_t>(f.data[0] >> 5); }
+constexpr std::uint8_t command_specifier(const CanFrame& f) {
+  return static_cast<std::uint8_t>(f.data[0] >> 5);
+}
 constexpr std::uint16_t frame_index(const CanFrame& f) {
   return static_cast<std::uint16_t>(f.data[1] | (f.data[2] << 8));
 }

@@ -23,12 +23,14 @@ struct SdoBlockingOptions {
   FrameListener* other = nullptr;
 };
 
-SdoStatus sdo_download_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                                const std::uint8_t* data, std::size_t size, const SdoBlockingOptions& opt = {});
-SdoStatus sdo_upload_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                              const SdoBlockingOptions& opt = {});
+SdoStatus sdo_download_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                                std::uint8_t sub, const std::uint8_t* data, std::size_t size,
+                                const SdoBlockingOptions& opt = {});
+SdoStatus sdo_upload_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                              std::uint8_t sub, const SdoBlockingOptions& opt = {});
 // Little-endian write of the low `size` (1, 2 or 4) bytes of `value`.
-SdoStatus sdo_write_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index, std::uint8_t sub,
-                             std::uint32_t value, std::size_t size, const SdoBlockingOptions& opt = {});
+SdoStatus sdo_write_blocking(SdoClient& client, CanBus& bus, Clock& clock, std::uint16_t index,
+                             std::uint8_t sub, std::uint32_t value, std::size_t size,
+                             const SdoBlockingOptions& opt = {});
 
 }  // namespace bikesim::can

@@ -1,6 +1,6 @@
 #pragma once
-// SDO client: one transfer at a time, non-blocking (start_*, then feed frames with on_frame() and call poll(now)),
-// allocation-free. sdo_blocking.hpp builds the blocking helpers used at boot on top of it.
+// SDO client: one transfer at a time, non-blocking (start_*, then feed frames with on_frame() and call
+// poll(now)), allocation-free. sdo_blocking.hpp builds the blocking helpers used at boot on top of it.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -76,9 +76,9 @@ class SdoClient {
   std::uint8_t sub_ = 0;
   std::uint32_t abort_code_ = 0;
   std::array<std::uint8_t, kSdoMaxBytes> buf_{};
-  std::size_t size_ = 0;       // bytes to send (download) or received (upload)
-  std::size_t expected_ = 0;   // upload: indicated size (0 = not indicated)
-  std::size_t offset_ = 0;     // download: bytes sent
+  std::size_t size_ = 0;      // bytes to send (download) or received (upload)
+  std::size_t expected_ = 0;  // upload: indicated size (0 = not indicated)
+  std::size_t offset_ = 0;    // download: bytes sent
   std::uint8_t toggle_ = 0;
   std::uint64_t timeout_ns_ = 0;
   std::uint64_t deadline_ns_ = 0;

@@ -4,13 +4,13 @@
 // SocketCanSetupError. send() and receive() are RT-safe: one non-blocking syscall each, no allocation, no
 // locks, no logging, no exceptions; a failure is counted and kept as numbers in last_io_error()
 // (docs/design.md §12).
+#include <time.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
-
-#include <time.h>
 
 #include "bikesim/can/can_bus.hpp"
 #include "bikesim/can/can_error_decoder.hpp"
@@ -21,7 +21,7 @@ namespace bikesim::can {
 struct SocketCanOptions {
   // CAN_ERR_* classes delivered as error frames (CAN_RAW_ERR_FILTER); default: all of them (CAN_ERR_MASK).
   std::uint32_t error_mask = 0x1FFFFFFFu;
-  bool loopback = true;               // CAN_RAW_LOOPBACK: other sockets of this host see our frames (kernel default)
+  bool loopback = true;  // CAN_RAW_LOOPBACK: other sockets of this host see our frames (kernel default)
   bool receive_own_messages = false;  // CAN_RAW_RECV_OWN_MSGS: this socket also receives what it sent
   int send_buffer_bytes = 0;          // SO_SNDBUF; 0 keeps the kernel default
   int receive_buffer_bytes = 0;       // SO_RCVBUF; 0 keeps the kernel default
@@ -30,12 +30,12 @@ struct SocketCanOptions {
 // Counters of this socket beyond the bus conditions of BusErrorCounters.
 struct SocketCanStats {
   std::uint64_t frames_sent = 0;
-  std::uint64_t frames_received = 0;           // data frames returned by receive()
-  std::uint64_t send_errors = 0;               // kError results (interface down, invalid frame, ...)
-  std::uint64_t receive_errors = 0;            // recvmsg failures other than "nothing waiting" (e.g. ENETDOWN)
-  std::uint64_t rx_invalid_dlc = 0;            // DLC above 8: dropped
-  std::uint64_t rx_extended_id = 0;            // 29-bit frames: dropped (CANopen here uses 11-bit ids)
-  std::uint64_t rx_malformed = 0;              // short or truncated reads: dropped
+  std::uint64_t frames_received = 0;  // data frames returned by receive()
+  std::uint64_t send_errors = 0;      // kError results (interface down, invalid frame, ...)
+  std::uint64_t receive_errors = 0;   // recvmsg failures other than "nothing waiting" (e.g. ENETDOWN)
+  std::uint64_t rx_invalid_dlc = 0;   // DLC above 8: dropped
+  std::uint64_t rx_extended_id = 0;   // 29-bit frames: dropped (CANopen here uses 11-bit ids)
+  std::uint64_t rx_malformed = 0;     // short or truncated reads: dropped
   std::uint64_t rx_without_kernel_timestamp = 0;  // stamped with CLOCK_MONOTONIC at read instead
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-// SocketCanRig: the CAN backend with the SocketCAN bus and the clock it runs on, owned together, so that bikesimd
-// and bikesim-can-master build it alike (docs/design.md §6). It forwards the Rig calls to its CanRig.
+// SocketCanRig: the CAN backend with the SocketCAN bus and the clock it runs on, owned together, so that
+// bikesimd and bikesim-can-master build it alike (docs/design.md §6). It forwards the Rig calls to its
+// CanRig.
 #include <cstdint>
 #include <optional>
 #include <string>

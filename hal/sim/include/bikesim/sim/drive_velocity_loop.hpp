@@ -1,12 +1,12 @@
 #pragma once
-// The servo drive in velocity mode: first-order low-pass on the velocity command, PI on the velocity error (feedback:
-// motor-side rate), torque limit with anti-windup (conditional integration: the integrator holds while the output is
-// saturated in the direction of the error; it is also clamped to the torque limit).
-// In torque mode (CiA 402 cyclic synchronous torque) an enabled drive applies its torque target instead; a quick stop
-// still brakes with the velocity loop.
-// Modes: disabled (zero torque, the shaft is free), enabled, quick stop (command 0 without filter and with the full
-// torque limit until |rate| < threshold for the hold time, or the timeout, then disabled), as a CiA 402 drive does on a quick stop.
-// Gains and their derivation from the rig facts: DriveConfig (virtual_rig_config.hpp).
+// The servo drive in velocity mode: first-order low-pass on the velocity command, PI on the velocity error
+// (feedback: motor-side rate), torque limit with anti-windup (conditional integration: the integrator holds
+// while the output is saturated in the direction of the error; it is also clamped to the torque limit). In
+// torque mode (CiA 402 cyclic synchronous torque) an enabled drive applies its torque target instead; a quick
+// stop still brakes with the velocity loop. Modes: disabled (zero torque, the shaft is free), enabled, quick
+// stop (command 0 without filter and with the full torque limit until |rate| < threshold for the hold time,
+// or the timeout, then disabled), as a CiA 402 drive does on a quick stop. Gains and their derivation from
+// the rig facts: DriveConfig (virtual_rig_config.hpp).
 #include <algorithm>
 #include <cmath>
 
@@ -29,7 +29,8 @@ class DriveVelocityLoop {
   // Velocity reference [rad/s], clamped to +-max_velocity_radps; used while enabled.
   void set_command(double rate_radps);
 
-  // Torque mode (DriveConfig::torque_mode): the torque target [N m], clamped to the torque limit; used while enabled.
+  // Torque mode (DriveConfig::torque_mode): the torque target [N m], clamped to the torque limit; used while
+  // enabled.
   void set_torque_command(double torque_Nm);
   // Switches the mode (the CAN emulator's 0x6060); the target torque restarts at 0.
   void set_torque_mode(bool torque) {
@@ -60,7 +61,7 @@ class DriveVelocityLoop {
   bool saturated_ = false;
   double quick_stop_elapsed_s_ = 0.0;
   double quick_stop_still_s_ = 0.0;  // time |rate| has stayed below the threshold
-  double alpha_h_ = -1.0;  // h for which alpha_ was computed
+  double alpha_h_ = -1.0;            // h for which alpha_ was computed
   double alpha_ = 1.0;
 };
 

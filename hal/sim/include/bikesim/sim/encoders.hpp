@@ -1,7 +1,7 @@
 #pragma once
-// Quantized encoders: the steer encoder (152000 counts/rev) and the rear-wheel encoder (1152 counts/rev, rig-facts.md)
-// with its speed estimator. Counts are floor(angle / resolution), as an incremental encoder counting edges from its
-// index at angle 0.
+// Quantized encoders: the steer encoder (152000 counts/rev) and the rear-wheel encoder (1152 counts/rev,
+// rig-facts.md) with its speed estimator. Counts are floor(angle / resolution), as an incremental encoder
+// counting edges from its index at angle 0.
 #include <array>
 #include <cstdint>
 
@@ -15,7 +15,9 @@ class SteerEncoder {
  public:
   explicit SteerEncoder(std::int64_t counts_per_rev = 152000);
   [[nodiscard]] std::int64_t counts(double angle_rad) const;
-  [[nodiscard]] double angle_rad(std::int64_t counts) const { return static_cast<double>(counts) * resolution_rad_; }
+  [[nodiscard]] double angle_rad(std::int64_t counts) const {
+    return static_cast<double>(counts) * resolution_rad_;
+  }
   [[nodiscard]] double quantize(double angle) const { return angle_rad(counts(angle)); }
   [[nodiscard]] double resolution_rad() const { return resolution_rad_; }
 

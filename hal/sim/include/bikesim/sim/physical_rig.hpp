@@ -1,8 +1,8 @@
 #pragma once
-// The physical rig as a simulation (no I/O): steering assembly, drive velocity loop, torque sensor + ADC, steer encoder,
-// rollers and rear-wheel encoder, integrated with sub-steps (semi-implicit Euler, >= 10 kHz) between loop cycles.
-// Sensors are sampled at the end of each advance(): the ADC on the sub-step grid (rig-facts: 10 kHz, 5-sample mean),
-// the encoders once per advance (the loop's sampling instant).
+// The physical rig as a simulation (no I/O): steering assembly, drive velocity loop, torque sensor + ADC,
+// steer encoder, rollers and rear-wheel encoder, integrated with sub-steps (semi-implicit Euler, >= 10 kHz)
+// between loop cycles. Sensors are sampled at the end of each advance(): the ADC on the sub-step grid
+// (rig-facts: 10 kHz, 5-sample mean), the encoders once per advance (the loop's sampling instant).
 #include <cstdint>
 
 #include "bikesim/sim/drive_velocity_loop.hpp"
@@ -21,9 +21,9 @@ struct SensorSample {
   int torque_adc_counts = 0;     // last conversion
   bool torque_saturated = false;
   std::int64_t steer_counts = 0;
-  double steer_angle_rad = 0.0;  // quantized
-  double drive_rate_radps = 0.0;   // the drive's velocity actual (motor side)
-  double drive_torque_Nm = 0.0;    // the drive's torque actual (last sub-step)
+  double steer_angle_rad = 0.0;   // quantized
+  double drive_rate_radps = 0.0;  // the drive's velocity actual (motor side)
+  double drive_torque_Nm = 0.0;   // the drive's torque actual (last sub-step)
   std::int64_t rear_wheel_counts = 0;
   double rear_wheel_angle_rad = 0.0;  // quantized
   double speed_mps = 0.0;             // estimated from the rear-wheel encoder
@@ -44,7 +44,8 @@ class PhysicalRig {
 
   // Back to the configured initial state, the clock at start_time_ns, noise reseeded; the drive disabled.
   void reset();
-  // Moves the handlebar (both inertias) to an angle and rate without twist (not RT; e.g. to match a model's x0).
+  // Moves the handlebar (both inertias) to an angle and rate without twist (not RT; e.g. to match a model's
+  // x0).
   void set_steer_state(double angle_rad, double rate_radps);
 
   // Advances by period_ns with the rider's torque held constant; samples the sensors at the end.

@@ -1,6 +1,6 @@
 #pragma once
-// Simulated riders: the steer torque a rider applies to the handlebar (upper assembly), evaluated once per loop cycle
-// and held for the cycle. RT: torque() must not allocate.
+// Simulated riders: the steer torque a rider applies to the handlebar (upper assembly), evaluated once per
+// loop cycle and held for the cycle. RT: torque() must not allocate.
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -22,7 +22,8 @@ struct RiderView {
 class Rider {
  public:
   virtual ~Rider() = default;
-  // Steer torque on the handlebar [N m] at t_s seconds since the rig started. Called once per cycle, t_s increasing.
+  // Steer torque on the handlebar [N m] at t_s seconds since the rig started. Called once per cycle, t_s
+  // increasing.
   virtual double torque(double t_s, const RiderView& view) = 0;
   // Forgets history (delay lines); called by VirtualRig::start().
   virtual void reset() {}
@@ -47,10 +48,11 @@ class TorqueScriptRider final : public Rider {
   std::size_t cursor_ = 0;  // index of the segment last used (time moves forward)
 };
 
-// A steer-torque controller on the virtual roll angle and rate seen with a delay, plus damping on the handlebar's rate:
+// A steer-torque controller on the virtual roll angle and rate seen with a delay, plus damping on the
+// handlebar's rate:
 //   T = sat(K_phi * phi(t - d) + K_phidot * phidot(t - d) - B * deltadot_handlebar, +-limit)
-// Steering into the lean (positive roll = lean right, positive steer torque = steer right; Meijaard 2007) rights the
-// bicycle below the weave speed.
+// Steering into the lean (positive roll = lean right, positive steer torque = steer right; Meijaard 2007)
+// rights the bicycle below the weave speed.
 class BalanceRider final : public Rider {
  public:
   explicit BalanceRider(const RiderConfig& cfg);
@@ -67,7 +69,8 @@ class BalanceRider final : public Rider {
   std::size_t size_ = 0;
 };
 
-// Builds the rider of a config; a torque script is loaded here (not RT). Returns nullptr and sets `error` on failure.
+// Builds the rider of a config; a torque script is loaded here (not RT). Returns nullptr and sets `error` on
+// failure.
 [[nodiscard]] std::unique_ptr<Rider> make_rider(const RiderConfig& cfg, std::string& error);
 
 }  // namespace bikesim::sim

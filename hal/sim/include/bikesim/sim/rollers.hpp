@@ -1,5 +1,6 @@
 #pragma once
-// The rollers under the rear wheel: a speed profile v(t) (constant, ramp, or table with linear interpolation).
+// The rollers under the rear wheel: a speed profile v(t) (constant, ramp, or table with linear
+// interpolation).
 #include "bikesim/sim/virtual_rig_config.hpp"
 
 namespace bikesim::sim {

@@ -1,15 +1,15 @@
 #pragma once
-// The steering shaft: motor side (rotor + lower shaft, I_m) and upper assembly (handlebar, stem, shaft above the torque
-// sensor, I_u), coupled through the inline torque sensor (spring-damper) or rigidly.
+// The steering shaft: motor side (rotor + lower shaft, I_m) and upper assembly (handlebar, stem, shaft above
+// the torque sensor, I_u), coupled through the inline torque sensor (spring-damper) or rigidly.
 //
-// Sign convention (binding, seed eq. 2): the upper assembly obeys I_u * delta_u'' = T_rider + T_S, where T_S is the
-// torque the sensor transmits to the upper assembly (= the sensor reading); the motor side feels -T_S. So the rider's
-// torque is recovered as T_rider = I_u * delta_u'' - T_S (seed eq. 3).
+// Sign convention (binding, seed eq. 2): the upper assembly obeys I_u * delta_u'' = T_rider + T_S, where T_S
+// is the torque the sensor transmits to the upper assembly (= the sensor reading); the motor side feels -T_S.
+// So the rider's torque is recovered as T_rider = I_u * delta_u'' - T_S (seed eq. 3).
 //   spring:  T_S = -k (delta_u - delta_m) - c (delta_u' - delta_m')
 //            I_u delta_u'' = T_rider + T_S,   I_m delta_m'' = T_motor - T_S - b delta_m' + T_endstop
 //   rigid:   (I_u + I_m) delta'' = T_rider + T_motor - b delta' + T_endstop,   T_S = I_u delta'' - T_rider
-// Integration: semi-implicit (symplectic) Euler, one call per sub-step. The end-stop acts on the motor side (the lower
-// shaft's bearing on the frame).
+// Integration: semi-implicit (symplectic) Euler, one call per sub-step. The end-stop acts on the motor side
+// (the lower shaft's bearing on the frame).
 #include <algorithm>
 
 #include "bikesim/sim/virtual_rig_config.hpp"

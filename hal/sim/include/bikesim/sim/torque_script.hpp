@@ -2,10 +2,11 @@
 // A rider torque script: (t, T) rows read from a CSV file before the loop starts (the only I/O of hal/sim).
 //
 // Format: a header row naming the columns, then one row per sample, comma separated. The time column is `t_s`
-// [s, strictly increasing]; the torque column is chosen by name (default: `T_Nm` if present, else `T_delta_Nm`, the
-// column of the fig3a log format `t_s,yaw_deg,phi_deg,...,T_phi_Nm,T_delta_Nm`). Every row must have as many fields as
-// the header and every field must be a finite number. Empty lines at the end are ignored; '#' lines are comments.
-// A leading UTF-8 byte order mark is skipped. Values quoted in errors are shortened (never echoed whole).
+// [s, strictly increasing]; the torque column is chosen by name (default: `T_Nm` if present, else
+// `T_delta_Nm`, the column of the fig3a log format `t_s,yaw_deg,phi_deg,...,T_phi_Nm,T_delta_Nm`). Every row
+// must have as many fields as the header and every field must be a finite number. Empty lines at the end are
+// ignored; '#' lines are comments. A leading UTF-8 byte order mark is skipped. Values quoted in errors are
+// shortened (never echoed whole).
 #include <cstddef>
 #include <optional>
 #include <string>

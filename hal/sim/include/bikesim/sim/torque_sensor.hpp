@@ -1,7 +1,8 @@
 #pragma once
 // The inline steer torque sensor and its ADC (rig-facts.md): each ADC sample is
 //   adc = clamp(round((T_true + offset + noise) / lsb) + zero, 0, 2^bits - 1),  lsb = full_scale / 2^(bits-1)
-// and the reading is the mean of the last `average_samples` values (adc - zero) * lsb. Noise is Gaussian and seeded.
+// and the reading is the mean of the last `average_samples` values (adc - zero) * lsb. Noise is Gaussian and
+// seeded.
 #include <array>
 #include <cstdint>
 

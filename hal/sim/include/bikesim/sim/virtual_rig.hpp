@@ -1,14 +1,15 @@
 #pragma once
-// VirtualRig: the simulated physical rig (PhysicalRig) and a simulated rider behind the hal::Rig interface, in-process
-// and in virtual time (docs/design.md §2). Deterministic for a given VirtualRigConfig::seed.
+// VirtualRig: the simulated physical rig (PhysicalRig) and a simulated rider behind the hal::Rig interface,
+// in-process and in virtual time (docs/design.md §2). Deterministic for a given VirtualRigConfig::seed.
 //
 // Timing: read() returns the sensors sampled at the current virtual time; command() sets the drive's velocity
-// reference; end_cycle(period) evaluates the rider once (torque held for the period) and advances the physics by
-// `period` in sub-steps. present(view) stores what the rider sees for the next end_cycle().
-// Drive behaviour as a CiA 402 drive, with the per-cycle semantics of hal::Rig: request_enable() is carried out at the
-// next read() (the emulated drive answers within one cycle); request_disable() brakes to zero (quick stop) and then
-// disables; a disabled drive applies no torque (the shaft is free); commands are ignored unless enabled. An injected
-// drive fault also quick-stops, reports kDriveFault and makes request_enable() fail until the injection is cleared.
+// reference; end_cycle(period) evaluates the rider once (torque held for the period) and advances the physics
+// by `period` in sub-steps. present(view) stores what the rider sees for the next end_cycle(). Drive
+// behaviour as a CiA 402 drive, with the per-cycle semantics of hal::Rig: request_enable() is carried out at
+// the next read() (the emulated drive answers within one cycle); request_disable() brakes to zero (quick
+// stop) and then disables; a disabled drive applies no torque (the shaft is free); commands are ignored
+// unless enabled. An injected drive fault also quick-stops, reports kDriveFault and makes request_enable()
+// fail until the injection is cleared.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -27,9 +28,10 @@ struct FaultInjection {
   bool torque_sensor_stale = false;  // ... the last torque, kSteerTorqueStale
   bool speed_stale = false;          // ... the last speed / wheel angle, kSpeedStale
   bool drive_fault = false;          // the drive faults: quick stop, disable, kDriveFault, status kFault
-  std::uint32_t drive_fault_code = 0x5000;  // reported in RigMeasurement::fault_code (CiA 301 EMCY: device hardware)
-  bool fail_start = false;           // start() returns false
-  bool fail_enable = false;          // request_enable() ends in kFault (kInjectedEnableFailure)
+  std::uint32_t drive_fault_code =
+      0x5000;                // reported in RigMeasurement::fault_code (CiA 301 EMCY: device hardware)
+  bool fail_start = false;   // start() returns false
+  bool fail_enable = false;  // request_enable() ends in kFault (kInjectedEnableFailure)
 };
 
 // RigMeasurement::fault_code when no drive fault is active but the steer is beyond the mechanical end-stop
@@ -42,8 +44,8 @@ class VirtualRig final : public hal::Rig {
   // (bikesim/config/rig_checks.hpp) first; start() refuses an invalid config.
   explicit VirtualRig(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider = nullptr);
 
-  // Validates the config and resets the simulation to its initial state (clock at start_time_ns, noise reseeded,
-  // rider reset, drive disabled); call set_steer_state() after it.
+  // Validates the config and resets the simulation to its initial state (clock at start_time_ns, noise
+  // reseeded, rider reset, drive disabled); call set_steer_state() after it.
   bool start() override;
   void stop() override;
   [[nodiscard]] std::string error() const override { return error_; }
@@ -62,7 +64,8 @@ class VirtualRig final : public hal::Rig {
   [[nodiscard]] hal::RigFault fault() const override { return fault_; }
 
   // --- not part of hal::Rig (tests, tools) ---
-  // request_enable() and the read() that carries it out (tools and tests that run no Controller); true if enabled.
+  // request_enable() and the read() that carries it out (tools and tests that run no Controller); true if
+  // enabled.
   bool enable_now() {
     request_enable();
     (void)read();

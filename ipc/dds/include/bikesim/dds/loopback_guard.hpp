@@ -1,6 +1,7 @@
 #pragma once
 // Network rule of the project: tests and benchmarks run DDS only in a network namespace with only `lo`.
-// This guard checks the visible interfaces (getifaddrs) so a participant is refused when something else is up.
+// This guard checks the visible interfaces (getifaddrs) so a participant is refused when something else is
+// up.
 #include <string>
 #include <vector>
 
@@ -16,7 +17,8 @@ namespace bikesim::dds {
 // Throws std::runtime_error naming the visible non-loopback interfaces, if any.
 void ensure_loopback_only();
 
-// True when the environment asks for the guard (BIKESIM_DDS_REQUIRE_LOOPBACK=1, set by tests/support/netns-run).
+// True when the environment asks for the guard (BIKESIM_DDS_REQUIRE_LOOPBACK=1, set by
+// tests/support/netns-run).
 [[nodiscard]] bool loopback_guard_requested_by_environment();
 
 }  // namespace bikesim::dds

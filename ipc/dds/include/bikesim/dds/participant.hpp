@@ -16,7 +16,8 @@ namespace bikesim::dds {
 struct ParticipantOptions {
   std::uint32_t domain_id = kDefaultDomainId;  // the profile's <domainId> is ignored
   std::string profile_file;                    // empty: default_profile_file()
-  std::string profile_name = "bikesim_local";  // "bikesim_local" (UDPv4 127.0.0.1), "bikesim_local_shm", "bikesim_lab"
+  std::string profile_name =
+      "bikesim_local";  // "bikesim_local" (UDPv4 127.0.0.1), "bikesim_local_shm", "bikesim_lab"
   // Refuse a profile that could send off this host: built-in transports, more than one transport, UDP not
   // white-listed to 127.x, multicast discovery, non-loopback peers. True for everything but the lab profile.
   bool confine_to_host = true;
@@ -35,12 +36,14 @@ struct ParticipantOptions {
 [[nodiscard]] std::string participant_profile_of(const std::string& profile_file);
 
 // Throws std::runtime_error naming the profile and the offending setting if `qos` could reach another host.
-void check_confined_to_host(const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& profile_name);
+void check_confined_to_host(const eprosima::fastdds::dds::DomainParticipantQos& qos,
+                            const std::string& profile_name);
 
 // Loads `file` (once per process) and returns the participant QoS of `profile_name`; forces intra-process
-// delivery off. Throws std::runtime_error naming the file/profile. Creates no participant (safe for the lab file).
-[[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos load_participant_qos(const std::string& file,
-                                                                                const std::string& profile_name);
+// delivery off. Throws std::runtime_error naming the file/profile. Creates no participant (safe for the lab
+// file).
+[[nodiscard]] eprosima::fastdds::dds::DomainParticipantQos load_participant_qos(
+    const std::string& file, const std::string& profile_name);
 
 // RAII participant with the bikesim types registered ("bikesim::Pose", "bikesim::Status").
 class Participant {

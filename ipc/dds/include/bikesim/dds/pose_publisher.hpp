@@ -1,8 +1,9 @@
 #pragma once
 // The pose/status publisher thread of bikesimd (docs/design.md §9, issue 6).
 // Construct it (DDS entities are created in the constructor) and start() it BEFORE the RT thread switches to
-// SCHED_FIFO: threads inherit the creator's policy, and Fast DDS starts its own threads at participant creation.
-// It never touches the RT thread: it only calls `latest` (e.g. a StateRingReader) from its own thread.
+// SCHED_FIFO: threads inherit the creator's policy, and Fast DDS starts its own threads at participant
+// creation. It never touches the RT thread: it only calls `latest` (e.g. a StateRingReader) from its own
+// thread.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -19,9 +20,11 @@ namespace bikesim::dds {
 // Copies the newest sample into the argument; false = none available (yet). Called at 120 Hz from the
 // publisher thread only.
 using SampleSource = std::function<bool(core::CycleRecord&)>;
-// Copies the loop counters (for Status: cycles, overruns, wake-latency percentiles, uptime); false = unavailable.
+// Copies the loop counters (for Status: cycles, overruns, wake-latency percentiles, uptime); false =
+// unavailable.
 using CountersSource = std::function<bool(core::LoopCounters&)>;
-// Rear-frame pitch for (roll, steer), warm-started with the previous pitch (`guess_rad`). See make_pitch_function.
+// Rear-frame pitch for (roll, steer), warm-started with the previous pitch (`guess_rad`). See
+// make_pitch_function.
 using PitchFunction = std::function<double(double roll_rad, double steer_rad, double guess_rad)>;
 // Human-readable text of a fault code (Status.fault_text, at most 128 characters are sent).
 using FaultTextFunction = std::function<std::string(std::uint64_t fault_code)>;
@@ -39,13 +42,13 @@ struct PosePublisherOptions {
 };
 
 struct PosePublisherStats {
-  std::uint64_t ticks = 0;               // 120 Hz deadlines handled
+  std::uint64_t ticks = 0;  // 120 Hz deadlines handled
   std::uint64_t poses_written = 0;
   std::uint64_t statuses_written = 0;
-  std::uint64_t write_failures = 0;      // DataWriter::write returned false
-  std::uint64_t no_sample_ticks = 0;     // source had no sample
+  std::uint64_t write_failures = 0;         // DataWriter::write returned false
+  std::uint64_t no_sample_ticks = 0;        // source had no sample
   std::uint64_t repeated_sample_ticks = 0;  // source's cycle did not advance: nothing written
-  std::uint64_t missed_deadlines = 0;    // ticks skipped because the thread woke more than a period late
+  std::uint64_t missed_deadlines = 0;       // ticks skipped because the thread woke more than a period late
   // Pose DataWriter::write() duration, CLOCK_MONOTONIC, over the whole run.
   double write_p50_us = 0.0, write_p99_us = 0.0, write_max_us = 0.0;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // Subscriber-side bookkeeping of the pose stream: freshness (stale = older than a maximum age), loss from
-// cycle gaps (publisher misses included: the subscriber cannot tell them apart), out-of-order samples, rate and latency (receive time - stamp_ns) per window and over the run.
+// cycle gaps (publisher misses included: the subscriber cannot tell them apart), out-of-order samples, rate
+// and latency (receive time - stamp_ns) per window and over the run.
 #include <cstdint>
 #include <vector>
 
@@ -10,16 +11,16 @@
 namespace bikesim::dds {
 
 struct PoseStreamOptions {
-  double loop_rate_hz = kLoopRateHz;       // rate of `cycle`
+  double loop_rate_hz = kLoopRateHz;         // rate of `cycle`
   double pose_rate_hz = kDefaultPoseRateHz;  // nominal publish rate (expected cycle step = loop / pose)
-  std::uint64_t max_age_ns = 100'000'000;  // older samples are stale
+  std::uint64_t max_age_ns = 100'000'000;    // older samples are stale
 };
 
 struct PoseObservation {
   bool stale = false;
-  bool out_of_order = false;       // cycle not after the previous sample's
-  std::uint64_t lost_before = 0;   // samples newly found missing before this one (from the cycle span)
-  double age_us = 0.0;             // receive - stamp (negative if the clocks disagree)
+  bool out_of_order = false;      // cycle not after the previous sample's
+  std::uint64_t lost_before = 0;  // samples newly found missing before this one (from the cycle span)
+  double age_us = 0.0;            // receive - stamp (negative if the clocks disagree)
 };
 
 struct PoseStreamSummary {
@@ -28,7 +29,7 @@ struct PoseStreamSummary {
   std::uint64_t stale = 0;
   std::uint64_t lost = 0;
   std::uint64_t out_of_order = 0;
-  double rate_hz = 0.0;  // (received - 1) / (last receive - first receive)
+  double rate_hz = 0.0;     // (received - 1) / (last receive - first receive)
   double loss_ratio = 0.0;  // lost / (received + lost)
   Percentiles latency_us;   // over all received samples
 };

@@ -1,5 +1,6 @@
 #pragma once
-// Readers of bikesim/pose and bikesim/status (for bikesimctl, tests and the benchmark). Not for the RT thread.
+// Readers of bikesim/pose and bikesim/status (for bikesimctl, tests and the benchmark). Not for the RT
+// thread.
 #include <chrono>
 #include <cstdint>
 

@@ -1,7 +1,8 @@
 #pragma once
-// The tools of this folder read the same TOML files as bikesimd, through the project's loader (config/): [rig.can]
-// gives CanRigConfig (node ids, scale factors, timeouts) and [rig.virtual] the plant of the emulator. Missing
-// sections keep their defaults; unknown keys and bad values are errors naming the file, the key and what is allowed.
+// The tools of this folder read the same TOML files as bikesimd, through the project's loader (config/):
+// [rig.can] gives CanRigConfig (node ids, scale factors, timeouts) and [rig.virtual] the plant of the
+// emulator. Missing sections keep their defaults; unknown keys and bad values are errors naming the file, the
+// key and what is allowed.
 #include <optional>
 #include <string>
 

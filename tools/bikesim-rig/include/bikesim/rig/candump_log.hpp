@@ -38,7 +38,8 @@ class [[nodiscard]] CandumpParse {
 CandumpParse parse_candump_line(std::string_view line);
 std::string format_candump_line(const can::CanFrame& f, std::string_view interface);
 
-// "SYNC", "RPDO1 drive controlword=0x000F target_velocity=24192", "SDO drive -> master abort 0x06020000 (...)".
+// "SYNC", "RPDO1 drive controlword=0x000F target_velocity=24192", "SDO drive -> master abort 0x06020000
+// (...)".
 std::string describe_canopen_frame(const can::CanFrame& f, const can::CanRigConfig& cfg);
 
 }  // namespace bikesim::rig

@@ -1,6 +1,6 @@
 #pragma once
-// A CANopen slave as the emulator needs it (CiA 301 subset): NMT state machine with boot-up, SDO server over an
-// object dictionary, heartbeat producer (0x1017), heartbeat consumer (0x1016:01), PDOs driven by the
+// A CANopen slave as the emulator needs it (CiA 301 subset): NMT state machine with boot-up, SDO server over
+// an object dictionary, heartbeat producer (0x1017), heartbeat consumer (0x1016:01), PDOs driven by the
 // communication/mapping objects the master writes (0x1400/0x1600 RPDO, 0x1800/0x1A00 TPDO), EMCY.
 // Not RT: the emulator is a test tool (it may allocate).
 #include <cstdint>
@@ -87,7 +87,8 @@ class EmulatedNode {
   can::CanFrame latched_rpdo_[4]{};
   bool rpdo_pending_[4] = {false, false, false, false};
   std::uint64_t sync_count_ = 0;
-  // Heartbeat consumer (one entry, 0x1016:01): armed by the first heartbeat of the producer (CiA 301 7.2.8.3.2.3).
+  // Heartbeat consumer (one entry, 0x1016:01): armed by the first heartbeat of the producer (CiA
+  // 301 7.2.8.3.2.3).
   bool consumer_armed_ = false;
   bool consumer_lost_ = false;
   std::uint64_t consumer_last_ns_ = 0;

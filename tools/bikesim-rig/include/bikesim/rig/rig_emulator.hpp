@@ -1,9 +1,9 @@
 #pragma once
-// The rig emulator (tools/bikesim-rig): the CiA 402 drive node and the sensor node of docs/design.md §6 on a CanBus,
-// in front of the physical rig simulation of hal/sim (PhysicalRig + a rider model). Lock-step with the master: each
-// SYNC applies the RPDO received before it, advances the plant by one cycle period and answers with the TPDOs.
-// Without SYNCs for free_run_after_ms the plant advances on the caller's clock, so a drive that lost the master's
-// heartbeat really brakes the motor to rest (quick stop) and reports it.
+// The rig emulator (tools/bikesim-rig): the CiA 402 drive node and the sensor node of docs/design.md §6 on a
+// CanBus, in front of the physical rig simulation of hal/sim (PhysicalRig + a rider model). Lock-step with
+// the master: each SYNC applies the RPDO received before it, advances the plant by one cycle period and
+// answers with the TPDOs. Without SYNCs for free_run_after_ms the plant advances on the caller's clock, so a
+// drive that lost the master's heartbeat really brakes the motor to rest (quick stop) and reports it.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -21,13 +21,14 @@
 namespace bikesim::rig {
 
 struct RigEmulatorConfig {
-  can::CanRigConfig can{};          // node ids, scale factors, cycle period: the same [can] section as the daemon
-  sim::VirtualRigConfig plant{};    // the physical rig (hal/sim)
-  bool supports_csv = true;         // 0x6502 bit 8; false: PV only (exercises the master's fallback)
-  bool supports_pv = true;          // 0x6502 bit 2
-  bool supports_cst = true;         // 0x6502 bit 9: cyclic synchronous torque (mode 10)
-  bool supports_tq = true;          // 0x6502 bit 3: profile torque (mode 4)
-  double free_run_after_ms = 20.0;  // > 0; no SYNC for this long (at least 5 periods) -> the plant runs on the wall clock
+  can::CanRigConfig can{};  // node ids, scale factors, cycle period: the same [can] section as the daemon
+  sim::VirtualRigConfig plant{};  // the physical rig (hal/sim)
+  bool supports_csv = true;       // 0x6502 bit 8; false: PV only (exercises the master's fallback)
+  bool supports_pv = true;        // 0x6502 bit 2
+  bool supports_cst = true;       // 0x6502 bit 9: cyclic synchronous torque (mode 10)
+  bool supports_tq = true;        // 0x6502 bit 3: profile torque (mode 4)
+  double free_run_after_ms =
+      20.0;  // > 0; no SYNC for this long (at least 5 periods) -> the plant runs on the wall clock
 };
 
 class RigEmulator;
@@ -83,7 +84,9 @@ class RigEmulator {
   [[nodiscard]] std::uint64_t syncs() const { return syncs_; }
   [[nodiscard]] double emulated_ms() const;  // SYNCs answered x cycle period
   [[nodiscard]] can::Cia402State drive_state() const { return drive_.device().state(); }
-  [[nodiscard]] bool motor_powered() const { return plant_.drive().mode() != sim::DriveVelocityLoop::Mode::kDisabled; }
+  [[nodiscard]] bool motor_powered() const {
+    return plant_.drive().mode() != sim::DriveVelocityLoop::Mode::kDisabled;
+  }
   [[nodiscard]] double motor_rate_radps() const { return plant_.sensors().drive_rate_radps; }
   [[nodiscard]] double motor_command_radps() const { return plant_.drive().command_radps(); }
   [[nodiscard]] std::uint64_t unexpected_frames() const { return unexpected_; }

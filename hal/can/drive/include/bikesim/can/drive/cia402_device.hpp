@@ -1,14 +1,14 @@
 #pragma once
-// CiA 402 device side (the drive emulator of tools/bikesim-rig; also the executable spec of what the master expects):
-// the state machine of IEC 61800-7-201 figure 7.2 driven by controlwords. Not linked into bikesimd.
+// CiA 402 device side (the drive emulator of tools/bikesim-rig; also the executable spec of what the master
+// expects): the state machine of IEC 61800-7-201 figure 7.2 driven by controlwords. Not linked into bikesimd.
 #include <cstdint>
 
 #include "bikesim/can/cia402.hpp"
 
 namespace bikesim::can {
 
-// Device side: applies a controlword to the state (CiA 402 figure 7.2 transitions 2-16), the fault entry and the
-// completion of fault reaction / quick stop. `stopped` says whether the motor has come to rest.
+// Device side: applies a controlword to the state (CiA 402 figure 7.2 transitions 2-16), the fault entry and
+// the completion of fault reaction / quick stop. `stopped` says whether the motor has come to rest.
 class Cia402Device {
  public:
   Cia402Device() { reset(); }

@@ -1,7 +1,7 @@
 #pragma once
-// In-process CAN medium for tests and the in-process emulator: every frame sent through one endpoint is delivered
-// to all other endpoints (like a real bus without own-message echo). Fixed capacity, allocation-free after
-// construction, single-threaded (no locks): use it from one thread.
+// In-process CAN medium for tests and the in-process emulator: every frame sent through one endpoint is
+// delivered to all other endpoints (like a real bus without own-message echo). Fixed capacity,
+// allocation-free after construction, single-threaded (no locks): use it from one thread.
 #include <array>
 #include <cstddef>
 #include <cstdint>
