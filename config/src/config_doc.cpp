@@ -17,18 +17,12 @@ constexpr std::string_view kMarkerEnd = " -->";
 
 std::string type_text(const Key& k) {
   switch (k.type) {
-    case KeyType::kNumber:
-      return "number";
-    case KeyType::kInteger:
-      return "integer";
-    case KeyType::kBoolean:
-      return "bool";
-    case KeyType::kString:
-      return "string";
-    case KeyType::kChoice:
-      return "choice";
-    case KeyType::kNumbers:
-      break;
+    case KeyType::kNumber: return "number";
+    case KeyType::kInteger: return "integer";
+    case KeyType::kBoolean: return "bool";
+    case KeyType::kString: return "string";
+    case KeyType::kChoice: return "choice";
+    case KeyType::kNumbers: break;
   }
   return k.int_max > 0 ? fmt::format("array of {} numbers", k.int_max) : "array of numbers";
 }

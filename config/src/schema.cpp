@@ -67,24 +67,17 @@ std::string allowed_text(const Key& k) {
   using schema_detail::doc_number;
   std::string range;
   switch (k.type) {
-    case KeyType::kNumber:
-      range = fmt::format("[{}, {}]", doc_number(k.min), doc_number(k.max));
-      break;
+    case KeyType::kNumber: range = fmt::format("[{}, {}]", doc_number(k.min), doc_number(k.max)); break;
     case KeyType::kNumbers:
       range = fmt::format("each in [{}, {}]", doc_number(k.min), doc_number(k.max));
       break;
-    case KeyType::kInteger:
-      range = fmt::format("[{}, {}]", k.int_min, k.int_max);
-      break;
-    case KeyType::kBoolean:
-      range = "true, false";
-      break;
+    case KeyType::kInteger: range = fmt::format("[{}, {}]", k.int_min, k.int_max); break;
+    case KeyType::kBoolean: range = "true, false"; break;
     case KeyType::kChoice:
       for (const auto name : k.choices)
         range += (range.empty() ? "`\"" : ", `\"") + std::string(name) + "\"`";
       break;
-    case KeyType::kString:
-      break;
+    case KeyType::kString: break;
   }
   if (k.notes.allowed.empty()) return range;
   return range.empty() ? std::string(k.notes.allowed) : range + "; " + std::string(k.notes.allowed);

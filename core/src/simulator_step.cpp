@@ -57,11 +57,9 @@ double SimulatorStep::rider_torque(const StepInput& in, const Vector5& x_prior) 
     case HapticLaw::kTorqueRatio:
       return torque_ratio_steer_torque(in.sensor_torque_Nm, in.motor_torque_Nm,
                                        cfg_.full_assembly_inertia_kgm2, cfg_.upper_assembly_inertia_kgm2);
-    case HapticLaw::kZeroInput:
-      return 0.0;
+    case HapticLaw::kZeroInput: return 0.0;
     case HapticLaw::kEq3:
-    case HapticLaw::kKinematicTorque:
-      break;
+    case HapticLaw::kKinematicTorque: break;
   }
   // Lines 4-5 of Algorithm 1: eq. 3-4 with A(v^-) and x^-.
   return virtual_steer_torque(A_prev_.row(kSteerRate), x_prior, cfg_.upper_assembly_inertia_kgm2,

@@ -31,12 +31,9 @@ constexpr int kExitNoPermission = 77;  // EX_NOPERM: loop.require_rt and no RT p
 
 int exit_code_of(SetupError::Kind kind) {
   switch (kind) {
-    case SetupError::Kind::kNoRtPrivilege:
-      return kExitNoPermission;
-    case SetupError::Kind::kBadConfig:
-      return bikesim::config::kExitConfig;
-    case SetupError::Kind::kFailure:
-      break;
+    case SetupError::Kind::kNoRtPrivilege: return kExitNoPermission;
+    case SetupError::Kind::kBadConfig: return bikesim::config::kExitConfig;
+    case SetupError::Kind::kFailure: break;
   }
   return kExitFailure;
 }

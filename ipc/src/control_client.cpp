@@ -37,8 +37,7 @@ Result<ControlClient> ControlClient::connect(const std::string& socket_path) {
       case EPERM:
         return Error{ErrorCode::kPermission, detail::errno_message("cannot connect to", socket_path, err) +
                                                  " (control needs membership in group bikesim)"};
-      default:
-        return Error{ErrorCode::kIo, detail::errno_message("cannot connect to", socket_path, err)};
+      default: return Error{ErrorCode::kIo, detail::errno_message("cannot connect to", socket_path, err)};
     }
   }
   ControlClient c;

@@ -275,9 +275,7 @@ double degrees_for_json(double rad) {
 nlohmann::json command_to_json(const ControlCommand& c) {
   json j{{"cmd", std::string(to_string(c.kind))}};
   switch (c.kind) {
-    case CommandKind::kSetSpeed:
-      j["speed_mps"] = c.speed_mps;
-      break;
+    case CommandKind::kSetSpeed: j["speed_mps"] = c.speed_mps; break;
     case CommandKind::kReset:
       if (c.has_x0) {
         j["x0_deg"] = {degrees_for_json(c.x0[0]), degrees_for_json(c.x0[1]), degrees_for_json(c.x0[2]),
@@ -290,11 +288,8 @@ nlohmann::json command_to_json(const ControlCommand& c) {
       j["duration_s"] = c.duration_s;
       j["shape"] = std::string(core::to_string(c.perturb_shape));
       break;
-    case CommandKind::kCancel:
-      j["seq"] = c.cancel_seq;
-      break;
-    default:
-      break;
+    case CommandKind::kCancel: j["seq"] = c.cancel_seq; break;
+    default: break;
   }
   if (c.has_at_cycle) j["at_cycle"] = c.at_cycle;
   if (c.deadline_ns != 0) j["deadline_ns"] = c.deadline_ns;

@@ -400,10 +400,8 @@ void ControlServer::accept_new(std::vector<Client>& clients) {
     const detail::AcceptResult r = detail::accept_client(listen_fd_, conn_->spare);
     const auto now = Clock::now();
     switch (r.status) {
-      case detail::AcceptStatus::kEmpty:
-        return;
-      case detail::AcceptStatus::kRetry:
-        continue;
+      case detail::AcceptStatus::kEmpty: return;
+      case detail::AcceptStatus::kRetry: continue;
       case detail::AcceptStatus::kRefusedNoFds:
         conn_->counters.refused_no_fds.fetch_add(1, std::memory_order_relaxed);
         conn_->log_no_fds.log(now, [&] {
@@ -420,8 +418,7 @@ void ControlServer::accept_new(std::vector<Client>& clients) {
                              std::strerror(r.error), detail::kAcceptBackoff.count());
         });
         return;
-      case detail::AcceptStatus::kClient:
-        break;
+      case detail::AcceptStatus::kClient: break;
     }
     connections_.fetch_add(1, std::memory_order_relaxed);
     Client c;

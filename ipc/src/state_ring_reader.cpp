@@ -19,34 +19,23 @@ namespace bikesim::ipc {
 
 std::string_view to_string(ReadStatus s) {
   switch (s) {
-    case ReadStatus::kOk:
-      return "ok";
-    case ReadStatus::kEmpty:
-      return "empty";
-    case ReadStatus::kLapped:
-      return "lapped";
-    case ReadStatus::kTorn:
-      return "torn";
+    case ReadStatus::kOk: return "ok";
+    case ReadStatus::kEmpty: return "empty";
+    case ReadStatus::kLapped: return "lapped";
+    case ReadStatus::kTorn: return "torn";
   }
   return "unknown";
 }
 
 std::string_view to_string(WriterLiveness s) {
   switch (s) {
-    case WriterLiveness::kAlive:
-      return "alive";
-    case WriterLiveness::kClosed:
-      return "closed";
-    case WriterLiveness::kStale:
-      return "stale";
-    case WriterLiveness::kRemoved:
-      return "removed";
-    case WriterLiveness::kRestarted:
-      return "restarted";
-    case WriterLiveness::kTruncated:
-      return "truncated";
-    case WriterLiveness::kGone:
-      return "writer process gone";
+    case WriterLiveness::kAlive: return "alive";
+    case WriterLiveness::kClosed: return "closed";
+    case WriterLiveness::kStale: return "stale";
+    case WriterLiveness::kRemoved: return "removed";
+    case WriterLiveness::kRestarted: return "restarted";
+    case WriterLiveness::kTruncated: return "truncated";
+    case WriterLiveness::kGone: return "writer process gone";
   }
   return "unknown";
 }

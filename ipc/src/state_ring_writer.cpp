@@ -143,8 +143,7 @@ Result<int> create_ring_file(const std::string& path, const RingWriterOptions& o
         return Error{ErrorCode::kInUse, "state ring " + path + " is in use by a running writer (pid " +
                                             std::to_string(e.pid) + "); is another bikesimd running?"};
       case Existing::kNotOurs:
-      case Existing::kError:
-        return e.error;
+      case Existing::kError: return e.error;
       case Existing::kStaleRing:
         previous_generation = std::max(previous_generation, e.generation);
         spdlog::warn("state ring {}: replacing the file left by a writer that is no longer running (pid {})",

@@ -325,15 +325,11 @@ ipc::CommandOutcome Controller::act(const ipc::ControlCommand& c, ipc::CommandOu
       perturb_cycles_ = perturb_cycles_left_;
       perturb_shape_ = c.perturb_shape;
       break;
-    case CommandKind::kClearFault:
-      return clear_fault(o);
-    case CommandKind::kShutdown:
-      shutdown_ = true;
-      break;
+    case CommandKind::kClearFault: return clear_fault(o);
+    case CommandKind::kShutdown: shutdown_ = true; break;
     case CommandKind::kCancel:  // the loop's schedule handles it (RtLoop::cancel); the table never lets it
                                 // here
-    case CommandKind::kNone:
-      break;
+    case CommandKind::kNone: break;
   }
   return o;
 }

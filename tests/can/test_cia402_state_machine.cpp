@@ -110,9 +110,7 @@ TEST_CASE("the master's controlword sequence reaches Operation enabled from ever
     CAPTURE(cia402_state_name(start));
     Cia402Device d;
     switch (start) {
-      case Cia402State::kReadyToSwitchOn:
-        d.apply_controlword(cw::kShutdown);
-        break;
+      case Cia402State::kReadyToSwitchOn: d.apply_controlword(cw::kShutdown); break;
       case Cia402State::kSwitchedOn:
         d.apply_controlword(cw::kShutdown);
         d.apply_controlword(cw::kSwitchOn);
@@ -126,8 +124,7 @@ TEST_CASE("the master's controlword sequence reaches Operation enabled from ever
         d.set_fault();
         d.update(true);
         break;
-      default:
-        break;
+      default: break;
     }
     REQUIRE(d.state() == start);
     std::uint16_t last = 0x00;

@@ -320,15 +320,9 @@ TEST_CASE("a full transmit queue returns kQueueFull at once and is counted") {
   int full = 0;
   for (int i = 0; i < kAttempts; ++i) {
     switch (tx.send(frame(0x180, 8))) {
-      case SendResult::kSent:
-        ++sent;
-        break;
-      case SendResult::kQueueFull:
-        ++full;
-        break;
-      case SendResult::kError:
-        FAIL("send failed with kError");
-        break;
+      case SendResult::kSent: ++sent; break;
+      case SendResult::kQueueFull: ++full; break;
+      case SendResult::kError: FAIL("send failed with kError"); break;
     }
   }
   CHECK(full > 0);

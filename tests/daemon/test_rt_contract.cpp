@@ -39,27 +39,13 @@ struct Script {
   }
   void at(std::uint64_t k) {
     switch (k) {
-      case 200:
-        inject_drive_fault(true);
-        break;  // FAULT (drive fault)
-      case 300:
-        push(ipc::CommandKind::kClearFault);
-        break;  // refused: the drive still faults
-      case 400:
-        inject_drive_fault(false);
-        break;
-      case 401:
-        push(ipc::CommandKind::kClearFault);
-        break;  // applied, then the move back to x0
-      case 402:
-        push(ipc::CommandKind::kClearFault);
-        break;  // no change (READY, or rejected busy)
-      case 1800:
-        push(ipc::CommandKind::kPause);
-        break;
-      case 1900:
-        push(ipc::CommandKind::kResume);
-        break;
+      case 200: inject_drive_fault(true); break;             // FAULT (drive fault)
+      case 300: push(ipc::CommandKind::kClearFault); break;  // refused: the drive still faults
+      case 400: inject_drive_fault(false); break;
+      case 401: push(ipc::CommandKind::kClearFault); break;  // applied, then the move back to x0
+      case 402: push(ipc::CommandKind::kClearFault); break;  // no change (READY, or rejected busy)
+      case 1800: push(ipc::CommandKind::kPause); break;
+      case 1900: push(ipc::CommandKind::kResume); break;
       case 2000: {
         sim::FaultInjection f;
         f.steer_encoder_stale = true;  // FAULT (stale rig data)
@@ -70,14 +56,9 @@ struct Script {
         rig->inject({});
         push(ipc::CommandKind::kClearFault);
         break;
-      case 2101:
-        push(ipc::CommandKind::kReset);
-        break;
-      case 5000:
-        push(ipc::CommandKind::kShutdown);
-        break;
-      default:
-        break;
+      case 2101: push(ipc::CommandKind::kReset); break;
+      case 5000: push(ipc::CommandKind::kShutdown); break;
+      default: break;
     }
   }
 };

@@ -180,26 +180,17 @@ int run_fake_daemon(const std::string& ring_path, const std::string& socket_path
       }
       outcomes.try_push({c.seq, k, OutcomeKind::kApplied, RejectReason::kNone});
       switch (c.kind) {
-        case CommandKind::kSetSpeed:
-          speed = c.speed_mps;
-          break;
-        case CommandKind::kPause:
-          state = core::RunState::kPaused;
-          break;
-        case CommandKind::kResume:
-          state = core::RunState::kRunning;
-          break;
+        case CommandKind::kSetSpeed: speed = c.speed_mps; break;
+        case CommandKind::kPause: state = core::RunState::kPaused; break;
+        case CommandKind::kResume: state = core::RunState::kRunning; break;
         case CommandKind::kPerturb:
           if (c.perturb_axis == PerturbAxis::kRoll) {
             perturb_Nm = c.amplitude_Nm;
             perturb_left_s = c.duration_s;
           }
           break;
-        case CommandKind::kShutdown:
-          shutdown = true;
-          break;
-        default:
-          break;
+        case CommandKind::kShutdown: shutdown = true; break;
+        default: break;
       }
       ack = c.seq;
     }

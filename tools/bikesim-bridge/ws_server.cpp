@@ -89,20 +89,12 @@ int WsServer::on_event(lws* wsi, int reason_int, void* user, void* in, std::size
   switch (reason) {
     case LWS_CALLBACK_FILTER_PROTOCOL_CONNECTION:
       return offers_subprotocol(wsi) ? 0 : 1;  // nonzero: refuse the handshake
-    case LWS_CALLBACK_ESTABLISHED:
-      return on_established(wsi);
-    case LWS_CALLBACK_RECEIVE:
-      return on_receive(wsi, in, len);
-    case LWS_CALLBACK_SERVER_WRITEABLE:
-      return on_writeable(wsi);
-    case LWS_CALLBACK_CLOSED:
-      clients_.erase(wsi);
-      return 0;
-    case LWS_CALLBACK_EVENT_WAIT_CANCELLED:
-      on_wake();
-      return 0;
-    default:
-      return lws_callback_http_dummy(wsi, reason, user, in, len);
+    case LWS_CALLBACK_ESTABLISHED: return on_established(wsi);
+    case LWS_CALLBACK_RECEIVE: return on_receive(wsi, in, len);
+    case LWS_CALLBACK_SERVER_WRITEABLE: return on_writeable(wsi);
+    case LWS_CALLBACK_CLOSED: clients_.erase(wsi); return 0;
+    case LWS_CALLBACK_EVENT_WAIT_CANCELLED: on_wake(); return 0;
+    default: return lws_callback_http_dummy(wsi, reason, user, in, len);
   }
 }
 

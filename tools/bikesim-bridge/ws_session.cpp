@@ -33,16 +33,10 @@ void WsServer::queue_status(ClientState& c, StatusLevel level, const std::string
 void WsServer::handle_text(ClientState& c, const std::string& text) {
   const ClientOp op = parse_client_text(text);
   switch (op.kind) {
-    case ClientOp::Kind::kSubscribe:
-      handle_subscribe(c, op);
-      break;
-    case ClientOp::Kind::kUnsubscribe:
-      handle_unsubscribe(c, op);
-      break;
+    case ClientOp::Kind::kSubscribe: handle_subscribe(c, op); break;
+    case ClientOp::Kind::kUnsubscribe: handle_unsubscribe(c, op); break;
     case ClientOp::Kind::kUnsupported:
-    case ClientOp::Kind::kError:
-      queue_status(c, StatusLevel::kError, op.error);
-      break;
+    case ClientOp::Kind::kError: queue_status(c, StatusLevel::kError, op.error); break;
   }
 }
 

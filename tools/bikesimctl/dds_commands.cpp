@@ -22,8 +22,7 @@ template <typename Run>
 int exit_code_of(Run&& run) {
   try {
     switch (run()) {
-      case StreamEnd::kDone:
-        return kExitOk;
+      case StreamEnd::kDone: return kExitOk;
       case StreamEnd::kTimedOut:
         return kExitNotRunning;  // nobody publishes: no daemon (or another domain/profile)
     }

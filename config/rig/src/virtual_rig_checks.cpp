@@ -106,9 +106,7 @@ void check_speed_profile(const SpeedProfileConfig& p) {
       range("speed_profile.ramp_start_s", p.ramp_start_s, 0.0, 1e6);
       range("speed_profile.ramp_duration_s", p.ramp_duration_s, 0.0, 1e6);
       break;
-    case SpeedProfileConfig::Kind::kTable:
-      check_speed_table(p);
-      break;
+    case SpeedProfileConfig::Kind::kTable: check_speed_table(p); break;
   }
 }
 

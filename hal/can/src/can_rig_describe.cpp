@@ -34,10 +34,8 @@ std::string CanRig::describe(const hal::RigFault& f) const {
   const auto node = static_cast<std::uint8_t>(f.a);
   const char* who = node == cfg_.drive_node_id ? "drive" : "sensor";
   switch (f.kind) {
-    case K::kNone:
-      return "the loop declared a fault";
-    case K::kNotStarted:
-      return "enable requested before start() succeeded";
+    case K::kNone: return "the loop declared a fault";
+    case K::kNotStarted: return "enable requested before start() succeeded";
     case K::kEnableTimeout:
       return format("drive node %u still in %s after %u ms of controlword 0x%04X (%s)", f.a,
                     cia402_state_name(static_cast<Cia402State>(f.b)), cfg_.state_transition_timeout_ms,
@@ -45,8 +43,7 @@ std::string CanRig::describe(const hal::RigFault& f) const {
     case K::kHeartbeatLost:
       return format("heartbeat of %s node %u lost (none for more than %u ms)", who, f.a,
                     cfg_.node_heartbeat_timeout_ms);
-    case K::kNodeRebooted:
-      return format("%s node %u rebooted (boot-up message while running)", who, f.a);
+    case K::kNodeRebooted: return format("%s node %u rebooted (boot-up message while running)", who, f.a);
     case K::kNodeLeftOperational:
       return format("%s node %u left operational (heartbeat says %s)", who, f.a,
                     nmt_state_name(static_cast<NmtState>(f.b)));
@@ -56,17 +53,12 @@ std::string CanRig::describe(const hal::RigFault& f) const {
                     emcy_error_code_name(static_cast<std::uint16_t>(f.b)), f.c,
                     emcy_error_register_names(static_cast<std::uint8_t>(f.c), reg, sizeof reg));
     }
-    case K::kStalePdo:
-      return stale_text(f);
-    case K::kDriveReportsFault:
-      return "drive reports a fault (" + statusword_text(f.b) + ")";
-    case K::kDriveLeftEnabled:
-      return "drive left Operation enabled (" + statusword_text(f.b) + ")";
-    case K::kBusOff:
-      return "CAN bus-off";
+    case K::kStalePdo: return stale_text(f);
+    case K::kDriveReportsFault: return "drive reports a fault (" + statusword_text(f.b) + ")";
+    case K::kDriveLeftEnabled: return "drive left Operation enabled (" + statusword_text(f.b) + ")";
+    case K::kBusOff: return "CAN bus-off";
     case K::kInjectedDriveFault:
-    case K::kInjectedEnableFailure:
-      break;
+    case K::kInjectedEnableFailure: break;
   }
   return format("rig fault kind %u", static_cast<unsigned>(f.kind));
 }

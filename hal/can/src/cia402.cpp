@@ -20,22 +20,14 @@ Cia402State decode_statusword(std::uint16_t s) {
 
 const char* cia402_state_name(Cia402State s) {
   switch (s) {
-    case Cia402State::kNotReadyToSwitchOn:
-      return "Not ready to switch on";
-    case Cia402State::kSwitchOnDisabled:
-      return "Switch on disabled";
-    case Cia402State::kReadyToSwitchOn:
-      return "Ready to switch on";
-    case Cia402State::kSwitchedOn:
-      return "Switched on";
-    case Cia402State::kOperationEnabled:
-      return "Operation enabled";
-    case Cia402State::kQuickStopActive:
-      return "Quick stop active";
-    case Cia402State::kFaultReactionActive:
-      return "Fault reaction active";
-    case Cia402State::kFault:
-      return "Fault";
+    case Cia402State::kNotReadyToSwitchOn: return "Not ready to switch on";
+    case Cia402State::kSwitchOnDisabled: return "Switch on disabled";
+    case Cia402State::kReadyToSwitchOn: return "Ready to switch on";
+    case Cia402State::kSwitchedOn: return "Switched on";
+    case Cia402State::kOperationEnabled: return "Operation enabled";
+    case Cia402State::kQuickStopActive: return "Quick stop active";
+    case Cia402State::kFaultReactionActive: return "Fault reaction active";
+    case Cia402State::kFault: return "Fault";
   }
   return "invalid";
 }
@@ -47,19 +39,14 @@ const char* describe_statusword(std::uint16_t s, char* buf, unsigned size) {
 
 std::uint16_t controlword_towards_enabled(Cia402State s) {
   switch (s) {
-    case Cia402State::kSwitchOnDisabled:
-      return cw::kShutdown;
-    case Cia402State::kReadyToSwitchOn:
-      return cw::kSwitchOn;
+    case Cia402State::kSwitchOnDisabled: return cw::kShutdown;
+    case Cia402State::kReadyToSwitchOn: return cw::kSwitchOn;
     case Cia402State::kSwitchedOn:
-    case Cia402State::kOperationEnabled:
-      return cw::kEnableOperation;
-    case Cia402State::kFault:
-      return cw::kFaultReset;
+    case Cia402State::kOperationEnabled: return cw::kEnableOperation;
+    case Cia402State::kFault: return cw::kFaultReset;
     case Cia402State::kNotReadyToSwitchOn:
     case Cia402State::kQuickStopActive:
-    case Cia402State::kFaultReactionActive:
-      return cw::kDisableVoltage;
+    case Cia402State::kFaultReactionActive: return cw::kDisableVoltage;
   }
   return cw::kDisableVoltage;
 }

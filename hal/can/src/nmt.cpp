@@ -30,20 +30,11 @@ bool decode_heartbeat(const CanFrame& f, std::uint8_t& node_id, NmtState& state)
   if (f.rtr || f.dlc != 1 || f.id <= kCobHeartbeatBase || f.id > kCobHeartbeatBase + kMaxNodeId) return false;
   const std::uint8_t s = f.data[0] & 0x7F;  // bit 7 is the (legacy) node-guarding toggle
   switch (s) {
-    case 0x00:
-      state = NmtState::kBootUp;
-      break;
-    case 0x04:
-      state = NmtState::kStopped;
-      break;
-    case 0x05:
-      state = NmtState::kOperational;
-      break;
-    case 0x7F:
-      state = NmtState::kPreOperational;
-      break;
-    default:
-      return false;
+    case 0x00: state = NmtState::kBootUp; break;
+    case 0x04: state = NmtState::kStopped; break;
+    case 0x05: state = NmtState::kOperational; break;
+    case 0x7F: state = NmtState::kPreOperational; break;
+    default: return false;
   }
   node_id = static_cast<std::uint8_t>(f.id - kCobHeartbeatBase);
   return true;
@@ -56,11 +47,8 @@ bool decode_nmt(const CanFrame& f, NmtCommand& cmd, std::uint8_t& node_id) {
     case 0x02:
     case 0x80:
     case 0x81:
-    case 0x82:
-      cmd = static_cast<NmtCommand>(f.data[0]);
-      break;
-    default:
-      return false;
+    case 0x82: cmd = static_cast<NmtCommand>(f.data[0]); break;
+    default: return false;
   }
   node_id = f.data[1];
   return true;

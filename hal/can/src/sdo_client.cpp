@@ -23,18 +23,12 @@ CanFrame make_abort(std::uint32_t cob, std::uint16_t index, std::uint8_t sub, st
 
 const char* sdo_status_name(SdoStatus s) {
   switch (s) {
-    case SdoStatus::kIdle:
-      return "idle";
-    case SdoStatus::kBusy:
-      return "busy";
-    case SdoStatus::kDone:
-      return "done";
-    case SdoStatus::kAborted:
-      return "aborted by the server";
-    case SdoStatus::kTimedOut:
-      return "timed out";
-    case SdoStatus::kLocalError:
-      return "local error";
+    case SdoStatus::kIdle: return "idle";
+    case SdoStatus::kBusy: return "busy";
+    case SdoStatus::kDone: return "done";
+    case SdoStatus::kAborted: return "aborted by the server";
+    case SdoStatus::kTimedOut: return "timed out";
+    case SdoStatus::kLocalError: return "local error";
   }
   return "invalid";
 }
@@ -178,17 +172,10 @@ bool SdoClient::on_frame(const CanFrame& f, std::uint64_t now_ns) {
         send_download_segment();
       }
       break;
-    case Phase::kDownloadSegment:
-      on_download_segment_answer(cs, f);
-      break;
-    case Phase::kInitUpload:
-      on_initiate_upload_answer(cs, f);
-      break;
-    case Phase::kUploadSegment:
-      on_upload_segment_answer(cs, f);
-      break;
-    case Phase::kNone:
-      break;
+    case Phase::kDownloadSegment: on_download_segment_answer(cs, f); break;
+    case Phase::kInitUpload: on_initiate_upload_answer(cs, f); break;
+    case Phase::kUploadSegment: on_upload_segment_answer(cs, f); break;
+    case Phase::kNone: break;
   }
   return true;
 }

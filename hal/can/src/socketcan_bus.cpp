@@ -273,12 +273,8 @@ bool SocketCanBus::receive(CanFrame& out) noexcept {
           last_error_frame_ = *info;
         }
         break;
-      case RxFrameKind::kInvalidDlc:
-        ++stats_.rx_invalid_dlc;
-        break;
-      case RxFrameKind::kExtendedId:
-        ++stats_.rx_extended_id;
-        break;
+      case RxFrameKind::kInvalidDlc: ++stats_.rx_invalid_dlc; break;
+      case RxFrameKind::kExtendedId: ++stats_.rx_extended_id; break;
     }
   }
   return false;

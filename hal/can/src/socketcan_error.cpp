@@ -16,16 +16,11 @@ std::string errno_text(int err) {
 
 const char* call_name(SocketCanCall call) {
   switch (call) {
-    case SocketCanCall::kSetFilters:
-      return "set_filters";
-    case SocketCanCall::kAcceptAllIds:
-      return "accept_all_ids";
-    case SocketCanCall::kSetErrorMask:
-      return "set_error_mask";
-    case SocketCanCall::kSend:
-      return "send";
-    case SocketCanCall::kNone:
-      break;
+    case SocketCanCall::kSetFilters: return "set_filters";
+    case SocketCanCall::kAcceptAllIds: return "accept_all_ids";
+    case SocketCanCall::kSetErrorMask: return "set_error_mask";
+    case SocketCanCall::kSend: return "send";
+    case SocketCanCall::kNone: break;
   }
   return "a call";
 }
@@ -34,24 +29,15 @@ const char* call_name(SocketCanCall call) {
 
 const char* socketcan_option_name(SocketCanOption option) {
   switch (option) {
-    case SocketCanOption::kLoopback:
-      return "CAN_RAW_LOOPBACK";
-    case SocketCanOption::kReceiveOwn:
-      return "CAN_RAW_RECV_OWN_MSGS";
-    case SocketCanOption::kErrorFilter:
-      return "CAN_RAW_ERR_FILTER";
-    case SocketCanOption::kFilter:
-      return "CAN_RAW_FILTER";
-    case SocketCanOption::kTimestampNs:
-      return "SO_TIMESTAMPNS";
-    case SocketCanOption::kRxQueueOverflow:
-      return "SO_RXQ_OVFL";
-    case SocketCanOption::kSendBuffer:
-      return "SO_SNDBUF";
-    case SocketCanOption::kReceiveBuffer:
-      return "SO_RCVBUF";
-    case SocketCanOption::kNone:
-      break;
+    case SocketCanOption::kLoopback: return "CAN_RAW_LOOPBACK";
+    case SocketCanOption::kReceiveOwn: return "CAN_RAW_RECV_OWN_MSGS";
+    case SocketCanOption::kErrorFilter: return "CAN_RAW_ERR_FILTER";
+    case SocketCanOption::kFilter: return "CAN_RAW_FILTER";
+    case SocketCanOption::kTimestampNs: return "SO_TIMESTAMPNS";
+    case SocketCanOption::kRxQueueOverflow: return "SO_RXQ_OVFL";
+    case SocketCanOption::kSendBuffer: return "SO_SNDBUF";
+    case SocketCanOption::kReceiveBuffer: return "SO_RCVBUF";
+    case SocketCanOption::kNone: break;
   }
   return "";
 }
@@ -61,12 +47,10 @@ std::string describe(const SocketCanError& e, std::string_view interface) {
   const std::string name = "CAN interface '" + itf + "'";
   using K = SocketCanErrorKind;
   switch (e.kind) {
-    case K::kNone:
-      return name + ": no error";
+    case K::kNone: return name + ": no error";
     case K::kBadInterfaceName:
       return name + ": an interface name has 1 to " + std::to_string(IFNAMSIZ - 1) + " characters";
-    case K::kBadErrorMask:
-      return name + ": error mask has bits outside CAN_ERR_MASK (0x1FFFFFFF)";
+    case K::kBadErrorMask: return name + ": error mask has bits outside CAN_ERR_MASK (0x1FFFFFFF)";
     case K::kNoSocketCan:
       return name +
              ": this kernel has no SocketCAN (PF_CAN) support; run the test in the VM harness "
@@ -81,16 +65,12 @@ std::string describe(const SocketCanError& e, std::string_view interface) {
       return name + " is down (bring it up with 'ip link set up " + itf +
              "', for a real controller with its bitrate: 'ip link set " + itf +
              " up type can bitrate 1000000')";
-    case K::kNotCanInterface:
-      return name + " is not a CAN interface (its link type is not 'can')";
-    case K::kInterfaceIndexFailed:
-      return name + ": SIOCGIFINDEX failed: " + errno_text(e.sys_errno);
+    case K::kNotCanInterface: return name + " is not a CAN interface (its link type is not 'can')";
+    case K::kInterfaceIndexFailed: return name + ": SIOCGIFINDEX failed: " + errno_text(e.sys_errno);
     case K::kOptionFailed:
       return name + ": setsockopt " + socketcan_option_name(e.option) + " failed: " + errno_text(e.sys_errno);
-    case K::kBindFailed:
-      return name + ": bind failed: " + errno_text(e.sys_errno);
-    case K::kNotOpen:
-      return name + ": " + call_name(e.call) + " before a successful open";
+    case K::kBindFailed: return name + ": bind failed: " + errno_text(e.sys_errno);
+    case K::kNotOpen: return name + ": " + call_name(e.call) + " before a successful open";
     case K::kTooManyFilters:
       return name + ": " + std::to_string(e.value) + " receive filters requested, at most " +
              std::to_string(SocketCanBus::kMaxFilters) + " allowed";
@@ -102,8 +82,7 @@ std::string describe(const SocketCanError& e, std::string_view interface) {
     case K::kSendFailed:
       if (e.sys_errno == 0) return name + ": send took " + std::to_string(e.value) + " bytes of a frame";
       return name + ": send failed: " + errno_text(e.sys_errno);
-    case K::kReceiveFailed:
-      return name + ": recvmsg failed: " + errno_text(e.sys_errno);
+    case K::kReceiveFailed: return name + ": recvmsg failed: " + errno_text(e.sys_errno);
   }
   return name + ": unknown error kind " + std::to_string(static_cast<unsigned>(e.kind));
 }

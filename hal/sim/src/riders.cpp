@@ -56,10 +56,8 @@ double BalanceRider::torque(double t_s, const RiderView& view) {
 
 std::unique_ptr<Rider> make_rider(const RiderConfig& cfg, std::string& error) {
   switch (cfg.kind) {
-    case RiderConfig::Kind::kHandsOff:
-      return std::make_unique<HandsOffRider>();
-    case RiderConfig::Kind::kBalance:
-      return std::make_unique<BalanceRider>(cfg);
+    case RiderConfig::Kind::kHandsOff: return std::make_unique<HandsOffRider>();
+    case RiderConfig::Kind::kBalance: return std::make_unique<BalanceRider>(cfg);
     case RiderConfig::Kind::kTorqueScript: {
       if (cfg.torque_script_path.empty()) {
         error = "rider.torque_script_path is empty; allowed: the path of a CSV file (header 't_s,T_Nm')";

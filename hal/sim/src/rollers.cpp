@@ -6,8 +6,7 @@ namespace bikesim::sim {
 
 double Rollers::speed_mps(double t_s) const {
   switch (cfg_.kind) {
-    case SpeedProfileConfig::Kind::kConstant:
-      return cfg_.constant_mps;
+    case SpeedProfileConfig::Kind::kConstant: return cfg_.constant_mps;
     case SpeedProfileConfig::Kind::kRamp: {
       if (t_s <= cfg_.ramp_start_s) return cfg_.ramp_v0_mps;
       if (cfg_.ramp_duration_s <= 0.0 || t_s >= cfg_.ramp_start_s + cfg_.ramp_duration_s)

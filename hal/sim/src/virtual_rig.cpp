@@ -43,19 +43,15 @@ void VirtualRig::stop() {
 
 std::string VirtualRig::describe(const hal::RigFault& f) const {
   switch (f.kind) {
-    case hal::RigFaultKind::kNone:
-      return "virtual rig: fault declared by the loop";
-    case hal::RigFaultKind::kNotStarted:
-      return "virtual rig: enable requested before start()";
+    case hal::RigFaultKind::kNone: return "virtual rig: fault declared by the loop";
+    case hal::RigFaultKind::kNotStarted: return "virtual rig: enable requested before start()";
     case hal::RigFaultKind::kInjectedDriveFault: {
       char code[16];
       (void)std::snprintf(code, sizeof code, "0x%04X", f.a);  // at most 10 characters: always fits
       return std::string("virtual rig: the drive reports a fault (injected, code ") + code + ")";
     }
-    case hal::RigFaultKind::kInjectedEnableFailure:
-      return "virtual rig: enable failed (injected)";
-    default:
-      return "virtual rig: fault kind " + std::to_string(static_cast<int>(f.kind));
+    case hal::RigFaultKind::kInjectedEnableFailure: return "virtual rig: enable failed (injected)";
+    default: return "virtual rig: fault kind " + std::to_string(static_cast<int>(f.kind));
   }
 }
 

@@ -119,21 +119,11 @@ bool EmulatedNode::on_frame(const CanFrame& f, std::uint64_t now_ns) {
   if (decode_nmt(f, cmd, target)) {
     if (target != 0 && target != id_) return true;
     switch (cmd) {
-      case NmtCommand::kStart:
-        set_nmt(NmtState::kOperational, now_ns);
-        break;
-      case NmtCommand::kStop:
-        set_nmt(NmtState::kStopped, now_ns);
-        break;
-      case NmtCommand::kEnterPreOperational:
-        set_nmt(NmtState::kPreOperational, now_ns);
-        break;
-      case NmtCommand::kResetNode:
-        power_on(now_ns);
-        break;
-      case NmtCommand::kResetCommunication:
-        reset_communication(now_ns);
-        break;
+      case NmtCommand::kStart: set_nmt(NmtState::kOperational, now_ns); break;
+      case NmtCommand::kStop: set_nmt(NmtState::kStopped, now_ns); break;
+      case NmtCommand::kEnterPreOperational: set_nmt(NmtState::kPreOperational, now_ns); break;
+      case NmtCommand::kResetNode: power_on(now_ns); break;
+      case NmtCommand::kResetCommunication: reset_communication(now_ns); break;
     }
     return true;
   }

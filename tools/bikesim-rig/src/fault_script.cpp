@@ -27,20 +27,13 @@ bool to_number(const std::string& s, double& out) {
 
 const char* fault_action_name(FaultAction a) {
   switch (a) {
-    case FaultAction::kDropTpdo:
-      return "drop-tpdo";
-    case FaultAction::kWrongDlc:
-      return "wrong-dlc";
-    case FaultAction::kStopSensor:
-      return "stop-sensor";
-    case FaultAction::kEmcy:
-      return "emcy";
-    case FaultAction::kSdoAbort:
-      return "sdo-abort";
-    case FaultAction::kStallHeartbeat:
-      return "stall-heartbeat";
-    case FaultAction::kReboot:
-      return "reboot";
+    case FaultAction::kDropTpdo: return "drop-tpdo";
+    case FaultAction::kWrongDlc: return "wrong-dlc";
+    case FaultAction::kStopSensor: return "stop-sensor";
+    case FaultAction::kEmcy: return "emcy";
+    case FaultAction::kSdoAbort: return "sdo-abort";
+    case FaultAction::kStallHeartbeat: return "stall-heartbeat";
+    case FaultAction::kReboot: return "reboot";
   }
   return "?";
 }

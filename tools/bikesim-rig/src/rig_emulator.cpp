@@ -264,27 +264,15 @@ void RigEmulator::start_fault(const FaultEvent& e, std::uint64_t now_ns) {
                 fault_action_name(e.action));
   log(buf);
   switch (e.action) {
-    case FaultAction::kDropTpdo:
-      drive_.set_tpdo_dropped(true);
-      break;
-    case FaultAction::kWrongDlc:
-      drive_.set_tpdo_wrong_dlc(true);
-      break;
-    case FaultAction::kStopSensor:
-      sensor_.set_silent(true);
-      break;
+    case FaultAction::kDropTpdo: drive_.set_tpdo_dropped(true); break;
+    case FaultAction::kWrongDlc: drive_.set_tpdo_wrong_dlc(true); break;
+    case FaultAction::kStopSensor: sensor_.set_silent(true); break;
     case FaultAction::kEmcy:
       drive_.inject_fault(static_cast<std::uint16_t>(e.code), static_cast<std::uint8_t>(e.arg), now_ns);
       break;
-    case FaultAction::kSdoAbort:
-      drive_.sdo().inject_abort(static_cast<std::uint16_t>(e.arg), e.code);
-      break;
-    case FaultAction::kStallHeartbeat:
-      drive_.set_heartbeat_stalled(true);
-      break;
-    case FaultAction::kReboot:
-      drive_.power_on(now_ns);
-      break;
+    case FaultAction::kSdoAbort: drive_.sdo().inject_abort(static_cast<std::uint16_t>(e.arg), e.code); break;
+    case FaultAction::kStallHeartbeat: drive_.set_heartbeat_stalled(true); break;
+    case FaultAction::kReboot: drive_.power_on(now_ns); break;
   }
 }
 

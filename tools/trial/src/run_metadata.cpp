@@ -66,8 +66,7 @@ json parameters_json(const core::BicycleParameters& p) {
 
 std::string action_detail(const core::TrialAction& a) {
   switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed:
-      return fmt::format("speed_mps={}", a.speed_mps);
+    case core::TrialActionKind::kSetSpeed: return fmt::format("speed_mps={}", a.speed_mps);
     case core::TrialActionKind::kReset:
       return a.has_x0 ? fmt::format("x0_deg={} {} {} {}", a.x0_deg[0], a.x0_deg[1], a.x0_deg[2], a.x0_deg[3])
                       : "x0_deg=configured";
@@ -81,9 +80,7 @@ std::string action_detail(const core::TrialAction& a) {
 json action_json(const core::TrialAction& a, double dt_s) {
   json j{{"cmd", core::to_string(a.kind)}, {"phase", a.phase}, {"offset_cycle", a.offset_cycle}};
   switch (a.kind) {
-    case core::TrialActionKind::kSetSpeed:
-      j["speed_mps"] = a.speed_mps;
-      break;
+    case core::TrialActionKind::kSetSpeed: j["speed_mps"] = a.speed_mps; break;
     case core::TrialActionKind::kReset:
       if (a.has_x0) j["x0_deg"] = a.x0_deg;
       break;

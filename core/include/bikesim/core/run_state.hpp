@@ -18,22 +18,14 @@ enum class RunState : std::uint8_t {
 
 [[nodiscard]] constexpr std::string_view to_string(RunState s) {
   switch (s) {
-    case RunState::kInit:
-      return "INIT";
-    case RunState::kConfiguring:
-      return "CONFIGURING";
-    case RunState::kReady:
-      return "READY";
-    case RunState::kRunning:
-      return "RUNNING";
-    case RunState::kPaused:
-      return "PAUSED";
-    case RunState::kFallen:
-      return "FALLEN";
-    case RunState::kFault:
-      return "FAULT";
-    case RunState::kStopped:
-      return "STOPPED";
+    case RunState::kInit: return "INIT";
+    case RunState::kConfiguring: return "CONFIGURING";
+    case RunState::kReady: return "READY";
+    case RunState::kRunning: return "RUNNING";
+    case RunState::kPaused: return "PAUSED";
+    case RunState::kFallen: return "FALLEN";
+    case RunState::kFault: return "FAULT";
+    case RunState::kStopped: return "STOPPED";
   }
   return "UNKNOWN";
 }
@@ -52,22 +44,14 @@ enum class FaultCode : std::uint8_t {
 
 [[nodiscard]] constexpr std::string_view to_string(FaultCode f) {
   switch (f) {
-    case FaultCode::kNone:
-      return "none";
-    case FaultCode::kStaleRigData:
-      return "stale rig data";
-    case FaultCode::kDriveFault:
-      return "drive fault";
-    case FaultCode::kNonFiniteState:
-      return "non-finite state";
-    case FaultCode::kSteerEndStop:
-      return "steer beyond end-stop";
-    case FaultCode::kOverruns:
-      return "consecutive overruns";
-    case FaultCode::kRigFault:
-      return "rig fault";
-    case FaultCode::kEnableFailed:
-      return "enable failed";
+    case FaultCode::kNone: return "none";
+    case FaultCode::kStaleRigData: return "stale rig data";
+    case FaultCode::kDriveFault: return "drive fault";
+    case FaultCode::kNonFiniteState: return "non-finite state";
+    case FaultCode::kSteerEndStop: return "steer beyond end-stop";
+    case FaultCode::kOverruns: return "consecutive overruns";
+    case FaultCode::kRigFault: return "rig fault";
+    case FaultCode::kEnableFailed: return "enable failed";
   }
   return "unknown";
 }

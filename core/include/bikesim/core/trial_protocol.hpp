@@ -63,12 +63,9 @@ enum class TrialActionKind : std::uint8_t { kSetSpeed, kReset, kPerturb };
 
 [[nodiscard]] constexpr const char* to_string(TrialActionKind k) {
   switch (k) {
-    case TrialActionKind::kSetSpeed:
-      return "set_speed";
-    case TrialActionKind::kReset:
-      return "reset";
-    case TrialActionKind::kPerturb:
-      return "perturb";
+    case TrialActionKind::kSetSpeed: return "set_speed";
+    case TrialActionKind::kReset: return "reset";
+    case TrialActionKind::kPerturb: return "perturb";
   }
   return "unknown";
 }

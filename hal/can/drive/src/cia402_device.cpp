@@ -11,8 +11,7 @@ void Cia402Device::apply_controlword(std::uint16_t c) {
   const bool switch_on = (c & 0x8F) == 0x07;  // also "disable operation"
   const bool enable = (c & 0x8F) == 0x0F;
   switch (state_) {
-    case Cia402State::kNotReadyToSwitchOn:
-      break;
+    case Cia402State::kNotReadyToSwitchOn: break;
     case Cia402State::kSwitchOnDisabled:
       if (shutdown) state_ = Cia402State::kReadyToSwitchOn;  // 2
       break;
@@ -45,8 +44,7 @@ void Cia402Device::apply_controlword(std::uint16_t c) {
     case Cia402State::kQuickStopActive:
       if (disable_voltage) state_ = Cia402State::kSwitchOnDisabled;  // 12
       break;
-    case Cia402State::kFaultReactionActive:
-      break;  // 14 happens in update()
+    case Cia402State::kFaultReactionActive: break;  // 14 happens in update()
     case Cia402State::kFault:
       if (fault_reset_edge) state_ = Cia402State::kSwitchOnDisabled;  // 15
       break;
@@ -63,11 +61,8 @@ void Cia402Device::update(bool motor_stopped) {
 std::uint16_t Cia402Device::statusword() const {
   std::uint16_t s = sw::kRemote;
   switch (state_) {
-    case Cia402State::kNotReadyToSwitchOn:
-      break;
-    case Cia402State::kSwitchOnDisabled:
-      s |= sw::kSwitchOnDisabled;
-      break;
+    case Cia402State::kNotReadyToSwitchOn: break;
+    case Cia402State::kSwitchOnDisabled: s |= sw::kSwitchOnDisabled; break;
     case Cia402State::kReadyToSwitchOn:
       s |= sw::kQuickStop | sw::kVoltageEnabled | sw::kReadyToSwitchOn;
       break;
@@ -84,9 +79,7 @@ std::uint16_t Cia402Device::statusword() const {
     case Cia402State::kFaultReactionActive:
       s |= sw::kVoltageEnabled | sw::kFault | sw::kReadyToSwitchOn | sw::kSwitchedOn | sw::kOperationEnabled;
       break;
-    case Cia402State::kFault:
-      s |= sw::kFault | sw::kVoltageEnabled;
-      break;
+    case Cia402State::kFault: s |= sw::kFault | sw::kVoltageEnabled; break;
   }
   return static_cast<std::uint16_t>(s);
 }

@@ -134,21 +134,11 @@ bool SdoServer::on_frame(const CanFrame& f, std::uint64_t now_ns) {
     r.data[3] = f.data[3];
   }
   switch (cs) {
-    case sdo::kCcsInitiateDownload:
-      on_initiate_download(f, r);
-      break;
-    case sdo::kCcsDownloadSegment:
-      on_download_segment(f, r);
-      break;
-    case sdo::kCcsInitiateUpload:
-      on_initiate_upload(r);
-      break;
-    case sdo::kCcsUploadSegment:
-      on_upload_segment(f, r);
-      break;
-    default:
-      send_abort(index_, sub_, kSdoAbortCommandSpecifier);
-      break;
+    case sdo::kCcsInitiateDownload: on_initiate_download(f, r); break;
+    case sdo::kCcsDownloadSegment: on_download_segment(f, r); break;
+    case sdo::kCcsInitiateUpload: on_initiate_upload(r); break;
+    case sdo::kCcsUploadSegment: on_upload_segment(f, r); break;
+    default: send_abort(index_, sub_, kSdoAbortCommandSpecifier); break;
   }
   return true;
 }

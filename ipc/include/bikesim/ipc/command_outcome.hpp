@@ -59,16 +59,11 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
 
 [[nodiscard]] constexpr std::string_view to_string(OutcomeKind k) {
   switch (k) {
-    case OutcomeKind::kPending:
-      return "pending";
-    case OutcomeKind::kApplied:
-      return "applied";
-    case OutcomeKind::kRejected:
-      return "rejected";
-    case OutcomeKind::kNoChange:
-      return "no change";
-    case OutcomeKind::kScheduled:
-      return "scheduled";
+    case OutcomeKind::kPending: return "pending";
+    case OutcomeKind::kApplied: return "applied";
+    case OutcomeKind::kRejected: return "rejected";
+    case OutcomeKind::kNoChange: return "no change";
+    case OutcomeKind::kScheduled: return "scheduled";
   }
   return "unknown";
 }
@@ -76,24 +71,15 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
 // The operator-facing reason (what is wrong and what to do).
 [[nodiscard]] constexpr std::string_view to_string(RejectReason r) {
   switch (r) {
-    case RejectReason::kNone:
-      return "none";
-    case RejectReason::kFaultLatched:
-      return "a fault is latched; run clear-fault first";
-    case RejectReason::kFallen:
-      return "the bicycle has fallen; run reset first";
-    case RejectReason::kNotRunning:
-      return "only while RUNNING";
-    case RejectReason::kNotStarted:
-      return "the loop is not ready yet (the drive is still enabling)";
-    case RejectReason::kEnableFailed:
-      return "the drive did not enable; see the rig fault in the log";
-    case RejectReason::kBusy:
-      return "a clear-fault is already enabling the drive";
-    case RejectReason::kDeadlinePassed:
-      return "reached the loop after its deadline; dropped";
-    case RejectReason::kUnknownCommand:
-      return "unknown command";
+    case RejectReason::kNone: return "none";
+    case RejectReason::kFaultLatched: return "a fault is latched; run clear-fault first";
+    case RejectReason::kFallen: return "the bicycle has fallen; run reset first";
+    case RejectReason::kNotRunning: return "only while RUNNING";
+    case RejectReason::kNotStarted: return "the loop is not ready yet (the drive is still enabling)";
+    case RejectReason::kEnableFailed: return "the drive did not enable; see the rig fault in the log";
+    case RejectReason::kBusy: return "a clear-fault is already enabling the drive";
+    case RejectReason::kDeadlinePassed: return "reached the loop after its deadline; dropped";
+    case RejectReason::kUnknownCommand: return "unknown command";
     case RejectReason::kStillFaulty:
       return "the cause of the fault persists (the rig's measurements are not finite)";
     case RejectReason::kHoming:
@@ -106,14 +92,11 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
       return "the loop's schedule is full (256 commands wait already); send fewer ahead";
     case RejectReason::kTooFarAhead:
       return "at_cycle is more than 3600000 cycles (one hour) ahead of the loop";
-    case RejectReason::kNotSchedulable:
-      return "clear_fault and shutdown act at once and take no at_cycle";
-    case RejectReason::kStopping:
-      return "the daemon stopped before the loop took it; never applied";
+    case RejectReason::kNotSchedulable: return "clear_fault and shutdown act at once and take no at_cycle";
+    case RejectReason::kStopping: return "the daemon stopped before the loop took it; never applied";
     case RejectReason::kTooManyWaiting:
       return "too many commands are waiting for the loop's decision; send fewer ahead";
-    case RejectReason::kCancelled:
-      return "cancelled before its cycle; never applied";
+    case RejectReason::kCancelled: return "cancelled before its cycle; never applied";
   }
   return "unknown";
 }
@@ -121,44 +104,25 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
 // The reason's stable name in replies and run.json ("reason_code"), e.g. "deadline_passed".
 [[nodiscard]] constexpr std::string_view reason_name(RejectReason r) {
   switch (r) {
-    case RejectReason::kNone:
-      return "none";
-    case RejectReason::kFaultLatched:
-      return "fault_latched";
-    case RejectReason::kFallen:
-      return "fallen";
-    case RejectReason::kNotRunning:
-      return "not_running";
-    case RejectReason::kNotStarted:
-      return "not_started";
-    case RejectReason::kEnableFailed:
-      return "enable_failed";
-    case RejectReason::kBusy:
-      return "busy";
-    case RejectReason::kDeadlinePassed:
-      return "deadline_passed";
-    case RejectReason::kUnknownCommand:
-      return "unknown_command";
-    case RejectReason::kStillFaulty:
-      return "still_faulty";
-    case RejectReason::kHoming:
-      return "homing";
-    case RejectReason::kDriveDisabled:
-      return "drive_disabled";
-    case RejectReason::kCyclePassed:
-      return "cycle_passed";
-    case RejectReason::kScheduleFull:
-      return "schedule_full";
-    case RejectReason::kTooFarAhead:
-      return "too_far_ahead";
-    case RejectReason::kNotSchedulable:
-      return "not_schedulable";
-    case RejectReason::kStopping:
-      return "stopping";
-    case RejectReason::kTooManyWaiting:
-      return "too_many_waiting";
-    case RejectReason::kCancelled:
-      return "cancelled";
+    case RejectReason::kNone: return "none";
+    case RejectReason::kFaultLatched: return "fault_latched";
+    case RejectReason::kFallen: return "fallen";
+    case RejectReason::kNotRunning: return "not_running";
+    case RejectReason::kNotStarted: return "not_started";
+    case RejectReason::kEnableFailed: return "enable_failed";
+    case RejectReason::kBusy: return "busy";
+    case RejectReason::kDeadlinePassed: return "deadline_passed";
+    case RejectReason::kUnknownCommand: return "unknown_command";
+    case RejectReason::kStillFaulty: return "still_faulty";
+    case RejectReason::kHoming: return "homing";
+    case RejectReason::kDriveDisabled: return "drive_disabled";
+    case RejectReason::kCyclePassed: return "cycle_passed";
+    case RejectReason::kScheduleFull: return "schedule_full";
+    case RejectReason::kTooFarAhead: return "too_far_ahead";
+    case RejectReason::kNotSchedulable: return "not_schedulable";
+    case RejectReason::kStopping: return "stopping";
+    case RejectReason::kTooManyWaiting: return "too_many_waiting";
+    case RejectReason::kCancelled: return "cancelled";
   }
   return "unknown";
 }

@@ -54,20 +54,14 @@ inline constexpr std::array<std::array<TableCell, kColumns>, 8> kTable{{
 
 constexpr Column column_of(core::RunState s) {
   switch (s) {
-    case core::RunState::kReady:
-      return kColReady;
-    case core::RunState::kRunning:
-      return kColRunning;
-    case core::RunState::kPaused:
-      return kColPaused;
-    case core::RunState::kFallen:
-      return kColFallen;
-    case core::RunState::kFault:
-      return kColFault;
+    case core::RunState::kReady: return kColReady;
+    case core::RunState::kRunning: return kColRunning;
+    case core::RunState::kPaused: return kColPaused;
+    case core::RunState::kFallen: return kColFallen;
+    case core::RunState::kFault: return kColFault;
     case core::RunState::kInit:
     case core::RunState::kConfiguring:
-    case core::RunState::kStopped:
-      return kColStarting;
+    case core::RunState::kStopped: return kColStarting;
   }
   return kColStarting;
 }

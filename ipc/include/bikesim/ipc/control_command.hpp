@@ -53,24 +53,15 @@ using CommandQueue = SpscQueue<ControlCommand, kCommandQueueCapacity>;
 
 [[nodiscard]] constexpr std::string_view to_string(CommandKind k) {
   switch (k) {
-    case CommandKind::kNone:
-      return "none";
-    case CommandKind::kSetSpeed:
-      return "set_speed";
-    case CommandKind::kReset:
-      return "reset";
-    case CommandKind::kPause:
-      return "pause";
-    case CommandKind::kResume:
-      return "resume";
-    case CommandKind::kPerturb:
-      return "perturb";
-    case CommandKind::kClearFault:
-      return "clear_fault";
-    case CommandKind::kShutdown:
-      return "shutdown";
-    case CommandKind::kCancel:
-      return "cancel";
+    case CommandKind::kNone: return "none";
+    case CommandKind::kSetSpeed: return "set_speed";
+    case CommandKind::kReset: return "reset";
+    case CommandKind::kPause: return "pause";
+    case CommandKind::kResume: return "resume";
+    case CommandKind::kPerturb: return "perturb";
+    case CommandKind::kClearFault: return "clear_fault";
+    case CommandKind::kShutdown: return "shutdown";
+    case CommandKind::kCancel: return "cancel";
   }
   return "unknown";
 }
