@@ -34,32 +34,37 @@ timespec to_timespec(std::uint64_t ns) {
   return ts;
 }
 
-// Pose: BEST_EFFORT, VOLATILE, KEEP_LAST 1, PREALLOCATED history, SYNCHRONOUS publish mode (the asynchronous
-// mode stalls write() for milliseconds in Fast DDS 2.9, measured on the build machine).
-fdds::DataWriterQos pose_writer_qos(const fdds::Publisher& publisher) {
+// What both writers share: KEEP_LAST 1 and the SYNCHRONOUS publish mode (the asynchronous mode stalls write()
+// for milliseconds in Fast DDS 2.9, measured on the build machine); they differ in reliability and
+// durability.
+fdds::DataWriterQos keep_last_one_writer_qos(const fdds::Publisher& publisher,
+                                             fdds::ReliabilityQosPolicyKind reliability,
+                                             fdds::DurabilityQosPolicyKind durability) {
   fdds::DataWriterQos q = publisher.get_default_datawriter_qos();
-  q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  q.reliability().kind = reliability;
+  q.durability().kind = durability;
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 1;
+  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  return q;
+}
+
+// Pose: BEST_EFFORT, VOLATILE, KEEP_LAST 1 in a PREALLOCATED history of one sample.
+fdds::DataWriterQos pose_writer_qos(const fdds::Publisher& publisher) {
+  fdds::DataWriterQos q =
+      keep_last_one_writer_qos(publisher, fdds::BEST_EFFORT_RELIABILITY_QOS, fdds::VOLATILE_DURABILITY_QOS);
   q.resource_limits().max_samples = 1;
   q.resource_limits().max_instances = 1;
   q.resource_limits().max_samples_per_instance = 1;
   q.resource_limits().allocated_samples = 1;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
-  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   return q;
 }
 
 // Status: RELIABLE + TRANSIENT_LOCAL depth 1, so a late joiner (also RELIABLE) gets the last status at once.
 fdds::DataWriterQos status_writer_qos(const fdds::Publisher& publisher) {
-  fdds::DataWriterQos q = publisher.get_default_datawriter_qos();
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 1;
-  q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  return q;
+  return keep_last_one_writer_qos(publisher, fdds::RELIABLE_RELIABILITY_QOS,
+                                  fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
 }
 
 // Pose write() durations, 0.1 us bins up to 10 ms (the last bin collects the rest).
