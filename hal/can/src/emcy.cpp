@@ -3,15 +3,12 @@
 #include <cstring>
 
 #include "bikesim/can/canopen_ids.hpp"
+#include "code_names.hpp"
 
 namespace bikesim::can {
 namespace {
-struct CodeName {
-  std::uint16_t code;
-  const char* name;
-};
 // CiA 301 v4.2.0 table 21 "Emergency error codes", plus the CiA 402 (IEC 61800-7-201) codes a drive sends.
-constexpr CodeName kCodes[] = {
+constexpr detail::CodeName<std::uint16_t> kCodes[] = {
     {0x0000, "Error reset or no error"},
     {0x1000, "Generic error"},
     {0x2000, "Current"},
@@ -64,12 +61,7 @@ constexpr CodeName kCodes[] = {
     {0xFF00, "Device specific"},
 };
 
-const char* exact(std::uint16_t code) {
-  for (const auto& c : kCodes) {
-    if (c.code == code) return c.name;
-  }
-  return nullptr;
-}
+const char* exact(std::uint16_t code) { return detail::find_code_name(kCodes, code); }
 
 constexpr const char* kRegisterBits[8] = {"generic error",
                                           "current",

@@ -1,13 +1,11 @@
 #include "bikesim/can/sdo_abort.hpp"
 
+#include "code_names.hpp"
+
 namespace bikesim::can {
 namespace {
-struct AbortName {
-  std::uint32_t code;
-  const char* name;
-};
 // CiA 301 v4.2.0, table 22 "SDO abort codes".
-constexpr AbortName kAbortNames[] = {
+constexpr detail::CodeName<std::uint32_t> kAbortNames[] = {
     {0x05030000, "Toggle bit not alternated"},
     {0x05040000, "SDO protocol timed out"},
     {0x05040001, "Client/server command specifier not valid or unknown"},
@@ -44,17 +42,10 @@ constexpr AbortName kAbortNames[] = {
 }  // namespace
 
 const char* sdo_abort_name(std::uint32_t code) {
-  for (const auto& a : kAbortNames) {
-    if (a.code == code) return a.name;
-  }
-  return "unknown SDO abort code";
+  const char* name = detail::find_code_name(kAbortNames, code);
+  return name ? name : "unknown SDO abort code";
 }
 
-bool sdo_abort_known(std::uint32_t code) {
-  for (const auto& a : kAbortNames) {
-    if (a.code == code) return true;
-  }
-  return false;
-}
+bool sdo_abort_known(std::uint32_t code) { return detail::find_code_name(kAbortNames, code) != nullptr; }
 
 }  // namespace bikesim::can
