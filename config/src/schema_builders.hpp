@@ -4,6 +4,8 @@
 // share one descriptor.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <string>
 #include <type_traits>
@@ -125,6 +127,27 @@ constexpr Key choice(std::string_view name, std::span<const std::string_view> na
 constexpr Key custom(Key k, KeyRead read) {
   k.read = read;
   return k;
+}
+
+// A run of keys under one sub-heading of their table in the docs (KeyNotes::group): the group is named once,
+// here, not in every key's notes.
+template <std::size_t N>
+constexpr std::array<Key, N> grouped(std::string_view group, const Key (&keys)[N]) {
+  std::array<Key, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i] = keys[i];
+    out[i].notes.group = group;
+  }
+  return out;
+}
+
+// One table of keys from its groups, in order.
+template <std::size_t... N>
+constexpr std::array<Key, (N + ...)> concat_keys(const std::array<Key, N>&... groups) {
+  std::array<Key, (N + ...)> out{};
+  std::size_t i = 0;
+  ((std::copy(groups.begin(), groups.end(), out.begin() + i), i += N), ...);
+  return out;
 }
 
 }  // namespace bikesim::config::schema_detail
