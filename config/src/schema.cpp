@@ -1,8 +1,8 @@
 #include "bikesim/config/schema.hpp"
 
-#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "bikesim/config/table_reader.hpp"
 #include "schema_builders.hpp"
@@ -25,26 +25,12 @@ std::string doc_number(double v) {
 
 std::span<const Section> schema() {
   using namespace schema_detail;
-  static const std::array<Section, 18> sections{{
-      {"", top_keys()},
-      {"loop", loop_keys()},
-      {"safety", safety_keys()},
-      {"simulator", simulator_keys()},
-      {"run", run_keys()},
-      {"ipc", ipc_keys()},
-      {"dds", dds_keys()},
-      {"log", log_keys()},
-      {"rig", rig_keys()},
-      {"rig.virtual", virtual_rig_keys()},
-      {"rig.virtual.steering", steering_keys()},
-      {"rig.virtual.drive", drive_keys()},
-      {"rig.virtual.torque_sensor", torque_sensor_keys()},
-      {"rig.virtual.steer_encoder", steer_encoder_keys()},
-      {"rig.virtual.rear_wheel", rear_wheel_keys()},
-      {"rig.virtual.speed_profile", speed_profile_keys()},
-      {"rig.virtual.rider", rider_keys()},
-      {"rig.can", can_rig_keys()},
-  }};
+  static const std::vector<Section> sections = [] {
+    std::vector<Section> all;
+    for (const auto part : {daemon_sections(), virtual_rig_sections(), can_rig_sections()})
+      all.insert(all.end(), part.begin(), part.end());
+    return all;
+  }();
   return sections;
 }
 

@@ -137,7 +137,11 @@ constexpr auto kCanRigKeys =
     concat_keys(grouped("Bus and nodes", kBusKeys), grouped("NMT, heartbeat and SDO timing", kTimingKeys),
                 grouped("Drive (CiA 402) scaling", kDriveKeys), grouped("Sensor node", kSensorKeys));
 
+// The tables of this file with their paths, in the order the loader reads them.
+const Section kCanRigSections[] = {
+    {"rig.can", kCanRigKeys},
+};
 }  // namespace
 
-std::span<const Key> can_rig_keys() { return kCanRigKeys; }
+std::span<const Section> can_rig_sections() { return kCanRigSections; }
 }  // namespace bikesim::config::schema_detail

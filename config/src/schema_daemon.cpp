@@ -59,19 +59,12 @@ void read_rig_id(TableReader& t, const Key& k, Config& c) {
     t.fail(k.name, "\"" + c.dds.rig_id + "\"", why);
 }
 
-}  // namespace
-
-namespace {
 const Key kTopKeys[] = {
     choice<&Config::profile>(
         "profile", kProfileNames,
         R"doc(Declares that the file reproduces a firmware era of the original rig (`config/profiles/NAME.toml`; see the rules above): the loader refuses any value that contradicts the profile.)doc"),
 };
-}  // namespace
 
-std::span<const Key> top_keys() { return kTopKeys; }
-
-namespace {
 const Key kLoopKeys[] = {
     number<&Config::loop, &LoopConfig::rate_hz>(
         "rate_hz", "Hz", 100, 10000,
@@ -95,11 +88,7 @@ const Key kLoopKeys[] = {
         "max_consecutive_overruns", "cycles", 1, 100000,
         R"doc(FAULT after this many consecutive cycles that missed their deadline. Missed periods are skipped and counted (docs/design.md §4). Lower it for a stricter rig. Raise it only for experiments on a loaded, non-RT machine.)doc"),
 };
-}  // namespace
 
-std::span<const Key> loop_keys() { return kLoopKeys; }
-
-namespace {
 const Key kSafetyKeys[] = {
     number<&Config::simulator, &core::SimulatorConfig::max_steer_rate_radps>(
         "steer_rate_max_degps", "deg/s", 1, 2000,
@@ -136,11 +125,7 @@ const Key kSafetyKeys[] = {
     number<&Config::safety, &SafetyConfig::homing_rate_deg_s>("homing_rate_deg_s", "deg/s", 1, 90,
                                                               R"doc(After `reset` and `clear-fault` the motor moves the handlebars to the steer angle δ0 of the reset state (the `--x0-deg` given, else `run.initial_state_deg`) at most this fast, then the model restarts exactly at x0 (docs/design.md §15). This is how the bars come back from beyond the end-stop or from a fall. The state is READY while they move; `resume` is refused until they arrive. If they have not arrived after 2 × 2 × `steer_angle_max_deg` / this + 1 s, the daemon enters FAULT (`steer beyond end-stop`). Lower it with a rider on the rig. With `haptic_law = "kinematic-torque"` the drive takes torques, so the move is a velocity loop in torque (`simulator.full_assembly_inertia_kgm2` × 2π·5 Hz × the rate error, within `motor_torque_max_Nm`). With `run.enable_drive = false` nothing moves the bars: `reset` restarts where they are.)doc"),
 };
-}  // namespace
 
-std::span<const Key> safety_keys() { return kSafetyKeys; }
-
-namespace {
 const Key kSimulatorKeys[] = {
     choice<&Config::simulator, &core::SimulatorConfig::haptic_law>(
         "haptic_law", kHapticLawNames,
@@ -175,11 +160,7 @@ const Key kSimulatorKeys[] = {
          .notes = {.shown_default = "`3`"}},
         &read_kalman_prime),
 };
-}  // namespace
 
-std::span<const Key> simulator_keys() { return kSimulatorKeys; }
-
-namespace {
 const Key kRunKeys[] =
     {
         custom(
@@ -213,11 +194,7 @@ const Key kRunKeys[] =
         boolean<&Config::run, &RunConfig::enable_drive>("enable_drive",
                                                         R"doc(`false`: the daemon starts the rig but leaves the drive **disabled**: the handlebars are free, the state stays READY (`resume` is rejected; `reset` restarts the model where the bars are, without moving them; `clear-fault` clears a fault of the loop's own at once, never enables the drive, and is rejected for a fault the rig latched itself, which needs the drive's fault reset), measurements go on. For `bikesimctl calibrate torque-sign`, which needs free bars; put it in a drop-in (`[run] enable_drive = false`) and remove it afterwards.)doc"),
 };
-}  // namespace
 
-std::span<const Key> run_keys() { return kRunKeys; }
-
-namespace {
 const Key kIpcKeys[] = {
     string<&Config::ipc, &IpcConfig::ring_path>(
         "ring_path",
@@ -243,11 +220,7 @@ const Key kIpcKeys[] = {
         "control_idle_timeout_s", "s", 0.1, 3600,
         R"doc(A control connection that sends no complete request line for this long is told so and closed, so that idle connections cannot hold the slots (16 in all, 8 per user, then 4 probation slots for `shutdown`/`pause`/`status`; docs/design.md §8 "Connection limits"). `bikesimctl` sends its request at once, so the default only matters for clients that connect and wait. Raise it for a hand-driven session (`socat`) that types slowly.)doc"),
 };
-}  // namespace
 
-std::span<const Key> ipc_keys() { return kIpcKeys; }
-
-namespace {
 const Key kDdsKeys[] = {
     boolean<&Config::dds, &DdsConfig::enabled>(
         "enabled",
@@ -278,27 +251,26 @@ const Key kDdsKeys[] = {
              .shown_default = R"(the host name (`gethostname`; `"rig"` if it has none))"}),
         &read_rig_id),
 };
-}  // namespace
 
-std::span<const Key> dds_keys() { return kDdsKeys; }
-
-namespace {
 const Key kLogKeys[] = {
     choice<&Config::log, &LogConfig::level>(
         "level", kLogLevelNames,
         R"doc(Level of the daemon's asynchronous logger (stderr, which goes to the journal under systemd). The RT thread never logs. Use `"debug"` when bringing up a CAN rig (SDO traffic, state transitions) and `"warn"` for long experiments.)doc"),
 };
-}  // namespace
 
-std::span<const Key> log_keys() { return kLogKeys; }
-
-namespace {
 const Key kRigKeys[] = {
     choice<&Config::rig_backend>(
         "backend", kRigBackendNames,
         R"doc(Which `hal::Rig` the daemon drives. `"virtual"` is the simulated physical rig in-process (`hal/sim`, configured by `[rig.virtual]`). `"can"` is SocketCAN with CiA 301/402 (`hal/can`, configured by `[rig.can]`): the real rig, or the `bikesim-rig` emulator on vcan.)doc"),
 };
+
+// The tables of this file with their paths, in the order the loader reads them.
+const Section kDaemonSections[] = {
+    {"", kTopKeys},    {"loop", kLoopKeys}, {"safety", kSafetyKeys}, {"simulator", kSimulatorKeys},
+    {"run", kRunKeys}, {"ipc", kIpcKeys},   {"dds", kDdsKeys},       {"log", kLogKeys},
+    {"rig", kRigKeys},
+};
 }  // namespace
 
-std::span<const Key> rig_keys() { return kRigKeys; }
+std::span<const Section> daemon_sections() { return kDaemonSections; }
 }  // namespace bikesim::config::schema_detail

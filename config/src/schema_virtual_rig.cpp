@@ -36,9 +36,6 @@ void read_torque_script_path(TableReader& t, const Key& k, Config& c) {
   path = t.has(k.name) ? resolve_relative(c.source, t.string(k.name, path)) : t.string(k.name, path);
 }
 
-}  // namespace
-
-namespace {
 const Key kVirtualRigKeys[] = {
     integer<&Config::virtual_rig, &VR::seed>(
         "seed", "", 0, 9223372036854775807,
@@ -47,11 +44,7 @@ const Key kVirtualRigKeys[] = {
         "sub_step_rate_hz", "Hz", 10000, 1e6,
         R"doc(Internal integration rate (semi-implicit Euler) of the rig between loop cycles. It must be high enough for the sensor spring (see `sensor_stiffness_Nm_per_rad`), and it bounds `torque_sensor.adc_rate_hz` from above. Raise it for a stiffer sensor, at a proportional CPU cost.)doc"),
 };
-}  // namespace
 
-std::span<const Key> virtual_rig_keys() { return kVirtualRigKeys; }
-
-namespace {
 const Key kSteeringKeys[] = {
     choice<&Config::virtual_rig, &VR::steering, &SteeringAssemblyConfig::coupling>(
         "coupling", kCouplingNames,
@@ -83,11 +76,7 @@ const Key kSteeringKeys[] = {
     number<&Config::virtual_rig, &VR::steering, &SteeringAssemblyConfig::end_stop_damping_Nms_per_rad>(
         "end_stop_damping_Nms_per_rad", "N·m·s/rad", 0, 1e3, R"doc(End-stop damper (project choice).)doc"),
 };
-}  // namespace
 
-std::span<const Key> steering_keys() { return kSteeringKeys; }
-
-namespace {
 const Key kDriveKeys[] = {
     number<&Config::virtual_rig, &VR::drive, &DriveConfig::command_lowpass_hz>(
         "command_lowpass_hz", "Hz", 0, 1e4,
@@ -115,11 +104,7 @@ const Key kDriveKeys[] = {
         "quick_stop_timeout_s", "s", 0.001, 10,
         R"doc(The drive disables after this long in quick stop at the latest, even if the shaft never settled.)doc"),
 };
-}  // namespace
 
-std::span<const Key> drive_keys() { return kDriveKeys; }
-
-namespace {
 const Key kTorqueSensorKeys[] = {
     number<&Config::virtual_rig, &VR::torque_sensor, &TorqueSensorConfig::full_scale_Nm>(
         "full_scale_Nm", "N·m", 0.01, 1000,
@@ -149,11 +134,7 @@ const Key kTorqueSensorKeys[] = {
         R"doc(`1`: the reading is eq. 2's T_S. `-1`: an inverted sensor (reading = −T_S + offset + noise), as the original rig's wiring reads (rig-facts.md "Sign"). `bikesimctl calibrate torque-sign` detects it and prints the corrected value.)doc",
         {.allowed = "not 0"}),
 };
-}  // namespace
 
-std::span<const Key> torque_sensor_keys() { return kTorqueSensorKeys; }
-
-namespace {
 const Key kSteerEncoderKeys[] = {
     integer<&Config::virtual_rig, &VR::steer_encoder, &SteerEncoderConfig::counts_per_rev>(
         "counts_per_rev", "counts/rev", 16, 1'000'000'000,
@@ -162,11 +143,7 @@ const Key kSteerEncoderKeys[] = {
         "location", kEncoderLocationNames,
         R"doc(Which inertia the encoder measures. With `"spring"` coupling the two differ by the sensor's twist.)doc"),
 };
-}  // namespace
 
-std::span<const Key> steer_encoder_keys() { return kSteerEncoderKeys; }
-
-namespace {
 const Key kRearWheelKeys[] = {
     integer<&Config::virtual_rig, &VR::rear_wheel, &RearWheelEncoderConfig::counts_per_rev>(
         "counts_per_rev", "counts/rev", 1, 1'000'000'000,
@@ -188,11 +165,7 @@ const Key kRearWheelKeys[] = {
         "average_samples", "samples", 1, 16,
         R"doc(A moving average over the last n speed estimates after the FOAW. `1` = none; the firmware used 5.)doc"),
 };
-}  // namespace
 
-std::span<const Key> rear_wheel_keys() { return kRearWheelKeys; }
-
-namespace {
 const Key kSpeedProfileKeys[] = {
     choice<&Config::virtual_rig, &VR::speed_profile, &SpeedProfileConfig::kind>(
         "kind", kSpeedProfileNames, R"doc(The shape of the profile.)doc"),
@@ -227,11 +200,7 @@ const Key kSpeedProfileKeys[] = {
             .notes = {.allowed = "as many elements as `table_t_s`", .shown_default = "none"}},
            &read_nothing),
 };
-}  // namespace
 
-std::span<const Key> speed_profile_keys() { return kSpeedProfileKeys; }
-
-namespace {
 const Key kRiderKeys[] = {
     choice<&Config::virtual_rig, &VR::rider, &RiderConfig::kind>(
         "kind", kRiderNames,
@@ -265,7 +234,19 @@ const Key kRiderKeys[] = {
     number<&Config::virtual_rig, &VR::rider, &RiderConfig::balance_torque_limit_Nm>(
         "balance_torque_limit_Nm", "N·m", 0.01, 100, R"doc(The rider's torque saturates here.)doc"),
 };
+
+// The tables of this file with their paths, in the order the loader reads them.
+const Section kVirtualRigSections[] = {
+    {"rig.virtual", kVirtualRigKeys},
+    {"rig.virtual.steering", kSteeringKeys},
+    {"rig.virtual.drive", kDriveKeys},
+    {"rig.virtual.torque_sensor", kTorqueSensorKeys},
+    {"rig.virtual.steer_encoder", kSteerEncoderKeys},
+    {"rig.virtual.rear_wheel", kRearWheelKeys},
+    {"rig.virtual.speed_profile", kSpeedProfileKeys},
+    {"rig.virtual.rider", kRiderKeys},
+};
 }  // namespace
 
-std::span<const Key> rider_keys() { return kRiderKeys; }
+std::span<const Section> virtual_rig_sections() { return kVirtualRigSections; }
 }  // namespace bikesim::config::schema_detail
