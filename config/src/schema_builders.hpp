@@ -122,6 +122,20 @@ constexpr Key choice(std::string_view name, std::span<const std::string_view> na
              &show<Path...>};
 }
 
+// A number no member holds as written (the reader stores what it derives from it, e.g. a count of steps),
+// read by `read`; the docs show notes.shown_default as its default.
+constexpr Key custom_number(std::string_view name, std::string_view unit, double min, double max,
+                            std::string_view doc, KeyNotes notes, KeyRead read) {
+  return Key{name, KeyType::kNumber, unit, min, max, 0, 0, {}, doc, notes, read, nullptr};
+}
+
+// A list of numbers, each in [min, max], of `length` elements (0: the length is checked by `read`, said in
+// notes.allowed), read by `read`; the docs show notes.shown_default as its default.
+constexpr Key custom_numbers(std::string_view name, std::string_view unit, double min, double max,
+                             std::int64_t length, std::string_view doc, KeyNotes notes, KeyRead read) {
+  return Key{name, KeyType::kNumbers, unit, min, max, length, length, {}, doc, notes, read, nullptr};
+}
+
 // A key its table's reader reads itself (its range or value depends on another key): described here, read
 // there.
 constexpr Key custom(Key k, KeyRead read) {

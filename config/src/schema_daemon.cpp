@@ -149,16 +149,10 @@ const Key kSimulatorKeys[] = {
     number<&Config::simulator, &core::SimulatorConfig::speed_quantum_mps>(
         "speed_quantum_mps", "m/s", 0, 1,
         R"doc(The model's speed v⁺ changes only in steps: the input speed (fixed or measured) replaces it when they differ by at least this much; then A(v), Ad and Bd follow. `0` follows every change. The firmware re-discretized when v had changed by 0.1 m/s (rig-facts.md; both profiles set 0.1). Unlike `speed_epsilon_mps` (which only delays the recomputation of Ad, Bd), the held speed is the model's speed everywhere, also in A(v⁻) of eq. 4 and in the record.)doc"),
-    custom(
-        {.name = "kalman_prime_s",
-         .type = KeyType::kNumber,
-         .unit = "s",
-         .min = 0.0,
-         .max = 60.0,
-         .doc =
-             R"doc(At start-up the covariance P (from P0 = I) is propagated for this long, `floor(kalman_prime_s × rate_hz)` steps, before the loop runs. The first cycles then use a settled gain (rig-facts.md: "primed for 3 s"). This is done before the RT loop starts, never inside it. `reset` keeps the primed covariance.)doc",
-         .notes = {.shown_default = "`3`"}},
-        &read_kalman_prime),
+    custom_number(
+        "kalman_prime_s", "s", 0.0, 60.0,
+        R"doc(At start-up the covariance P (from P0 = I) is propagated for this long, `floor(kalman_prime_s × rate_hz)` steps, before the loop runs. The first cycles then use a settled gain (rig-facts.md: "primed for 3 s"). This is done before the RT loop starts, never inside it. `reset` keeps the primed covariance.)doc",
+        {.shown_default = "`3`"}, &read_kalman_prime),
 };
 
 const Key kRunKeys[] =
@@ -172,18 +166,11 @@ const Key kRunKeys[] =
         choice<&Config::run, &RunConfig::speed_source>(
             "speed_source", kSpeedSourceNames,
             R"doc(`"fixed"`: v = `speed_mps`, as in the paper's runs (rig-facts.md). `"measured"`: v = the rear-wheel encoder's FOAW speed estimate every cycle. On the CAN rig this comes from the sensor node; on the virtual rig it comes from `rig.virtual.speed_profile` through the simulated encoder. `set-speed` switches back to fixed. With `"measured"`, also consider `simulator.speed_epsilon_mps`.)doc"),
-        custom(
-            {.name = "initial_state_deg",
-             .type = KeyType::kNumbers,
-             .unit = "deg, deg, deg/s, deg/s",
-             .min = -kInitialStateMaxDeg,
-             .max = kInitialStateMaxDeg,
-             .int_min = 4,
-             .int_max = 4,
-             .doc =
-                 R"doc(x0 = [φ roll, δ steer, φ̇, δ̇], with ψ0 = 0. Converted to radians. This is the state a run starts from, and on the virtual rig the handlebars also start at δ0 and δ̇0. `bikesimctl reset` (without its own x0) restarts from here. The steer is physical, so a reset first moves the handlebars to δ0 (at `safety.homing_rate_deg_s`) and then restarts with δ̇ = 0. The paper's Fig. 3 uses `[22.72302, 13.15809, 29.94748, 42.86906]` (full precision in `tests/reference/README.md`, used in `config/profiles/icsc2017.toml`).)doc",
-             .notes = {.allowed = "abs(φ0) < `safety.fall_roll_deg`; abs(δ0) < `safety.steer_angle_max_deg`",
-                       .shown_default = "`[0, 0, 0, 0]`"}},
+        custom_numbers(
+            "initial_state_deg", "deg, deg, deg/s, deg/s", -kInitialStateMaxDeg, kInitialStateMaxDeg, 4,
+            R"doc(x0 = [φ roll, δ steer, φ̇, δ̇], with ψ0 = 0. Converted to radians. This is the state a run starts from, and on the virtual rig the handlebars also start at δ0 and δ̇0. `bikesimctl reset` (without its own x0) restarts from here. The steer is physical, so a reset first moves the handlebars to δ0 (at `safety.homing_rate_deg_s`) and then restarts with δ̇ = 0. The paper's Fig. 3 uses `[22.72302, 13.15809, 29.94748, 42.86906]` (full precision in `tests/reference/README.md`, used in `config/profiles/icsc2017.toml`).)doc",
+            {.allowed = "abs(φ0) < `safety.fall_roll_deg`; abs(δ0) < `safety.steer_angle_max_deg`",
+             .shown_default = "`[0, 0, 0, 0]`"},
             &read_initial_state),
         boolean<&Config::run, &RunConfig::autostart>(
             "autostart",

@@ -180,25 +180,14 @@ const Key kSpeedProfileKeys[] = {
     number<&Config::virtual_rig, &VR::speed_profile, &SpeedProfileConfig::ramp_duration_s>(
         "ramp_duration_s", "s", 0, 1e6,
         R"doc(…and how long the linear change from v0 to v1 takes. Use a ramp to sweep through the weave speed (4.29 m/s) in one run.)doc"),
-    custom(
-        {.name = "table_t_s",
-         .type = KeyType::kNumbers,
-         .unit = "s",
-         .min = 0.0,
-         .max = 1e6,
-         .doc =
-             R"doc(`kind = "table"`: the breakpoint times. The speed is interpolated linearly and held constant outside the table. If `table_t_s` or `table_v_mps` is present, both are read and checked even for another `kind`.)doc",
-         .notes = {.allowed = "1..64 elements, strictly increasing; **required** when `kind = \"table\"`",
-                   .shown_default = "none"}},
+    custom_numbers(
+        "table_t_s", "s", 0.0, 1e6, 0,
+        R"doc(`kind = "table"`: the breakpoint times. The speed is interpolated linearly and held constant outside the table. If `table_t_s` or `table_v_mps` is present, both are read and checked even for another `kind`.)doc",
+        {.allowed = "1..64 elements, strictly increasing; **required** when `kind = \"table\"`",
+         .shown_default = "none"},
         &read_speed_table),
-    custom({.name = "table_v_mps",
-            .type = KeyType::kNumbers,
-            .unit = "m/s",
-            .min = -20.0,
-            .max = 20.0,
-            .doc = R"doc(The speeds at those times.)doc",
-            .notes = {.allowed = "as many elements as `table_t_s`", .shown_default = "none"}},
-           &read_nothing),
+    custom_numbers("table_v_mps", "m/s", -20.0, 20.0, 0, R"doc(The speeds at those times.)doc",
+                   {.allowed = "as many elements as `table_t_s`", .shown_default = "none"}, &read_nothing),
 };
 
 const Key kRiderKeys[] = {
