@@ -5,11 +5,11 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
+#include <memory>
+#include <string>
 #include <thread>
 
 #include "bridge_options.hpp"

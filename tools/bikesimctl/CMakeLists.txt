@@ -7,6 +7,7 @@ else()
 endif()
 add_executable(bikesimctl
   main.cpp
+  command_line.cpp
   status_commands.cpp
   record_command.cpp
   trial_command.cpp

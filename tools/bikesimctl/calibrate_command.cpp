@@ -16,7 +16,6 @@
 #include "bikesim/core/torque_calibration.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/hal/rig.hpp"
-#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 
 namespace bikesim::ctl {
@@ -24,13 +23,6 @@ namespace bikesim::ctl {
 namespace {
 
 constexpr double kDeg = core::kRadPerDeg;
-
-struct CalibrateOptions {
-  std::string config = "/etc/bikesim/rig.toml";
-  double duration_s = 5.0;
-  bool write = false;
-  double max_steer_motion_deg = 0.5;  // torque-zero: the bars must stay within this
-};
 
 struct Samples {
   std::vector<double> torque_Nm, steer_rad;
@@ -204,6 +196,8 @@ int run_torque_sign(CtlContext& ctx, const CalibrateOptions& opt, const config::
   return finish(opt, "torque-sign", fmt::format("[rig.virtual.torque_sensor]\nsign = {}\n", sign));
 }
 
+}  // namespace
+
 int run_calibration(CtlContext& ctx, const CalibrateOptions& opt, bool sign) {
   config::Config cfg;
   try {
@@ -213,41 +207,6 @@ int run_calibration(CtlContext& ctx, const CalibrateOptions& opt, bool sign) {
     return kExitError;
   }
   return sign ? run_torque_sign(ctx, opt, cfg) : run_torque_zero(ctx, opt, cfg);
-}
-
-}  // namespace
-
-void add_calibrate_commands(CLI::App& app, CtlContext& ctx) {
-  static CalibrateOptions opt;
-  auto* cal =
-      app.add_subcommand("calibrate", "Calibrate the steer torque sensor from the daemon's state ring");
-  cal->require_subcommand(1);
-  const auto common = [](CLI::App* c) {
-    c->add_option("--config", opt.config, "The daemon's config file (its drop-ins go to FILE.d/)")
-        ->capture_default_str();
-    c->add_option("--duration-s", opt.duration_s, "How long to measure [s]")
-        ->capture_default_str()
-        ->check(tools::finite_in_range(0.5, true, 120.0));
-    c->add_flag("--write", opt.write,
-                "Write the values into the drop-in FILE.d/50-<name>.toml (else print them)");
-  };
-  auto* zero = cal->add_subcommand("torque-zero",
-                                   "Hands off: the sensor's offset and its spread; refused while RUNNING or "
-                                   "if the bars move. Prints the config "
-                                   "line (rig.can.steer_torque_zero_counts, or the virtual sensor's offset)");
-  common(zero);
-  zero->add_option("--max-steer-motion-deg", opt.max_steer_motion_deg,
-                   "Refuse if the bars move more than this")
-      ->capture_default_str()
-      ->check(tools::finite_in_range(0.0, false, 360.0));
-  zero->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, false); });
-  auto* sign = cal->add_subcommand(
-      "torque-sign",
-      "With the drive disabled (run.enable_drive = false), twist the bars: checks T_S against the steer "
-      "acceleration (eq. 2) and prints the scale sign to use; refused while RUNNING or with the drive "
-      "enabled");
-  common(sign);
-  sign->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, true); });
 }
 
 }  // namespace bikesim::ctl

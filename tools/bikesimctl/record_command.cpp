@@ -7,23 +7,11 @@
 #include <thread>
 
 #include "bikesim/ipc/csv_record_writer.hpp"
-#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 
 namespace bikesim::ctl {
 
 namespace {
-
-constexpr double kMaxDuration_s =
-    31'536'000.0;  // a year: --duration and --wait stay well inside the clocks' range
-
-struct RecordOptions {
-  std::string file;
-  double duration_s = 0.0;   // 0: until Ctrl-C or the daemon stops
-  double wait_s = 0.0;       // wait this long for the daemon to appear
-  bool from_oldest = false;  // start with the oldest sample still in the ring instead of the next one
-  bool force = false;        // replace an existing file
-};
 
 // Why a recording stops, and with which exit code.
 struct RecordEnd {
@@ -83,6 +71,8 @@ RecordEnd record_samples(ipc::StateRingReader& reader, ipc::CsvRecordWriter& csv
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
 }
+
+}  // namespace
 
 int run_record(CtlContext& ctx, const RecordOptions& opt) {
   ipc::RingReaderOptions ro = default_reader_options(ctx);
@@ -145,28 +135,6 @@ int run_record(CtlContext& ctx, const RecordOptions& opt) {
     return kExitSamplesLost;
   }
   return end.exit_code;
-}
-
-}  // namespace
-
-void add_record_command(CLI::App& app, CtlContext& ctx) {
-  static RecordOptions opt;
-  auto* rec =
-      app.add_subcommand("record",
-                         "Write every 1 kHz cycle to a CSV file (header row, SI units); prints how many "
-                         "samples were written and lost, exits 5 if any were lost");
-  rec->add_option("file", opt.file, "Output CSV file ('-' for stdout)")->required();
-  rec->add_option("--duration", opt.duration_s,
-                  "Record this many seconds of cycles (default: until Ctrl-C or the "
-                  "daemon stops)")
-      ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
-  rec->add_option("--wait", opt.wait_s, "Wait up to this many seconds for the daemon to start")
-      ->check(tools::finite_in_range(0.0, true, kMaxDuration_s));
-  rec->add_flag("--force", opt.force,
-                "Replace FILE if it exists (without it an existing file is never touched)");
-  rec->add_flag("--from-oldest", opt.from_oldest,
-                "Start with the oldest cycle still in the ring (up to ~16 s back) instead of the next one");
-  rec->callback([&ctx] { ctx.exit_code = run_record(ctx, opt); });
 }
 
 }  // namespace bikesim::ctl

@@ -10,7 +10,6 @@
 #include "bikesim/core/run_state.hpp"
 #include "bikesim/ipc/control_protocol.hpp"
 #include "bikesim/ipc/ring_status.hpp"
-#include "bikesim/tools/finite_range.hpp"
 #include "commands.hpp"
 
 namespace bikesim::ctl {
@@ -63,6 +62,8 @@ std::string status_text(const json& s) {
                   s["ring"]["heartbeat_age_ms"].get<double>());
   return out;
 }
+
+}  // namespace
 
 int run_status(CtlContext& ctx) {
   // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic
@@ -153,30 +154,6 @@ int run_stats(CtlContext& ctx, bool all_bins) {
                 std::string(static_cast<std::size_t>(bar), '#').c_str());
   }
   return kExitOk;
-}
-
-}  // namespace
-
-void add_status_commands(CLI::App& app, CtlContext& ctx) {
-  auto* status = app.add_subcommand("status", "Show state, speed, roll/steer angles, faults and loop timing");
-  status->add_flag("--json", ctx.json, "Print the status as JSON");
-  status->callback([&ctx] { ctx.exit_code = run_status(ctx); });
-
-  auto* watch = app.add_subcommand("watch", "Refreshing one-screen status view (Ctrl-C to stop)");
-  static double rate_hz = 10.0;
-  static long count = 0;
-  watch->add_option("--rate-hz", rate_hz, "Refresh rate")
-      ->capture_default_str()
-      ->check(tools::finite_in_range(0.1, true, 100.0));
-  watch->add_option("--count", count, "Stop after this many refreshes (0: until Ctrl-C)")
-      ->capture_default_str();
-  watch->callback([&ctx] { ctx.exit_code = run_watch(ctx, rate_hz, count); });
-
-  auto* stats = app.add_subcommand("stats", "Wake-up latency histogram of the 1 kHz loop");
-  static bool all_bins = false;
-  stats->add_flag("--json", ctx.json, "Print the histogram as JSON");
-  stats->add_flag("--all-bins", all_bins, "Also list empty bins");
-  stats->callback([&ctx] { ctx.exit_code = run_stats(ctx, all_bins); });
 }
 
 }  // namespace bikesim::ctl

@@ -36,14 +36,6 @@ constexpr std::uint64_t kLeadCycles = 1000;  // the trial's first cycle: this fa
 // request now and then keeps the trial's connection, between commands that may be many seconds apart.
 constexpr auto kKeepAlive = std::chrono::milliseconds(500);
 
-struct TrialOptions {
-  std::string protocol;
-  std::string subject;
-  std::string out;
-  bool force = false;
-  std::optional<std::uint64_t> seed;  // overrides [protocol].seed
-};
-
 // One protocol action on its way through the daemon.
 struct Sent {
   std::uint64_t seq = 0;  // from the "scheduled" reply
@@ -288,20 +280,6 @@ int TrialSession::finish() {
 
 }  // namespace
 
-void add_trial_command(CLI::App& app, CtlContext& ctx) {
-  static TrialOptions opt;
-  auto* trial = app.add_subcommand("trial", "Trial protocols against the running daemon (docs/protocols.md)");
-  trial->require_subcommand(1);
-  auto* run = trial->add_subcommand("run",
-                                    "Run PROTOCOL: its commands at their cycles, every cycle recorded into "
-                                    "the run folder --out (docs/run-folder.md); Ctrl-C aborts");
-  run->add_option("protocol", opt.protocol, "Trial protocol file (TOML)")->required();
-  run->add_option("--subject", opt.subject, "Subject id, written to run.json")->required();
-  run->add_option("--out", opt.out, "Run folder to create (refused if it exists, unless --force)")
-      ->required();
-  run->add_flag("--force", opt.force, "Replace the files of an existing run folder");
-  run->add_option("--seed", opt.seed, "Seed of the random pulse times and signs (overrides [protocol].seed)");
-  run->callback([&ctx] { ctx.exit_code = TrialSession(ctx, opt).run(); });
-}
+int run_trial(CtlContext& ctx, const TrialOptions& opt) { return TrialSession(ctx, opt).run(); }
 
 }  // namespace bikesim::ctl
