@@ -75,15 +75,17 @@ void add_trial_command(CLI::App& app, CtlContext& ctx) {
   static TrialOptions opt;
   auto* trial = app.add_subcommand("trial", "Trial protocols against the running daemon (docs/protocols.md)");
   trial->require_subcommand(1);
-  auto* trial_run = trial->add_subcommand("run",
-                                    "Run PROTOCOL: its commands at their cycles, every cycle recorded into "
-                                    "the run folder --out (docs/run-folder.md); Ctrl-C aborts");
+  auto* trial_run =
+      trial->add_subcommand("run",
+                            "Run PROTOCOL: its commands at their cycles, every cycle recorded into "
+                            "the run folder --out (docs/run-folder.md); Ctrl-C aborts");
   trial_run->add_option("protocol", opt.protocol, "Trial protocol file (TOML)")->required();
   trial_run->add_option("--subject", opt.subject, "Subject id, written to run.json")->required();
   trial_run->add_option("--out", opt.out, "Run folder to create (refused if it exists, unless --force)")
       ->required();
   trial_run->add_flag("--force", opt.force, "Replace the files of an existing run folder");
-  trial_run->add_option("--seed", opt.seed, "Seed of the random pulse times and signs (overrides [protocol].seed)");
+  trial_run->add_option("--seed", opt.seed,
+                        "Seed of the random pulse times and signs (overrides [protocol].seed)");
   trial_run->callback([&ctx] { ctx.exit_code = run_trial(ctx, opt); });
 }
 
@@ -130,10 +132,12 @@ void add_control_commands(CLI::App& app, CtlContext& ctx) {
 
   static PerturbOptions perturb_opt;
   auto* perturb = app.add_subcommand("perturb", "Apply a torque pulse to the virtual bicycle");
-  auto* roll_flag = perturb->add_flag("--roll", perturb_opt.roll, "Roll-torque pulse (T_phi: a push sideways)");
+  auto* roll_flag =
+      perturb->add_flag("--roll", perturb_opt.roll, "Roll-torque pulse (T_phi: a push sideways)");
   auto* steer_flag = perturb->add_flag("--steer", perturb_opt.steer, "Steer-torque pulse (added to T_delta)");
   roll_flag->excludes(steer_flag);
-  perturb->add_option("--amplitude-nm", perturb_opt.amplitude_Nm, "Torque [N m] (sign = direction)")->required();
+  perturb->add_option("--amplitude-nm", perturb_opt.amplitude_Nm, "Torque [N m] (sign = direction)")
+      ->required();
   perturb->add_option("--duration-s", perturb_opt.duration_s, "Pulse length [s]")->required();
   add_wait_options(perturb);
   perturb->add_option("--shape", perturb_opt.shape, "Pulse shape: rectangular or half-sine")
@@ -247,8 +251,7 @@ int run(int argc, char** argv) {
     const int rc = app.exit(e);
     return tools::finish_stdout("bikesimctl", rc == 0 ? 0 : kExitUsage);
   }
-  return tools::finish_stdout_after_command("bikesimctl", ctx.exit_code,
-                                                     ctx.command_outcome.c_str());
+  return tools::finish_stdout_after_command("bikesimctl", ctx.exit_code, ctx.command_outcome.c_str());
 }
 
 }  // namespace bikesim::ctl
