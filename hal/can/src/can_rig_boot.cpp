@@ -2,11 +2,11 @@
 // configuration, first PDOs), and the blocking drivers of the per-cycle enable/disable machine for tools and
 // exit paths.
 #include <cstdarg>
-#include <cstdio>
 
 #include "bikesim/can/can_rig.hpp"
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/config/rig_checks.hpp"
+#include "printf_text.hpp"
 
 namespace bikesim::can {
 namespace {
@@ -14,12 +14,10 @@ constexpr std::uint64_t kMs = 1'000'000;
 }  // namespace
 
 bool CanRig::fail(const char* fmt, ...) {
-  char buf[320];
   va_list ap;
   va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  error_ = detail::vprintf_text(fmt, ap);
   va_end(ap);
-  error_ = buf;
   return false;
 }
 

@@ -1,20 +1,19 @@
 // The text of a fault CanRig latched (off the RT thread: the cycle calls only store a hal::RigFault).
 #include <cstdarg>
-#include <cstdio>
 
 #include "bikesim/can/can_rig.hpp"
+#include "printf_text.hpp"
 
 namespace bikesim::can {
 namespace {
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
-  char buf[320];
   va_list ap;
   va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
+  std::string text = detail::vprintf_text(fmt, ap);
   va_end(ap);
-  return buf;
+  return text;
 }
 
 std::string statusword_text(std::uint32_t statusword) {
