@@ -56,6 +56,18 @@ void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
       "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
 }
 
+// The subcommand's run: the global --json, Ctrl-C ends the stream, its end as exit code.
+template <typename Options>
+void set_stream_callback(CLI::App* sub, CtlContext& ctx, Options& options,
+                            StreamEnd (*run)(const Options&, std::ostream&, std::ostream&,
+                                             const std::atomic<bool>*)) {
+  sub->callback([&ctx, &options, run] {
+    options.json = ctx.json;
+    install_interrupt_handler();
+    ctx.exit_code = exit_code_of([&options, run] { return run(options, std::cout, std::cerr, &g_interrupted); });
+  });
+}
+
 }  // namespace
 
 void add_dds_commands(CLI::App& app, CtlContext& ctx) {
@@ -85,11 +97,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
       ->check(tools::finite_in_range(0.0, false, 10000.0));
   add_rig_option(p, pose.rig_id);
   add_participant_options(p, pose.participant);
-  p->callback([&ctx] {
-    pose.json = ctx.json;
-    install_interrupt_handler();
-    ctx.exit_code = exit_code_of([] { return run_pose_command(pose, std::cout, std::cerr, &g_interrupted); });
-  });
+  set_stream_callback(p, ctx, pose, run_pose_command);
 
   auto* s =
       app.add_subcommand("dds-status",
@@ -102,12 +110,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
       ->check(tools::finite_in_range(0.0, false, 86400.0));
   add_rig_option(s, status.rig_id);
   add_participant_options(s, status.participant);
-  s->callback([&ctx] {
-    status.json = ctx.json;
-    install_interrupt_handler();
-    ctx.exit_code =
-        exit_code_of([] { return run_status_command(status, std::cout, std::cerr, &g_interrupted); });
-  });
+  set_stream_callback(s, ctx, status, run_status_command);
 
   // `status --dds`: after the ring status, the status as published on DDS (same options as dds-status).
   CLI::App* ring_status = nullptr;
