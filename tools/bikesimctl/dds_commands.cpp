@@ -59,12 +59,13 @@ void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
 // The subcommand's run: the global --json, Ctrl-C ends the stream, its end as exit code.
 template <typename Options>
 void set_stream_callback(CLI::App* sub, CtlContext& ctx, Options& options,
-                            StreamEnd (*run)(const Options&, std::ostream&, std::ostream&,
-                                             const std::atomic<bool>*)) {
+                         StreamEnd (*run)(const Options&, std::ostream&, std::ostream&,
+                                          const std::atomic<bool>*)) {
   sub->callback([&ctx, &options, run] {
     options.json = ctx.json;
     install_interrupt_handler();
-    ctx.exit_code = exit_code_of([&options, run] { return run(options, std::cout, std::cerr, &g_interrupted); });
+    ctx.exit_code =
+        exit_code_of([&options, run] { return run(options, std::cout, std::cerr, &g_interrupted); });
   });
 }
 
