@@ -63,7 +63,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "torque mode: a drive without CST runs profile torque (4); one without either is refused at start") {
+    "torque mode: a drive without CST runs profile torque (4), one without either is refused at start") {
   TorqueBench tq(false, true);
   REQUIRE_MESSAGE(tq.rig->start(), tq.rig->error());
   CHECK(tq.rig->drive_mode() == Cia402Mode::kProfileTorque);

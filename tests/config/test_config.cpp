@@ -83,7 +83,7 @@ TEST_CASE("virtual rig sections map onto the hal/sim config") {
   CHECK(contains(error_of("[rig.virtual.rider]\nkind = \"torque-script\"\n"), "torque_script_path"));
 }
 
-TEST_CASE("dds.rig_id: the host name by default; 1..64 printable ASCII bytes, else an error naming the key") {
+TEST_CASE("dds.rig_id: the host name by default, 1..64 printable ASCII bytes, else an error naming the key") {
   const auto c = bikesim::config::parse_config("", "test.toml");
   CHECK(c.dds.rig_id == bikesim::config::host_rig_id());
   CHECK(bikesim::config::rig_id_problem(c.dds.rig_id).empty());

@@ -105,7 +105,7 @@ TEST_CASE("a profile with a contradicting key is refused, naming the key, the va
 }
 
 TEST_CASE(
-    "drop-ins: FILE.d/*.toml in name order replace values; a contradiction of the profile names the "
+    "drop-ins: FILE.d/*.toml in name order replace values, a contradiction of the profile names the "
     "drop-in") {
   TempConfig t("[run]\nspeed_mps = 4.0\n[simulator]\nkalman_q = 2.0\n");
   t.drop_in("20-speed.toml", "[run]\nspeed_mps = 4.5\n");

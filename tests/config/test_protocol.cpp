@@ -66,7 +66,7 @@ TEST_CASE("the shipped roll-perturbation protocol: 3 speeds, 5 random pulses eac
   CHECK(s.markers[3].offset_cycle == 89000);
 }
 
-TEST_CASE("random pulses: the same seed gives the same cycles; another seed other cycles") {
+TEST_CASE("random pulses: the same seed gives the same cycles, another seed other cycles") {
   const std::string text =
       std::string("[protocol]\nseed = 5\n") + kPhase +
       "[[phase.pulse]]\namplitude_Nm = 10\ncount = 3\nmin_gap_s = 1\nrandom_sign = true\n";

@@ -90,7 +90,7 @@ TEST_CASE("calibrate torque-zero: the offset of a biased sensor, --write into a 
 }
 
 TEST_CASE(
-    "calibrate: refused while RUNNING, and torque-sign refused with the drive enabled; nothing written") {
+    "calibrate: refused while RUNNING, and torque-sign refused with the drive enabled, nothing written") {
   DaemonFiles running;  // autostart: RUNNING
   check_refused(running, "torque-zero", {"RUNNING", "nothing changed"});
   DaemonFiles ready("[run]\nautostart = false\n");  // READY: the drive holds the bars

@@ -62,7 +62,7 @@ struct RunningDaemon {
 
 }  // namespace
 
-TEST_CASE("applied, no change, rejected; and a command whose outcome was unknown is never applied later") {
+TEST_CASE("applied, no change, rejected, and a command whose outcome was unknown is never applied later") {
   RunningDaemon d;
   const Ctl unchanged = ctl(d.files, {"resume"});
   CHECK_MESSAGE(unchanged.code == 8, unchanged.text);
@@ -139,7 +139,7 @@ Ctl resume_when_homed(const DaemonFiles& files) {
 }  // namespace
 
 TEST_CASE(
-    "a real bikesimd: FAULT (end-stop) from a roll pulse at 3 m/s; clear-fault, reset, resume -> RUNNING") {
+    "a real bikesimd: FAULT (end-stop) from a roll pulse at 3 m/s, clear-fault, reset, resume -> RUNNING") {
   DaemonFiles files("[run]\nautostart = false\n");
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_state(files, "READY"));
@@ -179,7 +179,7 @@ TEST_CASE(
   CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
 }
 
-TEST_CASE("a real bikesimd: FALLEN at 3 m/s; reset, resume -> RUNNING") {
+TEST_CASE("a real bikesimd: FALLEN at 3 m/s, reset, resume -> RUNNING") {
   DaemonFiles files("[run]\nautostart = false\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_state(files, "READY"));

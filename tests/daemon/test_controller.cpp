@@ -275,7 +275,7 @@ void recover(Bench& b, std::uint64_t seq, bool autostart) {
 }  // namespace
 
 TEST_CASE(
-    "fault recovery: 3 m/s, a 10 N m 0.1 s roll pulse -> FAULT (end-stop); clear-fault, reset, resume -> "
+    "fault recovery: 3 m/s, a 10 N m 0.1 s roll pulse -> FAULT (end-stop), clear-fault, reset, resume -> "
     "RUNNING") {
   for (bool autostart : {true, false}) {
     CAPTURE(autostart);
@@ -304,7 +304,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("fall recovery: FALLEN at 3 m/s; reset, resume -> RUNNING") {
+TEST_CASE("fall recovery: FALLEN at 3 m/s, reset, resume -> RUNNING") {
   for (bool autostart : {true, false}) {
     CAPTURE(autostart);
     Bench b(std::string("[run]\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\nautostart = ") +
@@ -319,7 +319,7 @@ TEST_CASE("fall recovery: FALLEN at 3 m/s; reset, resume -> RUNNING") {
 }
 
 TEST_CASE(
-    "fault recovery in torque mode (kinematic-torque): a steer pulse -> FAULT (end-stop); clear-fault homes "
+    "fault recovery in torque mode (kinematic-torque): a steer pulse -> FAULT (end-stop), clear-fault homes "
     "the "
     "bars with torque commands, reset, resume -> RUNNING") {
   for (bool autostart : {true, false}) {

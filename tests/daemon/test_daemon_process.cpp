@@ -147,7 +147,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("SIGPIPE is ignored (a write to a closed peer returns EPIPE); the daemon keeps running") {
+TEST_CASE("SIGPIPE is ignored (a write to a closed peer returns EPIPE), the daemon keeps running") {
   DaemonFiles files;
   NotifySocket notify(files.dir + "/notify.sock");
   ChildProcess d({bikesimd_path(), "--config", files.config}, {"NOTIFY_SOCKET=" + files.dir + "/notify.sock"},

@@ -77,7 +77,7 @@ TEST_CASE("policy: no probation slots refuses the newcomer itself") {
   CHECK(*a.evict_id == a.slot.id);
 }
 
-TEST_CASE("policy: idle deadlines; a request extends a regular one, not a probation one") {
+TEST_CASE("policy: idle deadlines, a request extends a regular one, not a probation one") {
   ConnectionPolicy p(small_limits());
   const auto t0 = Clock::time_point{} + 100s;
   Slot regular = p.admit(1, t0).slot;

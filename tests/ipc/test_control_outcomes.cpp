@@ -123,7 +123,7 @@ TEST_CASE("server: the reply is the loop's decision, with its cycle and the requ
   CHECK(contains(rejected.value()["error"].get<std::string>(), "clear-fault first"));
 }
 
-TEST_CASE("server: no reply before the loop decides; a command past its deadline is never queued") {
+TEST_CASE("server: no reply before the loop decides, a command past its deadline is never queued") {
   LoopPlayingFixture f;
   auto client = ControlClient::connect(f.path);
   REQUIRE(client.ok());

@@ -79,7 +79,7 @@ TEST_CASE("CSV errors: unopenable path, a full disk") {
   CHECK(closed.error().message.find("/dev/full") != std::string::npos);
 }
 
-TEST_CASE("CSV: an existing file is never overwritten without overwrite; devices are fine") {
+TEST_CASE("CSV: an existing file is never overwritten without overwrite, devices are fine") {
   const std::string path = ipc::test::unique_shm_path("csv-keep") + ".csv";
   { std::ofstream(path) << "keep\n"; }
   CsvRecordWriter w;

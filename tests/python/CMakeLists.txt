@@ -11,3 +11,8 @@ foreach(file test_read test_plot test_ring)
     ENVIRONMENT "BIKESIM_BINARY_DIR=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     LABELS python TIMEOUT 300)
 endforeach()
+
+# Every doctest case name reaches ctest whole: doctest_discover_tests splits a name at ';' (into entries that run
+# nothing and pass).
+add_test(NAME tests.case_names_discoverable
+         COMMAND ${BIKESIM_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/support/case_names_discoverable.py ${PROJECT_SOURCE_DIR})

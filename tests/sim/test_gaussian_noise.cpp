@@ -15,7 +15,7 @@ namespace {
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 }  // namespace
 
-TEST_CASE("Gaussian noise: one seed gives one sequence; another seed another; std 0 draws nothing") {
+TEST_CASE("Gaussian noise: one seed gives one sequence, another seed another, std 0 draws nothing") {
   GaussianNoise a(42), b(42), c(43);
   bool differs = false;
   for (int i = 0; i < 1000; ++i) {

@@ -129,7 +129,7 @@ TEST_CASE("a torque script that is a device, a FIFO or a directory is refused at
   }
 }
 
-TEST_CASE("a torque script with a UTF-8 byte order mark is read; a 10 MB field is not echoed whole") {
+TEST_CASE("a torque script with a UTF-8 byte order mark is read, a 10 MB field is not echoed whole") {
   Scratch s;
   const std::string bom = s.file("bom.csv", "\xEF\xBB\xBFt_s,T_Nm\n0,0.5\n1,0.5\n");
   const Run ok = run(with(kSimVirtual, {"--rider", "torque-script", bom}));
@@ -142,7 +142,7 @@ TEST_CASE("a torque script with a UTF-8 byte order mark is read; a 10 MB field i
   CHECK(bad.output.size() < 2000);
 }
 
-TEST_CASE("a huge string value in the config is not echoed whole; a NUL inside a string is refused") {
+TEST_CASE("a huge string value in the config is not echoed whole, a NUL inside a string is refused") {
   Scratch s;
   const std::string huge = s.file("huge.toml", "[log]\nlevel = \"" + std::string(900000, 'x') + "\"\n");
   const Run r = run({kBikesimd, "--config", huge, "--check-config"});

@@ -181,7 +181,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "existing outputs are never overwritten without --force; bad protocols exit 2 before anything runs") {
+    "existing outputs are never overwritten without --force, bad protocols exit 2 before anything runs") {
   const std::string protocol = write_protocol(kRandomTrial);
   const std::string dir = "/tmp/" + unique_name("trial-exists");
   fs::create_directories(dir);
@@ -229,7 +229,7 @@ TEST_CASE(
   fs::remove(protocol);
 }
 
-TEST_CASE("bikesim sweep: one run folder per grid point and a summary row each; every point checked first") {
+TEST_CASE("bikesim sweep: one run folder per grid point and a summary row each, every point checked first") {
   const std::string protocol = write_protocol(
       "[[phase]]\nduration_s = 1\nspeed_mps = 3\n[[phase.pulse]]\namplitude_Nm = 10\ncount = 1\nrandom_sign "
       "= true\n");
