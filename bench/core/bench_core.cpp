@@ -7,42 +7,27 @@
 #include "bikesim/core/discretization.hpp"
 #include "bikesim/core/kinematics.hpp"
 #include "bikesim/core/simulator_step.hpp"
-#include "bikesim/core/units.hpp"
-
-using bikesim::core::kRadPerDeg;
+#include "fig3_initial_state.hpp"
 
 using namespace bikesim::core;
+using bikesim::test::fig3_x0;
 
 namespace {
 
-Vector5 fig3_x0() {
-  Vector5 x;
-  x << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
-  return x;
-}
-
-void BM_SimulatorStep_FixedSpeed(benchmark::State& state) {
+// One Algorithm-1 step at 5 m/s; with a speed swing the speed changes every cycle (a fresh ZOH
+// discretization).
+void BM_SimulatorStep(benchmark::State& state, double speed_swing_mps) {
   SimulatorStep step(BicycleParameters::benchmark(), SimulatorConfig{});
   step.reset(fig3_x0(), 5.0);
   double t = 0.0;
   for (auto _ : state) {
     t += 1e-3;
-    benchmark::DoNotOptimize(step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0, 0.0, 0.0}));
+    benchmark::DoNotOptimize(step.step(
+        {0.01 * std::sin(t), step.last().x(kSteer), 5.0 + speed_swing_mps * std::sin(t), 0.0, 0.0}));
   }
 }
-BENCHMARK(BM_SimulatorStep_FixedSpeed);
-
-void BM_SimulatorStep_NewSpeedEveryCycle(benchmark::State& state) {
-  SimulatorStep step(BicycleParameters::benchmark(), SimulatorConfig{});
-  step.reset(fig3_x0(), 5.0);
-  double t = 0.0;
-  for (auto _ : state) {
-    t += 1e-3;
-    benchmark::DoNotOptimize(
-        step.step({0.01 * std::sin(t), step.last().x(kSteer), 5.0 + 0.1 * std::sin(t), 0.0, 0.0}));
-  }
-}
-BENCHMARK(BM_SimulatorStep_NewSpeedEveryCycle);
+BENCHMARK_CAPTURE(BM_SimulatorStep, FixedSpeed, 0.0);
+BENCHMARK_CAPTURE(BM_SimulatorStep, NewSpeedEveryCycle, 0.1);
 
 void BM_DiscretizeZoh(benchmark::State& state) {
   const StateSpace ss(BicycleParameters::benchmark());

@@ -8,19 +8,14 @@
 #include "bikesim/core/simulator_step.hpp"
 #include "bikesim/core/units.hpp"
 #include "bikesim/core/whipple_integrator.hpp"
+#include "fig3_initial_state.hpp"
 
 using bikesim::core::kRadPerDeg;
 
 using namespace bikesim::core;
+using bikesim::test::fig3_x0;
 
 namespace {
-
-// The paper's Fig. 3 initial state (seed, Fig. 3 caption), yaw 0.
-Vector5 fig3_x0() {
-  Vector5 x;
-  x << 0.0, 22.72 * kRadPerDeg, 13.15 * kRadPerDeg, 29.94 * kRadPerDeg, 42.86 * kRadPerDeg;
-  return x;
-}
 
 // An ideal rig: the handlebars follow the rate command exactly and the hands-off rider applies no torque, so
 // the torque sensor measures only the upper assembly's inertial torque, T_S = I_u delta'' (seed eq. 2 with
