@@ -1,16 +1,66 @@
 #pragma once
-// Shared result line of the DDS benchmarks: one JSON object per implementation, same fields for both.
+// What the two DDS benchmarks share: their common options, the loopback check, the publisher's statistics and
+// the result line (one JSON object per implementation, same fields for both).
+#include <CLI/CLI.hpp>
 #include <cstdint>
+#include <exception>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bikesim/dds/loopback_guard.hpp"
 #include "bikesim/dds/pose_stream_stats.hpp"
 
 namespace bikesim::dds::bench {
 
+// The options of both benchmarks; each passes its own default domain, so that the two can run side by side.
+struct RunOptions {
+  double seconds = 10.0;
+  double warmup_s = 1.0;
+  std::uint32_t domain = 0;
+};
+
+inline void add_run_options(CLI::App& app, RunOptions& o) {
+  app.add_option("--seconds", o.seconds, "measured duration [s]")->check(CLI::PositiveNumber);
+  app.add_option("--warmup-s", o.warmup_s, "discovery/warm-up time not measured [s]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
+}
+
+// False (the reason on stderr) unless only the loopback interface is up: the benchmarks run under netns-run.
+inline bool loopback_only() {
+  try {
+    ensure_loopback_only();
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << '\n';
+    return false;
+  }
+}
+
 struct WriteCost {
   double p50_us = 0, p99_us = 0, max_us = 0;
 };
+
+// What the publisher process reports of its run; all 0 when its statistics line did not arrive.
+struct PublisherStats {
+  std::uint64_t written = 0;
+  std::uint64_t missed = 0;  // deadlines it skipped
+  WriteCost write;
+};
+
+// Reads the publisher's JSON line: `write_us` {p50, p99, max} and the two counts, under the keys its program
+// uses.
+inline PublisherStats publisher_stats(const nlohmann::json& j, const char* written_key,
+                                      const char* missed_key) {
+  PublisherStats p;
+  if (!j.is_object()) return p;
+  p.written = j.at(written_key);
+  p.missed = j.at(missed_key);
+  const auto& w = j.at("write_us");
+  p.write = {w.at("p50"), w.at("p99"), w.at("max")};
+  return p;
+}
 
 inline nlohmann::json report(const std::string& implementation, const std::string& transport, double seconds,
                              const PoseStreamSummary& s, std::uint64_t written,

@@ -21,7 +21,6 @@
 
 #include "bench_report.hpp"
 #include "bikesim/dds/latency_percentiles.hpp"
-#include "bikesim/dds/loopback_guard.hpp"
 #include "bikesim_types.h"  // Cyclone idlc output (C), build tree
 #include "synthetic_source.hpp"
 
@@ -117,20 +116,13 @@ int run_publisher(dds_domainid_t domain, int out_fd, double max_seconds) {
 int main(int argc, char** argv) {
   using namespace bikesim;
   CLI::App app{"Cyclone DDS pose benchmark baseline (same IDL, same QoS, two processes)"};
-  double seconds = 10.0;
-  double warmup_s = 1.0;
-  std::uint32_t domain = 131;
-  app.add_option("--seconds", seconds, "measured duration [s]")->check(CLI::PositiveNumber);
-  app.add_option("--warmup-s", warmup_s, "discovery/warm-up time not measured [s]")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  dds::bench::RunOptions run;
+  run.domain = 131;
+  dds::bench::add_run_options(app, run);
   CLI11_PARSE(app, argc, argv);
-  try {
-    dds::ensure_loopback_only();
-  } catch (const std::exception& e) {
-    std::cerr << e.what() << '\n';
-    return 2;
-  }
+  if (!dds::bench::loopback_only()) return 2;
+  const double seconds = run.seconds, warmup_s = run.warmup_s;
+  const std::uint32_t domain = run.domain;
   setenv("CYCLONEDDS_URI", kCycloneConfig, 1);
 
   int fds[2];
@@ -183,15 +175,9 @@ int main(int argc, char** argv) {
   waitpid(child, nullptr, 0);
   dds_delete(pp);
   const auto js = nlohmann::json::parse(line, nullptr, false);
-  dds::bench::WriteCost w;
-  std::uint64_t written = 0, missed = 0;
-  if (js.is_object()) {
-    missed = js["missed"];
-    w = {js["write_us"]["p50"], js["write_us"]["p99"], js["write_us"]["max"]};
-    written = js["written"];
-  }
-  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), written, missed,
-                                  w)
+  const auto pub = dds::bench::publisher_stats(js, "written", "missed");
+  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), pub.written,
+                                  pub.missed, pub.write)
                    .dump()
             << std::endl;
   return 0;

@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "bench_report.hpp"
-#include "bikesim/dds/loopback_guard.hpp"
 #include "bikesim/dds/subscribers.hpp"
 
 extern char** environ;
@@ -25,22 +24,15 @@ extern char** environ;
 int main(int argc, char** argv) {
   using namespace bikesim;
   CLI::App app{"Fast DDS pose benchmark (bikesim's publisher and subscriber, two processes)"};
-  double seconds = 10.0;
-  double warmup_s = 1.0;
-  std::uint32_t domain = 130;
+  dds::bench::RunOptions run;
+  run.domain = 130;
   std::string profile = "bikesim_local";
-  app.add_option("--seconds", seconds, "measured duration [s]")->check(CLI::PositiveNumber);
-  app.add_option("--warmup-s", warmup_s, "discovery/warm-up time not measured [s]")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  dds::bench::add_run_options(app, run);
   app.add_option("--profile", profile, "participant profile of config/dds-local.xml");
   CLI11_PARSE(app, argc, argv);
-  try {
-    dds::ensure_loopback_only();
-  } catch (const std::exception& e) {
-    std::cerr << e.what() << '\n';
-    return 2;
-  }
+  if (!dds::bench::loopback_only()) return 2;
+  const double seconds = run.seconds, warmup_s = run.warmup_s;
+  const std::uint32_t domain = run.domain;
 
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return 1;
@@ -98,16 +90,10 @@ int main(int argc, char** argv) {
         if (j.is_object() && j.value("type", "") == "publisher_stats") pub_stats = j;
       }
     }
-    dds::bench::WriteCost w;
-    std::uint64_t written = 0, missed = 0;
-    if (pub_stats.is_object()) {
-      missed = pub_stats["missed_deadlines"];
-      w = {pub_stats["write_us"]["p50"], pub_stats["write_us"]["p99"], pub_stats["write_us"]["max"]};
-      written = pub_stats["poses_written"];
-    }
+    const auto pub = dds::bench::publisher_stats(pub_stats, "poses_written", "missed_deadlines");
     std::cout << dds::bench::report("Fast DDS 2.9.1",
                                     profile == "bikesim_local_shm" ? "SHM" : "UDPv4 127.0.0.1", seconds,
-                                    stats.total(), written, missed, w)
+                                    stats.total(), pub.written, pub.missed, pub.write)
                      .dump()
               << std::endl;
   } catch (const std::exception& e) {
