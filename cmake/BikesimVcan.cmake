@@ -48,13 +48,7 @@ function(bikesim_add_vcan_test name)
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "bikesim_add_vcan_test(${name}): SOURCES is required")
   endif()
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE bikesim_doctest_main ${ARG_DEPS})
-  bikesim_target_defaults(${name})
-  target_compile_definitions(${name} PRIVATE
-    BIKESIM_REFERENCE_DIR="${BIKESIM_REFERENCE_DIR}"
-    BIKESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BIKESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  bikesim_add_test_executable(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS})
   if(BIKESIM_VCAN_TESTS)
     _bikesim_vcan_register(${name} "${ARG_RT}" "${ARG_TIMEOUT}" "${ARG_MEMORY}" "" "${ARG_LABELS}"
                            $<TARGET_FILE:${name}>)

@@ -27,9 +27,10 @@ function(bikesim_add_library name)
   # The layers are internal static libraries: linked into the executables, never installed (no headers, no .a).
 endfunction()
 
-# bikesim_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a doctest executable registered case by case.
-function(bikesim_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+# bikesim_add_test_executable(<name> SOURCES ... DEPS ...): a doctest executable (doctest main linked, BIKESIM_*_DIR
+# defined), not registered; bikesim_add_test and bikesim_add_vcan_test (BikesimVcan.cmake) register it.
+function(bikesim_add_test_executable name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE bikesim_doctest_main ${ARG_DEPS})
   bikesim_target_defaults(${name})
@@ -37,6 +38,12 @@ function(bikesim_add_test name)
     BIKESIM_REFERENCE_DIR="${BIKESIM_REFERENCE_DIR}"
     BIKESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BIKESIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endfunction()
+
+# bikesim_add_test(<name> SOURCES ... DEPS ... [LABELS ...]): a doctest executable registered case by case.
+function(bikesim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  bikesim_add_test_executable(${name} SOURCES ${ARG_SOURCES} DEPS ${ARG_DEPS})
   # 77: every test case of the run called skip_test() (tests/support/skip.hpp), e.g. one that needs root.
   if(ARG_LABELS)
     doctest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" SKIP_RETURN_CODE 77)
