@@ -13,8 +13,8 @@ RIG=$1
 MASTER=$2
 DECODE=$3
 WORK=${4:-$PWD}/can_rig_vcan.work
-rm -rf "$WORK"
-mkdir -p "$WORK"
+. "$(dirname "$0")/../support/checks.sh"
+fresh_dir "$WORK"
 CFG=$WORK/vcan.toml
 # The guest runs under TCG on a shared build machine, where stalls of tens of ms are normal (vcan-vm.md): the
 # protocol runs at 100 Hz here (10 ms per SYNC for the emulator to answer) with timeouts to match. The same code runs
@@ -27,30 +27,13 @@ DISABLE_BOUND_MS=1500     # disable_timeout_ms + 1 s: processes in the guest sta
 HB_DETECT_BOUND_MS=2000   # drive_heartbeat_consumer_timeout_ms + 1 s of guest jitter
 STOP_BOUND_MS=2000        # from the heartbeat loss to the motor at rest (quick stop from 2 rad/s; sim timeout 0.5 s)
 
-. "$(dirname "$0")/../support/checks.sh"
-RIG_PID=
-start_rig() {
-  local name=$1
-  shift
-  "$RIG" --can vcan0 --config "$CFG" "$@" 2> "$WORK/$name.rig.log" &
-  RIG_PID=$!
-  for _ in $(seq 100); do
-    grep -q "emulating drive node" "$WORK/$name.rig.log" 2> /dev/null && return 0
-    sleep 0.05
-  done
-  bad "$name: the emulator did not come up"
-  cat "$WORK/$name.rig.log"
-}
-stop_rig() {
-  kill -TERM "$RIG_PID" 2> /dev/null
-  wait "$RIG_PID" 2> /dev/null
-}
+. "$(dirname "$0")/../support/rig_emulator.sh"
 # ms timestamp of the first rig log line matching a pattern
 log_ms() { grep -m1 "$2" "$1" | sed -E 's/^\[bikesim-rig +([0-9.]+) ms\].*/\1/'; }
 less_than() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && a + 0 < b + 0) }'; }
 
 # 1. boot, enable, $CYCLES cycles of a sine command; candump of the run; replay through the decoder.
-start_rig normal
+start_rig normal "$CFG"
 # -T: candump ends by itself after 2 s without frames, i.e. after it has drained its backlog (a signal would drop
 # what it has not read yet: under TCG it can lag by seconds).
 candump -L -r 8388608 -T 2000 vcan0 > "$WORK/normal.candump" &
@@ -81,7 +64,7 @@ check "decoded log has SDO traffic" grep -q "^SDO master" "$WORK/normal.decoded"
 check "canplayer accepts the log (replayed onto vcan0)" canplayer -I "$WORK/normal.candump" vcan0=vcan0 -g 0 -l 1
 
 # 2. a drive without CSV: profile velocity.
-start_rig pv --pv-only
+start_rig pv "$CFG" --pv-only
 "$MASTER" --can vcan0 --config "$CFG" --cycles 50 > "$WORK/pv.out" 2>&1
 status=$?
 stop_rig
@@ -89,7 +72,7 @@ check "PV-only drive runs in mode 3 (status $status)" grep -q "START ok mode=3" 
 check "PV-only run exits 0" test "$status" -eq 0
 
 # 3. an SDO abort at boot fails start() and names it.
-start_rig sdoabort --fault "0 sdo-abort 0x6060 0x06090030"
+start_rig sdoabort "$CFG" --fault "0 sdo-abort 0x6060 0x06090030"
 "$MASTER" --can vcan0 --config "$CFG" --expect-start-failure > "$WORK/sdoabort.out" 2>&1
 status=$?
 stop_rig
@@ -107,7 +90,7 @@ for entry in "$T drop-tpdo 3000|no fresh PDO" "$T wrong-dlc 3000|no fresh PDO" "
   expected=${entry#*|}
   i=$((i + 1))
   name="fault$i"
-  start_rig "$name" --fault "$fault"
+  start_rig "$name" "$CFG" --fault "$fault"
   "$MASTER" --can vcan0 --config "$CFG" --cycles $CYCLES --rate-radps 1 --expect-fault > "$WORK/$name.out" 2>&1
   status=$?
   sleep 0.3
@@ -122,7 +105,7 @@ for entry in "$T drop-tpdo 3000|no fresh PDO" "$T wrong-dlc 3000|no fresh PDO" "
 done
 
 # 5. kill -9 of the master: the drive's heartbeat consumer (0x1016) stops the motor by itself.
-start_rig kill
+start_rig kill "$CFG"
 "$MASTER" --can vcan0 --config "$CFG" --cycles 100000 --rate-radps 2 > "$WORK/kill.out" 2>&1 &
 master=$!
 for _ in $(seq 200); do

@@ -10,9 +10,8 @@
 set -u
 BIKESIMD=$1 CTL=$2 SRC=$3 DOMAIN=$5
 WORK=$4/daemon_dds.work
-rm -rf "$WORK"
-mkdir -p "$WORK"
 . "$(dirname "$0")/../support/checks.sh"
+fresh_dir "$WORK"
 . "$(dirname "$0")/../support/daemon_config.sh"
 write_config() {  # file dds_enabled
   daemon_config "/dev/shm/bikesim-dds-test-$$" "$WORK/control.sock" "$2" "$DOMAIN" "$SRC/config/dds-local.xml" \

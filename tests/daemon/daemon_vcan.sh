@@ -14,9 +14,9 @@
 set -u
 BIKESIMD=$1 CTL=$2 BIKESIM=$3 RIG=$4
 WORK=$5/daemon_vcan.work
-rm -rf "$WORK"
-mkdir -p "$WORK"
 . "$(dirname "$0")/../support/checks.sh"
+. "$(dirname "$0")/../support/rig_emulator.sh"
+fresh_dir "$WORK"
 
 CFG=$WORK/daemon.toml
 cat > "$CFG" <<TOML
@@ -45,15 +45,6 @@ backend = "can"
 TOML
 cat "$(dirname "$0")/../support/vcan-rig-can.toml" >> "$CFG"
 
-start_rig() {  # name [config]: the emulator reads the daemon's config (its bars start at that config's x0 steer)
-  "$RIG" --can vcan0 --config "${2:-$CFG}" --rider hands-off 2> "$WORK/$1.rig.log" &
-  RIG_PID=$!
-  for _ in $(seq 200); do
-    grep -q "emulating drive node" "$WORK/$1.rig.log" 2> /dev/null && return 0
-    sleep 0.05
-  done
-  bad "$1: the emulator did not come up"
-}
 wait_for_log() {  # file pattern tries
   for _ in $(seq "$3"); do
     grep -q "$2" "$1" 2> /dev/null && return 0
@@ -63,7 +54,7 @@ wait_for_log() {  # file pattern tries
 }
 
 # 1 + 2 + 3: a 10 s run (1000 cycles at 100 Hz), recorded from the first cycle.
-start_rig run
+start_rig run "$CFG" --rider hands-off  # its bars start at the config's x0 steer
 "$BIKESIMD" --config "$CFG" > "$WORK/run.daemon.log" 2>&1 &
 daemon=$!
 check "the daemon comes up READY on the emulated drive" wait_for_log "$WORK/run.daemon.log" "ready: loop running" 600
@@ -80,8 +71,7 @@ check "SIGTERM: the daemon exits 0" test "$status" -eq 0
 check "SIGTERM: the daemon disabled the drive" grep -q "motor stopped, drive disabled" "$WORK/run.daemon.log"
 sleep 0.5
 check "the emulated drive saw quick stop + disable voltage" grep -Eqi "quick stop|switch on disabled|disable" "$WORK/run.rig.log"
-kill -TERM "$RIG_PID" 2> /dev/null
-wait "$RIG_PID" 2> /dev/null
+stop_rig
 
 "$BIKESIM" simulate --rig none --config "$CFG" --duration 10 --dt 0.01 --out "$WORK/whipple.csv" --quiet
 rms=$(python3 - "$WORK/run.csv" "$WORK/whipple.csv" <<'PY'
@@ -105,7 +95,7 @@ check "Fig. 3a through CAN: RMS phi $rms_phi deg < 1.5" awk -v v="$rms_phi" 'BEG
 check "Fig. 3a through CAN: RMS delta $rms_delta deg < 1.5" awk -v v="$rms_delta" 'BEGIN { exit !(v < 1.5) }'
 
 # 4: kill -9 of the daemon while it drives the motor.
-start_rig kill
+start_rig kill "$CFG" --rider hands-off
 "$BIKESIMD" --config "$CFG" > "$WORK/kill.daemon.log" 2>&1 &
 daemon=$!
 wait_for_log "$WORK/kill.daemon.log" "ready: loop running" 600
@@ -115,8 +105,7 @@ wait "$daemon" 2> /dev/null
 check "kill -9: the drive detects the lost heartbeat of bikesimd (node 127)" \
   wait_for_log "$WORK/kill.rig.log" "heartbeat of node 127 lost" 60
 check "kill -9: the motor comes to rest unpowered" wait_for_log "$WORK/kill.rig.log" "motor at rest and unpowered" 60
-kill -TERM "$RIG_PID" 2> /dev/null
-wait "$RIG_PID" 2> /dev/null
+stop_rig
 
 # 5: the torque mode through CAN (9 m/s, where the static steer stiffness is positive: the bars oscillate hands-off).
 TCFG=$WORK/torque.toml
@@ -128,7 +117,7 @@ cat >> "$TCFG" <<'TOML'
 [rig.virtual.steering]
 bearing_friction_Nms_per_rad = 1.0
 TOML
-start_rig torque "$TCFG"
+start_rig torque "$TCFG" --rider hands-off
 "$BIKESIMD" --config "$TCFG" > "$WORK/torque.daemon.log" 2>&1 &
 daemon=$!
 wait_for_log "$WORK/torque.daemon.log" "ready: loop running" 600
@@ -137,8 +126,7 @@ kill -TERM "$daemon"
 wait "$daemon" 2> /dev/null
 check "torque mode: the emulated drive runs mode 10" grep -q "mode of operation 10 (cyclic synchronous torque)" \
   "$WORK/torque.rig.log"
-kill -TERM "$RIG_PID" 2> /dev/null
-wait "$RIG_PID" 2> /dev/null
+stop_rig
 "$BIKESIM" model --json --config "$TCFG" --speeds 9:9:1 > "$WORK/model.json"
 check "torque mode: T_delta = (K11 - K01 K10 / K00) delta_meas and the drive applies -T_delta" python3 - \
   "$WORK/torque.csv" "$WORK/model.json" <<'PY'

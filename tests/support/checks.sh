@@ -8,3 +8,5 @@ check() {
   shift
   if "$@"; then ok "$what"; else bad "$what"; fi
 }
+# `fresh_dir DIR`: DIR empty (a test's work folder, left by the previous run).
+fresh_dir() { rm -rf "$1" && mkdir -p "$1"; }
