@@ -16,21 +16,13 @@ using namespace std::chrono_literals;
 
 namespace {
 
-struct Ctl {
-  int status = -1;
-  std::string output;
-};
+using Ctl = ProgramRun;
 
 Ctl calibrate(const DaemonFiles& files, const std::vector<std::string>& args) {
   std::vector<std::string> argv = {bikesimctl_path(), "--ring", files.ring, "calibrate"};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.insert(argv.end(), {"--config", files.config, "--duration-s", "2"});
-  const std::string log = files.dir + "/ctl.log";
-  ChildProcess ctl(argv, {}, log);
-  Ctl r;
-  r.status = ctl.wait_for(60s).value_or(-1);
-  r.output = read_file(log);
-  return r;
+  return run_program(argv, 60s, "ctl-calibrate");
 }
 
 // Starts bikesimd on `files`, runs `calibrate <method> --write`, and checks that it is refused (exit 4) with

@@ -16,25 +16,18 @@ using namespace std::chrono_literals;
 
 namespace {
 
-struct Ctl {
-  int code = -1;
-  std::string text;
-};
+using Ctl = ProgramRun;
 
-// bikesimctl --ring --socket ARGS..., its exit code and output.
+// bikesimctl --ring --socket ARGS..., its exit status and output.
 Ctl ctl(const DaemonFiles& files, const std::vector<std::string>& args) {
-  static int n = 0;
-  const std::string log = files.dir + "/ctl-" + std::to_string(++n) + ".log";
   std::vector<std::string> argv{bikesimctl_path(), "--ring", files.ring, "--socket", files.socket};
   argv.insert(argv.end(), args.begin(), args.end());
-  ChildProcess p(argv, {}, log);
-  const auto rc = p.wait_for(20s);
-  return {rc.value_or(-1), read_file(log)};
+  return run_program(argv, 20s, "ctl");
 }
 
 nlohmann::json status(const DaemonFiles& files) {
   const Ctl s = ctl(files, {"status", "--json"});
-  return nlohmann::json::parse(s.text, nullptr, false);
+  return nlohmann::json::parse(s.output, nullptr, false);
 }
 
 bool wait_for_state(const DaemonFiles& files, const std::string& state) {
@@ -65,25 +58,25 @@ struct RunningDaemon {
 TEST_CASE("applied, no change, rejected, and a command whose outcome was unknown is never applied later") {
   RunningDaemon d;
   const Ctl unchanged = ctl(d.files, {"resume"});
-  CHECK_MESSAGE(unchanged.code == 8, unchanged.text);
-  CHECK(contains(unchanged.text, "resume: no change"));
+  CHECK_MESSAGE(unchanged.status == 8, unchanged.output);
+  CHECK(contains(unchanged.output, "resume: no change"));
   const Ctl paused = ctl(d.files, {"pause"});
-  CHECK_MESSAGE(paused.code == 0, paused.text);
-  CHECK(contains(paused.text, "pause: applied by the loop at cycle"));
+  CHECK_MESSAGE(paused.status == 0, paused.output);
+  CHECK(contains(paused.output, "pause: applied by the loop at cycle"));
   const Ctl refused = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.1"});
-  CHECK_MESSAGE(refused.code == 4, refused.text);
-  CHECK(contains(refused.text, "perturb rejected (not applied): only while RUNNING"));
+  CHECK_MESSAGE(refused.status == 4, refused.output);
+  CHECK(contains(refused.output, "perturb rejected (not applied): only while RUNNING"));
 
   d.daemon.signal(SIGSTOP);
   const Ctl unknown = ctl(d.files, {"resume", "--ack-timeout-s", "0.5"});
   d.daemon.signal(SIGCONT);
-  CHECK_MESSAGE(unknown.code == 7, unknown.text);
-  CHECK(contains(unknown.text, "resume: outcome unknown"));
-  CHECK(contains(unknown.text, "check `bikesimctl status`"));
+  CHECK_MESSAGE(unknown.status == 7, unknown.output);
+  CHECK(contains(unknown.output, "resume: outcome unknown"));
+  CHECK(contains(unknown.output, "check `bikesimctl status`"));
   // The loop takes commands in order: when this pause is decided, the late resume was taken (and dropped)
   // before.
   const Ctl after = ctl(d.files, {"pause"});
-  CHECK_MESSAGE(after.code == 8, after.text);
+  CHECK_MESSAGE(after.status == 8, after.output);
   CHECK(status(d.files)["state"] == "PAUSED");
 }
 
@@ -98,12 +91,12 @@ TEST_CASE("perturb --at-cycle: in the recording from exactly that cycle, for exa
   const std::uint64_t at = now + 1500;
   const Ctl p = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.05",
                               "--at-cycle", std::to_string(at), "--ack-timeout-s", "10"});
-  CHECK_MESSAGE(p.code == 0, p.text);
-  CHECK(contains(p.text, "applied by the loop at cycle " + std::to_string(at) + " "));
+  CHECK_MESSAGE(p.status == 0, p.output);
+  CHECK(contains(p.output, "applied by the loop at cycle " + std::to_string(at) + " "));
   const Ctl passed = ctl(d.files, {"perturb", "--roll", "--amplitude-nm", "5", "--duration-s", "0.05",
                                    "--at-cycle", std::to_string(now)});
-  CHECK_MESSAGE(passed.code == 4, passed.text);
-  CHECK(contains(passed.text, "had already passed"));
+  CHECK_MESSAGE(passed.status == 4, passed.output);
+  CHECK(contains(passed.output, "had already passed"));
   REQUIRE(record.wait_for(20s).value_or(-1) == 0);
 
   const CsvTable table = read_csv(csv);
@@ -130,7 +123,7 @@ Ctl resume_when_homed(const DaemonFiles& files) {
   Ctl r;
   for (int i = 0; i < 200; ++i) {
     r = ctl(files, {"resume"});
-    if (r.code != 4 || !contains(r.text, "still moving to x0")) return r;
+    if (r.status != 4 || !contains(r.output, "still moving to x0")) return r;
     std::this_thread::sleep_for(50ms);
   }
   return r;
@@ -144,36 +137,36 @@ TEST_CASE(
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_state(files, "READY"));
   const Ctl start = resume_when_homed(files);
-  REQUIRE_MESSAGE(start.code == 0, start.text);
-  REQUIRE(ctl(files, {"set-speed", "3"}).code == 0);  // below the weave speed
+  REQUIRE_MESSAGE(start.status == 0, start.output);
+  REQUIRE(ctl(files, {"set-speed", "3"}).status == 0);  // below the weave speed
   const Ctl pulse = ctl(files, {"perturb", "--roll", "--amplitude-nm", "10", "--duration-s", "0.1"});
-  REQUIRE_MESSAGE(pulse.code == 0, pulse.text);
+  REQUIRE_MESSAGE(pulse.status == 0, pulse.output);
   REQUIRE(wait_for_state(files, "FAULT"));
   CHECK(status(files)["fault"] == "steer beyond end-stop");
 
   // What FAULT allows (docs/design.md §15): resume and reset are rejected, set-speed is applied.
   const Ctl early = ctl(files, {"resume"});
-  CHECK_MESSAGE(early.code == 4, early.text);
-  CHECK(contains(early.text, "clear-fault first"));
-  CHECK(ctl(files, {"reset", "--x0-deg", "0,0,0,0"}).code == 4);
-  CHECK(ctl(files, {"set-speed", "5"}).code == 0);  // self-stable: the recovered run stays up
+  CHECK_MESSAGE(early.status == 4, early.output);
+  CHECK(contains(early.output, "clear-fault first"));
+  CHECK(ctl(files, {"reset", "--x0-deg", "0,0,0,0"}).status == 4);
+  CHECK(ctl(files, {"set-speed", "5"}).status == 0);  // self-stable: the recovered run stays up
 
   const Ctl clear = ctl(files, {"clear-fault"});
-  CHECK_MESSAGE(clear.code == 0, clear.text);
-  CHECK(contains(clear.text, "clear_fault: applied by the loop at cycle"));
+  CHECK_MESSAGE(clear.status == 0, clear.output);
+  CHECK(contains(clear.output, "clear_fault: applied by the loop at cycle"));
   CHECK(status(files)["state"] == "READY");
   const Ctl reset = ctl(files, {"reset", "--x0-deg", "0,0,0,0"});
-  CHECK_MESSAGE(reset.code == 0, reset.text);
+  CHECK_MESSAGE(reset.status == 0, reset.output);
   const Ctl resume = resume_when_homed(files);
-  CHECK_MESSAGE(resume.code == 0, resume.text);
-  CHECK(contains(resume.text, "resume: applied by the loop at cycle"));
+  CHECK_MESSAGE(resume.status == 0, resume.output);
+  CHECK(contains(resume.output, "resume: applied by the loop at cycle"));
   const auto running = status(files);
   CHECK(running["state"] == "RUNNING");
   CHECK(running["fault"] == "none");
   // A no-op is told apart from a change.
   const Ctl again = ctl(files, {"clear-fault"});
-  CHECK_MESSAGE(again.code == 8, again.text);
-  CHECK(ctl(files, {"resume"}).code == 8);
+  CHECK_MESSAGE(again.status == 8, again.output);
+  CHECK(ctl(files, {"resume"}).status == 8);
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_for(10s).value_or(-1) == 0);
   CHECK(contains(read_file(files.log), "motor stopped, drive disabled"));
@@ -183,17 +176,17 @@ TEST_CASE("a real bikesimd: FALLEN at 3 m/s, reset, resume -> RUNNING") {
   DaemonFiles files("[run]\nautostart = false\nspeed_mps = 3.0\ninitial_state_deg = [2.0, 0.0, 0.0, 0.0]\n");
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_for_state(files, "READY"));
-  REQUIRE(resume_when_homed(files).code == 0);
+  REQUIRE(resume_when_homed(files).status == 0);
   REQUIRE(wait_for_state(files, "FALLEN"));
   const Ctl early = ctl(files, {"resume"});
-  CHECK_MESSAGE(early.code == 4, early.text);
-  CHECK(contains(early.text, "reset first"));
-  CHECK(ctl(files, {"clear-fault"}).code == 8);  // nothing latched: no change
-  CHECK(ctl(files, {"set-speed", "5"}).code == 0);
+  CHECK_MESSAGE(early.status == 4, early.output);
+  CHECK(contains(early.output, "reset first"));
+  CHECK(ctl(files, {"clear-fault"}).status == 8);  // nothing latched: no change
+  CHECK(ctl(files, {"set-speed", "5"}).status == 0);
   const Ctl reset = ctl(files, {"reset", "--x0-deg", "0,0,0,0"});
-  CHECK_MESSAGE(reset.code == 0, reset.text);
+  CHECK_MESSAGE(reset.status == 0, reset.output);
   const Ctl resume = resume_when_homed(files);
-  CHECK_MESSAGE(resume.code == 0, resume.text);
+  CHECK_MESSAGE(resume.status == 0, resume.output);
   CHECK(status(files)["state"] == "RUNNING");
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_for(10s).value_or(-1) == 0);

@@ -16,25 +16,20 @@ TEST_CASE("a bad config exits 78 (EX_CONFIG) naming the key, its value and the a
     std::ofstream f(files.config);
     f << "[loop]\npriority = 0\n";
   }
-  ChildProcess d({bikesimd_path(), "--config", files.config}, {}, files.log);
-  const auto status = d.wait_for(30s);
-  REQUIRE(status.has_value());
-  CHECK(*status == 78);
-  const std::string log = read_file(files.log);
-  CHECK(contains(log, "loop.priority"));
-  CHECK(contains(log, "[1, 99]"));
+  const ProgramRun d = run_program({bikesimd_path(), "--config", files.config}, 30s, "bikesimd");
+  CHECK(d.status == 78);
+  CHECK(contains(d.output, "loop.priority"));
+  CHECK(contains(d.output, "[1, 99]"));
 }
 
 TEST_CASE("--check-config validates and prints the effective configuration") {
   DaemonFiles files;
-  ChildProcess d({bikesimd_path(), "--config", files.config, "--check-config"}, {}, files.log);
-  const auto status = d.wait_for(30s);
-  REQUIRE(status.has_value());
-  CHECK(*status == 0);
-  const std::string out = read_file(files.log);
-  CHECK(contains(out, "valid"));
-  CHECK(contains(out, "loop.rate_hz = 1000"));
-  CHECK(contains(out, "run.speed_mps = 5"));
+  const ProgramRun d =
+      run_program({bikesimd_path(), "--config", files.config, "--check-config"}, 30s, "bikesimd");
+  CHECK(d.status == 0);
+  CHECK(contains(d.output, "valid"));
+  CHECK(contains(d.output, "loop.rate_hz = 1000"));
+  CHECK(contains(d.output, "run.speed_mps = 5"));
 }
 
 TEST_CASE("SIGTERM stops the daemon cleanly: exit 0, drive disabled, ring and socket removed") {

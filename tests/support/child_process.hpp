@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -205,6 +206,28 @@ inline std::string read_file(const std::string& path) {
 inline std::string unique_name(const std::string& stem) {
   return stem + "-" + std::to_string(::getpid()) + "-" +
          std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000007);
+}
+
+// A program run to its end: its exit status (-1: still running after the timeout, then killed) and what it
+// wrote to stdout and stderr.
+struct ProgramRun {
+  int status = -1;
+  std::string output;
+};
+
+// Runs `argv` for at most `timeout`, its output through a log file /tmp/<stem>-<unique>.log (removed
+// afterwards).
+inline ProgramRun run_program(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
+                              const std::string& stem) {
+  const std::string log = "/tmp/" + unique_name(stem) + ".log";
+  ProgramRun r;
+  {
+    ChildProcess p(argv, {}, log);
+    r.status = p.wait_for(timeout).value_or(-1);
+  }  // a child still running is killed here, before its log is read
+  r.output = read_file(log);
+  std::remove(log.c_str());
+  return r;
 }
 
 }  // namespace bikesim::test

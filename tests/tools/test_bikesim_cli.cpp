@@ -24,19 +24,11 @@ namespace {
 const std::string kBikesim = std::string(BIKESIM_BINARY_DIR) + "/tools/bikesim/bikesim";
 const std::string kRef = BIKESIM_REFERENCE_DIR;
 
-struct Run {
-  int status;
-  std::string output;
-};
+using Run = ProgramRun;
 
 Run run(std::vector<std::string> args) {
-  const std::string log = "/tmp/" + unique_name("bikesim-cli") + ".log";
   args.insert(args.begin(), kBikesim);
-  ChildProcess p(args, {}, log);
-  const auto status = p.wait_for(120s);
-  Run r{status.value_or(-1), read_file(log)};
-  std::remove(log.c_str());
-  return r;
+  return run_program(args, 120s, "bikesim-cli");
 }
 
 // RMS difference of a column of our CSV (rad) against a column of the rig log (deg), over the log's 3 s.

@@ -30,19 +30,9 @@ const std::string kCtl = kBin + "/tools/bikesimctl/bikesimctl";
 const std::string kRig = kBin + "/tools/bikesim-rig/bikesim-rig";
 const std::string kMaster = kBin + "/tools/bikesim-rig/bikesim-can-master";
 
-struct Run {
-  int status;          // -1: still running after 30 s (killed)
-  std::string output;  // stdout + stderr
-};
+using Run = ProgramRun;
 
-Run run(const std::vector<std::string>& argv) {
-  const std::string log = "/tmp/" + unique_name("tool-inputs") + ".log";
-  ChildProcess p(argv, {}, log);
-  const auto status = p.wait_for(30s);
-  Run r{status.value_or(-1), read_file(log)};
-  std::remove(log.c_str());
-  return r;
-}
+Run run(const std::vector<std::string>& argv) { return run_program(argv, 30s, "tool-inputs"); }
 
 // Runs `argv` with stdout sent to `stdout_path` (e.g. /dev/full); the output is stderr only.
 Run run_with_stdout(std::vector<std::string> argv, const std::string& stdout_path) {

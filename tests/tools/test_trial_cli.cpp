@@ -20,19 +20,11 @@ namespace {
 
 const std::string kBikesim = std::string(BIKESIM_BINARY_DIR) + "/tools/bikesim/bikesim";
 
-struct Run {
-  int status;
-  std::string output;
-};
+using Run = ProgramRun;
 
 Run run(std::vector<std::string> args) {
-  const std::string log = "/tmp/" + unique_name("bikesim-trial") + ".log";
   args.insert(args.begin(), kBikesim);
-  ChildProcess p(args, {}, log);
-  const auto status = p.wait_for(300s);
-  Run r{status.value_or(-1), read_file(log)};
-  std::remove(log.c_str());
-  return r;
+  return run_program(args, 300s, "bikesim-trial");
 }
 
 std::string write_protocol(const std::string& text) {
