@@ -20,6 +20,7 @@
 
 #include "daemon_fixture.hpp"
 #include "skip.hpp"
+#include "unix_socket.hpp"
 
 using namespace bikesim::test;
 using namespace std::chrono_literals;
@@ -30,19 +31,6 @@ namespace {
 // Long enough that no connection of these tests is closed as idle while the test still counts on it (a slow
 // machine must not change what is counted).
 const std::string kLongIdle = "control_idle_timeout_s = 600\n";
-
-// A connected, blocking socket; -1 if connect() failed.
-int connect_to(const std::string& path) {
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  path.copy(addr.sun_path, sizeof(addr.sun_path) - 1);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 struct Sockets {
   std::vector<int> fds;
@@ -100,7 +88,7 @@ Received receive(const std::vector<int>& fds, bool until_eof, std::chrono::secon
 // One request on a fresh connection; the parsed answer (null if none came).
 json request(const std::string& socket, const std::string& line) {
   Sockets s;
-  const int fd = connect_to(socket);
+  const int fd = connect_unix(socket);
   if (fd < 0) return nullptr;
   s.fds.push_back(fd);
   const std::string out = line + "\n";
@@ -135,7 +123,7 @@ int run_ctl(const DaemonFiles& files, const std::string& command) {
 // request queued behind them was answered).
 void open_idle(Sockets& s, const std::string& socket, int n) {
   for (int i = 0; i < n; ++i) {
-    const int fd = connect_to(socket);
+    const int fd = connect_unix(socket);
     REQUIRE(fd >= 0);
     s.fds.push_back(fd);
   }
@@ -182,7 +170,7 @@ TEST_CASE("idle connections are closed after the idle timeout, each told why") {
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_running(files));
   Sockets idle;
-  for (int i = 0; i < 11; ++i) idle.fds.push_back(connect_to(files.socket));  // 8 regular + 3 on probation
+  for (int i = 0; i < 11; ++i) idle.fds.push_back(connect_unix(files.socket));  // 8 regular + 3 on probation
   const Received r = receive(idle.fds, true, 60s);
   CHECK(std::count(r.eof.begin(), r.eof.end(), true) == 11);
   CHECK(r.count_lines("no complete request line within 1 s") == 11);
@@ -217,7 +205,7 @@ TEST_CASE("the per-user limit is per user: another uid gets its own 8 connection
     if (::setgroups(1, &gid) != 0 || ::setresgid(gid, gid, gid) != 0 || ::setresuid(65534, 65534, 65534) != 0)
       ::_exit(3);
     std::vector<int> fds;
-    for (int i = 0; i < 8; ++i) fds.push_back(connect_to(files.socket));
+    for (int i = 0; i < 8; ++i) fds.push_back(connect_unix(files.socket));
     const std::string answer = request(files.socket, R"({"cmd":"status"})").dump() + "\n";
     [[maybe_unused]] auto n = ::write(to_parent[1], answer.data(), answer.size());
     char c = 0;
@@ -263,7 +251,7 @@ TEST_CASE("out of file descriptors: every client gets an answer and the control 
   const json before = control_status(files.socket);  // (uses one of the two, then frees it)
   Sockets clients;
   for (int i = 0; i < 10; ++i) {
-    const int fd = connect_to(files.socket);
+    const int fd = connect_unix(files.socket);
     REQUIRE(fd >= 0);
     clients.fds.push_back(fd);
   }
@@ -296,7 +284,7 @@ TEST_CASE(
   ChildProcess daemon({bikesimd_path(), "--config", files.config}, {}, files.log);
   REQUIRE(wait_running(files));
   const std::size_t lines_at_start = count_log_lines(read_file(files.log), "control");
-  for (int i = 0; i < 200; ++i) ::close(connect_to(files.socket));  // connect and go
+  for (int i = 0; i < 200; ++i) ::close(connect_unix(files.socket));  // connect and go
   Sockets held;
   open_idle(held, files.socket, 300);  // 8 regular, 4 on probation, 288 evicted
   const json control = control_status(files.socket);

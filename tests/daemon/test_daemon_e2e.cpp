@@ -3,12 +3,12 @@
 // kept).
 #include <doctest/doctest.h>
 #include <sys/socket.h>
-#include <sys/un.h>
 
 #include <cmath>
 
 #include "csv_table.hpp"
 #include "daemon_fixture.hpp"
+#include "unix_socket.hpp"
 
 using namespace bikesim::test;
 using namespace std::chrono_literals;
@@ -18,24 +18,13 @@ namespace {
 // One request line -> one answer line on the daemon's control socket.
 class ControlConnection {
  public:
-  explicit ControlConnection(const std::string& path) {
-    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    path.copy(addr.sun_path, sizeof(addr.sun_path) - 1);
-    REQUIRE(::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0);
+  explicit ControlConnection(const std::string& path) : fd_(connect_unix(path)) {
+    REQUIRE(fd_ >= 0);
     timeval tv{5, 0};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
   }
   ~ControlConnection() { ::close(fd_); }
-  std::string request(const std::string& line) {
-    const std::string out = line + "\n";
-    REQUIRE(::send(fd_, out.data(), out.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(out.size()));
-    std::string answer;
-    char c = 0;
-    while (::recv(fd_, &c, 1, 0) == 1 && c != '\n') answer += c;
-    return answer;
-  }
+  std::string request(const std::string& line) { return request_line(fd_, line); }
 
  private:
   int fd_ = -1;

@@ -11,19 +11,18 @@
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
 #include "ring_test_support.hpp"
+#include "unix_socket.hpp"
 
 using namespace bikesim;
 using namespace bikesim::ipc;
+using bikesim::test::request_line;
 using nlohmann::json;
 
 namespace {
 
 int raw_connect(const std::string& path) {
-  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  path.copy(addr.sun_path, sizeof(addr.sun_path) - 1);
-  REQUIRE(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0);
+  const int fd = bikesim::test::connect_unix(path);
+  REQUIRE(fd >= 0);
   return fd;
 }
 
@@ -38,15 +37,6 @@ std::string read_to_eof(int fd) {
     if (n <= 0) return all;
     all.append(buf, static_cast<std::size_t>(n));
   }
-}
-
-std::string answer(int fd, const std::string& line) {
-  const std::string out = line + "\n";
-  REQUIRE(::send(fd, out.data(), out.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(out.size()));
-  std::string got;
-  char c = 0;
-  while (::recv(fd, &c, 1, 0) == 1 && c != '\n') got += c;
-  return got;
 }
 
 struct Server {
@@ -89,19 +79,19 @@ TEST_CASE("connections: probation serves shutdown/pause/status only, and a newer
   o.idle_timeout_s = 600;
   Server s(o);
   const int regular = raw_connect(s.path);
-  CHECK(json::parse(answer(regular, R"({"cmd":"resume"})"))["ok"] == true);
+  CHECK(json::parse(request_line(regular, R"({"cmd":"resume"})"))["ok"] == true);
   const int probation = raw_connect(s.path);
-  const json refused = json::parse(answer(probation, R"({"cmd":"resume"})"));
+  const json refused = json::parse(request_line(probation, R"({"cmd":"resume"})"));
   CHECK(refused["ok"] == false);
   CHECK(refused["error"].get<std::string>().find("may only send shutdown, pause or status") !=
         std::string::npos);
-  CHECK(json::parse(answer(probation, R"({"cmd":"pause"})"))["ok"] == true);
-  const json status = json::parse(answer(probation, R"({"cmd":"status"})"));
+  CHECK(json::parse(request_line(probation, R"({"cmd":"pause"})"))["ok"] == true);
+  const json status = json::parse(request_line(probation, R"({"cmd":"status"})"));
   CHECK(status["control"]["regular"] == 1);
   CHECK(status["control"]["probation"] == 1);
   const int newer = raw_connect(s.path);
   CHECK(read_to_eof(probation).find("a newer connection took this spare slot") != std::string::npos);
-  CHECK(json::parse(answer(newer, R"({"cmd":"shutdown"})"))["ok"] == true);
+  CHECK(json::parse(request_line(newer, R"({"cmd":"shutdown"})"))["ok"] == true);
   const ControlCounters c = s.server.counters();
   CHECK(c.probation_admitted == 2);
   CHECK(c.probation_rejected == 1);
