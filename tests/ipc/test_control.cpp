@@ -14,12 +14,14 @@
 #include "bikesim/core/units.hpp"
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
+#include "control_test_support.hpp"
 #include "ring_test_support.hpp"
 
 using bikesim::core::kPi;
 
 using namespace bikesim;
 using namespace bikesim::ipc;
+using namespace bikesim::ipc::test;  // parse, error_of, contains (control_test_support.hpp)
 using nlohmann::json;
 
 namespace {
@@ -29,15 +31,6 @@ ControlServerOptions options_for(const std::string& path) {
   o.socket_path = path;
   return o;
 }
-
-Result<ControlRequest> parse(const std::string& line) { return parse_control_request(line, ControlLimits{}); }
-
-std::string error_of(const std::string& line) {
-  auto r = parse(line);
-  return r.ok() ? std::string("<accepted>") : r.error().message;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 struct ServerFixture {
   std::string path = ipc::test::unique_socket_path("ctl");
