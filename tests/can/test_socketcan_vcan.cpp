@@ -92,15 +92,32 @@ class RawPeer {
   int fd_ = -1;
 };
 
+// A raw frame for RawPeer: `can_id` with its flag bits (CAN_EFF_FLAG, CAN_ERR_FLAG), `len` data bytes, all
+// zero.
+can_frame raw_frame(canid_t can_id, std::uint8_t len) {
+  can_frame f{};
+  f.can_id = can_id;
+  f.len = len;
+  return f;
+}
+
+// Two buses open on vcan0: one sends, the other receives (a socket does not receive its own frames).
+struct BusPair {
+  SocketCanBus tx;
+  SocketCanBus rx;
+  BusPair() {
+    REQUIRE_NOTHROW(tx.open(kInterface));
+    REQUIRE_NOTHROW(rx.open(kInterface));
+  }
+};
+
 int sh(const std::string& command) { return std::system(command.c_str()); }
 
 }  // namespace
 
 TEST_CASE("a frame sent on vcan0 by one bus is received by another, with its content") {
-  SocketCanBus a;
-  SocketCanBus b;
-  REQUIRE_NOTHROW(a.open(kInterface));
-  REQUIRE_NOTHROW(b.open(kInterface));
+  BusPair buses;
+  auto& [a, b] = buses;
   CHECK(a.interface_name() == kInterface);
 
   CHECK(a.send(frame(0x181, 8, 10)) == SendResult::kSent);
@@ -136,17 +153,13 @@ TEST_CASE("receive_own_messages delivers the socket's own frames") {
 }
 
 TEST_CASE("kernel receive filters deliver only the listed ids") {
-  SocketCanBus tx;
-  SocketCanBus rx;
-  REQUIRE_NOTHROW(tx.open(kInterface));
-  REQUIRE_NOTHROW(rx.open(kInterface));
+  BusPair buses;
+  auto& [tx, rx] = buses;
   const std::uint32_t ids[] = {0x181, 0x281};
   REQUIRE_NOTHROW(rx.set_filters(ids));
 
   RawPeer peer(kInterface);
-  can_frame extended{};
-  extended.can_id = 0x181 | CAN_EFF_FLAG;  // same low bits, but a 29-bit id: must not pass
-  extended.len = 1;
+  can_frame extended = raw_frame(0x181 | CAN_EFF_FLAG, 1);  // same low bits, but a 29-bit id: must not pass
   peer.send(extended);
   CHECK(tx.send(frame(0x182, 1)) == SendResult::kSent);
   CHECK(tx.send(frame(0x080, 1)) == SendResult::kSent);
@@ -189,10 +202,8 @@ TEST_CASE("kernel receive filters deliver only the listed ids") {
 }
 
 TEST_CASE("receive timestamps are kernel stamps on CLOCK_MONOTONIC, non-zero and monotonic") {
-  SocketCanBus tx;
-  SocketCanBus rx;
-  REQUIRE_NOTHROW(tx.open(kInterface));
-  REQUIRE_NOTHROW(rx.open(kInterface));
+  BusPair buses;
+  auto& [tx, rx] = buses;
   constexpr int kFrames = 20;
   const std::uint64_t before = monotonic_ns();
   for (int i = 0; i < kFrames; ++i)
@@ -221,19 +232,13 @@ TEST_CASE("error frames on the bus are decoded and counted, and the error mask s
   RawPeer peer(kInterface);
 
   // vcan delivers an error-flagged frame from user space like a controller's error frame.
-  can_frame passive{};
-  passive.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL | CAN_ERR_CNT;
-  passive.len = CAN_ERR_DLC;
+  can_frame passive = raw_frame(CAN_ERR_FLAG | CAN_ERR_CRTL | CAN_ERR_CNT, CAN_ERR_DLC);
   passive.data[1] = CAN_ERR_CRTL_TX_PASSIVE;
   passive.data[6] = 128;
   peer.send(passive);
-  can_frame bus_off{};
-  bus_off.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
-  bus_off.len = CAN_ERR_DLC;
+  can_frame bus_off = raw_frame(CAN_ERR_FLAG | CAN_ERR_BUSOFF, CAN_ERR_DLC);
   peer.send(bus_off);
-  can_frame marker{};
-  marker.can_id = 0x123;
-  marker.len = 0;
+  can_frame marker = raw_frame(0x123, 0);
   peer.send(marker);
 
   CanFrame got;
@@ -245,9 +250,7 @@ TEST_CASE("error frames on the bus are decoded and counted, and the error mask s
   CHECK(rx.bus_state() == BusState::kBusOff);
   CHECK(rx.last_error_frame().bus_off);
 
-  can_frame restarted{};
-  restarted.can_id = CAN_ERR_FLAG | CAN_ERR_RESTARTED;
-  restarted.len = CAN_ERR_DLC;
+  can_frame restarted = raw_frame(CAN_ERR_FLAG | CAN_ERR_RESTARTED, CAN_ERR_DLC);
   peer.send(restarted);
   peer.send(marker);
   REQUIRE(receive_within(rx, got, 1000));
@@ -278,14 +281,10 @@ TEST_CASE("a received frame with a DLC above 8 is counted and dropped") {
   SocketCanBus rx;
   REQUIRE_NOTHROW(rx.open(kInterface));
   RawPeer peer(kInterface);
-  can_frame bad{};
-  bad.can_id = 0x181;
-  bad.len = 8;
+  can_frame bad = raw_frame(0x181, 8);
   bad.len8_dlc = 12;  // DLC 12 on the wire, 8 data bytes (how SocketCAN reports DLC 9..15 of classic CAN)
   peer.send(bad);
-  can_frame good{};
-  good.can_id = 0x182;
-  good.len = 2;
+  can_frame good = raw_frame(0x182, 2);
   peer.send(good);
   CanFrame got;
   REQUIRE(receive_within(rx, got, 1000));
@@ -378,17 +377,11 @@ TEST_CASE("open names the interface and says what is wrong") {
 }
 
 TEST_CASE("send and receive do not allocate (data, error and invalid frames, empty queue)") {
-  SocketCanBus tx;
-  SocketCanBus rx;
-  REQUIRE_NOTHROW(tx.open(kInterface));
-  REQUIRE_NOTHROW(rx.open(kInterface));
+  BusPair buses;
+  auto& [tx, rx] = buses;
   RawPeer peer(kInterface);
-  can_frame bus_off{};
-  bus_off.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
-  bus_off.len = CAN_ERR_DLC;
-  can_frame bad_dlc{};
-  bad_dlc.can_id = 0x181;
-  bad_dlc.len = 8;
+  can_frame bus_off = raw_frame(CAN_ERR_FLAG | CAN_ERR_BUSOFF, CAN_ERR_DLC);
+  can_frame bad_dlc = raw_frame(0x181, 8);
   bad_dlc.len8_dlc = 15;
   peer.send(bus_off);
   peer.send(bad_dlc);
