@@ -19,6 +19,18 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 const std::string kLocal = std::string(BIKESIM_SOURCE_DIR) + "/config/dds-local.xml";
 const std::string kLab = std::string(BIKESIM_SOURCE_DIR) + "/config/dds-lab.xml";
+
+eprosima::fastrtps::rtps::Locator_t ipv4_locator(const std::string& address) {
+  eprosima::fastrtps::rtps::Locator_t locator;
+  REQUIRE(eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address));
+  return locator;
+}
+
+// check_confined_to_host refuses `qos` with a message that contains `text`.
+void refused_naming(const fdds::DomainParticipantQos& qos, const char* text) {
+  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(qos, "x"), doctest::Contains(text),
+                       std::runtime_error);
+}
 }  // namespace
 
 TEST_CASE(
@@ -70,26 +82,18 @@ TEST_CASE("the lab profile parses - and the host-local check rejects it (it name
 
 TEST_CASE("profiles that could leave the host are refused by name") {
   fdds::DomainParticipantQos builtin;  // Fast DDS defaults: built-in UDP on every interface + multicast
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(builtin, "x"),
-                       doctest::Contains("useBuiltinTransports"), std::runtime_error);
+  refused_naming(builtin, "useBuiltinTransports");
   auto qos = bikesim::dds::load_participant_qos(kLocal, "bikesim_local");
   auto two = qos;
   two.transport().user_transports.push_back(
       std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(two, "x"), doctest::Contains("exactly one"),
-                       std::runtime_error);
+  refused_naming(two, "exactly one");
   auto multicast = qos;
-  eprosima::fastrtps::rtps::Locator_t group;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(group, 239, 255, 0, 1);
-  multicast.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(group);
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(multicast, "x"), doctest::Contains("multicast"),
-                       std::runtime_error);
+  multicast.wire_protocol().builtin.metatrafficMulticastLocatorList.push_back(ipv4_locator("239.255.0.1"));
+  refused_naming(multicast, "multicast");
   auto peer = qos;
-  eprosima::fastrtps::rtps::Locator_t remote;
-  eprosima::fastrtps::rtps::IPLocator::setIPv4(remote, 10, 0, 0, 7);
-  peer.wire_protocol().builtin.initialPeersList.push_back(remote);
-  CHECK_THROWS_WITH_AS(bikesim::dds::check_confined_to_host(peer, "x"), doctest::Contains("10.0.0.7"),
-                       std::runtime_error);
+  peer.wire_protocol().builtin.initialPeersList.push_back(ipv4_locator("10.0.0.7"));
+  refused_naming(peer, "10.0.0.7");
 }
 
 TEST_CASE("bad profile inputs are reported with the file or profile name") {
