@@ -6,34 +6,32 @@ import type { ChartPoint } from "./types";
 const kWindow_s = 10;
 const kDeg = 180 / Math.PI;
 
+// One strip chart: two series against t [s]; both charts of the panel look alike but for the title and the series.
+function twoSeriesChart(container: HTMLElement, title: string, a: uPlot.Series, b: uPlot.Series): uPlot {
+  const axes = [{ stroke: "#ddd", grid: { stroke: "#444" } }, { stroke: "#ddd", grid: { stroke: "#444" } }];
+  return new uPlot(
+    {
+      title,
+      width: 520, // the panel sizes itself to the charts
+      height: 130, axes, legend: { show: true },
+      scales: { x: { time: false } },
+      series: [{ label: "t [s]" }, a, b],
+    },
+    [[], [], []],
+    container,
+  );
+}
+
 export class StripCharts {
   private points: ChartPoint[] = [];
   private angles: uPlot;
   private torques: uPlot;
 
   constructor(container: HTMLElement) {
-    const width = 520; // the panel sizes itself to the charts
-    const axes = [{ stroke: "#ddd", grid: { stroke: "#444" } }, { stroke: "#ddd", grid: { stroke: "#444" } }];
-    this.angles = new uPlot(
-      {
-        title: "roll φ, steer δ [deg]",
-        width, height: 130, axes, legend: { show: true },
-        scales: { x: { time: false } },
-        series: [{ label: "t [s]" }, { label: "φ", stroke: "#ff6b6b", width: 2 }, { label: "δ", stroke: "#4dabf7", width: 2 }],
-      },
-      [[], [], []],
-      container,
-    );
-    this.torques = new uPlot(
-      {
-        title: "steer torque T_δ [N·m], steer-rate command [rad/s]",
-        width, height: 130, axes, legend: { show: true },
-        scales: { x: { time: false } },
-        series: [{ label: "t [s]" }, { label: "T_δ", stroke: "#ffd43b", width: 2 }, { label: "δ̇ cmd", stroke: "#69db7c", width: 2 }],
-      },
-      [[], [], []],
-      container,
-    );
+    this.angles = twoSeriesChart(container, "roll φ, steer δ [deg]",
+      { label: "φ", stroke: "#ff6b6b", width: 2 }, { label: "δ", stroke: "#4dabf7", width: 2 });
+    this.torques = twoSeriesChart(container, "steer torque T_δ [N·m], steer-rate command [rad/s]",
+      { label: "T_δ", stroke: "#ffd43b", width: 2 }, { label: "δ̇ cmd", stroke: "#69db7c", width: 2 });
   }
 
   clear(): void {
