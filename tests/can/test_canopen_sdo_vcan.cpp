@@ -1,12 +1,15 @@
 // SDO client over SocketCAN on vcan0 against the bikesim-rig process (run in the QEMU guest: ctest
 // vcan.test_canopen_sdo_vcan): expedited and segmented transfers both ways, aborts by name, a timeout.
 #include <doctest/doctest.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <string>
 
 #include "bikesim/can/clock.hpp"
@@ -14,6 +17,7 @@
 #include "bikesim/can/sdo_abort.hpp"
 #include "bikesim/can/sdo_blocking.hpp"
 #include "bikesim/can/socketcan_bus.hpp"
+#include "child_process.hpp"
 
 extern char** environ;
 using namespace bikesim::can;
@@ -21,11 +25,23 @@ using namespace bikesim::can;
 namespace {
 struct Emulator {
   pid_t pid = -1;
+  bool ready = false;
+  std::string log = "/tmp/sdo-vcan-rig-" + std::to_string(getpid()) + ".log";
   Emulator() {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
     const char* argv[] = {BIKESIM_RIG_EXE, "--can", "vcan0", nullptr};
-    if (posix_spawn(&pid, BIKESIM_RIG_EXE, nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
+    if (posix_spawn(&pid, BIKESIM_RIG_EXE, &actions, nullptr, const_cast<char**>(argv), environ) != 0)
       pid = -1;
-    usleep(500'000);  // let it open its socket
+    posix_spawn_file_actions_destroy(&actions);
+    // It answers once it says that it emulates the nodes. A fixed 0.5 s was too short for the
+    // software-emulated guest on a loaded host (the first upload timed out); the wait is bounded at 30 s.
+    for (int i = 0; pid > 0 && !ready && i < 600; ++i) {
+      ready = bikesim::test::read_file(log).find("emulating drive node") != std::string::npos;
+      if (!ready) usleep(50'000);
+    }
   }
   ~Emulator() {
     if (pid > 0) {
@@ -33,6 +49,8 @@ struct Emulator {
       int st = 0;
       waitpid(pid, &st, 0);
     }
+    std::cerr << bikesim::test::read_file(log);  // its log, as it used to write it to ours
+    std::remove(log.c_str());
   }
 };
 Emulator& emulator() {
@@ -45,7 +63,7 @@ struct Link {
   SdoClient sdo{bus, 1};
   SdoBlockingOptions opt;
   Link() {
-    REQUIRE(emulator().pid > 0);
+    REQUIRE(emulator().ready);
     REQUIRE_NOTHROW(bus.open("vcan0"));
     opt.timeout_ns = 2'000'000'000;  // generous: software-emulated guest
   }
