@@ -1,10 +1,5 @@
-# bikesimctl: watch and control a running bikesimd. One file per command group; the DDS commands come from
-# dds_commands.cpp when the DDS layer provides it, otherwise dds_commands_none.cpp registers nothing.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds_commands.cpp)
-  set(_bikesimctl_dds dds_commands.cpp)
-else()
-  set(_bikesimctl_dds dds_commands_none.cpp)
-endif()
+# bikesimctl: watch and control a running bikesimd. One file per command group; command_line.cpp registers
+# the options of all (the only file with CLI11).
 add_executable(bikesimctl
   main.cpp
   command_line.cpp
@@ -13,16 +8,14 @@ add_executable(bikesimctl
   trial_command.cpp
   control_commands.cpp
   calibrate_command.cpp
-  ${_bikesimctl_dds})
+  dds_commands.cpp)
 target_link_libraries(bikesimctl PRIVATE bikesim_platform bikesim_ipc bikesim_config bikesim_hal bikesim_trial CLI11::CLI11 fmt::fmt)
-if(TARGET bikesim_dds)
-  # The output of `pose` and `dds-status`, a library of its own so that tests/dds can run it in-process.
-  add_library(bikesimctl_dds_output STATIC dds_output.cpp)
-  target_include_directories(bikesimctl_dds_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(bikesimctl_dds_output PUBLIC bikesim_dds PRIVATE nlohmann_json::nlohmann_json)
-  bikesim_target_defaults(bikesimctl_dds_output)
-  target_link_libraries(bikesimctl PRIVATE bikesimctl_dds_output)
-endif()
+# The output of `pose` and `dds-status`, a library of its own so that tests/dds can run it in-process.
+add_library(bikesimctl_dds_output STATIC dds_output.cpp)
+target_include_directories(bikesimctl_dds_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bikesimctl_dds_output PUBLIC bikesim_dds PRIVATE nlohmann_json::nlohmann_json)
+bikesim_target_defaults(bikesimctl_dds_output)
+target_link_libraries(bikesimctl PRIVATE bikesimctl_dds_output)
 target_link_libraries(bikesimctl PRIVATE bikesim_tool_common)
 bikesim_target_defaults(bikesimctl)
 bikesim_program(bikesimctl SECTION 1 COMPLETION)
