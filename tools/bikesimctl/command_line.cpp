@@ -1,6 +1,6 @@
 // bikesimctl's command line: every option and subcommand, and the parse (exit code 2 for a bad command
-// line). The only file of bikesimctl with CLI11: the commands' work is in the *_command*.cpp files, which take
-// their options as the plain structs of commands.hpp and dds_output.hpp.
+// line). The only file of bikesimctl with CLI11: the commands' work is in the *_command*.cpp files, which
+// take their options as the plain structs of commands.hpp and dds_output.hpp.
 #include <CLI/CLI.hpp>
 #include <tuple>
 

@@ -52,7 +52,8 @@ int run_ring_dds_status(const CtlContext& ctx, const StatusCommandOptions& statu
   auto options = status;
   options.json = ctx.json;
   options.count = 1;
-  return exit_code_of([&options] { return run_status_command(options, std::cout, std::cerr, &g_interrupted); });
+  return exit_code_of(
+      [&options] { return run_status_command(options, std::cout, std::cerr, &g_interrupted); });
 }
 
 }  // namespace bikesim::ctl
