@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -163,7 +164,7 @@ class ChildProcess {
     envp.push_back(nullptr);
     const int e = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), envp.data());
     posix_spawn_file_actions_destroy(&actions);
-    if (e != 0) throw std::runtime_error("cannot start " + argv.at(0));
+    if (e != 0) throw std::runtime_error("cannot start " + argv.at(0) + ": " + std::strerror(e));
   }
   int reaped(int status) {
     exited_ = true;
