@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bikesim/config/config.hpp"
+#include "contains.hpp"
 
 namespace bikesim::config::testing {
 
@@ -19,8 +20,6 @@ inline std::string error_of(const std::string& text) {
   return {};
 }
 
-inline bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using bikesim::test::contains;
 
 }  // namespace bikesim::config::testing

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "contains.hpp"
 
 namespace bikesim::test {
 
@@ -42,10 +43,6 @@ struct DaemonFiles {
 inline std::string bikesimd_path() { return std::string(BIKESIM_BINARY_DIR) + "/daemon/bikesimd"; }
 inline std::string bikesimctl_path() {
   return std::string(BIKESIM_BINARY_DIR) + "/tools/bikesimctl/bikesimctl";
-}
-
-inline bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
 }
 
 // Waits until the file `path` contains `text` (a log line of a child process).

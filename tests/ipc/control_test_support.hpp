@@ -4,6 +4,7 @@
 #include <string>
 
 #include "bikesim/ipc/control_protocol.hpp"
+#include "contains.hpp"
 
 namespace bikesim::ipc::test {
 
@@ -17,8 +18,6 @@ inline std::string error_of(const std::string& line) {
   return r.ok() ? std::string("<accepted>") : r.error().message;
 }
 
-inline bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using bikesim::test::contains;
 
 }  // namespace bikesim::ipc::test

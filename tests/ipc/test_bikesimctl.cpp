@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "contains.hpp"
 #include "ring_test_support.hpp"
 
 using namespace bikesim::ipc;
@@ -30,7 +31,7 @@ Run ctl(const std::vector<std::string>& args, std::chrono::milliseconds timeout 
   return {code, child->output()};
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using bikesim::test::contains;
 
 struct FakeDaemon {
   std::string ring = test::unique_shm_path("ctl-ring");

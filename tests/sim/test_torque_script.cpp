@@ -8,6 +8,7 @@
 
 #include "bikesim/sim/rider.hpp"
 #include "bikesim/sim/torque_script.hpp"
+#include "contains.hpp"
 
 using namespace bikesim::sim;
 
@@ -17,7 +18,7 @@ std::string error_of(const std::string& text, std::string_view column = {}) {
   CHECK_FALSE(r.script.has_value());
   return r.error;
 }
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using bikesim::test::contains;
 }  // namespace
 
 TEST_CASE("torque script: t_s,T_Nm parsed, comments, CRLF and blank lines accepted") {
