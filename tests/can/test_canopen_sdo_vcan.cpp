@@ -1,12 +1,9 @@
 // SDO client over SocketCAN on vcan0 against the bikesim-rig process (run in the QEMU guest: ctest
 // vcan.test_canopen_sdo_vcan): expedited and segmented transfers both ways, aborts by name, a timeout.
 #include <doctest/doctest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -19,36 +16,18 @@
 #include "bikesim/can/socketcan_bus.hpp"
 #include "child_process.hpp"
 
-extern char** environ;
 using namespace bikesim::can;
 
 namespace {
 struct Emulator {
-  pid_t pid = -1;
-  bool ready = false;
-  std::string log = "/tmp/sdo-vcan-rig-" + std::to_string(getpid()) + ".log";
-  Emulator() {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    const char* argv[] = {BIKESIM_RIG_EXE, "--can", "vcan0", nullptr};
-    if (posix_spawn(&pid, BIKESIM_RIG_EXE, &actions, nullptr, const_cast<char**>(argv), environ) != 0)
-      pid = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    // It answers once it says that it emulates the nodes. A fixed 0.5 s was too short for the
-    // software-emulated guest on a loaded host (the first upload timed out); the wait is bounded at 30 s.
-    for (int i = 0; pid > 0 && !ready && i < 600; ++i) {
-      ready = bikesim::test::read_file(log).find("emulating drive node") != std::string::npos;
-      if (!ready) usleep(50'000);
-    }
-  }
+  std::string log = "/tmp/" + bikesim::test::unique_name("sdo-vcan-rig") + ".log";
+  bikesim::test::ChildProcess rig{{BIKESIM_RIG_EXE, "--can", "vcan0"}, {}, log};
+  // It answers once it says that it emulates the nodes. A fixed 0.5 s was too short for the software-emulated
+  // guest on a loaded host (the first upload timed out); the wait is bounded at 30 s.
+  bool ready = bikesim::test::wait_for_text(log, "emulating drive node", std::chrono::seconds(30));
   ~Emulator() {
-    if (pid > 0) {
-      kill(pid, SIGTERM);
-      int st = 0;
-      waitpid(pid, &st, 0);
-    }
+    rig.signal(SIGTERM);
+    rig.wait(std::chrono::seconds(10));
     std::cerr << bikesim::test::read_file(log);  // its log, as it used to write it to ours
     std::remove(log.c_str());
   }

@@ -45,17 +45,6 @@ inline std::string bikesimctl_path() {
   return std::string(BIKESIM_BINARY_DIR) + "/tools/bikesimctl/bikesimctl";
 }
 
-// Waits until the file `path` contains `text` (a log line of a child process).
-inline bool wait_for_text(const std::string& path, const std::string& text,
-                          std::chrono::milliseconds timeout) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (contains(read_file(path), text)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 // Waits until `path` exists (the daemon created its ring / socket).
 inline bool wait_for_path(const std::string& path, std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;

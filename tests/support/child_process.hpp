@@ -209,6 +209,17 @@ inline std::string unique_name(const std::string& stem) {
          std::to_string(std::chrono::steady_clock::now().time_since_epoch().count() % 1000000007);
 }
 
+// Waits until the file `path` contains `text` (a log line of a child process).
+inline bool wait_for_text(const std::string& path, const std::string& text,
+                          std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (read_file(path).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 // A program run to its end: its exit status (-1: still running after the timeout, then killed) and what it
 // wrote to stdout and stderr.
 struct ProgramRun {
