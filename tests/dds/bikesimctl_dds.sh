@@ -22,6 +22,11 @@ grep -o '"cycle":[0-9]*' "$out" | cut -d: -f2 | awk 'NR > 1 && $1 <= prev { exit
 grep -q '"fault_code":9' "$out" || fail "dds-status: $(cat "$out")"
 grep -q '"state_name":"RUNNING"' "$out" || fail "dds-status: $(cat "$out")"
 
+# status --dds, as on a host without the daemon's ring: the status from bikesim/status, never the ring.
+"$ctl" --json --ring /nonexistent/state status --dds --domain "$domain" >"$out" || fail "status --dds exited $?"
+grep -q '"fault_code":9' "$out" || fail "status --dds: $(cat "$out")"
+grep -q '"state_name":"RUNNING"' "$out" || fail "status --dds: $(cat "$out")"
+
 # Nobody on another domain: exit 3 (not running) after the timeout, with a message naming the topic.
 set +e
 "$ctl" pose --domain $((domain + 1)) --count 1 --timeout-s 0.5 >/dev/null 2>"$out"; rc=$?

@@ -30,10 +30,46 @@ void resolve_daemon_paths(CtlContext& ctx, const CLI::Option& ring, const CLI::O
   if (socket.count() == 0) ctx.socket_path = found.control_socket;
 }
 
+// --rig ID: only that rig's samples (the DDS key rig_id, the daemon's dds.rig_id).
+void add_rig_option(CLI::App* sub, std::string& rig_id) {
+  sub->add_option("--rig", rig_id,
+                  "Only the rig with this rig_id (the daemon's dds.rig_id); default: every rig")
+      ->check([](const std::string& id) {
+        const std::string why = config::rig_id_problem(id);
+        return why.empty() ? std::string() : "rig id \"" + id + "\" " + why;
+      });
+}
+
+void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
+  sub->add_option("--domain", p.domain_id, "DDS domain id (the daemon's dds.domain_id)")
+      ->envname("BIKESIM_DDS_DOMAIN")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  sub->add_option(
+      "--dds-profile-file", p.profile_file,
+      "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
+  sub->add_option("--dds-profile", p.profile_name, "Participant profile in that file")->capture_default_str();
+  sub->add_flag(
+      "--allow-remote{false}", p.confine_to_host,
+      "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
+}
+
+// The options of dds-status, which `status --dds` shares. Parsed options live as long as the App.
+StatusCommandOptions& dds_status_options() {
+  static StatusCommandOptions options;
+  return options;
+}
+
 void add_status_commands(CLI::App& app, CtlContext& ctx) {
   auto* status = app.add_subcommand("status", "Show state, speed, roll/steer angles, faults and loop timing");
   status->add_flag("--json", ctx.json, "Print the status as JSON");
-  status->callback([&ctx] { ctx.exit_code = run_status(ctx); });
+  // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic
+  // instead of the ring's status (same options as dds-status).
+  static bool dds = false;
+  status->add_flag("--dds", dds, "Also read bikesim/status over DDS (see dds-status)");
+  add_participant_options(status, dds_status_options().participant);
+  status->callback(
+      [&ctx] { ctx.exit_code = dds ? run_ring_dds_status(ctx, dds_status_options()) : run_status(ctx); });
 
   auto* watch = app.add_subcommand("watch", "Refreshing one-screen status view (Ctrl-C to stop)");
   static double rate_hz = 10.0;
@@ -186,35 +222,11 @@ void add_calibrate_commands(CLI::App& app, CtlContext& ctx) {
   sign->callback([&ctx] { ctx.exit_code = run_calibration(ctx, opt, true); });
 }
 
-// --rig ID: only that rig's samples (the DDS key rig_id, the daemon's dds.rig_id).
-void add_rig_option(CLI::App* sub, std::string& rig_id) {
-  sub->add_option("--rig", rig_id,
-                  "Only the rig with this rig_id (the daemon's dds.rig_id); default: every rig")
-      ->check([](const std::string& id) {
-        const std::string why = config::rig_id_problem(id);
-        return why.empty() ? std::string() : "rig id \"" + id + "\" " + why;
-      });
-}
-
-void add_participant_options(CLI::App* sub, dds::ParticipantOptions& p) {
-  sub->add_option("--domain", p.domain_id, "DDS domain id (the daemon's dds.domain_id)")
-      ->envname("BIKESIM_DDS_DOMAIN")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 232));
-  sub->add_option(
-      "--dds-profile-file", p.profile_file,
-      "Fast DDS XML profile file (default: $BIKESIM_DDS_PROFILES_FILE, else the installed dds-local.xml)");
-  sub->add_option("--dds-profile", p.profile_name, "Participant profile in that file")->capture_default_str();
-  sub->add_flag(
-      "--allow-remote{false}", p.confine_to_host,
-      "Accept a profile that can reach other hosts (e.g. bikesim_lab in dds-lab.xml); default: refuse it");
-}
-
-// pose, dds-status, status --dds (dds_commands.cpp).
+// pose, dds-status (dds_commands.cpp).
 void add_dds_commands(CLI::App& app, CtlContext& ctx) {
   // Parsed options live as long as the App (main() keeps it until exit).
   static PoseCommandOptions pose;
-  static StatusCommandOptions status;
+  StatusCommandOptions& status = dds_status_options();
 
   auto* p = app.add_subcommand(
       "pose",
@@ -251,19 +263,7 @@ void add_dds_commands(CLI::App& app, CtlContext& ctx) {
       ->check(finite_in_range(0.0, false, 86400.0));
   add_rig_option(s, status.rig_id);
   add_participant_options(s, status.participant);
-  s->callback([&ctx] { ctx.exit_code = run_dds_status(ctx, status); });
-
-  // `status --dds`: after the ring status, the status as published on DDS (same options as dds-status).
-  CLI::App* ring_status = nullptr;
-  try {
-    ring_status = app.get_subcommand("status");
-  } catch (const CLI::OptionNotFound&) {
-  }
-  if (ring_status != nullptr) {
-    ring_status->add_flag("--dds", ctx.status_dds, "Also read bikesim/status over DDS (see dds-status)");
-    add_participant_options(ring_status, status.participant);
-    ctx.dds_status = [](const CtlContext& c) { return run_ring_dds_status(c, status); };
-  }
+  s->callback([&ctx] { ctx.exit_code = run_dds_status(ctx, dds_status_options()); });
 }
 
 }  // namespace
@@ -323,7 +323,7 @@ int run(int argc, char** argv) {
   add_trial_command(app, ctx);
   add_control_commands(app, ctx);
   add_calibrate_commands(app, ctx);
-  add_dds_commands(app, ctx);  // after status: it adds status --dds
+  add_dds_commands(app, ctx);
 
   app.set_version_flag("--version", platform::version_text("bikesimctl"));
   try {

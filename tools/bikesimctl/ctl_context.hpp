@@ -1,6 +1,5 @@
 #pragma once
 // State shared by bikesimctl's subcommands: the global options and the exit code the chosen subcommand sets.
-#include <functional>
 #include <string>
 
 namespace bikesim::ctl {
@@ -31,11 +30,6 @@ struct CtlContext {
   // Set by a state-changing command once the daemon decided (or nothing more can be known): then the exit
   // code is that outcome even when stdout cannot be written, and this says it on stderr (docs/codes.md).
   std::string command_outcome;
-
-  // For tools/bikesimctl/dds_commands.cpp: `status --dds` sets status_dds; when dds_status is set, `status`
-  // calls it after printing the ring status and uses its result as exit code if that is non-zero.
-  bool status_dds = false;
-  std::function<int(const CtlContext&)> dds_status;
 };
 
 }  // namespace bikesim::ctl

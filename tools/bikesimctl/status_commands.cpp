@@ -66,9 +66,6 @@ std::string status_text(const json& s) {
 }  // namespace
 
 int run_status(CtlContext& ctx) {
-  // `status --dds` is for hosts without the daemon's ring (e.g. the visualization PC): the DDS Status topic
-  // only.
-  if (ctx.status_dds && ctx.dds_status) return ctx.dds_status(ctx);
   auto reader = attach_or_explain(ctx, default_reader_options(ctx));
   if (!reader) return ctx.exit_code;
   const json s = ipc::ring_status_json(*reader);
