@@ -108,10 +108,7 @@ done
 start_rig kill "$CFG"
 "$MASTER" --can vcan0 --config "$CFG" --cycles 100000 --rate-radps 2 > "$WORK/kill.out" 2>&1 &
 master=$!
-for _ in $(seq 200); do
-  grep -q "ENABLE ok" "$WORK/kill.out" && break
-  sleep 0.05
-done
+wait_for_log "$WORK/kill.out" "ENABLE ok" 100
 sleep 2
 kill -9 "$master"
 wait "$master" 2> /dev/null

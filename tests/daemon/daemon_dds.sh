@@ -83,7 +83,7 @@ for _ in $(seq 300); do [ -e "$RING" ] && break; sleep 0.1; done
 record=$!
 "$CTL" --json pose --domain "$DOMAIN" --timeout-s 0 > "$WORK/stall.pose.jsonl" 2> "$WORK/stall.pose.err" &
 sub=$!
-for _ in $(seq 200); do grep -q '"type":"pose"' "$WORK/stall.pose.jsonl" 2> /dev/null && break; sleep 0.1; done
+wait_for_log "$WORK/stall.pose.jsonl" '"type":"pose"' 200
 kill -STOP "$sub"
 sleep 3
 # The loop's cycle at the resume: pose samples of later cycles were certainly received after SIGCONT.

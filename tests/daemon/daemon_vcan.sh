@@ -45,14 +45,6 @@ backend = "can"
 TOML
 cat "$(dirname "$0")/../support/vcan-rig-can.toml" >> "$CFG"
 
-wait_for_log() {  # file pattern tries
-  for _ in $(seq "$3"); do
-    grep -q "$2" "$1" 2> /dev/null && return 0
-    sleep 0.1
-  done
-  return 1
-}
-
 # 1 + 2 + 3: a 10 s run (1000 cycles at 100 Hz), recorded from the first cycle.
 start_rig run "$CFG" --rider hands-off  # its bars start at the config's x0 steer
 "$BIKESIMD" --config "$CFG" > "$WORK/run.daemon.log" 2>&1 &

@@ -9,10 +9,7 @@ start_rig() {
   shift 2
   "$RIG" --can vcan0 --config "$config" "$@" 2> "$WORK/$name.rig.log" &
   RIG_PID=$!
-  for _ in $(seq 200); do
-    grep -q "emulating drive node" "$WORK/$name.rig.log" 2> /dev/null && return 0
-    sleep 0.05
-  done
+  wait_for_log "$WORK/$name.rig.log" "emulating drive node" 100 && return 0
   bad "$name: the emulator did not come up"
   cat "$WORK/$name.rig.log"
 }
