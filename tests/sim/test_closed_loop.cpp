@@ -10,24 +10,18 @@
 #include "bikesim/core/whipple_integrator.hpp"
 #include "bikesim/sim/virtual_rig.hpp"
 #include "closed_loop.hpp"
+#include "fig3_initial_state.hpp"
 
 using bikesim::core::kRadPerDeg;
 
 using namespace bikesim;
 using namespace bikesim::sim;
+using bikesim::test::fig3_x0_full_precision;
 
 namespace {
 
-// The paper's x0 at full precision (tests/reference/README.md): roll 22.72302 deg, steer 13.15809 deg,
-// roll rate 29.94748 deg/s, steer rate 42.86906 deg/s.
-core::Vector5 paper_x0() {
-  core::Vector5 x;
-  x << 0.0, 22.72302 * kRadPerDeg, 13.15809 * kRadPerDeg, 29.94748 * kRadPerDeg, 42.86906 * kRadPerDeg;
-  return x;
-}
-
 struct Run {
-  test::ClosedLoopResult result;
+  sim::test::ClosedLoopResult result;
   core::Vector5 x0;
 };
 
@@ -40,12 +34,12 @@ Run run(const VirtualRigConfig& cfg, std::unique_ptr<Rider> rider, const core::V
   REQUIRE(rig.enable_now());
   core::SimulatorStep step(core::BicycleParameters::benchmark(), sc);
   step.reset(x0, v);
-  test::ClosedLoopOptions o;
+  sim::test::ClosedLoopOptions o;
   o.speed_mps = v;
   o.cycles = static_cast<std::size_t>(seconds * 1000.0);
   o.stop_when_roll_above_rad = stop_roll_rad;
   o.use_measured_speed = measured_speed;
-  return {test::run_closed_loop(rig, step, o), x0};
+  return {sim::test::run_closed_loop(rig, step, o), x0};
 }
 
 struct Rms {
@@ -82,7 +76,7 @@ TEST_CASE(
     CAPTURE(static_cast<int>(coupling));
     VirtualRigConfig cfg;
     cfg.steering.coupling = coupling;
-    const Run r = run(cfg, nullptr, paper_x0(), 5.0, 3.0);
+    const Run r = run(cfg, nullptr, fig3_x0_full_precision(), 5.0, 3.0);
     const Rms e = rms_vs_whipple(r, 5.0);
     MESSAGE("RMS vs Whipple: phi " << e.phi_deg << " deg, delta " << e.delta_deg << " deg");
     CHECK(e.phi_deg < 0.5);
@@ -96,7 +90,7 @@ TEST_CASE(
   SUBCASE("a wrong upper inertia in the loop breaks the bound") {
     core::SimulatorConfig sc;
     sc.upper_assembly_inertia_kgm2 = 0.1314;
-    const Run r = run(VirtualRigConfig{}, nullptr, paper_x0(), 5.0, 3.0, 1e9, sc);
+    const Run r = run(VirtualRigConfig{}, nullptr, fig3_x0_full_precision(), 5.0, 3.0, 1e9, sc);
     const Rms e = rms_vs_whipple(r, 5.0);
     MESSAGE("with I_u = 0.1314 in the loop: phi " << e.phi_deg << " deg, delta " << e.delta_deg << " deg");
     CHECK(e.phi_deg > 0.5);
@@ -109,7 +103,7 @@ TEST_CASE("hands-off at 5 m/s with the speed measured by the rear-wheel encoder 
   // Ad, Bd are recomputed at every change. Same bound as with the fixed speed.
   VirtualRigConfig cfg;
   cfg.speed_profile.constant_mps = 5.0;
-  const Run r = run(cfg, nullptr, paper_x0(), 5.0, 3.0, 1e9, {}, true);
+  const Run r = run(cfg, nullptr, fig3_x0_full_precision(), 5.0, 3.0, 1e9, {}, true);
   const Rms e = rms_vs_whipple(r, 5.0);
   MESSAGE("measured speed: RMS vs Whipple phi " << e.phi_deg << " deg, delta " << e.delta_deg << " deg");
   CHECK(e.phi_deg < 0.5);
@@ -161,13 +155,13 @@ TEST_CASE(
     }
     return Rms{std::sqrt(s_phi / static_cast<double>(n)), std::sqrt(s_delta / static_cast<double>(n))};
   };
-  const Run hands_off = run(VirtualRigConfig{}, nullptr, paper_x0(), 5.0, 3.0);
+  const Run hands_off = run(VirtualRigConfig{}, nullptr, fig3_x0_full_precision(), 5.0, 3.0);
   auto script = load_torque_script(log);  // T_delta_Nm
   REQUIRE(script.script.has_value());
   // The log's T_delta at row k is the torque the firmware used in cycle k; the rider applies it during cycle
   // k.
-  const Run replay =
-      run(VirtualRigConfig{}, std::make_unique<TorqueScriptRider>(*script.script), paper_x0(), 5.0, 3.0);
+  const Run replay = run(VirtualRigConfig{}, std::make_unique<TorqueScriptRider>(*script.script),
+                         fig3_x0_full_precision(), 5.0, 3.0);
   const Rms a = rms_vs_log(hands_off);
   const Rms b = rms_vs_log(replay);
   MESSAGE("RMS vs the real rig's log, hands-off: phi " << a.phi_deg << " deg, delta " << a.delta_deg
