@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <thread>
+#include <type_traits>
 
 #include "bikesim/ipc/state_ring_reader.hpp"
 #include "bikesim/ipc/state_ring_writer.hpp"
@@ -18,6 +19,15 @@
 using namespace bikesim;
 using namespace bikesim::ipc;
 using namespace std::chrono_literals;
+
+// The reader and the writer own a mapping: moving hands it over (never throwing, so that Result<> and the
+// daemon's members may hold them), copying would map or unmap it twice and does not compile.
+static_assert(std::is_nothrow_move_constructible_v<StateRingReader>);
+static_assert(std::is_nothrow_move_assignable_v<StateRingReader>);
+static_assert(!std::is_copy_constructible_v<StateRingReader> && !std::is_copy_assignable_v<StateRingReader>);
+static_assert(std::is_nothrow_move_constructible_v<StateRingWriter>);
+static_assert(std::is_nothrow_move_assignable_v<StateRingWriter>);
+static_assert(!std::is_copy_constructible_v<StateRingWriter> && !std::is_copy_assignable_v<StateRingWriter>);
 
 namespace {
 

@@ -68,63 +68,55 @@ using OutcomeQueue = SpscQueue<CommandOutcome, kOutcomeQueueCapacity>;
   return "unknown";
 }
 
-// The operator-facing reason (what is wrong and what to do).
-[[nodiscard]] constexpr std::string_view to_string(RejectReason r) {
+// A reason's two words: its stable name in replies and run.json ("reason_code", e.g. "deadline_passed") and
+// the operator-facing text (what is wrong and what to do). One switch, so that -Wswitch names a reason that
+// lacks either.
+struct ReasonWords {
+  std::string_view code;
+  std::string_view text;
+};
+
+[[nodiscard]] constexpr ReasonWords words_of(RejectReason r) {
   switch (r) {
-    case RejectReason::kNone: return "none";
-    case RejectReason::kFaultLatched: return "a fault is latched; run clear-fault first";
-    case RejectReason::kFallen: return "the bicycle has fallen; run reset first";
-    case RejectReason::kNotRunning: return "only while RUNNING";
-    case RejectReason::kNotStarted: return "the loop is not ready yet (the drive is still enabling)";
-    case RejectReason::kEnableFailed: return "the drive did not enable; see the rig fault in the log";
-    case RejectReason::kBusy: return "a clear-fault is already enabling the drive";
-    case RejectReason::kDeadlinePassed: return "reached the loop after its deadline; dropped";
-    case RejectReason::kUnknownCommand: return "unknown command";
+    case RejectReason::kNone: return {"none", "none"};
+    case RejectReason::kFaultLatched: return {"fault_latched", "a fault is latched; run clear-fault first"};
+    case RejectReason::kFallen: return {"fallen", "the bicycle has fallen; run reset first"};
+    case RejectReason::kNotRunning: return {"not_running", "only while RUNNING"};
+    case RejectReason::kNotStarted:
+      return {"not_started", "the loop is not ready yet (the drive is still enabling)"};
+    case RejectReason::kEnableFailed:
+      return {"enable_failed", "the drive did not enable; see the rig fault in the log"};
+    case RejectReason::kBusy: return {"busy", "a clear-fault is already enabling the drive"};
+    case RejectReason::kDeadlinePassed:
+      return {"deadline_passed", "reached the loop after its deadline; dropped"};
+    case RejectReason::kUnknownCommand: return {"unknown_command", "unknown command"};
     case RejectReason::kStillFaulty:
-      return "the cause of the fault persists (the rig's measurements are not finite)";
+      return {"still_faulty", "the cause of the fault persists (the rig's measurements are not finite)"};
     case RejectReason::kHoming:
-      return "the handlebars are still moving to x0 after reset / clear-fault; retry when they are there";
+      return {"homing",
+              "the handlebars are still moving to x0 after reset / clear-fault; retry when they are there"};
     case RejectReason::kDriveDisabled:
-      return "run.enable_drive = false: the drive stays disabled (no run, no fault reset of the drive)";
+      return {"drive_disabled",
+              "run.enable_drive = false: the drive stays disabled (no run, no fault reset of the drive)"};
     case RejectReason::kCyclePassed:
-      return "its at_cycle had already passed when the loop took it; dropped, never applied late";
+      return {"cycle_passed",
+              "its at_cycle had already passed when the loop took it; dropped, never applied late"};
     case RejectReason::kScheduleFull:
-      return "the loop's schedule is full (256 commands wait already); send fewer ahead";
+      return {"schedule_full", "the loop's schedule is full (256 commands wait already); send fewer ahead"};
     case RejectReason::kTooFarAhead:
-      return "at_cycle is more than 3600000 cycles (one hour) ahead of the loop";
-    case RejectReason::kNotSchedulable: return "clear_fault and shutdown act at once and take no at_cycle";
-    case RejectReason::kStopping: return "the daemon stopped before the loop took it; never applied";
+      return {"too_far_ahead", "at_cycle is more than 3600000 cycles (one hour) ahead of the loop"};
+    case RejectReason::kNotSchedulable:
+      return {"not_schedulable", "clear_fault and shutdown act at once and take no at_cycle"};
+    case RejectReason::kStopping:
+      return {"stopping", "the daemon stopped before the loop took it; never applied"};
     case RejectReason::kTooManyWaiting:
-      return "too many commands are waiting for the loop's decision; send fewer ahead";
-    case RejectReason::kCancelled: return "cancelled before its cycle; never applied";
+      return {"too_many_waiting", "too many commands are waiting for the loop's decision; send fewer ahead"};
+    case RejectReason::kCancelled: return {"cancelled", "cancelled before its cycle; never applied"};
   }
-  return "unknown";
+  return {"unknown", "unknown"};
 }
 
-// The reason's stable name in replies and run.json ("reason_code"), e.g. "deadline_passed".
-[[nodiscard]] constexpr std::string_view reason_name(RejectReason r) {
-  switch (r) {
-    case RejectReason::kNone: return "none";
-    case RejectReason::kFaultLatched: return "fault_latched";
-    case RejectReason::kFallen: return "fallen";
-    case RejectReason::kNotRunning: return "not_running";
-    case RejectReason::kNotStarted: return "not_started";
-    case RejectReason::kEnableFailed: return "enable_failed";
-    case RejectReason::kBusy: return "busy";
-    case RejectReason::kDeadlinePassed: return "deadline_passed";
-    case RejectReason::kUnknownCommand: return "unknown_command";
-    case RejectReason::kStillFaulty: return "still_faulty";
-    case RejectReason::kHoming: return "homing";
-    case RejectReason::kDriveDisabled: return "drive_disabled";
-    case RejectReason::kCyclePassed: return "cycle_passed";
-    case RejectReason::kScheduleFull: return "schedule_full";
-    case RejectReason::kTooFarAhead: return "too_far_ahead";
-    case RejectReason::kNotSchedulable: return "not_schedulable";
-    case RejectReason::kStopping: return "stopping";
-    case RejectReason::kTooManyWaiting: return "too_many_waiting";
-    case RejectReason::kCancelled: return "cancelled";
-  }
-  return "unknown";
-}
+[[nodiscard]] constexpr std::string_view to_string(RejectReason r) { return words_of(r).text; }
+[[nodiscard]] constexpr std::string_view reason_name(RejectReason r) { return words_of(r).code; }
 
 }  // namespace bikesim::ipc

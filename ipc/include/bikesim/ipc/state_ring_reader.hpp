@@ -63,11 +63,7 @@ class StateRingReader {
   [[nodiscard]] static Result<StateRingReader> attach(const std::string& path,
                                                       const RingReaderOptions& options = {});
 
-  StateRingReader(StateRingReader&& other) noexcept = default;
-  StateRingReader& operator=(StateRingReader&& other) noexcept = default;
-  StateRingReader(const StateRingReader&) = delete;
-  StateRingReader& operator=(const StateRingReader&) = delete;
-  ~StateRingReader() = default;  // the mapping unmaps itself
+  // Move-only, by the rule of zero: the mapping (detail::RingMapping) is move-only and unmaps itself.
 
   // The next sample after the cursor; never blocks, never writes to the ring.
   ReadResult read_next(core::CycleRecord& out) noexcept;

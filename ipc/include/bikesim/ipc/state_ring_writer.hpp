@@ -35,11 +35,8 @@ class StateRingWriter {
   [[nodiscard]] static Result<StateRingWriter> create(const std::string& path,
                                                       const RingWriterOptions& options = {});
 
-  StateRingWriter(StateRingWriter&& other) noexcept = default;
-  StateRingWriter& operator=(StateRingWriter&& other) noexcept = default;
-  StateRingWriter(const StateRingWriter&) = delete;
-  StateRingWriter& operator=(const StateRingWriter&) = delete;
-  ~StateRingWriter() = default;  // the mapping marks the ring closed, unlinks it if asked, and unmaps
+  // Move-only, by the rule of zero: the mapping (detail::RingMapping) is move-only; on destruction it marks
+  // the ring closed, unlinks it if asked, and unmaps.
 
   // RT: publishes one sample (seqlock slot write, then head = k+1). Wait-free.
   void publish(const core::CycleRecord& record) noexcept;
