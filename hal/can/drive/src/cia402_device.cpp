@@ -2,52 +2,65 @@
 
 namespace bikesim::can {
 
+namespace {
+
+// The device control commands of CiA 402 (IEC 61800-7-201, the controlword's command coding), from its bits
+// 0-3 and 7. Their bit patterns are disjoint: a controlword is one of them at most, none while bit 7 (fault
+// reset) is set.
+enum class DeviceCommand { kNone, kShutdown, kSwitchOn, kEnableOperation, kDisableVoltage, kQuickStop };
+
+DeviceCommand command_of(std::uint16_t c) {
+  if ((c & 0x82) == 0x00) return DeviceCommand::kDisableVoltage;
+  if ((c & 0x86) == 0x02) return DeviceCommand::kQuickStop;
+  if ((c & 0x87) == 0x06) return DeviceCommand::kShutdown;
+  if ((c & 0x8F) == 0x07) return DeviceCommand::kSwitchOn;  // also "disable operation" (transition 5)
+  if ((c & 0x8F) == 0x0F) return DeviceCommand::kEnableOperation;
+  return DeviceCommand::kNone;
+}
+
+struct Transition {
+  Cia402State from;
+  DeviceCommand command;
+  Cia402State to;
+};
+
+// The transitions of figure 7.2 that a command drives, numbered as there; any other command leaves the state
+// as it is. Fault reset (15) acts on an edge and is apart; 13 and 14 (fault) and the end of a quick stop (12
+// without a command) come from set_fault() and update().
+using S = Cia402State;
+using C = DeviceCommand;
+constexpr Transition kTransitions[] = {
+    {S::kSwitchOnDisabled, C::kShutdown, S::kReadyToSwitchOn},         // 2
+    {S::kReadyToSwitchOn, C::kSwitchOn, S::kSwitchedOn},               // 3
+    {S::kReadyToSwitchOn, C::kEnableOperation, S::kOperationEnabled},  // 3 + 4
+    {S::kReadyToSwitchOn, C::kDisableVoltage, S::kSwitchOnDisabled},   // 7
+    {S::kReadyToSwitchOn, C::kQuickStop, S::kSwitchOnDisabled},        // 7
+    {S::kSwitchedOn, C::kEnableOperation, S::kOperationEnabled},       // 4
+    {S::kSwitchedOn, C::kShutdown, S::kReadyToSwitchOn},               // 6
+    {S::kSwitchedOn, C::kDisableVoltage, S::kSwitchOnDisabled},        // 10
+    {S::kSwitchedOn, C::kQuickStop, S::kSwitchOnDisabled},             // 10
+    {S::kOperationEnabled, C::kSwitchOn, S::kSwitchedOn},              // 5
+    {S::kOperationEnabled, C::kShutdown, S::kReadyToSwitchOn},         // 8
+    {S::kOperationEnabled, C::kDisableVoltage, S::kSwitchOnDisabled},  // 9
+    {S::kOperationEnabled, C::kQuickStop, S::kQuickStopActive},        // 11
+    {S::kQuickStopActive, C::kDisableVoltage, S::kSwitchOnDisabled},   // 12
+};
+
+}  // namespace
+
 void Cia402Device::apply_controlword(std::uint16_t c) {
   const bool fault_reset_edge = (c & cw::kFaultReset) && !(last_cw_ & cw::kFaultReset);
   last_cw_ = c;
-  const bool disable_voltage = (c & 0x82) == 0x00;
-  const bool quick_stop = (c & 0x86) == 0x02;
-  const bool shutdown = (c & 0x87) == 0x06;
-  const bool switch_on = (c & 0x8F) == 0x07;  // also "disable operation"
-  const bool enable = (c & 0x8F) == 0x0F;
-  switch (state_) {
-    case Cia402State::kNotReadyToSwitchOn: break;
-    case Cia402State::kSwitchOnDisabled:
-      if (shutdown) state_ = Cia402State::kReadyToSwitchOn;  // 2
-      break;
-    case Cia402State::kReadyToSwitchOn:
-      if (switch_on)
-        state_ = Cia402State::kSwitchedOn;  // 3
-      else if (enable)
-        state_ = Cia402State::kOperationEnabled;  // 3 + 4
-      else if (disable_voltage || quick_stop)
-        state_ = Cia402State::kSwitchOnDisabled;  // 7
-      break;
-    case Cia402State::kSwitchedOn:
-      if (enable)
-        state_ = Cia402State::kOperationEnabled;  // 4
-      else if (shutdown)
-        state_ = Cia402State::kReadyToSwitchOn;  // 6
-      else if (disable_voltage || quick_stop)
-        state_ = Cia402State::kSwitchOnDisabled;  // 10
-      break;
-    case Cia402State::kOperationEnabled:
-      if (switch_on)
-        state_ = Cia402State::kSwitchedOn;  // 5
-      else if (shutdown)
-        state_ = Cia402State::kReadyToSwitchOn;  // 8
-      else if (disable_voltage)
-        state_ = Cia402State::kSwitchOnDisabled;  // 9
-      else if (quick_stop)
-        state_ = Cia402State::kQuickStopActive;  // 11
-      break;
-    case Cia402State::kQuickStopActive:
-      if (disable_voltage) state_ = Cia402State::kSwitchOnDisabled;  // 12
-      break;
-    case Cia402State::kFaultReactionActive: break;  // 14 happens in update()
-    case Cia402State::kFault:
-      if (fault_reset_edge) state_ = Cia402State::kSwitchOnDisabled;  // 15
-      break;
+  if (state_ == Cia402State::kFault) {
+    if (fault_reset_edge) state_ = Cia402State::kSwitchOnDisabled;  // 15
+    return;
+  }
+  const DeviceCommand command = command_of(c);
+  for (const Transition& t : kTransitions) {
+    if (t.from == state_ && t.command == command) {
+      state_ = t.to;
+      return;
+    }
   }
 }
 
