@@ -5,8 +5,8 @@
 namespace bikesim::daemon {
 
 void StartupHeartbeat::start(ipc::StateRingWriter& ring) {
-  thread_ = std::thread([&ring, this] {
-    while (!done_.load()) {
+  thread_ = std::jthread([&ring](const std::stop_token& stop) {
+    while (!stop.stop_requested()) {
       ring.heartbeat_now();
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
@@ -14,7 +14,7 @@ void StartupHeartbeat::start(ipc::StateRingWriter& ring) {
 }
 
 void StartupHeartbeat::stop() {
-  done_.store(true);
+  thread_.request_stop();
   if (thread_.joinable()) thread_.join();
 }
 

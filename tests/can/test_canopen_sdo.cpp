@@ -118,27 +118,29 @@ TEST_CASE("server aborts carry the CiA 301 codes") {
     CHECK(fx.run() == SdoStatus::kAborted);
     CHECK(fx.client.abort_code() == code);
   };
-  SUBCASE("object does not exist") {
-    REQUIRE(fx.client.start_upload(0x5555, 0, fx.now, kTimeout));
-    aborted_with(kSdoAbortNoObject);
-  }
-  SUBCASE("sub-index does not exist") {
-    REQUIRE(fx.client.start_upload(0x1016, 7, fx.now, kTimeout));
-    aborted_with(kSdoAbortNoSubIndex);
-  }
-  SUBCASE("write to a read-only object") {
-    REQUIRE(fx.client.start_download(0x1000, 0, b, 4, fx.now, kTimeout));
-    aborted_with(kSdoAbortReadOnly);
-  }
-  SUBCASE("read of a write-only object") {
-    REQUIRE(fx.client.start_upload(0x2200, 0, fx.now, kTimeout));
-    aborted_with(kSdoAbortWriteOnly);
-  }
-  SUBCASE("length too high / too low") {
-    REQUIRE(fx.client.start_download(0x6060, 0, b, 4, fx.now, kTimeout));
-    aborted_with(kSdoAbortLengthTooHigh);
-    REQUIRE(fx.client.start_download(0x1016, 1, b, 2, fx.now, kTimeout));
-    aborted_with(kSdoAbortLengthTooLow);
+  SUBCASE("requests the object dictionary refuses, each with its CiA 301 abort code") {
+    // An upload when `bytes` is 0, else a download of that many bytes.
+    struct Refused {
+      const char* what;
+      std::uint16_t index;
+      std::uint8_t sub;
+      std::size_t bytes;
+      std::uint32_t code;
+    };
+    const Refused refused[] = {
+        {"object does not exist", 0x5555, 0, 0, kSdoAbortNoObject},
+        {"sub-index does not exist", 0x1016, 7, 0, kSdoAbortNoSubIndex},
+        {"write to a read-only object", 0x1000, 0, 4, kSdoAbortReadOnly},
+        {"read of a write-only object", 0x2200, 0, 0, kSdoAbortWriteOnly},
+        {"length too high (4 bytes to a u8)", 0x6060, 0, 4, kSdoAbortLengthTooHigh},
+        {"length too low (2 bytes to a u32)", 0x1016, 1, 2, kSdoAbortLengthTooLow},
+    };
+    for (const Refused& r : refused) {
+      CAPTURE(r.what);
+      REQUIRE((r.bytes == 0 ? fx.client.start_upload(r.index, r.sub, fx.now, kTimeout)
+                            : fx.client.start_download(r.index, r.sub, b, r.bytes, fx.now, kTimeout)));
+      aborted_with(r.code);
+    }
   }
   SUBCASE("an injected abort answers the next request on that index only") {
     fx.server.inject_abort(0x6060, kSdoAbortDeviceState);
