@@ -10,6 +10,7 @@
 
 #include "bikesim/dds/loopback_guard.hpp"
 #include "bikesim/dds/pose_stream_stats.hpp"
+#include "bikesim/dds/stats_json.hpp"
 
 namespace bikesim::dds::bench {
 
@@ -38,15 +39,11 @@ inline bool loopback_only() {
   }
 }
 
-struct WriteCost {
-  double p50_us = 0, p99_us = 0, max_us = 0;
-};
-
 // What the publisher process reports of its run; all 0 when its statistics line did not arrive.
 struct PublisherStats {
   std::uint64_t written = 0;
   std::uint64_t missed = 0;  // deadlines it skipped
-  WriteCost write;
+  Percentiles write_us;      // write() cost; `count` unused
 };
 
 // Reads the publisher's JSON line: `write_us` {p50, p99, max} and the two counts, under the keys its program
@@ -57,28 +54,23 @@ inline PublisherStats publisher_stats(const nlohmann::json& j, const char* writt
   if (!j.is_object()) return p;
   p.written = j.at(written_key);
   p.missed = j.at(missed_key);
-  const auto& w = j.at("write_us");
-  p.write = {w.at("p50"), w.at("p99"), w.at("max")};
+  j.at("write_us").get_to(p.write_us);
   return p;
 }
 
+// The summary's fields (stats_json.hpp) with the run's and the publisher's.
 inline nlohmann::json report(const std::string& implementation, const std::string& transport, double seconds,
-                             const PoseStreamSummary& s, std::uint64_t written,
-                             std::uint64_t publisher_missed, const WriteCost& w) {
-  return {{"type", "dds_bench"},
-          {"implementation", implementation},
-          {"transport", transport},
-          {"seconds", seconds},
-          {"written", written},
-          // Deadlines the publisher itself skipped (woke > 1 period late: CPU starvation), part of `lost`.
-          {"publisher_missed", publisher_missed},
-          {"received", s.received},
-          {"lost", s.lost},
-          {"loss_ratio", s.loss_ratio},
-          {"stale", s.stale},
-          {"rate_hz", s.rate_hz},
-          {"latency_us", {{"p50", s.latency_us.p50}, {"p99", s.latency_us.p99}, {"max", s.latency_us.max}}},
-          {"write_us", {{"p50", w.p50_us}, {"p99", w.p99_us}, {"max", w.max_us}}}};
+                             const PoseStreamSummary& s, const PublisherStats& publisher) {
+  nlohmann::json j = s;
+  j.update({{"type", "dds_bench"},
+            {"implementation", implementation},
+            {"transport", transport},
+            {"seconds", seconds},
+            {"written", publisher.written},
+            // Deadlines the publisher itself skipped (woke > 1 period late: CPU starvation), part of `lost`.
+            {"publisher_missed", publisher.missed},
+            {"write_us", publisher.write_us}});
+  return j;
 }
 
 }  // namespace bikesim::dds::bench

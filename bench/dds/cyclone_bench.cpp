@@ -101,11 +101,8 @@ int run_publisher(dds_domainid_t domain, int out_fd, double max_seconds) {
     }
   }
   const auto w = bikesim::dds::percentiles(write_us);
-  const std::string line = nlohmann::json{{"written", written},
-                                          {"missed", missed},
-                                          {"write_us", {{"p50", w.p50}, {"p99", w.p99}, {"max", w.max}}}}
-                               .dump() +
-                           "\n";
+  const std::string line =
+      nlohmann::json{{"written", written}, {"missed", missed}, {"write_us", w}}.dump() + "\n";
   (void)!write(out_fd, line.data(), line.size());
   dds_delete(pp);
   return 0;
@@ -176,9 +173,7 @@ int main(int argc, char** argv) {
   dds_delete(pp);
   const auto js = nlohmann::json::parse(line, nullptr, false);
   const auto pub = dds::bench::publisher_stats(js, "written", "missed");
-  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), pub.written,
-                                  pub.missed, pub.write)
-                   .dump()
+  std::cout << dds::bench::report("Cyclone DDS 0.10.2", "UDPv4 lo", seconds, stats.total(), pub).dump()
             << std::endl;
   return 0;
 }

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     const auto pub = dds::bench::publisher_stats(pub_stats, "poses_written", "missed_deadlines");
     std::cout << dds::bench::report("Fast DDS 2.9.1",
                                     profile == "bikesim_local_shm" ? "SHM" : "UDPv4 127.0.0.1", seconds,
-                                    stats.total(), pub.written, pub.missed, pub.write)
+                                    stats.total(), pub)
                      .dump()
               << std::endl;
   } catch (const std::exception& e) {

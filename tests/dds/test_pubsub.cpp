@@ -17,11 +17,14 @@
 #include "bikesim/dds/subscribers.hpp"
 #include "child_process.hpp"
 #include "dds_output.hpp"
+#include "json_shape.hpp"
 #include "synthetic_source.hpp"
 
 using namespace bikesim;
 using namespace std::chrono_literals;
 using bikesim::test::ChildProcess;
+using bikesim::test::json_shape;
+using bikesim::test::JsonShape;
 
 namespace {
 
@@ -56,6 +59,44 @@ dds::ParticipantOptions local(std::uint32_t domain) {
   o.require_loopback_only = true;
   return o;
 }
+
+// The keys and kinds of bikesimctl's JSON lines (pose, dds-status): what users' scripts read.
+const JsonShape kPoseLine{{"type", "string"},
+                          {"rig_id", "string"},
+                          {"stamp_ns", "unsigned"},
+                          {"cycle", "unsigned"},
+                          {"x_m", "double"},
+                          {"y_m", "double"},
+                          {"pitch_rad", "double"},
+                          {"yaw_rad", "double"},
+                          {"roll_rad", "double"},
+                          {"steer_rad", "double"},
+                          {"rear_wheel_angle_rad", "double"},
+                          {"speed_mps", "double"},
+                          {"age_us", "double"},
+                          {"stale", "boolean"},
+                          {"lost_before", "unsigned"},
+                          {"sequence_number", "unsigned"}};
+const JsonShape kSummaryLine{
+    {"type", "string"},          {"rig_id", "string"},         {"lost_in_transport", "unsigned"},
+    {"received", "unsigned"},    {"live", "unsigned"},         {"stale", "unsigned"},
+    {"lost", "unsigned"},        {"out_of_order", "unsigned"}, {"loss_ratio", "double"},
+    {"rate_hz", "double"},       {"latency_us.p50", "double"}, {"latency_us.p99", "double"},
+    {"latency_us.max", "double"}};
+const JsonShape kStatusLine{{"type", "string"},
+                            {"rig_id", "string"},
+                            {"stamp_ns", "unsigned"},
+                            {"state", "unsigned"},
+                            {"state_name", "string"},
+                            {"fault_code", "unsigned"},
+                            {"fault_text", "string"},
+                            {"speed_mps", "double"},
+                            {"cycles", "unsigned"},
+                            {"overruns", "unsigned"},
+                            {"uptime_s", "double"},
+                            {"wake_latency_us.p50", "double"},
+                            {"wake_latency_us.p99", "double"},
+                            {"wake_latency_us.max", "double"}};
 
 }  // namespace
 
@@ -170,6 +211,7 @@ TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a s
     const auto j = nlohmann::json::parse(line);
     if (j["type"] == "pose") {
       ++poses;
+      CHECK(json_shape(j) == kPoseLine);
       CHECK(j["stale"] == false);
       const auto cycle = j["cycle"].get<std::uint64_t>();
       if (poses > 1) CHECK(cycle > previous);
@@ -182,6 +224,7 @@ TEST_CASE("bikesimctl pose logic: --count N --json prints N live samples and a s
   CHECK(poses == 60);
   CHECK(summary["type"] == "summary");
   CHECK(summary["live"] == 60);
+  CHECK(json_shape(summary) == kSummaryLine);
   CHECK(err.str().empty());
 }
 
@@ -211,6 +254,7 @@ TEST_CASE(
     const auto j = nlohmann::json::parse(line);
     if (j["type"] == "window") {
       ++windows;
+      CHECK(json_shape(j) == kSummaryLine);
       CHECK(j["live"] == 0);
     }
     if (j["type"] == "summary") summary = j;
@@ -233,6 +277,7 @@ TEST_CASE("dds-status logic prints the status - pose and status time out when no
     const auto j = nlohmann::json::parse(out.str());
     CHECK(j["state_name"] == "RUNNING");
     CHECK(j["cycles"].get<std::uint64_t>() > 0);
+    CHECK(json_shape(j) == kStatusLine);
   }
   ctl::PoseCommandOptions pose;
   pose.participant = local(116);  // nobody publishes here

@@ -14,7 +14,15 @@
 
 #include "bikesim/dds/pitch_function.hpp"
 #include "bikesim/dds/pose_publisher.hpp"
+#include "bikesim/dds/stats_json.hpp"
 #include "synthetic_source.hpp"
+
+namespace bikesim::dds {
+// The counters under their member names; the write() percentiles, flat in the struct (the daemon logs them
+// so), go out nested as `write_us` {p50, p99, max}: what the benchmarks read (bench/dds/bench_report.hpp).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PosePublisherStats, ticks, poses_written, statuses_written, write_failures,
+                                   no_sample_ticks, repeated_sample_ticks, missed_deadlines)
+}  // namespace bikesim::dds
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -68,18 +76,10 @@ int main(int argc, char** argv) {
     }
     publisher.stop();
     const auto s = publisher.stats();
-    std::cout << nlohmann::json{{"type", "publisher_stats"},
-                                {"ticks", s.ticks},
-                                {"poses_written", s.poses_written},
-                                {"statuses_written", s.statuses_written},
-                                {"write_failures", s.write_failures},
-                                {"no_sample_ticks", s.no_sample_ticks},
-                                {"repeated_sample_ticks", s.repeated_sample_ticks},
-                                {"missed_deadlines", s.missed_deadlines},
-                                {"write_us",
-                                 {{"p50", s.write_p50_us}, {"p99", s.write_p99_us}, {"max", s.write_max_us}}}}
-                     .dump()
-              << std::endl;
+    nlohmann::json j = s;
+    j["type"] = "publisher_stats";
+    j["write_us"] = dds::Percentiles{.p50 = s.write_p50_us, .p99 = s.write_p99_us, .max = s.write_max_us};
+    std::cout << j.dump() << std::endl;
   } catch (const std::exception& e) {
     std::cerr << "bikesim-dds-testpub: " << e.what() << '\n';
     return 2;

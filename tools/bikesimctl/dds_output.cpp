@@ -14,6 +14,7 @@
 
 #include "bikesim/dds/pose_stream_stats.hpp"
 #include "bikesim/dds/sample_json.hpp"
+#include "bikesim/dds/stats_json.hpp"
 #include "bikesim/dds/subscribers.hpp"
 
 namespace bikesim::ctl {
@@ -48,17 +49,9 @@ struct SequenceGaps {
 
 nlohmann::json summary_json(const PoseStreamSummary& s, const char* type, const std::string& rig,
                             std::uint64_t lost_in_transport) {
-  return {{"type", type},
-          {"rig_id", rig},
-          {"lost_in_transport", lost_in_transport},
-          {"received", s.received},
-          {"live", s.live},
-          {"stale", s.stale},
-          {"lost", s.lost},
-          {"out_of_order", s.out_of_order},
-          {"loss_ratio", s.loss_ratio},
-          {"rate_hz", s.rate_hz},
-          {"latency_us", {{"p50", s.latency_us.p50}, {"p99", s.latency_us.p99}, {"max", s.latency_us.max}}}};
+  nlohmann::json j = s;  // stats_json.hpp: one key per member
+  j.update({{"type", type}, {"rig_id", rig}, {"lost_in_transport", lost_in_transport}});
+  return j;
 }
 
 void print_summary(std::ostream& out, const PoseStreamSummary& s, bool json, const char* type,
@@ -207,9 +200,8 @@ StreamEnd run_status_command(const StatusCommandOptions& options, std::ostream& 
     if (options.json) {
       auto j = status_json_without_latency(rig_id_of(s), s);
       j["type"] = "status";
-      j["wake_latency_us"] = {{"p50", s.wake_latency_p50_us()},
-                              {"p99", s.wake_latency_p99_us()},
-                              {"max", s.wake_latency_max_us()}};
+      j["wake_latency_us"] = Percentiles{
+          .p50 = s.wake_latency_p50_us(), .p99 = s.wake_latency_p99_us(), .max = s.wake_latency_max_us()};
       out << j.dump() << '\n';
     } else {
       out << "rig " << rig_id_of(s) << "  state " << s.state_name().to_string() << "  fault "
