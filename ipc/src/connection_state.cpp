@@ -56,24 +56,18 @@ ControlCounters ConnectionState::snapshot() const {
 }
 
 nlohmann::json ConnectionState::status_json() const {
-  const ControlCounters c = snapshot();
   nlohmann::json per_uid = nlohmann::json::object();
   for (const auto& [uid, n] : policy.regular_per_uid()) per_uid[std::to_string(uid)] = n;
   const ConnectionLimits& l = policy.limits();
-  return {{"poll_wakeups", c.poll_wakeups},
-          {"refused_no_fds", c.refused_no_fds},
-          {"accept_stalls", c.accept_stalls},
-          {"idle_closed", c.idle_closed},
-          {"probation_admitted", c.probation_admitted},
-          {"evicted", c.evicted},
-          {"probation_rejected", c.probation_rejected},
-          {"regular", policy.regular()},
-          {"probation", policy.probation()},
-          {"regular_per_uid", per_uid},
-          {"max_clients", l.max_clients},
-          {"max_clients_per_uid", l.max_per_uid},
-          {"probation_slots", l.probation_slots},
-          {"idle_timeout_s", std::chrono::duration<double>(l.idle_timeout).count()}};
+  nlohmann::json j = snapshot();
+  j.update({{"regular", policy.regular()},
+            {"probation", policy.probation()},
+            {"regular_per_uid", per_uid},
+            {"max_clients", l.max_clients},
+            {"max_clients_per_uid", l.max_per_uid},
+            {"probation_slots", l.probation_slots},
+            {"idle_timeout_s", std::chrono::duration<double>(l.idle_timeout).count()}});
+  return j;
 }
 
 }  // namespace bikesim::ipc::detail

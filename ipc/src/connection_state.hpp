@@ -14,6 +14,12 @@
 #include "fd_reserve.hpp"
 #include "log_throttle.hpp"
 
+namespace bikesim::ipc {
+// The counters of status's "control" object, under their member names.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlCounters, poll_wakeups, refused_no_fds, accept_stalls, idle_closed,
+                                   probation_admitted, evicted, probation_rejected)
+}  // namespace bikesim::ipc
+
 namespace bikesim::ipc::detail {
 
 // After an accept that nobody could be told about (ENFILE, or the spare was taken), the listening socket is

@@ -10,6 +10,7 @@
 
 #include "bikesim/ipc/control_client.hpp"
 #include "bikesim/ipc/control_server.hpp"
+#include "json_shape.hpp"
 #include "ring_test_support.hpp"
 #include "unix_socket.hpp"
 
@@ -69,6 +70,37 @@ TEST_CASE("connections: idle ones are told and closed, and counted") {
   }
   CHECK(s.server.counters().idle_closed == 3);
   CHECK(s.server.counters().poll_wakeups < 100);
+}
+
+TEST_CASE("status: the control object names each counter, the connections now and the limits") {
+  const ControlServerOptions o;
+  Server s(o);
+  const int fd = raw_connect(s.path);
+  const json control = json::parse(request_line(fd, R"({"cmd":"status"})"))["control"];
+  ::close(fd);
+  const std::string uid = std::to_string(::getuid());
+  CHECK(bikesim::test::json_shape(control) == bikesim::test::JsonShape{{"poll_wakeups", "unsigned"},
+                                                                       {"refused_no_fds", "unsigned"},
+                                                                       {"accept_stalls", "unsigned"},
+                                                                       {"idle_closed", "unsigned"},
+                                                                       {"probation_admitted", "unsigned"},
+                                                                       {"evicted", "unsigned"},
+                                                                       {"probation_rejected", "unsigned"},
+                                                                       {"regular", "unsigned"},
+                                                                       {"probation", "unsigned"},
+                                                                       {"regular_per_uid." + uid, "unsigned"},
+                                                                       {"max_clients", "unsigned"},
+                                                                       {"max_clients_per_uid", "unsigned"},
+                                                                       {"probation_slots", "unsigned"},
+                                                                       {"idle_timeout_s", "double"}});
+  CHECK(control["poll_wakeups"].get<std::uint64_t>() > 0);
+  CHECK(control["idle_closed"] == 0);
+  CHECK(control["regular"] == 1);
+  CHECK(control["regular_per_uid"][uid] == 1);
+  CHECK(control["max_clients"] == o.max_clients);  // the defaults: 16, 8, 4 (each its own value)
+  CHECK(control["max_clients_per_uid"] == o.max_clients_per_uid);
+  CHECK(control["probation_slots"] == o.probation_slots);
+  CHECK(control["idle_timeout_s"] == o.idle_timeout_s);
 }
 
 TEST_CASE("connections: probation serves shutdown/pause/status only, and a newer one displaces it") {
