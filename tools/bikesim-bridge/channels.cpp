@@ -1,6 +1,7 @@
 #include "channels.hpp"
 
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 #include "bikesim/dds/sample_json.hpp"
 
@@ -25,39 +26,37 @@ std::string object_schema(const std::string& title, const json& properties) {
       .dump();
 }
 
-std::string pose_schema() {
-  return object_schema("bikesim.Pose", {{"rig_id", string()},
-                                        {"stamp_ns", integer()},
-                                        {"cycle", integer()},
-                                        {"x_m", number()},
-                                        {"y_m", number()},
-                                        {"pitch_rad", number()},
-                                        {"yaw_rad", number()},
-                                        {"roll_rad", number()},
-                                        {"steer_rad", number()},
-                                        {"rear_wheel_angle_rad", number()},
-                                        {"speed_mps", number()}});
+// A field list's C++ type as its JSON Schema type.
+template <typename T>
+json schema_of() {
+  if constexpr (std::is_same_v<T, double>) return number();
+  if constexpr (std::is_same_v<T, std::string>) return string();
+  return integer();
 }
 
-std::string status_schema() {
-  return object_schema("bikesim.Status", {{"rig_id", string()},
-                                          {"stamp_ns", integer()},
-                                          {"state", integer()},
-                                          {"state_name", string()},
-                                          {"fault_code", integer()},
-                                          {"fault_text", string()},
-                                          {"speed_mps", number()},
-                                          {"cycles", integer()},
-                                          {"overruns", integer()},
-                                          {"wake_latency_p50_us", number_or_null()},
-                                          {"wake_latency_p99_us", number_or_null()},
-                                          {"wake_latency_max_us", number_or_null()},
-                                          {"uptime_s", number()},
-                                          {"source", string()},
-                                          {"bridge_dropped_messages", integer()},
-                                          {"bridge_sent_messages", integer()},
-                                          {"bridge_clients", integer()}});
+// The sample's fields from the lists pose_json / status_json_without_latency write (sample_json.hpp).
+#define BIKESIM_SAMPLE_SCHEMA_FIELD(type, name) properties[#name] = schema_of<type>();
+
+std::string pose_schema() {
+  json properties{{"rig_id", string()}};
+  BIKESIM_POSE_JSON_FIELDS(BIKESIM_SAMPLE_SCHEMA_FIELD)
+  return object_schema("bikesim.Pose", properties);
 }
+
+// status_payload's fields, then add_link_fields'.
+std::string status_schema() {
+  json properties{{"rig_id", string()}, {"source", string()}};
+  BIKESIM_STATUS_JSON_FIELDS(BIKESIM_SAMPLE_SCHEMA_FIELD)
+#define BIKESIM_LATENCY_SCHEMA_FIELD(type, name) properties[#name] = number_or_null();
+  BIKESIM_STATUS_WAKE_LATENCY_FIELDS(BIKESIM_LATENCY_SCHEMA_FIELD)
+#undef BIKESIM_LATENCY_SCHEMA_FIELD
+  properties.update({{"bridge_dropped_messages", integer()},
+                     {"bridge_sent_messages", integer()},
+                     {"bridge_clients", integer()}});
+  return object_schema("bikesim.Status", properties);
+}
+
+#undef BIKESIM_SAMPLE_SCHEMA_FIELD
 
 std::string cycle_schema() {
   json properties{{"rig_id", string()}};
@@ -87,10 +86,10 @@ std::string pose_payload(const std::string& rig_id, const bikesim::Pose& p) {
 
 std::string status_payload(const std::string& rig_id, const bikesim::Status& s, const std::string& source) {
   auto j = dds::status_json_without_latency(rig_id, s);
-  j.update({{"wake_latency_p50_us", s.wake_latency_p50_us()},
-            {"wake_latency_p99_us", s.wake_latency_p99_us()},
-            {"wake_latency_max_us", s.wake_latency_max_us()},
-            {"source", source}});
+#define BIKESIM_LATENCY_PAYLOAD_FIELD(type, name) j[#name] = s.name();
+  BIKESIM_STATUS_WAKE_LATENCY_FIELDS(BIKESIM_LATENCY_PAYLOAD_FIELD)
+#undef BIKESIM_LATENCY_PAYLOAD_FIELD
+  j["source"] = source;
   return j.dump();
 }
 

@@ -1,32 +1,53 @@
 #include "bikesim/dds/sample_json.hpp"
 
+#include <cstddef>
+#include <type_traits>
+#include <utility>
+
 namespace bikesim::dds {
+namespace {
+
+template <typename T>
+T json_value(const T& v) {
+  return v;
+}
+template <std::size_t N>
+std::string json_value(const eprosima::fastrtps::fixed_string<N>& s) {
+  return s.to_string();
+}
+
+// The type a field list names is the one written, so that the bridge's schema declares what is sent.
+template <typename Declared, typename Written>
+constexpr bool declared_as_written = std::is_same_v<Declared, std::decay_t<Written>>;
+
+#define BIKESIM_CHECK_FIELD_TYPE(Sample, type, name)                                                   \
+  static_assert(declared_as_written<type, decltype(json_value(std::declval<const Sample&>().name()))>, \
+                #name " is not written as " #type);
+#define BIKESIM_CHECK_POSE_FIELD(type, name) BIKESIM_CHECK_FIELD_TYPE(Pose, type, name)
+#define BIKESIM_CHECK_STATUS_FIELD(type, name) BIKESIM_CHECK_FIELD_TYPE(Status, type, name)
+BIKESIM_POSE_JSON_FIELDS(BIKESIM_CHECK_POSE_FIELD)
+BIKESIM_STATUS_JSON_FIELDS(BIKESIM_CHECK_STATUS_FIELD)
+BIKESIM_STATUS_WAKE_LATENCY_FIELDS(BIKESIM_CHECK_STATUS_FIELD)
+#undef BIKESIM_CHECK_STATUS_FIELD
+#undef BIKESIM_CHECK_POSE_FIELD
+#undef BIKESIM_CHECK_FIELD_TYPE
+
+}  // namespace
 
 nlohmann::json pose_json(const std::string& rig_id, const Pose& p) {
-  return {{"rig_id", rig_id},
-          {"stamp_ns", p.stamp_ns()},
-          {"cycle", p.cycle()},
-          {"x_m", p.x_m()},
-          {"y_m", p.y_m()},
-          {"pitch_rad", p.pitch_rad()},
-          {"yaw_rad", p.yaw_rad()},
-          {"roll_rad", p.roll_rad()},
-          {"steer_rad", p.steer_rad()},
-          {"rear_wheel_angle_rad", p.rear_wheel_angle_rad()},
-          {"speed_mps", p.speed_mps()}};
+  nlohmann::json j{{"rig_id", rig_id}};
+#define BIKESIM_JSON_FIELD(type, name) j[#name] = json_value(p.name());
+  BIKESIM_POSE_JSON_FIELDS(BIKESIM_JSON_FIELD)
+#undef BIKESIM_JSON_FIELD
+  return j;
 }
 
 nlohmann::json status_json_without_latency(const std::string& rig_id, const Status& s) {
-  return {{"rig_id", rig_id},
-          {"stamp_ns", s.stamp_ns()},
-          {"state", s.state()},
-          {"state_name", s.state_name().to_string()},
-          {"fault_code", s.fault_code()},
-          {"fault_text", s.fault_text().to_string()},
-          {"speed_mps", s.speed_mps()},
-          {"cycles", s.cycles()},
-          {"overruns", s.overruns()},
-          {"uptime_s", s.uptime_s()}};
+  nlohmann::json j{{"rig_id", rig_id}};
+#define BIKESIM_JSON_FIELD(type, name) j[#name] = json_value(s.name());
+  BIKESIM_STATUS_JSON_FIELDS(BIKESIM_JSON_FIELD)
+#undef BIKESIM_JSON_FIELD
+  return j;
 }
 
 }  // namespace bikesim::dds
