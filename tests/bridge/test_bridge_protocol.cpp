@@ -87,7 +87,16 @@ TEST_CASE("client ops: subscribe, unsubscribe, and every kind of bad input") {
   CHECK(parse_client_text(R"({"op":"subscribe","subscriptions":[{"id":1}]})").kind == ClientOp::Kind::kError);
   CHECK(parse_client_text(R"({"op":"subscribe","subscriptions":[{"id":4294967296,"channelId":1}]})").kind ==
         ClientOp::Kind::kError);
-  CHECK(parse_client_text(R"({"op":"unsubscribe","subscriptionIds":"all"})").kind == ClientOp::Kind::kError);
+  const auto no_list = parse_client_text(R"({"op":"unsubscribe","subscriptionIds":"all"})");
+  CHECK(no_list.kind == ClientOp::Kind::kError);
+  CHECK(no_list.op == "unsubscribe");
+  CHECK(no_list.error == "unsubscribe: field 'subscriptionIds' must be an array of integers");
+  const auto no_subscriptions = parse_client_text(R"({"op":"subscribe"})");
+  CHECK(no_subscriptions.kind == ClientOp::Kind::kError);
+  CHECK(no_subscriptions.op == "subscribe");
+  CHECK(no_subscriptions.error == "subscribe: field 'subscriptions' must be an array of {id, channelId}");
+  CHECK(u.op == "unsubscribe");
+  CHECK(s.op == "subscribe");
 }
 
 TEST_CASE("payloads match their channel's schema") {
