@@ -34,20 +34,21 @@ BIKESIM_STATUS_WAKE_LATENCY_FIELDS(BIKESIM_CHECK_STATUS_FIELD)
 
 }  // namespace
 
-nlohmann::json pose_json(const std::string& rig_id, const Pose& p) {
+// A listed field of `sample` into `j`, under its name.
+#define BIKESIM_JSON_FIELD(type, name) j[#name] = json_value(sample.name());
+
+nlohmann::json pose_json(const std::string& rig_id, const Pose& sample) {
   nlohmann::json j{{"rig_id", rig_id}};
-#define BIKESIM_JSON_FIELD(type, name) j[#name] = json_value(p.name());
   BIKESIM_POSE_JSON_FIELDS(BIKESIM_JSON_FIELD)
-#undef BIKESIM_JSON_FIELD
   return j;
 }
 
-nlohmann::json status_json_without_latency(const std::string& rig_id, const Status& s) {
+nlohmann::json status_json_without_latency(const std::string& rig_id, const Status& sample) {
   nlohmann::json j{{"rig_id", rig_id}};
-#define BIKESIM_JSON_FIELD(type, name) j[#name] = json_value(s.name());
   BIKESIM_STATUS_JSON_FIELDS(BIKESIM_JSON_FIELD)
-#undef BIKESIM_JSON_FIELD
   return j;
 }
+
+#undef BIKESIM_JSON_FIELD
 
 }  // namespace bikesim::dds
