@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "bikesim/dds/pose_mapping.hpp"
@@ -24,6 +25,15 @@ using namespace bikesim;
 using namespace std::chrono_literals;
 using bikesim::test::ChildProcess;
 using bikesim::test::json_shape;
+
+// A subscriber's reader lives in its participant (deleted with it): neither may be copied or moved, so that
+// no second object ever deletes or reads through the same entities.
+static_assert(!std::is_copy_constructible_v<dds::PoseSubscriber> &&
+              !std::is_move_constructible_v<dds::PoseSubscriber>);
+static_assert(!std::is_copy_assignable_v<dds::StatusSubscriber> &&
+              !std::is_move_assignable_v<dds::StatusSubscriber>);
+static_assert(!std::is_copy_constructible_v<dds::Participant> &&
+              !std::is_move_constructible_v<dds::Participant>);
 using bikesim::test::JsonShape;
 
 namespace {

@@ -125,10 +125,6 @@ TopicSubscriber<Sample, Options>::TopicSubscriber(const Options& options)
 }
 
 template <typename Sample, typename Options>
-TopicSubscriber<Sample, Options>::~TopicSubscriber() =
-    default;  // ~Participant deletes the contained entities
-
-template <typename Sample, typename Options>
 bool TopicSubscriber<Sample, Options>::take(Sample& out, std::chrono::nanoseconds timeout) {
   return take_sample(reader_, out, timeout);
 }

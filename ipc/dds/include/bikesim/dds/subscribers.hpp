@@ -34,10 +34,9 @@ struct PoseSubscriberOptions {
 template <typename Sample, typename Options>
 class TopicSubscriber {
  public:
+  // Owns only its participant, whose destructor deletes the subscriber, topic and reader with it
+  // (delete_contained_entities); neither copyable nor movable, as the participant.
   explicit TopicSubscriber(const Options& options);  // throws std::runtime_error
-  ~TopicSubscriber();
-  TopicSubscriber(const TopicSubscriber&) = delete;
-  TopicSubscriber& operator=(const TopicSubscriber&) = delete;
 
   // Takes the next sample, waiting up to `timeout`; false on timeout.
   [[nodiscard]] bool take(Sample& out, std::chrono::nanoseconds timeout);
