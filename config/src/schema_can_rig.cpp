@@ -120,7 +120,7 @@ constexpr Key kSensorKeys[] = {
         "rear_wheel_radius_m", "m", 0.01, 2,
         R"doc(v = r × wheel rate (benchmark rR). Set it to your rear wheel's rolling radius.)doc"),
     integer<&Config::can_rig, &CanRigConfig::speed_window_cycles>(
-        "speed_window_cycles", "samples", 2, 64,
+        "speed_window_cycles", "samples", 2, kMaxFoawWindow,
         R"doc(FOAW window of the speed estimate (rig-facts.md: 32).)doc"),
     number<&Config::can_rig, &CanRigConfig::speed_foaw_error_counts>(
         "speed_foaw_error_counts", "counts", 0.001, 1000, R"doc(FOAW error bound (rig-facts.md: 3).)doc"),

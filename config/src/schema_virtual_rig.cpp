@@ -155,7 +155,8 @@ const Key kRearWheelKeys[] = {
         "estimator", kEstimatorNames,
         R"doc(`"foaw"`: end-fit first-order adaptive window (Janabi-Sharifi, Hayward & Chen 2000), as on the original rig (rig-facts.md). `"difference"`: the count difference over one cycle, which is very coarse at 1152 counts/rev and is useful only for comparison.)doc"),
     integer<&Config::virtual_rig, &VR::rear_wheel, &RearWheelEncoderConfig::foaw_window_samples>(
-        "foaw_window_samples", "samples", 2, 64, R"doc(Longest FOAW window (rig-facts.md: 32 at 1 ms).)doc"),
+        "foaw_window_samples", "samples", 2, kMaxFoawWindow,
+        R"doc(Longest FOAW window (rig-facts.md: 32 at 1 ms).)doc"),
     number<&Config::virtual_rig, &VR::rear_wheel, &RearWheelEncoderConfig::foaw_error_counts>(
         "foaw_error_counts", "counts", 0.001, 1000, R"doc(FOAW error bound (rig-facts.md: 3).)doc"),
     choice<&Config::virtual_rig, &VR::rear_wheel, &RearWheelEncoderConfig::foaw_best_fit>(

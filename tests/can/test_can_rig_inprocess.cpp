@@ -234,6 +234,27 @@ TEST_CASE("an SDO abort during boot fails start() with the index and the abort n
   CHECK_FALSE(b.emu->motor_powered());
 }
 
+// The one range CanRig keeps checking itself (can_rig_boot.cpp): a scale factor of 0 would saturate the
+// drive's command or open its clamp. A config from the loader never has one (the schema's ranges); a struct
+// built in code can.
+TEST_CASE("a scale factor that is not > 0 fails start() naming it") {
+  struct Case {
+    const char* key;
+    double can::CanRigConfig::*field;
+  };
+  for (const Case c : {Case{"rated_torque_Nm", &can::CanRigConfig::rated_torque_Nm},
+                       Case{"max_steer_rate_radps", &can::CanRigConfig::max_steer_rate_radps}}) {
+    CAPTURE(c.key);
+    test::InProcessRig b(true);
+    b.ecfg.can.*c.field = 0.0;
+    b.power_on();
+    CHECK_FALSE(b.rig->start());
+    CHECK(
+        std::string(b.rig->error()).find("can." + std::string(c.key) + " = 0: allowed a finite value > 0") !=
+        std::string::npos);
+  }
+}
+
 TEST_CASE("a missing node fails start() naming it") {
   Bench b;
   b.emu->sensor().set_silent(true);

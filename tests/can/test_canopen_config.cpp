@@ -34,6 +34,8 @@ TEST_CASE("defaults are valid and follow the rig facts") {
   CHECK(c.rated_torque_Nm == 10.78);
 }
 
+// A key's own range is the schema's (the loader refuses it, here through the tools' reader); check_can_rig
+// has the relations and the "not 0" a range cannot say.
 TEST_CASE("invalid values are named with what is allowed") {
   auto expect = [](can::CanRigConfig c, const char* key) {
     const std::string e = problem_of(c);
@@ -42,9 +44,6 @@ TEST_CASE("invalid values are named with what is allowed") {
     CHECK(e.find("allowed") != std::string::npos);
   };
   can::CanRigConfig c;
-  c.drive_node_id = 0;
-  expect(c, "can.drive_node_id = 0");
-  c = {};
   c.sensor_node_id = 1;
   expect(c, "distinct");
   c = {};
@@ -54,17 +53,26 @@ TEST_CASE("invalid values are named with what is allowed") {
   c.drive_mode = can::CanRigConfig::DriveMode::kCst;  // a torque mode with a velocity law
   expect(c, "can.drive_mode = \"cst\"");
   c = {};
-  c.steer_encoder_counts_per_rev = 0;
-  expect(c, "steer_encoder_counts_per_rev");
-  c = {};
-  c.bitrate_bps = 2'000'000;
-  expect(c, "bitrate_bps");
-  c = {};
   c.interface = "";
   expect(c, "can.interface");
   c = {};
   c.steer_torque_Nm_per_count = 0;
   expect(c, "steer_torque_Nm_per_count");
+  c = {};
+  c.speed_window_cycles = 65;  // beyond the FOAW estimator's buffer
+  expect(c, "can.speed_window_cycles = 65");
+
+  auto refused = [](const std::string& line, const char* key_value, const char* range) {
+    std::string err;
+    CHECK_FALSE(rig::parse_rig_tool_config("[rig.can]\n" + line + "\n", "t.toml", err));
+    CAPTURE(err);
+    CHECK(err.find(key_value) != std::string::npos);
+    CHECK(err.find(range) != std::string::npos);
+  };
+  refused("drive_node_id = 0", "rig.can.drive_node_id = 0", "[1, 127]");
+  refused("steer_encoder_counts_per_rev = 0", "rig.can.steer_encoder_counts_per_rev = 0", "[1, 1000000000]");
+  refused("bitrate_bps = 2000000", "rig.can.bitrate_bps = 2000000", "[10000, 1000000]");
+  refused("max_steer_rate_degps = 0.5", "rig.can.max_steer_rate_degps = 0.5", "[1, 2000]");
 }
 
 TEST_CASE("the tools read [rig.can] and [rig.virtual] through the project's loader") {

@@ -4,6 +4,7 @@
 
 #include "bikesim/config/config.hpp"
 #include "bikesim/config/rig_id.hpp"
+#include "bikesim/config/schema.hpp"
 #include "bikesim/platform/input_file.hpp"
 #include "config_test_support.hpp"
 
@@ -50,6 +51,35 @@ TEST_CASE("out-of-range and wrongly typed values name the key, the value and the
   CHECK(contains(error_of("[run]\ninitial_state_deg = [1, 2, 3]\n"), "array of 4 numbers"));
   CHECK(contains(error_of("[run]\ninitial_state_deg = [40, 0, 0, 0]\n"), "fall_roll_deg"));
   CHECK(contains(error_of("[loop\n"), "not valid TOML"));
+}
+
+// The rig keys' own ranges, once the rig checks' too (tests/sim test_components fed these structs to
+// check_virtual_rig): now the schema's alone, read by the loader, with the range the docs show.
+TEST_CASE("out-of-range rig keys are refused by the loader naming the key and the schema's range") {
+  using bikesim::config::allowed_text;
+  using bikesim::config::keys_of;
+  const auto allowed = [](std::string_view table, std::string_view key) {
+    for (const auto& k : keys_of(table))
+      if (k.name == key) return allowed_text(k);
+    FAIL("no key " << key);
+    return std::string();
+  };
+  std::string e = error_of("[rig.virtual.steering]\nupper_inertia_kgm2 = -1\n");
+  CHECK(contains(e, "rig.virtual.steering.upper_inertia_kgm2 = -1"));
+  CHECK(contains(e, "[1e-06, 10]"));  // kInertiaMinKgm2
+  e = error_of("[rig.virtual]\nsub_step_rate_hz = 1000\n");
+  CHECK(contains(e, "rig.virtual.sub_step_rate_hz = 1000"));
+  CHECK(contains(e, "[10000, 1000000]"));
+  CHECK(contains(error_of("[rig.virtual.drive]\ntorque_limit_Nm = nan\n"),
+                 "rig.virtual.drive.torque_limit_Nm"));
+  // The drift that was: check_virtual_rig allowed (0, 100], the schema and the docs [0.01, 100].
+  e = error_of("[rig.virtual.drive]\ntorque_limit_Nm = 0.005\n");
+  CHECK(contains(e, "rig.virtual.drive.torque_limit_Nm = 0.005"));
+  CHECK(allowed("rig.virtual.drive", "torque_limit_Nm") == "[0.01, 100]");
+  CHECK(contains(e, "[0.01, 100]"));
+  e = error_of("[rig.virtual.steering]\nend_stop_angle_deg = 0.5\n");  // once also (0, pi] rad
+  CHECK(contains(e, "rig.virtual.steering.end_stop_angle_deg = 0.5"));
+  CHECK(contains(e, allowed("rig.virtual.steering", "end_stop_angle_deg")));
 }
 
 TEST_CASE("[model.parameters] needs all 26 keys, each finite and physical") {

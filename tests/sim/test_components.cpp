@@ -344,27 +344,38 @@ std::optional<std::string> problem_of(const VirtualRigConfig& cfg) {
   return std::nullopt;
 }
 
-TEST_CASE("the virtual rig's checks name the field and the allowed range") {
+// A key's own range is the schema's, checked by the loader (tests/config: "the rig keys' ranges are the
+// schema's"); check_virtual_rig has what a range cannot say.
+TEST_CASE("the virtual rig's checks name the field and what is allowed: relations and buffer limits") {
   VirtualRigConfig cfg;
   CHECK_FALSE(problem_of(cfg).has_value());
-  cfg.steering.upper_inertia_kgm2 = -1.0;
-  auto e = problem_of(cfg);
-  REQUIRE(e.has_value());
-  CHECK(e->find("steering.upper_inertia_kgm2") != std::string::npos);
-  CHECK(e->find("[1e-06, 10]") != std::string::npos);  // the schema's range (kInertiaMinKgm2)
-  cfg = VirtualRigConfig{};
-  cfg.sub_step_rate_hz = 1000.0;
-  REQUIRE(problem_of(cfg).has_value());
-  CHECK(problem_of(cfg)->find("sub_step_rate_hz") != std::string::npos);
-  cfg = VirtualRigConfig{};
   cfg.steering.sensor_stiffness_Nm_per_rad = 1e6;  // too stiff for 10 kHz: omega*h = 0.69
   cfg.sub_step_rate_hz = 10000.0;
   REQUIRE(problem_of(cfg).has_value());
   CHECK(problem_of(cfg)->find("too stiff") != std::string::npos);
+  cfg.steering.coupling = SteeringAssemblyConfig::Coupling::kRigid;  // no spring, no sub-step limit
+  CHECK_FALSE(problem_of(cfg).has_value());
   cfg = VirtualRigConfig{};
-  cfg.drive.torque_limit_Nm = std::nan("");
+  cfg.torque_sensor.adc_zero_counts = 4096;  // beyond 12 bits
   REQUIRE(problem_of(cfg).has_value());
-  CHECK(problem_of(cfg)->find("drive.torque_limit_Nm") != std::string::npos);
+  CHECK(problem_of(cfg)->find("torque_sensor.adc_zero_counts = 4096: allowed [0, 4095]") !=
+        std::string::npos);
+  cfg = VirtualRigConfig{};
+  cfg.torque_sensor.adc_rate_hz = 2.0 * cfg.sub_step_rate_hz;
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("allowed at most sub_step_rate_hz") != std::string::npos);
+  cfg = VirtualRigConfig{};
+  cfg.torque_sensor.sign = 0;
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("torque_sensor.sign = 0: allowed -1, 1") != std::string::npos);
+  cfg = VirtualRigConfig{};
+  cfg.rear_wheel.foaw_window_samples = static_cast<int>(kMaxFoawWindow) + 1;
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("rear_wheel.foaw_window_samples") != std::string::npos);
+  cfg = VirtualRigConfig{};
+  cfg.rider.balance_delay_s = 1.1;  // beyond the 1024-sample buffer at 1 ms
+  REQUIRE(problem_of(cfg).has_value());
+  CHECK(problem_of(cfg)->find("rider.balance_delay_s = 1.1: allowed [0, 1.023]") != std::string::npos);
   cfg = VirtualRigConfig{};
   cfg.speed_profile.kind = SpeedProfileConfig::Kind::kTable;
   cfg.speed_profile.table_size = 2;

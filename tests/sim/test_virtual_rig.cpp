@@ -173,10 +173,10 @@ TEST_CASE("virtual rig: start/enable/disable/fault behave as a drive") {
 
 TEST_CASE("virtual rig: invalid config or injected start failure -> start() false with a reason") {
   VirtualRigConfig cfg;
-  cfg.drive.torque_limit_Nm = 0.0;
+  cfg.torque_sensor.adc_zero_counts = 4096;  // beyond its 12 bits: a relation check_virtual_rig makes
   VirtualRig bad(cfg);
   CHECK_FALSE(bad.start());
-  CHECK(std::string(bad.error()).find("drive.torque_limit_Nm") != std::string::npos);
+  CHECK(std::string(bad.error()).find("torque_sensor.adc_zero_counts") != std::string::npos);
   VirtualRig rig{VirtualRigConfig{}};
   FaultInjection f;
   f.fail_start = true;

@@ -1,6 +1,7 @@
 // CanRig's lifecycle calls (supervisor thread; they block up to the configured timeouts): boot (NMT, SDO
 // configuration, first PDOs), and the blocking drivers of the per-cycle enable/disable machine for tools and
 // exit paths.
+#include <cmath>
 #include <cstdarg>
 
 #include "bikesim/can/can_rig.hpp"
@@ -11,6 +12,31 @@
 namespace bikesim::can {
 namespace {
 constexpr std::uint64_t kMs = 1'000'000;
+
+// The factors CanRig scales, clamps and estimates the speed with, each > 0. The schema's ranges ensure it for
+// every config the loader reads (config::check_can_rig checks only relations); it is checked again here
+// because a CanRigConfig built in code that got one wrong would not just be off: a 0, negative or non-finite
+// factor saturates or flips the drive's command (torque_units_from_Nm divides by rated_torque_Nm), lets the
+// max_steer_rate_radps clamp pass every rate, or makes the measurements non-finite. Returns the first bad
+// key, nullptr when all are fine.
+const char* bad_scale_factor(const CanRigConfig& c, double& value) {
+  const struct {
+    const char* key;
+    double v;
+  } factors[] = {{"steer_encoder_counts_per_rev", c.steer_encoder_counts_per_rev},
+                 {"velocity_units_per_count_per_s", c.velocity_units_per_count_per_s},
+                 {"rated_torque_Nm", c.rated_torque_Nm},
+                 {"torque_actual_units_per_rated", c.torque_actual_units_per_rated},
+                 {"max_steer_rate_radps", c.max_steer_rate_radps},
+                 {"rear_wheel_counts_per_rev", c.rear_wheel_counts_per_rev},
+                 {"rear_wheel_radius_m", c.rear_wheel_radius_m},
+                 {"speed_foaw_error_counts", c.speed_foaw_error_counts}};
+  for (const auto& f : factors) {
+    value = f.v;
+    if (!(std::isfinite(f.v) && f.v > 0.0)) return f.key;
+  }
+  return nullptr;
+}
 }  // namespace
 
 bool CanRig::fail(const char* fmt, ...) {
@@ -139,6 +165,9 @@ bool CanRig::start() {
   } catch (const config::ConfigError& e) {
     return fail("start: invalid configuration: %s", e.what());
   }
+  double value = 0.0;
+  if (const char* key = bad_scale_factor(cfg_, value))
+    return fail("start: invalid configuration: can.%s = %g: allowed a finite value > 0", key, value);
   reset_cycle_state();
   if (!reset_nodes() || !configure_drive() || !configure_sensor() || !start_nodes() || !wait_first_pdos()) {
     started_ = false;

@@ -16,8 +16,8 @@ namespace bikesim::config {
 
 using core::kPi;
 
-// The inertias of the steering assembly (upper and motor side): the one range of both, > 0 (the dynamics
-// divide by them), used by the schema and check_virtual_rig().
+// The inertias of the steering assembly (upper and motor side): the schema's one range of both, > 0 (the
+// dynamics divide by them).
 inline constexpr double kInertiaMinKgm2 = 1e-6;
 inline constexpr double kInertiaMaxKgm2 = 10.0;
 

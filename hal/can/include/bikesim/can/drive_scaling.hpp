@@ -21,7 +21,8 @@ struct DriveScaling {
   double torque_actual_units_per_rated = 1000.0;   // > 0
   std::int32_t steer_angle_zero_counts = 0;
 
-  // The scale factors of the [rig.can] section (config::check_can_rig() checks them).
+  // The scale factors of the [rig.can] section (the schema's ranges keep them > 0; CanRig::start() checks
+  // again).
   static DriveScaling from(const CanRigConfig& c);
 
   // 0x60FF / 0x606C: rounded to the nearest unit, saturated to int32; a non-finite rate gives 0.
