@@ -138,3 +138,25 @@ TEST_CASE("balance rider: sees roll with the configured delay, damps the handleb
   for (int k = 22; k < 60; ++k) T = rider.torque(0.001 * k, v);
   CHECK(T == 5.0);
 }
+
+TEST_CASE("balance rider: the delay holds at a 10 kHz loop rate, beyond 1024 cycles") {
+  RiderConfig cfg;
+  cfg.kind = RiderConfig::Kind::kBalance;
+  cfg.balance_delay_s = 0.5;  // 5000 cycles of 0.1 ms
+  cfg.balance_roll_gain_Nm_per_rad = 10.0;
+  cfg.balance_roll_rate_gain_Nm_per_radps = 0.0;
+  cfg.balance_steer_rate_damping_Nm_per_radps = 0.0;
+  BalanceRider rider(cfg);
+  RiderView v;
+  double before = -1.0;
+  double after = -1.0;
+  for (int k = 0; k <= 7000; ++k) {
+    const double t_s = 1e-4 * k;
+    v.bicycle.roll_rad = t_s >= 0.1 ? 0.2 : 0.0;  // a roll step at 0.1 s
+    const double T = rider.torque(t_s, v);
+    if (k == 5900) before = T;  // 0.59 s: sees 0.09 s, before the step
+    if (k == 6100) after = T;   // 0.61 s: sees 0.11 s, after it
+  }
+  CHECK(before == 0.0);
+  CHECK(after == doctest::Approx(10.0 * 0.2));
+}

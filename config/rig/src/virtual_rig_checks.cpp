@@ -70,7 +70,7 @@ void check_speed_table(const SpeedProfileConfig& p) {
   }
 }
 
-// The delay against the rider's ring buffer (an implementation limit: one sample per 1 ms cycle), and the
+// The delay against the rider's ring buffer (an implementation limit: one sample a millisecond), and the
 // CSV a torque-script rider needs.
 void check_rider(const RiderConfig& rd) {
   range("rider.balance_delay_s", rd.balance_delay_s, 0.0,

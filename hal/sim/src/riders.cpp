@@ -28,10 +28,14 @@ void BalanceRider::reset() {
 }
 
 double BalanceRider::torque(double t_s, const RiderView& view) {
-  newest_ = (newest_ + 1) % history_.size();
-  history_[newest_] = {t_s, view.bicycle.roll_rad, view.bicycle.roll_rate_radps};
-  size_ = std::min(size_ + 1, history_.size());
-  // The newest sample at least delay_s old (the oldest kept if none is; nothing seen yet = upright).
+  // One sample a millisecond at most, so that the buffer spans kMaxRiderDelaySamples ms at any loop rate
+  // (above 1 kHz, a sample per cycle would shorten it to 1024 cycles, shorter than the delay).
+  if (size_ == 0 || t_s - history_[newest_].t_s >= kRiderSampleSpacing_s) {
+    newest_ = (newest_ + 1) % history_.size();
+    history_[newest_] = {t_s, view.bicycle.roll_rad, view.bicycle.roll_rate_radps};
+    size_ = std::min(size_ + 1, history_.size());
+  }
+  // The newest sample at least delay_s old (none yet in the first delay_s: upright).
   const double wanted = t_s - cfg_.balance_delay_s + 1e-9;
   const Seen* seen = nullptr;
   for (std::size_t age = 0; age < size_; ++age) {

@@ -160,7 +160,9 @@ struct SpeedProfileConfig {
   std::size_t table_size = 0;
 };
 
-inline constexpr std::size_t kMaxRiderDelaySamples = 1024;  // 1.024 s at 1 kHz
+// The balance rider keeps one sample a millisecond (at lower loop rates one a cycle): 1.023 s of delay at
+// most.
+inline constexpr std::size_t kMaxRiderDelaySamples = 1024;
 
 struct RiderConfig {
   enum class Kind : std::uint8_t {

@@ -63,6 +63,8 @@ class BalanceRider final : public Rider {
   struct Seen {
     double t_s, roll_rad, roll_rate_radps;
   };
+  // The spacing of the kept samples (less 1 ns for the rounding of t_s): the delay's resolution above 1 kHz.
+  static constexpr double kRiderSampleSpacing_s = 1e-3 - 1e-9;
   RiderConfig cfg_;
   std::array<Seen, kMaxRiderDelaySamples> history_{};
   std::size_t newest_ = 0;
