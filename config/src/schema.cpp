@@ -40,6 +40,12 @@ std::span<const Key> keys_of(std::string_view path) {
   throw std::out_of_range("the config schema has no table [" + std::string(path) + "]");
 }
 
+const Key& key_of(std::string_view path, std::string_view name) {
+  for (const Key& k : keys_of(path))
+    if (k.name == name) return k;
+  throw std::out_of_range("the config schema has no key " + std::string(path) + "." + std::string(name));
+}
+
 void read_keys(TableReader& table, std::span<const Key> keys, Config& c) {
   for (const Key& k : keys) k.read(table, k, c);
 }

@@ -252,6 +252,13 @@ TEST_CASE("bikesim sweep: one run folder per grid point and a summary row each, 
   CHECK(bad.status == 2);
   CHECK(bad.output.find("speed_mps = 12") != std::string::npos);
   CHECK(!fs::exists(dir2));
+  // A rider delay outside the file key's range: refused with that range, before any folder exists.
+  const Run late = run({"sweep", "--protocol", protocol, "--riders", "balance", "--rider-delays-s",
+                        "0.05,1.01", "--out", dir2});
+  CHECK(late.status == 2);
+  CHECK(late.output.find("--rider-delays-s 1.01: allowed [0, 1] s (rig.virtual.rider.balance_delay_s)") !=
+        std::string::npos);
+  CHECK(!fs::exists(dir2));
   fs::remove_all(dir);
   fs::remove(protocol);
 }

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "bikesim/config/choice_names.hpp"
 #include "bikesim/config/rig_checks.hpp"
+#include "bikesim/config/schema.hpp"
 #include "bikesim/daemon/rig_factory.hpp"
 #include "bikesim/sim/config_names.hpp"
 
@@ -30,7 +32,13 @@ void configure_virtual_rig(config::Config& cfg, const RiderOptions& o) {
   if (o.balance_delay_s) {
     if (rider.kind != K::kBalance)
       throw std::invalid_argument(fmt::format("--rider-delay-s is a setting of --rider {}", kRiderNames[2]));
-    rider.balance_delay_s = *o.balance_delay_s;
+    // The file key's range: a delay the config file refuses is refused here too.
+    const config::Key& key = config::key_of("rig.virtual.rider", "balance_delay_s");
+    const double delay_s = *o.balance_delay_s;
+    if (!(std::isfinite(delay_s) && delay_s >= key.min && delay_s <= key.max))
+      throw std::invalid_argument(fmt::format("--rider-delays-s {}: allowed {} s (rig.virtual.rider.{})",
+                                              delay_s, config::allowed_text(key), key.name));
+    rider.balance_delay_s = delay_s;
   }
   if (o.seed) cfg.virtual_rig.seed = *o.seed;
   config::follow_initial_state(cfg);

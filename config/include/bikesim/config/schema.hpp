@@ -57,6 +57,9 @@ struct Section {
 [[nodiscard]] std::span<const Section> schema();
 // The keys of one table (throws std::out_of_range for a table the schema does not have).
 [[nodiscard]] std::span<const Key> keys_of(std::string_view path);
+// One key of a table (throws std::out_of_range for a key the schema does not have), e.g. for a command-line
+// option that sets it and so takes its range.
+[[nodiscard]] const Key& key_of(std::string_view path, std::string_view name);
 
 // Reads every key of `keys` from `table` into `c`, in order (each read records its effective value).
 void read_keys(TableReader& table, std::span<const Key> keys, Config& c);
