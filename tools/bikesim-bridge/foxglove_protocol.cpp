@@ -35,26 +35,15 @@ ClientOp error_op(std::string op, std::string message) {
   return r;
 }
 
-// The array field `field` of a client op's message and `r` as that op (kind, name); nullptr and `r` the error
-// op with `usage` when the field is missing or not an array.
-const json* start_op(const json& msg, ClientOp::Kind kind, const char* op, const char* field,
-                     const char* usage, ClientOp& r) {
-  const auto it = msg.find(field);
-  if (it == msg.end() || !it->is_array()) {
-    r = error_op(op, usage);
-    return nullptr;
-  }
-  r.kind = kind;
-  r.op = op;
-  return &*it;
-}
-
 ClientOp parse_subscribe(const json& msg) {
+  const auto it = msg.find("subscriptions");
+  if (it == msg.end() || !it->is_array()) {
+    return error_op("subscribe", "subscribe: field 'subscriptions' must be an array of {id, channelId}");
+  }
   ClientOp r;
-  const json* list = start_op(msg, ClientOp::Kind::kSubscribe, "subscribe", "subscriptions",
-                              "subscribe: field 'subscriptions' must be an array of {id, channelId}", r);
-  if (list == nullptr) return r;
-  for (const auto& s : *list) {
+  r.kind = ClientOp::Kind::kSubscribe;
+  r.op = "subscribe";
+  for (const auto& s : *it) {
     Subscription sub;
     if (!s.is_object() || !s.contains("id") || !s.contains("channelId") || !as_uint32(s["id"], sub.id) ||
         !as_uint32(s["channelId"], sub.channel_id)) {
@@ -67,11 +56,14 @@ ClientOp parse_subscribe(const json& msg) {
 }
 
 ClientOp parse_unsubscribe(const json& msg) {
+  const auto it = msg.find("subscriptionIds");
+  if (it == msg.end() || !it->is_array()) {
+    return error_op("unsubscribe", "unsubscribe: field 'subscriptionIds' must be an array of integers");
+  }
   ClientOp r;
-  const json* list = start_op(msg, ClientOp::Kind::kUnsubscribe, "unsubscribe", "subscriptionIds",
-                              "unsubscribe: field 'subscriptionIds' must be an array of integers", r);
-  if (list == nullptr) return r;
-  for (const auto& v : *list) {
+  r.kind = ClientOp::Kind::kUnsubscribe;
+  r.op = "unsubscribe";
+  for (const auto& v : *it) {
     std::uint32_t id = 0;
     if (!as_uint32(v, id))
       return error_op("unsubscribe", "unsubscribe: subscription ids must be integers in [0, 2^32)");
