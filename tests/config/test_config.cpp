@@ -56,13 +56,8 @@ TEST_CASE("out-of-range and wrongly typed values name the key, the value and the
 // The rig keys' own ranges, once the rig checks' too (tests/sim test_components fed these structs to
 // check_virtual_rig): now the schema's alone, read by the loader, with the range the docs show.
 TEST_CASE("out-of-range rig keys are refused by the loader naming the key and the schema's range") {
-  using bikesim::config::allowed_text;
-  using bikesim::config::keys_of;
   const auto allowed = [](std::string_view table, std::string_view key) {
-    for (const auto& k : keys_of(table))
-      if (k.name == key) return allowed_text(k);
-    FAIL("no key " << key);
-    return std::string();
+    return bikesim::config::allowed_text(bikesim::config::key_of(table, key));
   };
   std::string e = error_of("[rig.virtual.steering]\nupper_inertia_kgm2 = -1\n");
   CHECK(contains(e, "rig.virtual.steering.upper_inertia_kgm2 = -1"));

@@ -37,14 +37,6 @@ TEST_CASE("every key of the schema is described: doc text, a range or choices, a
 
 // A file that writes every key at the default the docs show: the loader must accept it (a struct default
 // outside the schema's range fails here) and echo the same values.
-TEST_CASE("key_of finds a key of a table by name, and refuses one the schema lacks") {
-  for (const Section& section : schema()) {
-    for (const Key& k : section.keys) CHECK(&key_of(section.path, k.name) == &k);
-  }
-  CHECK_THROWS_AS((void)key_of("rig.virtual.rider", "no_such_key"), std::out_of_range);
-  CHECK_THROWS_AS((void)key_of("no.such.table", "balance_delay_s"), std::out_of_range);
-}
-
 TEST_CASE("the defaults the schema shows are accepted by the loader and are what an empty file gives") {
   const Config defaults{};
   std::string text;
@@ -69,6 +61,14 @@ TEST_CASE("the defaults the schema shows are accepted by the loader and are what
 TEST_CASE("keys_of names a table the schema does not have") {
   CHECK(keys_of("loop").size() == 7);
   CHECK_THROWS_AS((void)keys_of("no.such.table"), std::out_of_range);
+}
+
+TEST_CASE("key_of finds a key of a table by name, and refuses one the schema lacks") {
+  for (const Section& section : schema()) {
+    for (const Key& k : section.keys) CHECK(&key_of(section.path, k.name) == &k);
+  }
+  CHECK_THROWS_AS((void)key_of("rig.virtual.rider", "no_such_key"), std::out_of_range);
+  CHECK_THROWS_AS((void)key_of("no.such.table", "balance_delay_s"), std::out_of_range);
 }
 
 namespace {

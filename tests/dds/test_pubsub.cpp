@@ -25,6 +25,7 @@ using namespace bikesim;
 using namespace std::chrono_literals;
 using bikesim::test::ChildProcess;
 using bikesim::test::json_shape;
+using bikesim::test::JsonShape;
 
 // A subscriber's reader lives in its participant (deleted with it): neither may be copied or moved, so that
 // no second object ever deletes or reads through the same entities.
@@ -34,7 +35,6 @@ static_assert(!std::is_copy_assignable_v<dds::StatusSubscriber> &&
               !std::is_move_assignable_v<dds::StatusSubscriber>);
 static_assert(!std::is_copy_constructible_v<dds::Participant> &&
               !std::is_move_constructible_v<dds::Participant>);
-using bikesim::test::JsonShape;
 
 namespace {
 
