@@ -31,7 +31,7 @@ void configure_virtual_rig(config::Config& cfg, const RiderOptions& o) {
   }
   if (o.balance_delay_s) {
     if (rider.kind != K::kBalance)
-      throw std::invalid_argument(fmt::format("--rider-delay-s is a setting of --rider {}", kRiderNames[2]));
+      throw std::invalid_argument(fmt::format("--rider-delays-s is a setting of --rider {}", kRiderNames[2]));
     // The file key's range: a delay the config file refuses is refused here too.
     const config::Key& key = config::key_of("rig.virtual.rider", "balance_delay_s");
     const double delay_s = *o.balance_delay_s;
